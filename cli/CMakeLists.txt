@@ -1,0 +1,9 @@
+# SPDX-License-Identifier: Apache-2.0
+# The `crease` command: one file per subcommand, each a short translation to io/ and nodes/ calls.
+add_executable(crease
+  convert.cpp
+  info.cpp
+  main.cpp
+  progress.cpp)
+target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+install(TARGETS crease RUNTIME DESTINATION bin)

@@ -1,0 +1,20 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <string>
+
+#include <CLI/App.hpp>
+
+namespace crease {
+
+/// What every subcommand shares: options that apply to all, and the command line to stamp.
+struct CommandContext {
+  std::string command_line;  ///< the whole invocation, recorded in every output's metadata
+  bool quiet = false;        ///< no progress on stderr
+};
+
+/// Each subcommand lives in its own file and adds itself to the program with one of these.
+void add_info_command(CLI::App& app, CommandContext& context);
+void add_convert_command(CLI::App& app, CommandContext& context);
+
+}  // namespace crease

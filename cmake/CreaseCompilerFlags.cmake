@@ -1,0 +1,26 @@
+# SPDX-License-Identifier: Apache-2.0
+# Compiler options shared by every Crease target, carried by the interface target crease::options.
+add_library(crease_options INTERFACE)
+add_library(crease::options ALIAS crease_options)
+
+target_compile_options(crease_options INTERFACE
+  -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Woverloaded-virtual -Wcast-align
+  -march=${CREASE_ARCH}
+  # Contracting a*b+c into an FMA changes rounding; keep every expression as written so the same
+  # source gives the same bits in Debug, Release and on every machine.
+  -ffp-contract=off)
+# GCC 12 reports false -Wmaybe-uninitialized inside Eigen's vectorised kernels.
+target_compile_options(crease_options INTERFACE -Wno-maybe-uninitialized)
+
+if(CREASE_WERROR)
+  target_compile_options(crease_options INTERFACE -Werror)
+endif()
+
+if(CREASE_SANITIZE)
+  target_compile_options(crease_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  target_link_options(crease_options INTERFACE -fsanitize=address,undefined)
+endif()
+target_include_directories(crease_options INTERFACE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(crease_options INTERFACE
+  CREASE_VERSION="${PROJECT_VERSION}")

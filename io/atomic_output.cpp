@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "io/atomic_output.h"
+
+#include <atomic>
+#include <system_error>
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "nodes/error.h"
+
+namespace crease {
+namespace fs = std::filesystem;
+
+namespace {
+
+bool same_file(const fs::path& a, const fs::path& b) {
+  std::error_code ec_a, ec_b;
+  fs::path ca = fs::weakly_canonical(a, ec_a), cb = fs::weakly_canonical(b, ec_b);
+  if (!ec_a && !ec_b && ca == cb) return true;
+  std::error_code ec;
+  return fs::equivalent(a, b, ec);  // hard links; false (with ec set) when either is missing
+}
+
+fs::path temporary_name(const fs::path& target) {
+  static std::atomic<unsigned> counter{0};
+  // The target's extension is kept last so tools that pick a format by name still can.
+  return target.parent_path() / fmt::format(".{}.crease-tmp-{}-{}{}", target.stem().string(),
+                                            ::getpid(), counter++, target.extension().string());
+}
+
+}  // namespace
+
+AtomicOutput::AtomicOutput(fs::path target, const std::vector<fs::path>& inputs)
+    : target_(std::move(target)) {
+  if (target_.empty()) throw_bad_input("no output file named");
+  for (const fs::path& input : inputs)
+    if (same_file(target_, input))
+      throw_bad_input(fmt::format("{}: the output is the input file '{}'; Crease never overwrites "
+                                  "an input, choose another output name",
+                                  target_.string(), input.string()));
+  fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw_bad_input(
+        fmt::format("{}: cannot write: the folder '{}' does not exist", target_.string(), folder.string()));
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    throw_bad_input(fmt::format("{}: cannot write: the folder '{}' is not writable",
+                                target_.string(), folder.string()));
+  if (fs::is_directory(target_, ec))
+    throw_bad_input(fmt::format("{}: cannot write: it is a folder", target_.string()));
+  temporary_ = temporary_name(target_);
+}
+
+AtomicOutput::~AtomicOutput() {
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove(temporary_, ec);
+  }
+}
+
+void AtomicOutput::commit() {
+  // Flush the data before the rename makes it visible, so a crash cannot leave a named but empty
+  // frame that a resumed job would skip.
+  if (int fd = ::open(temporary_.c_str(), O_RDONLY); fd >= 0) {
+    ::fsync(fd);
+    ::close(fd);
+  }
+  std::error_code ec;
+  fs::rename(temporary_, target_, ec);
+  if (ec)
+    throw_processing(fmt::format("{}: could not move the finished file into place: {}",
+                                 target_.string(), ec.message()));
+  committed_ = true;
+}
+
+}  // namespace crease

@@ -1,0 +1,35 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <filesystem>
+#include <vector>
+
+namespace crease {
+
+/// The one way Crease writes a file: to a temporary name beside the target, renamed over the target
+/// only when complete, so a reader (or a farm's "does the frame exist" check) never sees half a file.
+///
+/// Construct it before the expensive work: it checks at once that the target's folder exists and is
+/// writable and that the target is none of the job's inputs (by path and by identity, so links and
+/// `./a.exr` vs `a.exr` are caught), and throws a BadInput Error naming the file otherwise.
+/// Destroying it without commit() removes the temporary: an error leaves nothing behind.
+class AtomicOutput {
+ public:
+  AtomicOutput(std::filesystem::path target, const std::vector<std::filesystem::path>& inputs);
+  ~AtomicOutput();
+  AtomicOutput(const AtomicOutput&) = delete;
+  AtomicOutput& operator=(const AtomicOutput&) = delete;
+
+  const std::filesystem::path& target() const { return target_; }
+  /// Where to write; same folder as the target (so the rename is atomic) and a hidden name.
+  const std::filesystem::path& temporary() const { return temporary_; }
+  /// Renames the finished temporary over the target.
+  void commit();
+
+ private:
+  std::filesystem::path target_;
+  std::filesystem::path temporary_;
+  bool committed_ = false;
+};
+
+}  // namespace crease

@@ -1,0 +1,8 @@
+# SPDX-License-Identifier: Apache-2.0
+# The algorithms: pixel views and images, image operations, expression space, geometry.
+# Depends on Eigen and TBB only: no files, no hosts, no global state.
+add_library(crease_nodes STATIC
+  copy_channels.cpp
+  image.cpp
+  image_view.cpp)
+target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)

@@ -1,0 +1,23 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <tbb/blocked_range.h>
+#include <tbb/parallel_for.h>
+
+#include "nodes/rect.h"
+
+namespace crease {
+
+/// Calls `rows(y_begin, y_end)` on disjoint bands of `region`'s rows, in parallel (TBB).
+///
+/// Operations written on it compute each output row from its inputs alone, so the result is the
+/// same bits whatever the number of threads or the way TBB splits the band: determinism comes from
+/// the per-row independence, not from the schedule.
+template <class RowsFn>
+void parallel_rows(const Rect& region, RowsFn&& rows) {
+  if (region.empty()) return;
+  tbb::parallel_for(tbb::blocked_range<int>(region.y0, region.y1),
+                    [&](const tbb::blocked_range<int>& band) { rows(band.begin(), band.end()); });
+}
+
+}  // namespace crease
