@@ -1,1 +1,13 @@
 # SPDX-License-Identifier: Apache-2.0
+# One ctest entry per test program: programs linked to OpenImageIO take ~0.5 s just to start,
+# so the suite does not spawn one process per test case.
+function(crease_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock crease::options)
+  target_compile_definitions(${name} PRIVATE
+    CREASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+    CREASE_EXE="$<TARGET_FILE:crease>")
+  add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
+  set_tests_properties(${name} PROPERTIES TIMEOUT 600)
+endfunction()
