@@ -45,18 +45,21 @@ void run_convert(const ConvertOptions& o, const CommandContext& context) {
   for (std::size_t c = 0; c < header.channel_names.size(); ++c)
     if (header.channel_names[c] == "A") colour.alpha_channel = int(c);
   if (config.is_data(from) && colour.to != from)
-    throw_bad_input(fmt::format("{}: holds data ({}), which no colour transform may touch; drop "
-                                "--to/--display or give --from",
-                                o.input, from));
+    throw_bad_input(
+        fmt::format("{}: holds data ({}), which no colour transform may touch; drop "
+                    "--to/--display or give --from",
+                    o.input, from));
   convert_colour(config, image.pixels, image.pixels, image.pixels.bounds(), colour);
   header.colorspace = colour.view.empty() ? colour.to : config.resolve(colour.to);
-  progress.step(colour.view.empty() ? fmt::format("colour {} -> {}", from, colour.to)
-                                    : fmt::format("colour {} -> {} / {}", from, colour.to, colour.view));
+  progress.step(colour.view.empty()
+                    ? fmt::format("colour {} -> {}", from, colour.to)
+                    : fmt::format("colour {} -> {} / {}", from, colour.to, colour.view));
 
   WriteOptions write;
   write.type = o.half ? PixelType::Half
-               : o.type.empty() ? (header.channel_types.empty() ? PixelType::Float : header.channel_types[0])
-                                : parse_type(o.type);
+               : o.type.empty()
+                   ? (header.channel_types.empty() ? PixelType::Float : header.channel_types[0])
+                   : parse_type(o.type);
   if (write.type == PixelType::Other) write.type = PixelType::Float;
   write.tile_size = o.tile;
   write.compression = o.compression;

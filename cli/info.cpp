@@ -17,7 +17,9 @@ struct InfoOptions {
   bool json = false;
 };
 
-nlohmann::json rect_json(const Rect& r) { return {{"x0", r.x0}, {"y0", r.y0}, {"x1", r.x1}, {"y1", r.y1}}; }
+nlohmann::json rect_json(const Rect& r) {
+  return {{"x0", r.x0}, {"y0", r.y0}, {"x1", r.x1}, {"y1", r.y1}};
+}
 
 std::string rect_text(const Rect& r) {
   return fmt::format("{}x{} at ({}, {})", r.width(), r.height(), r.x0, r.y0);
@@ -61,14 +63,16 @@ void print_text(const nlohmann::json& info) {
     fmt::print("    display window  {}\n", rect(p["display_window"]));
     std::vector<std::string> channels;
     for (const auto& c : p["channels"])
-      channels.push_back(fmt::format("{} ({})", c["name"].get<std::string>(), c["type"].get<std::string>()));
+      channels.push_back(
+          fmt::format("{} ({})", c["name"].get<std::string>(), c["type"].get<std::string>()));
     fmt::print("    channels        {}: {}\n", channels.size(), fmt::join(channels, ", "));
     std::string declared = p["colorspace_declared"];
     fmt::print("    colour space    {}{}\n", p["colorspace"].get<std::string>(),
                declared.empty() ? " (not declared; Crease's default for this type)" : "");
     fmt::print("    storage         {}\n",
                p["tiles"].is_null() ? std::string("scanlines")
-                                    : fmt::format("tiles {}x{}", p["tiles"][0].get<int>(), p["tiles"][1].get<int>()));
+                                    : fmt::format("tiles {}x{}", p["tiles"][0].get<int>(),
+                                                  p["tiles"][1].get<int>()));
     for (const auto& [key, value] : p["metadata"].items())
       fmt::print("    {:<15} {}\n", key, value.get<std::string>());
   }
@@ -78,7 +82,8 @@ void print_text(const nlohmann::json& info) {
 
 void add_info_command(CLI::App& app, CommandContext&) {
   auto options = std::make_shared<InfoOptions>();
-  CLI::App* sub = app.add_subcommand("info", "Channels, windows, types, colour space and metadata of image files");
+  CLI::App* sub = app.add_subcommand(
+      "info", "Channels, windows, types, colour space and metadata of image files");
   sub->add_option("files", options->files, "Image files")->required();
   sub->add_flag("--json", options->json, "One JSON document on stdout, for scripts");
   sub->callback([options] {

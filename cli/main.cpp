@@ -2,11 +2,11 @@
 // The `crease` command: parses the subcommand, runs it, and turns errors into the exit codes of
 // the interface contract (0 done, 1 processing error, 2 bad usage or input, 75 transient).
 #include <cstdio>
-#include <new>
 #include <optional>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
+#include <new>
 #include <tbb/global_control.h>
 
 #include "cli/command.h"
@@ -20,9 +20,12 @@ constexpr int kExitTransient = 75;
 
 int exit_code(crease::ErrorKind kind) {
   switch (kind) {
-    case crease::ErrorKind::BadInput: return kExitBadInput;
-    case crease::ErrorKind::Transient: return kExitTransient;
-    default: return kExitProcessing;
+    case crease::ErrorKind::BadInput:
+      return kExitBadInput;
+    case crease::ErrorKind::Transient:
+      return kExitTransient;
+    default:
+      return kExitProcessing;
   }
 }
 
@@ -39,9 +42,10 @@ std::string quoted_command_line(int argc, char** argv) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Crease: fine facial detail from photos (shape from shading, difference maps, "
-               "expression space) and relighting.\nExit codes: 0 done, 1 processing error, "
-               "2 bad usage or input, 75 transient (worth retrying)."};
+  CLI::App app{
+      "Crease: fine facial detail from photos (shape from shading, difference maps, "
+      "expression space) and relighting.\nExit codes: 0 done, 1 processing error, "
+      "2 bad usage or input, 75 transient (worth retrying)."};
   app.name("crease");
   app.set_version_flag("--version", "crease " CREASE_VERSION);
   app.require_subcommand(1);
@@ -50,8 +54,9 @@ int main(int argc, char** argv) {
   crease::CommandContext context;
   context.command_line = quoted_command_line(argc, argv);
   int threads = 0;
-  app.add_option("--threads", threads, "Worker threads (default: every core); results are the same "
-                                       "for any number")
+  app.add_option("--threads", threads,
+                 "Worker threads (default: every core); results are the same "
+                 "for any number")
       ->check(CLI::NonNegativeNumber);
   app.add_flag("-q,--quiet", context.quiet, "No progress on stderr");
 

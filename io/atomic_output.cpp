@@ -37,14 +37,15 @@ AtomicOutput::AtomicOutput(fs::path target, const std::vector<fs::path>& inputs)
   if (target_.empty()) throw_bad_input("no output file named");
   for (const fs::path& input : inputs)
     if (same_file(target_, input))
-      throw_bad_input(fmt::format("{}: the output is the input file '{}'; Crease never overwrites "
-                                  "an input, choose another output name",
-                                  target_.string(), input.string()));
+      throw_bad_input(
+          fmt::format("{}: the output is the input file '{}'; Crease never overwrites "
+                      "an input, choose another output name",
+                      target_.string(), input.string()));
   fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
-    throw_bad_input(
-        fmt::format("{}: cannot write: the folder '{}' does not exist", target_.string(), folder.string()));
+    throw_bad_input(fmt::format("{}: cannot write: the folder '{}' does not exist",
+                                target_.string(), folder.string()));
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
     throw_bad_input(fmt::format("{}: cannot write: the folder '{}' is not writable",
                                 target_.string(), folder.string()));

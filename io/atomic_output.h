@@ -7,7 +7,8 @@
 namespace crease {
 
 /// The one way Crease writes a file: to a temporary name beside the target, renamed over the target
-/// only when complete, so a reader (or a farm's "does the frame exist" check) never sees half a file.
+/// only when complete, so a reader (or a farm's "does the frame exist" check) never sees half a
+/// file.
 ///
 /// Construct it before the expensive work: it checks at once that the target's folder exists and is
 /// writable and that the target is none of the job's inputs (by path and by identity, so links and

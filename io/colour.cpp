@@ -82,8 +82,8 @@ std::vector<std::string> ColourConfig::colour_spaces() const {
   std::vector<std::string> names;
   for (int i = 0; i < c->getNumColorSpaces(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL);
        ++i)
-    names.push_back(c->getColorSpaceNameByIndex(OCIO::SEARCH_REFERENCE_SPACE_ALL,
-                                                OCIO::COLORSPACE_ALL, i));
+    names.push_back(
+        c->getColorSpaceNameByIndex(OCIO::SEARCH_REFERENCE_SPACE_ALL, OCIO::COLORSPACE_ALL, i));
   return names;
 }
 
@@ -101,9 +101,26 @@ std::vector<std::string> ColourConfig::views(const std::string& display) const {
   return names;
 }
 
+namespace {
+
+// Colour channels are R, G, B, A or Y, alone or as the last part of a layer name ("diffuse.R").
+// Anything else (N.x, P.y, Z, depth, mask...) is data whatever the file declares for its colour.
+bool holds_colour(const std::vector<std::string>& channel_names) {
+  if (channel_names.empty()) return true;
+  for (const std::string& name : channel_names) {
+    std::string base = name.substr(name.rfind('.') == std::string::npos ? 0 : name.rfind('.') + 1);
+    for (const char* colour : {"R", "G", "B", "A", "Y"})
+      if (base == colour) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
 std::string input_colourspace(const ColourConfig& config, const ImageHeader& header,
                               const std::string& override) {
   if (!override.empty()) return config.resolve(override);
+  if (!holds_colour(header.channel_names)) return config.data_space();
   if (!header.colorspace.empty()) return config.resolve(header.colorspace);
   bool integer = !header.channel_types.empty() && (header.channel_types[0] == PixelType::UInt8 ||
                                                    header.channel_types[0] == PixelType::UInt16);
@@ -136,7 +153,8 @@ void convert_colour(const ColourConfig& config, const ImageView& dst, const Cons
     if (processor && !processor->isNoOp()) cpu = processor->getDefaultCPUProcessor();
   } catch (const OCIO::Exception& e) {
     throw_bad_input(fmt::format("colour transform '{}' to '{}'{}: {}", options.from, options.to,
-                                options.view.empty() ? "" : " view '" + options.view + "'", e.what()));
+                                options.view.empty() ? "" : " view '" + options.view + "'",
+                                e.what()));
   }
   if (!cpu) {
     copy_channels(dst, src, region);

@@ -43,8 +43,10 @@ class ColourConfig {
 };
 
 /// The colour space an input is taken to be in, in this order: the user's `override` (from
-/// --colorspace/--from), the space the file declares, else the working space for float files
-/// and sRGB texture for 8- and 16-bit ones (photos). Returns the canonical name.
+/// --colorspace/--from); the data space when no channel is colour (N.x, Z, mask: only R, G, B,
+/// A and Y, bare or as a layer's last part, are colour); the space the file declares; else the
+/// working space for float files and sRGB texture for 8- and 16-bit ones (photos).
+/// Returns the canonical name.
 std::string input_colourspace(const ColourConfig& config, const ImageHeader& header,
                               const std::string& override = {});
 

@@ -2,10 +2,10 @@
 #include "io/image_file.h"
 
 #include <algorithm>
-#include <cctype>
 #include <cstring>
 
 #include <OpenImageIO/imageio.h>
+#include <cctype>
 #include <fmt/format.h>
 
 #include "nodes/copy_channels.h"
@@ -29,10 +29,14 @@ PixelType pixel_type(OIIO::TypeDesc t) {
 
 OIIO::TypeDesc type_desc(PixelType t) {
   switch (t) {
-    case PixelType::UInt8: return OIIO::TypeDesc::UINT8;
-    case PixelType::UInt16: return OIIO::TypeDesc::UINT16;
-    case PixelType::Half: return OIIO::TypeDesc::HALF;
-    default: return OIIO::TypeDesc::FLOAT;
+    case PixelType::UInt8:
+      return OIIO::TypeDesc::UINT8;
+    case PixelType::UInt16:
+      return OIIO::TypeDesc::UINT16;
+    case PixelType::Half:
+      return OIIO::TypeDesc::HALF;
+    default:
+      return OIIO::TypeDesc::FLOAT;
   }
 }
 
@@ -56,8 +60,7 @@ std::unique_ptr<OIIO::ImageInput> open_input(const fs::path& path) {
 
 ImageHeader header_from_spec(const OIIO::ImageSpec& spec, const std::string& format,
                              const fs::path& path) {
-  if (spec.deep)
-    throw_bad_input(fmt::format("{}: deep images are not supported", path.string()));
+  if (spec.deep) throw_bad_input(fmt::format("{}: deep images are not supported", path.string()));
   if (spec.depth > 1)
     throw_bad_input(fmt::format("{}: volume images are not supported", path.string()));
   ImageHeader h;
@@ -67,7 +70,8 @@ ImageHeader header_from_spec(const OIIO::ImageSpec& spec, const std::string& for
   h.display_window = {spec.full_x, spec.full_y, spec.full_x + spec.full_width,
                       spec.full_y + spec.full_height};
   h.channel_names = spec.channelnames;
-  for (int c = 0; c < spec.nchannels; ++c) h.channel_types.push_back(pixel_type(spec.channelformat(c)));
+  for (int c = 0; c < spec.nchannels; ++c)
+    h.channel_types.push_back(pixel_type(spec.channelformat(c)));
   h.tile_width = spec.tile_width;
   h.tile_height = spec.tile_height;
   h.colorspace = spec.get_string_attribute(kColorSpaceAttribute);
@@ -96,14 +100,16 @@ int resolve_subimage(const std::vector<ImageHeader>& headers, const std::string&
   std::vector<std::string> names;
   for (std::size_t i = 0; i < headers.size(); ++i) {
     if (headers[i].subimage_name == want) return int(i);
-    names.push_back(headers[i].subimage_name.empty() ? std::to_string(i) : headers[i].subimage_name);
+    names.push_back(headers[i].subimage_name.empty() ? std::to_string(i)
+                                                     : headers[i].subimage_name);
   }
   throw_bad_input(fmt::format("{}: no subimage (part) named '{}'; it has {}", path.string(), want,
                               join(names)));
 }
 
 // Indices of the requested channels, in request order: exact names first, else layer prefixes.
-std::vector<int> resolve_channels(const ImageHeader& h, const std::string& list, const fs::path& path) {
+std::vector<int> resolve_channels(const ImageHeader& h, const std::string& list,
+                                  const fs::path& path) {
   std::vector<int> picked;
   if (list.empty()) {
     for (int c = 0; c < int(h.channel_names.size()); ++c) picked.push_back(c);
@@ -112,7 +118,8 @@ std::vector<int> resolve_channels(const ImageHeader& h, const std::string& list,
   std::size_t start = 0;
   while (start <= list.size()) {
     std::size_t comma = list.find(',', start);
-    std::string name = list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    std::string name =
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     name.erase(0, name.find_first_not_of(" \t"));
     name.erase(name.find_last_not_of(" \t") + 1);
     if (!name.empty()) {
@@ -132,7 +139,8 @@ std::vector<int> resolve_channels(const ImageHeader& h, const std::string& list,
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  if (picked.empty()) throw_bad_input(fmt::format("{}: the channel list '{}' names no channel", path.string(), list));
+  if (picked.empty())
+    throw_bad_input(fmt::format("{}: the channel list '{}' names no channel", path.string(), list));
   return picked;
 }
 
@@ -140,11 +148,16 @@ std::vector<int> resolve_channels(const ImageHeader& h, const std::string& list,
 
 const char* to_string(PixelType type) {
   switch (type) {
-    case PixelType::UInt8: return "uint8";
-    case PixelType::UInt16: return "uint16";
-    case PixelType::Half: return "half";
-    case PixelType::Float: return "float";
-    default: return "other";
+    case PixelType::UInt8:
+      return "uint8";
+    case PixelType::UInt16:
+      return "uint16";
+    case PixelType::Half:
+      return "half";
+    case PixelType::Float:
+      return "float";
+    default:
+      return "other";
   }
 }
 
@@ -232,8 +245,10 @@ void write_image(AtomicOutput& out, const ConstImageView& pixels, const ImageHea
   spec.channelnames = header.channel_names;
   spec.alpha_channel = -1;
   for (int c = 0; c < data.channels(); ++c)
-    if (header.channel_names[c] == "A" || header.channel_names[c] == "Alpha") spec.alpha_channel = c;
-  for (const OIIO::ParamValue& p : header.metadata) spec.attribute(p.name().string(), p.type(), p.data());
+    if (header.channel_names[c] == "A" || header.channel_names[c] == "Alpha")
+      spec.alpha_channel = c;
+  for (const OIIO::ParamValue& p : header.metadata)
+    spec.attribute(p.name().string(), p.type(), p.data());
   if (!options.compression.empty()) spec.attribute("compression", options.compression);
   if (options.tile_size > 0 && output->supports("tiles")) {
     spec.tile_width = spec.tile_height = options.tile_size;

@@ -23,7 +23,8 @@ void copy_channels(const ImageView& dst, const ConstImageView& src, const Rect& 
       for (int x = region.x0; x < region.x1; ++x) {
         const float* in = src.pixel(x, y);
         float* out = dst.pixel(x, y);
-        for (std::size_t c = 0; c < map.size(); ++c) out[c] = map[c] < 0 ? options.fill : in[map[c]];
+        for (std::size_t c = 0; c < map.size(); ++c)
+          out[c] = map[c] < 0 ? options.fill : in[map[c]];
       }
   });
 }

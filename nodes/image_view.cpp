@@ -9,10 +9,10 @@ void require_covers(const ConstImageView& view, const Rect& region, const char* 
                     const char* role) {
   if (!view.bounds().contains(region)) {
     const Rect& b = view.bounds();
-    throw_processing(fmt::format("{}: the {} image [{},{})x[{},{}) does not cover the region "
-                                 "[{},{})x[{},{})",
-                                 operation, role, b.x0, b.x1, b.y0, b.y1, region.x0, region.x1,
-                                 region.y0, region.y1));
+    throw_processing(fmt::format(
+        "{}: the {} image [{},{})x[{},{}) does not cover the region "
+        "[{},{})x[{},{})",
+        operation, role, b.x0, b.x1, b.y0, b.y1, region.x0, region.x1, region.y0, region.y1));
   }
 }
 

@@ -8,10 +8,10 @@ namespace crease {
 
 /// A half-open rectangle of pixels, [x0, x1) × [y0, y1), like an EXR data window or an OFX RectI.
 ///
-/// Pixel coordinates: x runs right and y runs *down*, the order rows are stored in EXR and PNG files.
-/// (OpenFX bounds run y up; the plugin layer flips them when it wraps host memory.) Coordinates are
-/// absolute, so an image whose data window starts at (10, 20) has pixels (10, 20) ... and a region is
-/// meaningful across every image that covers it.
+/// Pixel coordinates: x runs right and y runs *down*, the order rows are stored in EXR and PNG
+/// files. (OpenFX bounds run y up; the plugin layer flips them when it wraps host memory.)
+/// Coordinates are absolute, so an image whose data window starts at (10, 20) has pixels (10, 20)
+/// ... and a region is meaningful across every image that covers it.
 struct Rect {
   int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
 
