@@ -18,13 +18,16 @@ void copy_channels(const ImageView& dst, const ConstImageView& src, const Rect& 
     if (s < -1 || s >= src.channels())
       throw_processing("copy_channels: the channel map names a channel the source lacks");
 
+  // Gathered through a small buffer, so dst may be src (an in-place reorder).
   parallel_rows(region, [&](int y0, int y1) {
+    std::vector<float> gathered(map.size());
     for (int y = y0; y < y1; ++y)
       for (int x = region.x0; x < region.x1; ++x) {
         const float* in = src.pixel(x, y);
-        float* out = dst.pixel(x, y);
         for (std::size_t c = 0; c < map.size(); ++c)
-          out[c] = map[c] < 0 ? options.fill : in[map[c]];
+          gathered[c] = map[c] < 0 ? options.fill : in[map[c]];
+        float* out = dst.pixel(x, y);
+        for (std::size_t c = 0; c < map.size(); ++c) out[c] = gathered[c];
       }
   });
 }

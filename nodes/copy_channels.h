@@ -15,7 +15,8 @@ struct CopyChannelsOptions {
 };
 
 /// dst(x, y, c) = src(x, y, map[c]) over `region`: channel selection, reordering and padding
-/// (RGB to RGBA, a layer out of a multi-channel EXR). Both views must cover `region`.
+/// (RGB to RGBA, a layer out of a multi-channel EXR). Both views must cover `region`; dst may be
+/// src.
 void copy_channels(const ImageView& dst, const ConstImageView& src, const Rect& region,
                    const CopyChannelsOptions& options = {});
 
