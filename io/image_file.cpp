@@ -262,8 +262,10 @@ void write_image(AtomicOutput& out, const ConstImageView& pixels, const ImageHea
   }
 
   const std::string temporary = out.temporary().string();
+  // The folder was checked writable, so a refusal here is the format refusing this image.
   if (!output->open(temporary, spec))
-    throw_processing(fmt::format("{}: cannot create the file ({})", target, output->geterror()));
+    throw_bad_input(fmt::format("{}: the {} format cannot hold this image ({})", target,
+                                output->format_name(), output->geterror()));
   const float* origin = data.empty() ? nullptr : data.pixel(dw.x0, dw.y0);
   if (!output->write_image(OIIO::TypeDesc::FLOAT, origin, data.pixel_stride(), data.row_stride()) ||
       !output->close())
