@@ -77,6 +77,12 @@ bool ColourConfig::is_data(const std::string& name) const {
   return impl_->config->getColorSpace(resolve(name).c_str())->isData();
 }
 
+std::array<float, 3> ColourConfig::luma() const {
+  double rgb[3];
+  impl_->config->getDefaultLumaCoefs(rgb);
+  return {float(rgb[0]), float(rgb[1]), float(rgb[2])};
+}
+
 std::vector<std::string> ColourConfig::colour_spaces() const {
   const auto& c = impl_->config;
   std::vector<std::string> names;

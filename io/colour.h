@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <array>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -28,6 +29,8 @@ class ColourConfig {
   bool is_data(const std::string& name) const;
   std::string working_space() const { return resolve("scene_linear"); }
   std::string data_space() const { return resolve("data"); }
+  /// Luminance weights of the working space (the config's `luma`), for photos made grey.
+  std::array<float, 3> luma() const;
   std::vector<std::string> colour_spaces() const;
   std::vector<std::string> displays() const;
   std::vector<std::string> views(const std::string& display) const;
