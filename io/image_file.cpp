@@ -161,6 +161,15 @@ const char* to_string(PixelType type) {
   }
 }
 
+ImageHeader derived_header(const ImageHeader& input, std::vector<std::string> channel_names,
+                           std::string colorspace) {
+  ImageHeader h = input;
+  h.channel_types.assign(channel_names.size(), PixelType::Float);
+  h.channel_names = std::move(channel_names);
+  h.colorspace = std::move(colorspace);
+  return h;
+}
+
 std::vector<ImageHeader> read_headers(const fs::path& path) {
   auto in = open_input(path);
   std::vector<ImageHeader> headers;

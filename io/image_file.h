@@ -49,6 +49,11 @@ struct ReadOptions {
   std::string subimage;
 };
 
+/// The header of an output computed from `input`: its windows and metadata, with new channels
+/// and colour space (e.g. {"R","G","B","A"} and the data space for a normal map).
+ImageHeader derived_header(const ImageHeader& input, std::vector<std::string> channel_names,
+                           std::string colorspace);
+
 /// The headers of every subimage of `path`. Throws BadInput naming the file when it is missing,
 /// unreadable or not an image.
 std::vector<ImageHeader> read_headers(const std::filesystem::path& path);

@@ -2,7 +2,9 @@
 # The algorithms: pixel views and images, image operations, expression space, geometry.
 # Depends on Eigen and TBB only: no files, no hosts, no global state.
 add_library(crease_nodes STATIC
+  angular_error.cpp
   copy_channels.cpp
   image.cpp
-  image_view.cpp)
+  image_view.cpp
+  luminance.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
