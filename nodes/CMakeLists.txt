@@ -6,5 +6,6 @@ add_library(crease_nodes STATIC
   copy_channels.cpp
   image.cpp
   image_view.cpp
+  lambertian.cpp
   luminance.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
