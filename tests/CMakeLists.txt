@@ -11,3 +11,5 @@ function(crease_test name)
   add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endfunction()
+
+crease_test(nodes_image_view_test SOURCES nodes_image_view_test.cpp LIBS crease_nodes)
