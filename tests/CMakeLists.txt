@@ -13,3 +13,4 @@ function(crease_test name)
 endfunction()
 
 crease_test(nodes_image_view_test SOURCES nodes_image_view_test.cpp LIBS crease_nodes)
+crease_test(io_image_file_test SOURCES io_image_file_test.cpp LIBS crease_io)
