@@ -73,8 +73,11 @@ ImageHeader header_from_spec(const OIIO::ImageSpec& spec, const std::string& for
   h.colorspace = spec.get_string_attribute(kColorSpaceAttribute);
   if (h.colorspace.empty()) {
     h.colorspace = spec.get_string_attribute("oiio:ColorSpace");
-    // OpenImageIO labels every EXR "Linear" whatever it holds: that is no declaration.
-    if (format == "openexr" && h.colorspace == "Linear") h.colorspace.clear();
+    // OpenImageIO labels every EXR "Linear" and every Radiance HDR "linear" whatever it holds:
+    // that is no declaration.
+    if ((format == "openexr" && h.colorspace == "Linear") ||
+        (format == "hdr" && h.colorspace == "linear"))
+      h.colorspace.clear();
   }
   for (const OIIO::ParamValue& p : spec.extra_attribs) {
     std::string name = p.name().string();
