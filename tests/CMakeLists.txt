@@ -14,3 +14,9 @@ endfunction()
 
 crease_test(nodes_image_view_test SOURCES nodes_image_view_test.cpp LIBS crease_nodes)
 crease_test(io_image_file_test SOURCES io_image_file_test.cpp LIBS crease_io)
+crease_test(io_colour_test SOURCES io_colour_test.cpp LIBS crease_io)
+
+# The shipped OCIO config must pass OpenColorIO's own validation.
+find_program(CREASE_OCIOCHECK ociocheck REQUIRED)
+add_test(NAME ocio_config_valid
+  COMMAND ${CREASE_OCIOCHECK} --iconfig ${PROJECT_SOURCE_DIR}/ocio_config/config.ocio)
