@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
 #include <cstring>
 
 #include <OpenImageIO/imageio.h>
@@ -91,10 +92,11 @@ int resolve_subimage(const std::vector<ImageHeader>& headers, const std::string&
                      const fs::path& path) {
   if (want.empty()) return 0;
   if (std::all_of(want.begin(), want.end(), [](unsigned char c) { return std::isdigit(c); })) {
-    int index = std::stoi(want);
-    if (index < int(headers.size())) return index;
+    int index = 0;  // an index too large for an int is as absent as any other
+    auto [end, ec] = std::from_chars(want.data(), want.data() + want.size(), index);
+    if (ec == std::errc() && index < int(headers.size())) return index;
     throw_bad_input(fmt::format("{}: has {} subimage(s); there is no subimage {}", path.string(),
-                                headers.size(), index));
+                                headers.size(), want));
   }
   std::vector<std::string> names;
   for (std::size_t i = 0; i < headers.size(); ++i) {
