@@ -424,6 +424,8 @@ TEST(ImageFile, MultiPartBySubimageNameAndIndex) {
                    }),
                    path, {"specular", "beauty", "normals"});
   expect_bad_input(error_of([&] { read_image(path, {"", "2"}); }), path);
+  // An index too large for an int is still just a subimage the file lacks.
+  expect_bad_input(error_of([&] { read_image(path, {"", "99999999999"}); }), path);
   // The channel list applies to the chosen part: the beauty part has no N.
   expect_bad_input(error_of([&] { read_image(path, {"N", "beauty"}); }), path, {"'N'"});
 }
