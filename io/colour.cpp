@@ -116,6 +116,8 @@ void convert_colour(const ColourConfig& config, const ImageView& dst, const Cons
   require_covers(src, region, "convert_colour", "source");
   if (dst.channels() != src.channels())
     throw_processing("convert_colour: source and destination channel counts differ");
+  if (options.alpha_channel < -1 || options.alpha_channel >= src.channels())
+    throw_processing("convert_colour: the alpha channel is not one of the image's channels");
   const auto& ocio = config.impl().config;
   std::string from = config.resolve(options.from);
   bool identity = config.is_data(from);
