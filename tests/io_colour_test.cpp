@@ -523,6 +523,13 @@ TEST(ConvertColour, Errors) {
               convert_colour(config(), rgb, rgb, rgb.bounds(), {"ACEScg", "no such space", "", -1});
             })),
             ErrorKind::BadInput);
+  // An alpha channel the image does not have.
+  for (int alpha : {3, 7, -2})
+    EXPECT_EQ(kind(error_of([&] {
+                convert_colour(config(), rgb, rgb, rgb.bounds(), {"ACEScg", "sRGB", "", alpha});
+              })),
+              ErrorKind::Processing)
+        << alpha;
   EXPECT_EQ(
       kind(error_of([&] {
         convert_colour(config(), rgb, rgb, rgb.bounds(), {"ACEScg", "sRGB", "No such view", -1});
