@@ -6,6 +6,7 @@
 
 #include <OpenImageIO/imageio.h>
 #include <cctype>
+#include <charconv>
 #include <fmt/format.h>
 
 #include "nodes/copy_channels.h"
@@ -77,8 +78,11 @@ ImageHeader header_from_spec(const OIIO::ImageSpec& spec, const std::string& for
   h.colorspace = spec.get_string_attribute(kColorSpaceAttribute);
   if (h.colorspace.empty()) {
     h.colorspace = spec.get_string_attribute("oiio:ColorSpace");
-    // OpenImageIO labels every EXR "Linear" whatever it holds: that is no declaration.
-    if (format == "openexr" && h.colorspace == "Linear") h.colorspace.clear();
+    // OpenImageIO labels every EXR "Linear" and every Radiance HDR "linear" whatever it holds:
+    // that is no declaration.
+    if ((format == "openexr" && h.colorspace == "Linear") ||
+        (format == "hdr" && h.colorspace == "linear"))
+      h.colorspace.clear();
   }
   for (const OIIO::ParamValue& p : spec.extra_attribs) {
     std::string name = p.name().string();
@@ -92,10 +96,11 @@ int resolve_subimage(const std::vector<ImageHeader>& headers, const std::string&
                      const fs::path& path) {
   if (want.empty()) return 0;
   if (std::all_of(want.begin(), want.end(), [](unsigned char c) { return std::isdigit(c); })) {
-    int index = std::stoi(want);
-    if (index < int(headers.size())) return index;
+    int index = 0;  // an index too large for an int is as absent as any other
+    auto [end, ec] = std::from_chars(want.data(), want.data() + want.size(), index);
+    if (ec == std::errc() && index < int(headers.size())) return index;
     throw_bad_input(fmt::format("{}: has {} subimage(s); there is no subimage {}", path.string(),
-                                headers.size(), index));
+                                headers.size(), want));
   }
   std::vector<std::string> names;
   for (std::size_t i = 0; i < headers.size(); ++i) {
