@@ -2,11 +2,11 @@
 // The `crease` command: parses the subcommand, runs it, and turns errors into the exit codes of
 // the interface contract (0 done, 1 processing error, 2 bad usage or input, 75 transient).
 #include <cstdio>
+#include <new>
 #include <optional>
 
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
-#include <new>
 #include <tbb/global_control.h>
 
 #include "cli/command.h"

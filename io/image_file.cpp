@@ -2,11 +2,11 @@
 #include "io/image_file.h"
 
 #include <algorithm>
+#include <cctype>
+#include <charconv>
 #include <cstring>
 
 #include <OpenImageIO/imageio.h>
-#include <cctype>
-#include <charconv>
 #include <fmt/format.h>
 
 #include "nodes/copy_channels.h"

@@ -3,9 +3,8 @@
 
 #include <algorithm>
 #include <cmath>
-#include <vector>
-
 #include <numbers>
+#include <vector>
 
 #include "nodes/parallel.h"
 
