@@ -36,9 +36,12 @@ void run_convert(const ConvertOptions& o, const CommandContext& context) {
   ImageHeader& header = image.header;
   std::string from = input_colourspace(config, header, o.from);
   ColourTransformOptions colour{from, from, "", -1};
+  std::string display_space;
   if (!o.display.empty()) {
     colour.to = o.display;
-    colour.view = o.view.empty() ? config.views(o.display).at(0) : o.view;
+    std::vector<std::string> views = config.views(o.display);  // none for an unknown display
+    colour.view = o.view.empty() && !views.empty() ? views[0] : o.view;
+    display_space = config.display_colourspace(colour.to, colour.view);
   } else if (!o.to.empty()) {
     colour.to = config.resolve(o.to);
   }
@@ -49,7 +52,7 @@ void run_convert(const ConvertOptions& o, const CommandContext& context) {
                                 "--to/--display or give --from",
                                 o.input, from));
   convert_colour(config, image.pixels, image.pixels, image.pixels.bounds(), colour);
-  header.colorspace = colour.view.empty() ? colour.to : config.resolve(colour.to);
+  header.colorspace = colour.view.empty() ? colour.to : display_space;
   progress.step(colour.view.empty() ? fmt::format("colour {} -> {}", from, colour.to)
                                     : fmt::format("colour {} -> {} / {}", from, colour.to, colour.view));
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "io/colour.h"
 
+#include <algorithm>
 #include <cstdlib>
 #include <mutex>
 
@@ -99,6 +100,21 @@ std::vector<std::string> ColourConfig::views(const std::string& display) const {
   for (int i = 0; i < impl_->config->getNumViews(display.c_str()); ++i)
     names.push_back(impl_->config->getView(display.c_str(), i));
   return names;
+}
+
+std::string ColourConfig::display_colourspace(const std::string& display,
+                                              const std::string& view) const {
+  std::vector<std::string> known = displays();
+  if (std::find(known.begin(), known.end(), display) == known.end())
+    throw_bad_input(fmt::format("unknown display '{}'; {} has: {}", display, path_.string(),
+                                fmt::join(known, ", ")));
+  std::vector<std::string> known_views = views(display);
+  if (std::find(known_views.begin(), known_views.end(), view) == known_views.end())
+    throw_bad_input(fmt::format("display '{}' has no view '{}'; {} gives it: {}", display, view,
+                                path_.string(), fmt::join(known_views, ", ")));
+  std::string space = impl_->config->getDisplayViewColorSpaceName(display.c_str(), view.c_str());
+  if (space == OCIO::OCIO_VIEW_USE_DISPLAY_NAME) space = display;
+  return resolve(space);
 }
 
 std::string input_colourspace(const ColourConfig& config, const ImageHeader& header,

@@ -31,6 +31,10 @@ class ColourConfig {
   std::vector<std::string> colour_spaces() const;
   std::vector<std::string> displays() const;
   std::vector<std::string> views(const std::string& display) const;
+  /// The colour space a display/view transform produces: the view's display colour space
+  /// ("sRGB - Display"), or its colour space for views without a view transform ("Raw").
+  /// Throws BadInput, listing what the config has, for an unknown display or view.
+  std::string display_colourspace(const std::string& display, const std::string& view) const;
 
   struct Impl;
   const Impl& impl() const { return *impl_; }
