@@ -43,8 +43,10 @@ AtomicOutput::AtomicOutput(fs::path target, const std::vector<fs::path>& inputs)
   fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
   std::error_code ec;
   if (!fs::is_directory(folder, ec))
-    throw_bad_input(
-        fmt::format("{}: cannot write: the folder '{}' does not exist", target_.string(), folder.string()));
+    throw_bad_input(fmt::format(
+        "{}: cannot write: {}", target_.string(),
+        fs::exists(folder, ec) ? fmt::format("'{}' is not a folder", folder.string())
+                               : fmt::format("the folder '{}' does not exist", folder.string())));
   if (::access(folder.c_str(), W_OK | X_OK) != 0)
     throw_bad_input(fmt::format("{}: cannot write: the folder '{}' is not writable",
                                 target_.string(), folder.string()));
