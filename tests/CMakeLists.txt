@@ -11,3 +11,7 @@ function(crease_test name)
   add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endfunction()
+
+# The `crease` program as users and scripts see it (runs the built binary).
+crease_test(cli_test SOURCES cli_test.cpp LIBS crease_io nlohmann_json::nlohmann_json)
+add_dependencies(cli_test crease)
