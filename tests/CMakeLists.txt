@@ -27,3 +27,7 @@ crease_test(io_colour_test SOURCES io_colour_test.cpp LIBS crease_io)
 find_program(CREASE_OCIOCHECK ociocheck REQUIRED)
 add_test(NAME ocio_config_valid
   COMMAND ${CREASE_OCIOCHECK} --iconfig ${PROJECT_SOURCE_DIR}/ocio_config/config.ocio)
+
+# The `crease` program as users and scripts see it (runs the built binary).
+crease_test(cli_test SOURCES cli_test.cpp LIBS crease_io nlohmann_json::nlohmann_json)
+add_dependencies(cli_test crease)
