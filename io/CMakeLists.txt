@@ -3,7 +3,8 @@
 add_library(crease_io STATIC
   atomic_output.cpp
   colour.cpp
-  image_file.cpp)
+  image_file.cpp
+  light_file.cpp)
 target_link_libraries(crease_io
   PUBLIC crease_nodes OpenImageIO::OpenImageIO
   PRIVATE OpenColorIO::OpenColorIO ${CMAKE_DL_LIBS})

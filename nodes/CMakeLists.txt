@@ -7,5 +7,6 @@ add_library(crease_nodes STATIC
   image.cpp
   image_view.cpp
   lambertian.cpp
-  luminance.cpp)
+  luminance.cpp
+  photometric_stereo.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)

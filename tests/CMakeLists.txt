@@ -18,3 +18,6 @@ if(CLANG_FORMAT)
   add_test(NAME clang_format COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT}
            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
 endif()
+
+crease_test(nodes_photometric_stereo_test SOURCES nodes_photometric_stereo_test.cpp LIBS crease_nodes)
+crease_test(io_light_file_test SOURCES io_light_file_test.cpp LIBS crease_io)
