@@ -88,6 +88,8 @@ void validate(const ImageView& normals, const ImageView& albedo,
         fmt::format("{}: robust_iterations ({}) must be at least 0 and tukey_c ({}) "
                     "positive",
                     kOp, options.robust_iterations, options.tukey_c));
+  if (std::isnan(options.shadow_level) || std::isnan(options.saturation_level))
+    throw_bad_input(fmt::format("{}: shadow_level and saturation_level must be numbers", kOp));
   if (!(options.min_conditioning >= 0 && options.min_conditioning < 1))
     throw_bad_input(
         fmt::format("{}: min_conditioning {} must lie in [0, 1)", kOp, options.min_conditioning));
@@ -97,11 +99,9 @@ void validate(const ImageView& normals, const ImageView& albedo,
     require_covers(albedo, region, kOp, "albedo");
     if (albedo.channels() < 3) throw_processing(fmt::format("{}: albedo needs 3 channels", kOp));
   }
-  for (std::size_t k = 0; k < images.size(); ++k) {
-    if (!images[k].bounds().contains(region))
-      throw_bad_input(fmt::format("{}: photo {} covers {}, not the region {}", kOp, k + 1,
-                                  bounds_text(images[k].bounds()), bounds_text(region)));
-  }
+  // The photos agree with each other, so a region outside them is the caller's mistake.
+  require_covers(first, region, kOp, "first photo");
+  // A mask of another size than the photos is the user's.
   if (!mask.empty() && !mask.bounds().contains(region))
     throw_bad_input(fmt::format("{}: the mask covers {}, not the region {}", kOp,
                                 bounds_text(mask.bounds()), bounds_text(region)));
