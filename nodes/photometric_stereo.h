@@ -35,9 +35,10 @@ struct PhotometricLight {
 ///
 /// Defaults: the first fit uses the middle half of each pixel's values (25% trimmed at each end),
 /// wide enough to start inside the reweighting's reach with a highlight on every other light of a
-/// shiny sphere (tests) and with DiLiGenT ball's highlights, where the result barely moves for
-/// fractions 0.1-0.4 (1.94-1.98°, bench/bench_ps_accuracy); 3 passes are where the ball's error
-/// stops falling. With few photos the trims shrink so that `min_inliers` remain.
+/// shiny sphere (tests: 10% trimmed is not). On DiLiGenT ball (bench/bench_ps_accuracy) the mean
+/// error is 1.95-1.98° for any fractions in 0.1-0.4 after 3 passes, 2.0-2.35° after 1, 1.94°
+/// after 10: 3 passes take most of the gain at a third of the cost of 10. With few photos the
+/// trims shrink so that `min_inliers` remain.
 struct PhotometricStereoOptions {
   /// Light-normalised values (I / e_k, grey) at or below this are shadow. 0: only black (a
   /// clamped or fully shadowed value) is; raise it to the photos' noise floor when known.

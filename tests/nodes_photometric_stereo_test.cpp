@@ -2,6 +2,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <random>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -233,6 +234,26 @@ TEST(PhotometricStereo, RejectionKeepsHighlightsAndShadowsOut) {
   EXPECT_GT(coverage(robust.normals, truth), 0.99);
   EXPECT_LT(albedo_error(robust, rho), 0.05);
   EXPECT_GT(albedo_error(plain, rho), 0.1);
+}
+
+TEST(PhotometricStereo, RejectionCostsLittleOnCleanNoisyPhotos) {
+  // Tilts up to 35° under lights within 50° of the view: every light is lit everywhere, so plain
+  // least squares is the best linear estimate and the robust fit can only lose efficiency.
+  Image truth = sphere_normals(35), rho = varying_albedo();
+  auto lights = spiral_lights(24);
+  auto images = render(truth, rho, lights);
+  std::mt19937 random(7);
+  std::normal_distribution<float> noise(0.0f, 0.01f);
+  for (Image& im : images)
+    for (int y = 0; y < kSize; ++y)
+      for (int x = 0; x < kSize; ++x)
+        for (int c = 0; c < 3; ++c)
+          if (truth.at(x, y, 3) > 0.5f) im.at(x, y, c) += noise(random);
+  AngularErrorStats ep = angular_error(
+      solve(images, lights, PhotometricStereoOptions::least_squares()).normals, truth, kFrame);
+  AngularErrorStats er = angular_error(solve(images, lights).normals, truth, kFrame);
+  EXPECT_GT(ep.mean_deg, 0.1);  // the noise is visible
+  EXPECT_LT(er.mean_deg, 1.15 * ep.mean_deg);
 }
 
 TEST(PhotometricStereo, IntensitiesDivideOutPerChannel) {
