@@ -440,6 +440,17 @@ TEST(PhotometricStereo, BadInputNamesThePhotoOrLight) {
   greedy.bright_fraction = 0.4f;
   expect_bad_input([&] { run(v, l, greedy); }, "dark_fraction");
 
+  PhotometricStereoOptions nan_level;
+  nan_level.shadow_level = std::numeric_limits<float>::quiet_NaN();
+  expect_bad_input([&] { run(v, l, nan_level); }, "shadow_level");
+  Image small_mask(Rect::from_size(kSize / 2, kSize), 1, 1.0f);
+  expect_bad_input(
+      [&] {
+        Result r;
+        photometric_stereo(r.normals, r.albedo, v, l, small_mask, kFrame, {});
+      },
+      "the mask covers");
+
   // An output that does not cover the region is the caller's bug, not the user's.
   Image normals(Rect::from_size(8, 8), 4);
   try {
