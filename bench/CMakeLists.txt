@@ -1,5 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
-# Google Benchmark programs, one per file; run them by hand (see README.md), not in ctest.
+# Benchmark programs, one per file; run them by hand (see README.md), not in ctest.
+# bench_*_accuracy programs are plain programs that print a table; the others are Google Benchmark.
 add_library(crease_bench_support STATIC roofline.cpp)
 target_link_libraries(crease_bench_support PUBLIC benchmark::benchmark crease::options Threads::Threads)
 
@@ -7,12 +8,17 @@ function(crease_bench name)
   cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
   add_executable(${name} ${name}.cpp)
   target_link_libraries(${name} PRIVATE crease_bench_support ${B_LIBS})
+  target_compile_definitions(${name} PRIVATE CREASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
 crease_bench(bench_copy_channels LIBS crease_nodes)
 crease_bench(bench_convert LIBS crease_io)
 target_compile_definitions(bench_convert PRIVATE CREASE_EXE="$<TARGET_FILE:crease>")
 add_dependencies(bench_convert crease)
+
+# Photometric stereo: accuracy on DiLiGenT ball and speed.
+crease_bench(bench_ps_accuracy LIBS crease_io)
+crease_bench(bench_ps_speed LIBS crease_nodes)
 
 # Proves the benchmark program runs (one short pass); its numbers mean nothing.
 if(CREASE_BUILD_TESTS)

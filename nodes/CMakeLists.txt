@@ -8,5 +8,6 @@ add_library(crease_nodes STATIC
   image_view.cpp
   lambertian.cpp
   luminance.cpp
-  markers.cpp)
+  markers.cpp
+  photometric_stereo.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)

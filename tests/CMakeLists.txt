@@ -31,3 +31,6 @@ add_test(NAME ocio_config_valid
 # The `crease` program as users and scripts see it (runs the built binary).
 crease_test(cli_test SOURCES cli_test.cpp LIBS crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_test crease)
+
+crease_test(nodes_photometric_stereo_test SOURCES nodes_photometric_stereo_test.cpp LIBS crease_nodes)
+crease_test(io_light_file_test SOURCES io_light_file_test.cpp LIBS crease_io)
