@@ -3,9 +3,17 @@
 # Depends on Eigen and TBB only: no files, no hosts, no global state.
 add_library(crease_nodes STATIC
   angular_error.cpp
+  bilateral_normals.cpp
   copy_channels.cpp
+  depth_normals.cpp
   image.cpp
+  image_gradient.cpp
   image_view.cpp
+  intensity_range.cpp
   lambertian.cpp
-  luminance.cpp)
+  light_direction.cpp
+  light_estimation.cpp
+  luminance.cpp
+  shape_from_shading.cpp
+  silhouette_normals.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)

@@ -18,3 +18,5 @@ if(CLANG_FORMAT)
   add_test(NAME clang_format COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT}
            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
 endif()
+
+crease_test(nodes_shape_from_shading_test SOURCES nodes_shape_from_shading_test.cpp LIBS crease_nodes)
