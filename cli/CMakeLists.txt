@@ -4,6 +4,7 @@ add_executable(crease
   convert.cpp
   info.cpp
   main.cpp
-  progress.cpp)
+  progress.cpp
+  sfs.cpp)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

@@ -16,5 +16,6 @@ struct CommandContext {
 /// Each subcommand lives in its own file and adds itself to the program with one of these.
 void add_info_command(CLI::App& app, CommandContext& context);
 void add_convert_command(CLI::App& app, CommandContext& context);
+void add_sfs_command(CLI::App& app, CommandContext& context);
 
 }  // namespace crease

@@ -67,6 +67,7 @@ int main(int argc, char** argv) {
 
   crease::add_info_command(app, context);
   crease::add_convert_command(app, context);
+  crease::add_sfs_command(app, context);
 
   try {
     app.parse(argc, argv);

@@ -14,7 +14,7 @@ struct BilateralNormalsOptions {
   /// weighs e^(−1/2) of one that agrees (the weight is exp(−|N_p − N_q|² / 2c²) with c the chord
   /// 2 sin(σ/2) of this angle, so exact at σ and close for any angle below ~60°). 0: no range
   /// term on the normals (a plain Gaussian, unless a guide is given).
-  float range_sigma_deg = 20.0f;
+  float range_sigma_deg = 30.0f;
   /// Optional one-channel guide (e.g. the photo's intensity): pixels also weigh
   /// exp(−(g_p − g_q)² / 2·guide_sigma²), so edges the photo shows are kept even where the
   /// normals are too noisy to show them. guide_sigma is in the guide's units.

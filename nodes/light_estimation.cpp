@@ -50,23 +50,53 @@ Eigen::Vector3d fit_contour(const std::vector<Observation>& outline, int iterati
   return solution;
 }
 
-struct ShadingFit {
-  double a = 0, b = 0, residual = std::numeric_limits<double>::infinity();
+constexpr int kQuantiles = 200;
+constexpr int kBins = 4096;
+
+// Sums of the normal equations of y ≈ a + b·x, with a weight.
+struct LineSums {
+  double n = 0, x = 0, xx = 0, y = 0, xy = 0, yy = 0;
+  void add(double xi, double yi, double w) {
+    n += w, x += w * xi, xx += w * xi * xi, y += w * yi, xy += w * xi * yi, yy += w * yi * yi;
+  }
 };
 
-// The least-squares a, b of I = a + b·max(0, N·S) for one S; infinite residual unless b > 0.
-ShadingFit fit_shading(const std::vector<Observation>& pixels, const Eigen::Vector3d& s) {
-  double n = 0, sd = 0, sdd = 0, si = 0, sdi = 0, sii = 0;
+struct ShadingFit {
+  double a = 0, b = 0, cost = std::numeric_limits<double>::infinity();
+};
+
+// The model I = a + b·max(0, N·S) for one S, fitted to reproduce both the pixels and the
+// distribution of their intensities: least squares over the pixels (mean square) plus over
+// `kQuantiles` matched quantiles of observed and predicted shading (mean square), one (a, b).
+// The pixel term alone shrinks b toward 0 where the assumed normals are poor (regression
+// dilution) and then drifts to grazing lights; the distribution alone cannot see small slants.
+ShadingFit fit_shading(const std::vector<Observation>& pixels,
+                       const std::vector<double>& observed_quantiles, const Eigen::Vector3d& s) {
+  LineSums sums;
+  std::vector<double> histogram(kBins, 0.0);
+  const double per_pixel = double(kQuantiles) / double(pixels.size());
   for (const Observation& o : pixels) {
-    const double d = std::max(0.0, o.normal.dot(s)), i = o.intensity;
-    n += 1, sd += d, sdd += d * d, si += i, sdi += d * i, sii += i * i;
+    const double d = std::max(0.0, o.normal.dot(s));
+    sums.add(d, o.intensity, per_pixel);
+    histogram[std::size_t(std::min(d, 1.0) * (kBins - 1))] += 1;
+  }
+  // Quantiles of the predicted shading from its histogram (bins of 1/4095, linear within one).
+  double below = 0;
+  int bin = 0;
+  for (int q = 0; q < kQuantiles; ++q) {
+    const double rank = (q + 0.5) / kQuantiles * double(pixels.size());
+    while (bin < kBins - 1 && below + histogram[std::size_t(bin)] < rank)
+      below += histogram[std::size_t(bin++)];
+    const double within =
+        histogram[std::size_t(bin)] > 0 ? (rank - below) / histogram[std::size_t(bin)] : 0.5;
+    sums.add((bin + within) / (kBins - 1), observed_quantiles[std::size_t(q)], 1.0);
   }
   ShadingFit f;
-  const double det = n * sdd - sd * sd;
+  const double det = sums.n * sums.xx - sums.x * sums.x;
   if (!(det > 0)) return f;
-  f.b = (n * sdi - sd * si) / det;
-  f.a = (si - f.b * sd) / n;
-  if (f.b > 0) f.residual = sii - f.a * si - f.b * sdi;
+  f.b = (sums.n * sums.xy - sums.x * sums.y) / det;
+  f.a = (sums.y - f.b * sums.x) / sums.n;
+  if (f.b > 0) f.cost = sums.yy - f.a * sums.y - f.b * sums.xy;
   return f;
 }
 
@@ -104,32 +134,39 @@ LightEstimate estimate_light(const ConstImageView& intensity, const ConstImageVi
   Eigen::Vector2d azimuth(contour[1], contour[2]);
   azimuth = azimuth.norm() > 0 ? Eigen::Vector2d(azimuth.normalized()) : Eigen::Vector2d(1, 0);
 
-  // Stage 2: the slant θ along that azimuth (negative: the opposite one, should the contour have
-  // been fooled) minimising the clamped model's residual on every pixel: shadows need no
-  // rejection there, the max(0, ·) predicts them. A 0.5° scan, then golden-section search.
+  // Stage 2: the slant θ along that azimuth whose shading model best reproduces the interior
+  // (fit_shading): shadows need no rejection there, the max(0, ·) predicts them. A 0.5° scan,
+  // then golden-section search around the best step.
+  std::vector<double> sorted;
+  for (const Observation& o : interior) sorted.push_back(o.intensity);
+  std::sort(sorted.begin(), sorted.end());
+  std::vector<double> observed_quantiles;
+  for (int q = 0; q < kQuantiles; ++q)
+    observed_quantiles.push_back(
+        sorted[std::size_t((q + 0.5) / kQuantiles * double(sorted.size()))]);
   const auto light_at = [&](double theta) {
     return Eigen::Vector3d(std::sin(theta) * azimuth.x(), std::sin(theta) * azimuth.y(),
                            std::cos(theta));
   };
-  const auto residual = [&](double theta) {
-    return fit_shading(interior, light_at(theta)).residual;
+  const auto cost = [&](double theta) {
+    return fit_shading(interior, observed_quantiles, light_at(theta)).cost;
   };
   const double degree = std::numbers::pi / 180, step = 0.5 * degree, limit = 89 * degree;
-  double best = 0, best_residual = residual(0);
-  for (double theta = -limit; theta <= limit; theta += step)
-    if (double r = residual(theta); r < best_residual) best = theta, best_residual = r;
+  double best = 0, best_cost = cost(0);
+  for (int i = 1; i * step <= limit; ++i)
+    if (double c = cost(i * step); c < best_cost) best = i * step, best_cost = c;
   const double golden = (std::sqrt(5.0) - 1) / 2;
-  double lo = std::max(best - step, -limit), hi = std::min(best + step, limit);
-  for (int i = 0; i < 30; ++i) {
+  double lo = std::max(best - step, 0.0), hi = std::min(best + step, limit);
+  for (int i = 0; i < 24; ++i) {
     const double m1 = hi - golden * (hi - lo), m2 = lo + golden * (hi - lo);
-    if (residual(m1) < residual(m2))
+    if (cost(m1) < cost(m2))
       hi = m2;
     else
       lo = m1;
   }
-  const double theta = residual((lo + hi) / 2) < best_residual ? (lo + hi) / 2 : best;
-  const ShadingFit fit = fit_shading(interior, light_at(theta));
-  if (!std::isfinite(fit.residual))
+  const double theta = cost((lo + hi) / 2) < best_cost ? (lo + hi) / 2 : best;
+  const ShadingFit fit = fit_shading(interior, observed_quantiles, light_at(theta));
+  if (!std::isfinite(fit.cost))
     throw_bad_input("estimate_light: the image shows no shading to estimate a light from");
   e.light = light_at(theta).cast<float>();
   e.imin = float(fit.a);

@@ -39,10 +39,12 @@ struct LightEstimationOptions {
 ///    unlit (`iterations`), gives the light's azimuth.
 /// 2. Interior: the contour cannot see the slant. The normals of the surface inflated from the
 ///    silhouette (silhouette_normals: a sphere for a disk) stand in for the unknown ones, and the
-///    slant along that azimuth is the one whose least-squares fit of
-///    I = Imin + (Imax − Imin)·max(0, N·S) over every masked pixel leaves the least residual.
-///    Exact for a sphere; the error grows as the object departs from its inflated silhouette
-///    (concavities, a base cut off by the mask).
+///    slant along that azimuth is the one whose model I = Imin + (Imax − Imin)·max(0, N·S) best
+///    reproduces both the masked pixels (least squares) and the distribution of their
+///    intensities (the same model on matched quantiles): pixels alone dilute the fit where the
+///    assumed normals are poor and drift toward grazing lights, the distribution alone is blind
+///    to small slants. Exact for a sphere; the error grows as the object departs from its
+///    inflated silhouette (concavities, a base cut off by the mask; 0–20° on DiLiGenT's objects).
 ///
 /// Deterministic (sums in row order, one thread). Throws BadInput when the mask has no usable
 /// outline or the image shows no shading to fit.

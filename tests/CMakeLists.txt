@@ -20,3 +20,5 @@ if(CLANG_FORMAT)
 endif()
 
 crease_test(nodes_shape_from_shading_test SOURCES nodes_shape_from_shading_test.cpp LIBS crease_nodes)
+crease_test(cli_sfs_test SOURCES cli_sfs_test.cpp LIBS crease_io)
+add_dependencies(cli_sfs_test crease)

@@ -1,0 +1,312 @@
+// SPDX-License-Identifier: Apache-2.0
+// Accuracy of single-light shape from shading against real ground truth: Lambertian renders of the
+// nine DiLiGenT ground-truth normal maps and of Mozart (normals from its depth), under a frontal
+// and an oblique light, clean and with noise. Prints one table of mean angular error (degrees)
+// per method, and the light-estimation error. Reads ../shared/data in place (or
+// $CREASE_SHARED_DATA); prints "skipped" and exits 0 when it is absent.
+//
+//   bench_sfs_accuracy [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b,...]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <numbers>
+
+#include "io/image_file.h"
+#include "nodes/angular_error.h"
+#include "nodes/bilateral_normals.h"
+#include "nodes/depth_normals.h"
+#include "nodes/intensity_range.h"
+#include "nodes/lambertian.h"
+#include "nodes/light_estimation.h"
+#include "nodes/shape_from_shading.h"
+
+namespace fs = std::filesystem;
+using namespace crease;
+
+namespace {
+
+constexpr float kNoiseSigma = 0.01f;  // Gaussian, in units of Imax (the render's albedo is 1)
+constexpr unsigned kSeed = 20261213;
+
+struct Object {
+  std::string name;
+  Image truth;  ///< RGBA normals, A = mask
+};
+
+struct Light {
+  std::string name;
+  Eigen::Vector3f direction;
+};
+
+/// One row: what every method sees (the photo, the mask, the calibrated light and range) and the
+/// truth it is measured against.
+struct Case {
+  const Object* object;
+  const Light* light;
+  bool noisy;
+  Image intensity, mask;
+  IntensityRange range;     ///< from a calibration sphere rendered under the same light and noise
+  LightEstimate estimated;  ///< estimate_light on the photo and mask
+};
+
+struct Settings {
+  ImageGradientOptions gradient;
+  BilateralNormalsOptions denoise;
+};
+
+fs::path data_folder() {
+  if (const char* env = std::getenv("CREASE_SHARED_DATA"); env && *env) return env;
+  return fs::path(CREASE_SOURCE_DIR) / "../shared/data";
+}
+
+Image read_channels(const fs::path& path, int channels) {
+  ImageFile file = read_image(path);
+  if (file.pixels.channels() < channels)
+    throw std::runtime_error(path.string() + ": too few channels");
+  return std::move(file.pixels);
+}
+
+Image mask_of(const Image& normals) {
+  Image mask(normals.bounds(), 1);
+  for (int y = mask.bounds().y0; y < mask.bounds().y1; ++y)
+    for (int x = mask.bounds().x0; x < mask.bounds().x1; ++x)
+      mask.at(x, y, 0) = normals.at(x, y, 3) > 0.5f ? 1.0f : 0.0f;
+  return mask;
+}
+
+Object diligent_object(const fs::path& folder) {
+  Image truth = read_channels(folder / "normal_gt.exr", 4);
+  Image mask = read_channels(folder / "mask.png", 1);
+  // The ground truth's A is its own mask; DiLiGenT's mask.png is the evaluation mask.
+  for (int y = truth.bounds().y0; y < truth.bounds().y1; ++y)
+    for (int x = truth.bounds().x0; x < truth.bounds().x1; ++x) {
+      float* n = truth.pixel(x, y);
+      bool valid = mask.at(x, y, 0) > 0.5f && n[0] * n[0] + n[1] * n[1] + n[2] * n[2] > 0.5f;
+      n[3] = valid ? 1.0f : 0.0f;
+    }
+  return {folder.filename().string(), std::move(truth)};
+}
+
+std::vector<Eigen::Vector3f> read_lights(const fs::path& path) {
+  std::ifstream in(path);
+  std::vector<Eigen::Vector3f> lights;
+  for (float x, y, z; in >> x >> y >> z;) lights.emplace_back(x, y, z);
+  return lights;
+}
+
+// Mozart's normals from its height field (depth.exr: height toward the camera in pixel units,
+// 0 = background), differentiated over the whole array as the data's own renders were (the
+// background is the plane z = 0): prints how closely they reproduce those renders, which the data
+// README puts at 0.001 mean absolute difference. The object is where the depth is positive.
+Object mozart(const fs::path& folder) {
+  Image depth = read_channels(folder / "depth.exr", 1);
+  Image normals(depth.bounds(), 4);
+  normals_from_depth(normals, depth, {}, depth.bounds());
+  const std::vector<Eigen::Vector3f> lights = read_lights(folder / "light_directions.txt");
+  double difference = 0, count = 0;
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    Image photo = read_channels(folder / fmt::format("image_{:02}.exr", i + 1), 1);
+    Image render(depth.bounds(), 1);
+    render_lambertian(render, normals, depth.bounds(), {lights[i], 1.0f, 0.0f});
+    for (int y = depth.bounds().y0; y < depth.bounds().y1; ++y)
+      for (int x = depth.bounds().x0; x < depth.bounds().x1; ++x)
+        difference += std::abs(render.at(x, y, 0) - photo.at(x, y, 0)), count += 1;
+  }
+  fmt::print(
+      "mozart: normals from depth.exr reproduce its {} images to {:.4f} mean absolute "
+      "difference\n",
+      lights.size(), difference / count);
+  for (int y = depth.bounds().y0; y < depth.bounds().y1; ++y)
+    for (int x = depth.bounds().x0; x < depth.bounds().x1; ++x)
+      normals.at(x, y, 3) = depth.at(x, y, 0) > 0 ? 1.0f : 0.0f;
+  return {"mozart", std::move(normals)};
+}
+
+void add_noise(Image& image, unsigned seed) {
+  std::mt19937 random(seed);
+  std::normal_distribution<float> noise(0.0f, kNoiseSigma);
+  for (int y = image.bounds().y0; y < image.bounds().y1; ++y)
+    for (int x = image.bounds().x0; x < image.bounds().x1; ++x) image.at(x, y, 0) += noise(random);
+}
+
+Image render(const Image& normals, const Eigen::Vector3f& light, bool noisy, unsigned seed) {
+  Image image(normals.bounds(), 1);
+  render_lambertian(image, normals, normals.bounds(), {light, 1.0f, 0.0f});
+  if (noisy) add_noise(image, seed);
+  return image;
+}
+
+// The calibration a user would shoot: a matte sphere of the same albedo under the same light.
+IntensityRange calibrate(const Eigen::Vector3f& light, bool noisy, unsigned seed) {
+  const int size = 201, radius = 90;
+  Image sphere(Rect::from_size(size, size), 4), mask(Rect::from_size(size, size), 1);
+  for (int y = 0; y < size; ++y)
+    for (int x = 0; x < size; ++x) {
+      const float u = float(x - size / 2) / radius, v = float(size / 2 - y) / radius;
+      const float rr = u * u + v * v;
+      if (rr >= 1) continue;
+      float* n = sphere.pixel(x, y);
+      n[0] = u, n[1] = v, n[2] = std::sqrt(1 - rr), n[3] = 1;
+      mask.at(x, y, 0) = 1;
+    }
+  Image image = render(sphere, light, noisy, seed);
+  return calibrate_sphere(image, mask, image.bounds(), light);
+}
+
+double angle_deg(const Eigen::Vector3f& a, const Eigen::Vector3f& b) {
+  return std::acos(std::clamp(double(a.normalized().dot(b.normalized())), -1.0, 1.0)) * 180 /
+         std::numbers::pi;
+}
+
+Image formula(const Case& c, const Eigen::Vector3f& light, const Settings& s) {
+  ShapeFromShadingOptions o;
+  o.light = light;
+  o.imin = c.range.imin;
+  o.imax = c.range.imax;
+  o.gradient = s.gradient;
+  Image normals(c.intensity.bounds(), 4);
+  shape_from_shading(normals, c.intensity, c.mask, normals.bounds(), o);
+  return normals;
+}
+
+Image denoised(const Image& normals, const Settings& s) {
+  Image out(normals.bounds(), 4);
+  bilateral_normals(out, normals, normals.bounds(), s.denoise);
+  return out;
+}
+
+/// A column of the table: normals from the case, given the formula's (which every later stage
+/// starts from). Adding a method is adding one of these.
+struct Method {
+  std::string name;
+  std::function<Image(const Case&, const Image& formula)> run;
+};
+
+std::vector<std::string> split(const std::string& text) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  for (std::size_t comma; (comma = text.find(',', start)) != std::string::npos; start = comma + 1)
+    parts.push_back(text.substr(start, comma - start));
+  parts.push_back(text.substr(start));
+  return parts;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Settings settings;
+  settings.gradient.sigma = 1.0f;
+
+  std::vector<std::string> only;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    std::string flag = argv[i], value = argv[i + 1];
+    if (flag == "--gradient-sigma") settings.gradient.sigma = std::stof(value);
+    if (flag == "--denoise") {
+      auto parts = split(value);
+      settings.denoise.spatial_sigma = std::stof(parts.at(0));
+      if (parts.size() > 1) settings.denoise.range_sigma_deg = std::stof(parts[1]);
+    }
+    if (flag == "--objects") only = split(value);
+  }
+
+  const fs::path data = data_folder();
+  std::error_code ec;
+  if (!fs::is_directory(data / "diligent", ec) || !fs::is_directory(data / "mozart", ec)) {
+    fmt::print("bench_sfs_accuracy: skipped (no evaluation data at {})\n", data.string());
+    return 0;
+  }
+  const auto start = std::chrono::steady_clock::now();
+
+  std::vector<Object> objects;
+  for (const char* name :
+       {"ball", "bear", "buddha", "cat", "cow", "goblet", "harvest", "pot1", "pot2", "reading"}) {
+    if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
+    objects.push_back(diligent_object(data / "diligent" / name));
+  }
+  if (only.empty() || std::find(only.begin(), only.end(), "mozart") != only.end())
+    objects.push_back(mozart(data / "mozart"));
+
+  const std::vector<Light> lights{
+      {"frontal", {0, 0, 1}},
+      // 30° off the view axis, toward the upper right: (0.354, 0.354, 0.866).
+      {"oblique", Eigen::Vector3f(std::sqrt(0.125f), std::sqrt(0.125f), std::sqrt(0.75f))}};
+
+  const std::vector<Method> methods{
+      {"formula", [](const Case&, const Image& f) { return f; }},
+      {"+denoise", [&](const Case&, const Image& f) { return denoised(f, settings); }},
+      {"est.light",
+       [&](const Case& c, const Image&) { return formula(c, c.estimated.light, settings); }},
+  };
+
+  fmt::print(
+      "\nSingle-light SFS on Lambertian renders (albedo 1, no ambient); range from a calibration "
+      "sphere rendered under the same light and noise; noise: Gaussian sigma {} (seed {}).\n"
+      "Gradient: {}; denoise: bilateral, spatial sigma {} px, range sigma {} deg.\n"
+      "Mean angular error in degrees over the pixels the formula keeps (valid = their share of "
+      "the mask). est.light = the formula with the estimated light; light est. = its angle to "
+      "the true one.\n\n",
+      kNoiseSigma, kSeed,
+      settings.gradient.sigma > 0
+          ? fmt::format("derivative of Gaussian, sigma {} px", settings.gradient.sigma)
+          : std::string("central differences"),
+      settings.denoise.spatial_sigma, settings.denoise.range_sigma_deg);
+  std::string header = fmt::format("{:<9} {:<8} {:<6} {:>6}", "object", "light", "noise", "valid");
+  for (const Method& m : methods) header += fmt::format(" {:>9}", m.name);
+  header += fmt::format(" {:>10}", "light est.");
+  fmt::print("{}\n{}\n", header, std::string(header.size(), '-'));
+
+  std::vector<double> sums(methods.size() + 1, 0.0);
+  int rows = 0;
+  for (const Object& object : objects)
+    for (const Light& light : lights)
+      for (bool noisy : {false, true}) {
+        const unsigned seed = kSeed + unsigned(rows);
+        Case c{&object,
+               &light,
+               noisy,
+               render(object.truth, light.direction, noisy, seed),
+               mask_of(object.truth),
+               calibrate(light.direction, noisy, seed + 1000),
+               {}};
+        c.estimated = estimate_light(c.intensity, c.mask, c.intensity.bounds());
+        const Image first = formula(c, light.direction, settings);
+        const AngularErrorStats coverage = angular_error(first, object.truth, first.bounds());
+        std::int64_t masked = 0;
+        for (int y = c.mask.bounds().y0; y < c.mask.bounds().y1; ++y)
+          for (int x = c.mask.bounds().x0; x < c.mask.bounds().x1; ++x)
+            masked += c.mask.at(x, y, 0) > 0.5f;
+        std::string line = fmt::format("{:<9} {:<8} {:<6} {:>5.1f}%", object.name, light.name,
+                                       noisy ? fmt::format("{}", kNoiseSigma) : "clean",
+                                       100.0 * double(coverage.pixels) / double(masked));
+        for (std::size_t m = 0; m < methods.size(); ++m) {
+          const Image normals = methods[m].run(c, first);
+          // Over the formula's valid pixels, so every column is measured on the same set.
+          const double error =
+              angular_error(normals, object.truth, normals.bounds(), mask_of(first)).mean_deg;
+          sums[m] += error;
+          line += fmt::format(" {:>9.2f}", error);
+        }
+        const double light_error = angle_deg(c.estimated.light, light.direction);
+        sums.back() += light_error;
+        line += fmt::format(" {:>10.2f}", light_error);
+        fmt::print("{}\n", line);
+        std::fflush(stdout);
+        ++rows;
+      }
+  std::string mean = fmt::format("{:<9} {:<8} {:<6} {:>6}", "mean", "", "", "");
+  for (std::size_t m = 0; m < sums.size(); ++m)
+    mean += m < methods.size() ? fmt::format(" {:>9.2f}", sums[m] / rows)
+                               : fmt::format(" {:>10.2f}", sums[m] / rows);
+  fmt::print("{}\n{}\n\n{} rows in {:.1f} s\n", std::string(header.size(), '-'), mean, rows,
+             std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+  return 0;
+}

@@ -1,0 +1,363 @@
+// SPDX-License-Identifier: Apache-2.0
+// `crease sfs IMAGE -o NORMALS (--light X,Y,Z | --estimate-light)`: normals from one photo under
+// one directional light (the method's equations 1-2), with calibration, light estimation and
+// denoising. The stages are separate functions, so further modes (several photos, refinement)
+// are further calls in run_sfs.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <optional>
+
+#include <cctype>
+#include <fmt/format.h>
+#include <numbers>
+
+#include "cli/command.h"
+#include "cli/progress.h"
+#include "io/colour.h"
+#include "io/image_file.h"
+#include "nodes/bilateral_normals.h"
+#include "nodes/intensity_range.h"
+#include "nodes/light_direction.h"
+#include "nodes/light_estimation.h"
+#include "nodes/luminance.h"
+#include "nodes/shape_from_shading.h"
+
+namespace crease {
+namespace {
+
+struct SfsOptions {
+  std::vector<std::string> images;
+  std::string output;
+  std::string light;
+  bool estimate_light = false;
+  std::string mask;
+  std::string range = "auto";
+  std::string calibration, calibration_mask, calibration_target = "sphere";
+  std::string albedo;
+  std::string denoise;
+  float gradient_sigma = 1.0f;
+  std::optional<float> saturation;
+  std::string colorspace, channels;
+};
+
+/// A photo as the nodes see it: scene-linear luminance in the working space.
+struct Photo {
+  std::string path;
+  ImageHeader header;
+  Image luminance;
+};
+
+std::vector<float> parse_numbers(const std::string& text, std::size_t count,
+                                 const std::string& what, const char* form) {
+  std::vector<float> values;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t comma = text.find(',', start);
+    std::string part = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stof(part, &used));
+      if (part.find_first_not_of(" \t", used) != std::string::npos) throw std::invalid_argument("");
+    } catch (const std::logic_error&) {
+      throw_bad_input(fmt::format("{}: expected {}", what, form));
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (values.size() != count) throw_bad_input(fmt::format("{}: expected {}", what, form));
+  return values;
+}
+
+Eigen::Vector3f parse_light(const std::string& text) {
+  const std::string what = fmt::format("--light {}", text);
+  std::vector<float> v = parse_numbers(text, 3, what, "X,Y,Z (toward the light, camera space)");
+  Eigen::Vector3f s = unit_light({v[0], v[1], v[2]}, what);
+  if (!(s.z() > 0))
+    throw_bad_input(fmt::format(
+        "{}: the light is behind the subject (z ≤ 0 in camera space: x right, y up, z toward "
+        "the camera)",
+        what));
+  return s;
+}
+
+std::string light_text(const Eigen::Vector3f& s) {
+  return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
+}
+
+// Reads an image as a photo: its channels (all, or --channels), in its colour space (declared,
+// or --colorspace), brought to the working space and made grey with the working space's luma.
+// Pixels an integer file stores at its top code are clipped: their intensity is unknown, so NaN,
+// which every node skips.
+Photo read_photo(const std::string& path, const std::string& colorspace,
+                 const std::string& channels, std::optional<float> saturation) {
+  const ColourConfig& config = ColourConfig::current();
+  ImageFile file = read_image(path, {channels, ""});
+  ImageHeader& h = file.header;
+  Image& pixels = file.pixels;
+  const Rect b = pixels.bounds();
+  const int colour = std::min(pixels.channels(), 3);
+  const bool integer = !h.channel_types.empty() && (h.channel_types[0] == PixelType::UInt8 ||
+                                                    h.channel_types[0] == PixelType::UInt16);
+  Image clipped(b, 1);
+  if (integer)
+    for (int y = b.y0; y < b.y1; ++y)
+      for (int x = b.x0; x < b.x1; ++x)
+        for (int c = 0; c < colour; ++c)
+          if (pixels.at(x, y, c) >= 1.0f) clipped.at(x, y, 0) = 1;
+
+  ColourTransformOptions transform{input_colourspace(config, h, colorspace), config.working_space(),
+                                   "", -1};
+  for (std::size_t c = 0; c < h.channel_names.size(); ++c)
+    if (h.channel_names[c] == "A") transform.alpha_channel = int(c);
+  convert_colour(config, pixels, pixels, b, transform);
+  Photo photo{path, h, Image(b, 1)};
+  LuminanceOptions luma;
+  luma.weights = config.luma();
+  luminance(photo.luminance, pixels, b, luma);
+  for (int y = b.y0; y < b.y1; ++y)
+    for (int x = b.x0; x < b.x1; ++x)
+      if (clipped.at(x, y, 0) > 0 || (saturation && photo.luminance.at(x, y, 0) >= *saturation))
+        photo.luminance.at(x, y, 0) = std::numeric_limits<float>::quiet_NaN();
+  return photo;
+}
+
+// A mask (channel 0 > 0.5 is the subject), which is data: no colour transform.
+Image read_mask(const std::string& path, const Photo& photo) {
+  Image mask = std::move(read_image(path).pixels);
+  const Rect& b = mask.bounds();
+  const Rect& need = photo.luminance.bounds();
+  if (!b.contains(need))
+    throw_bad_input(
+        fmt::format("{}: its pixels [{},{})x[{},{}) do not cover those of {} "
+                    "[{},{})x[{},{})",
+                    path, b.x0, b.x1, b.y0, b.y1, photo.path, need.x0, need.x1, need.y0, need.y1));
+  std::int64_t inside = 0;
+  for (int y = need.y0; y < need.y1; ++y)
+    for (int x = need.x0; x < need.x1; ++x) inside += mask.at(x, y, 0) > 0.5f;
+  if (inside == 0) throw_bad_input(fmt::format("{}: selects no pixel of {}", path, photo.path));
+  return mask;
+}
+
+// Imin and Imax: from a calibration sphere; else --range (auto: the subject's percentiles), with
+// Imax from a calibration card if one is given.
+IntensityRange intensity_range_of(const SfsOptions& o, const Photo& photo, const Image& mask,
+                                  const Photo* albedo, const Eigen::Vector3f& light,
+                                  std::string& source) {
+  std::optional<Photo> target;
+  Image target_mask;
+  if (!o.calibration.empty()) {
+    target = read_photo(o.calibration, o.colorspace, "", o.saturation);
+    if (!o.calibration_mask.empty()) target_mask = read_mask(o.calibration_mask, *target);
+  }
+  const bool sphere = target && o.calibration_target == "sphere";
+  IntensityRange range;
+  try {
+    if (sphere) {
+      if (o.range != "auto")
+        throw_bad_input("a calibration sphere gives both Imin and Imax; drop --range");
+      if (target_mask.empty())
+        throw_bad_input("a calibration sphere needs --calibration-mask (its silhouette)");
+      range = calibrate_sphere(target->luminance, target_mask, target->luminance.bounds(), light);
+      source = fmt::format("calibration sphere {}", o.calibration);
+    } else if (target) {
+      range.imax = calibrate_card(target->luminance, target_mask, target->luminance.bounds());
+    }
+  } catch (const Error& e) {
+    throw_bad_input(fmt::format("{}: {}", o.calibration, e.what()));
+  }
+  if (!sphere) {
+    float imax = range.imax;
+    if (o.range == "auto") {
+      IntensityRangeOptions percentiles;
+      if (albedo) percentiles.albedo = albedo->luminance;
+      range = intensity_range(photo.luminance, mask, photo.luminance.bounds(), percentiles);
+      source = fmt::format("{} percentiles {:g}/{:g}", photo.path, percentiles.low_percentile,
+                           percentiles.high_percentile);
+    } else {
+      std::vector<float> v =
+          parse_numbers(o.range, 2, fmt::format("--range {}", o.range), "auto or IMIN,IMAX");
+      range = {v[0], v[1], 0};
+      source = fmt::format("--range {}", o.range);
+    }
+    if (target) {
+      range.imax = imax;
+      source += fmt::format(", Imax from calibration card {}", o.calibration);
+    }
+  }
+  if (!std::isfinite(range.imin) || !std::isfinite(range.imax) || !(range.imax > range.imin))
+    throw_bad_input(
+        fmt::format("{}: Imax ({}) must exceed Imin ({}){}", source, range.imax, range.imin,
+                    o.range == "auto" && !target
+                        ? fmt::format(" inside {}: the subject shows no shading there",
+                                      o.mask.empty() ? "the image" : "the mask " + o.mask)
+                        : ""));
+  return range;
+}
+
+BilateralNormalsOptions denoise_options(const std::string& text) {
+  const std::string what = fmt::format("--denoise {}", text);
+  const char* form = "SPATIAL[,RANGE] (spatial sigma in pixels, range sigma in degrees)";
+  std::vector<float> v =
+      parse_numbers(text, text.find(',') == std::string::npos ? 1 : 2, what, form);
+  BilateralNormalsOptions d;
+  d.spatial_sigma = v[0];
+  if (v.size() > 1) d.range_sigma_deg = v[1];
+  if (!(d.spatial_sigma > 0) || !(d.range_sigma_deg >= 0) || !std::isfinite(d.spatial_sigma) ||
+      !std::isfinite(d.range_sigma_deg))
+    throw_bad_input(fmt::format("{}: expected {} with positive sigmas", what, form));
+  return d;
+}
+
+bool is_exr(const std::string& path) {
+  std::string ext = std::filesystem::path(path).extension().string();
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
+  return ext == ".exr";
+}
+
+void run_sfs(const SfsOptions& o, const CommandContext& context) {
+  if (o.images.size() != 1)
+    throw_bad_input(fmt::format(
+        "sfs: single-light shape from shading takes one image; {} were given", o.images.size()));
+  if (o.light.empty() == !o.estimate_light)
+    throw_bad_input("sfs: give the light (--light X,Y,Z) or --estimate-light, not both");
+  if (o.estimate_light && o.mask.empty())
+    throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
+  if (!is_exr(o.output))
+    throw_bad_input(
+        fmt::format("{}: normal maps are written as float EXR; name the output .exr", o.output));
+  const std::optional<BilateralNormalsOptions> denoise =
+      o.denoise.empty() ? std::nullopt : std::optional(denoise_options(o.denoise));
+  std::optional<Eigen::Vector3f> given;
+  if (!o.light.empty()) given = parse_light(o.light);
+
+  const std::string& input = o.images.front();
+  std::vector<std::filesystem::path> inputs{input};
+  for (const std::string* extra : {&o.mask, &o.albedo, &o.calibration, &o.calibration_mask})
+    if (!extra->empty()) inputs.emplace_back(*extra);
+  AtomicOutput out(o.output, inputs);
+  const ColourConfig& config = ColourConfig::current();
+  Progress progress(
+      "sfs", 4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light + denoise.has_value(),
+      context.quiet);
+
+  const Photo photo = read_photo(input, o.colorspace, o.channels, o.saturation);
+  const Rect frame = photo.luminance.bounds();
+  progress.step(fmt::format("read {}", input));
+  Image mask;
+  if (!o.mask.empty()) {
+    mask = read_mask(o.mask, photo);
+    progress.step(fmt::format("read mask {}", o.mask));
+  }
+  std::optional<Photo> albedo;
+  if (!o.albedo.empty()) {
+    albedo = read_photo(o.albedo, "", "", std::nullopt);
+    if (!albedo->luminance.bounds().contains(frame))
+      throw_bad_input(fmt::format("{}: its pixels do not cover those of {}", o.albedo, input));
+    progress.step(fmt::format("read albedo {}", o.albedo));
+  }
+
+  Eigen::Vector3f light;
+  if (given) {
+    light = *given;
+  } else {
+    LightEstimate estimate;
+    try {
+      estimate = estimate_light(photo.luminance, mask, frame);
+    } catch (const Error& e) {
+      throw_bad_input(fmt::format("{} with mask {}: {}", input, o.mask, e.what()));
+    }
+    light = estimate.light;
+    fmt::print(stderr, "sfs: estimated light {} ({:.1f}° from the view axis)\n", light_text(light),
+               std::acos(std::clamp(light.z(), -1.0f, 1.0f)) * 180 / std::numbers::pi);
+    progress.step(fmt::format("estimated light {}", light_text(light)));
+  }
+
+  std::string range_source;
+  const IntensityRange range =
+      intensity_range_of(o, photo, mask, albedo ? &*albedo : nullptr, light, range_source);
+  progress.step(
+      fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, range_source));
+
+  ShapeFromShadingOptions sfs;
+  sfs.light = light;
+  sfs.imin = range.imin;
+  sfs.imax = range.imax;
+  sfs.gradient.sigma = o.gradient_sigma;
+  if (albedo) sfs.albedo = albedo->luminance;
+  Image normals(frame, 4);
+  shape_from_shading(normals, photo.luminance, mask, frame, sfs);
+  progress.step("shape from shading");
+
+  if (denoise) {
+    Image filtered(frame, 4);
+    bilateral_normals(filtered, normals, frame, *denoise);
+    normals = std::move(filtered);
+    progress.step(fmt::format("denoise spatial {:g} px, range {:g}°", denoise->spatial_sigma,
+                              denoise->range_sigma_deg));
+  }
+
+  ImageHeader header = derived_header(photo.header, {"R", "G", "B", "A"}, config.data_space());
+  header.metadata.attribute("crease:light", light_text(light));
+  header.metadata.attribute("crease:light_source", given ? "given" : "estimated");
+  header.metadata.attribute("crease:range", fmt::format("{:g},{:g}", range.imin, range.imax));
+  WriteOptions write;
+  write.command = context.command_line;
+  write_image(out, normals, header, write);
+  progress.step(fmt::format("wrote {}", o.output));
+}
+
+}  // namespace
+
+void add_sfs_command(CLI::App& app, CommandContext& context) {
+  auto o = std::make_shared<SfsOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "sfs",
+      "Shape from shading: normals (RGBA float EXR, camera space x right, y up, z toward the "
+      "camera; A = validity) from one photo under one directional light");
+  sub->add_option("image", o->images, "The photo (scene-linear after its colour space)")
+      ->required();
+  sub->add_option("-o,--output", o->output, "Output normal map (.exr)")->required();
+  sub->add_option("--light", o->light,
+                  "Direction toward the light, X,Y,Z in camera space (normalised)");
+  sub->add_flag("--estimate-light", o->estimate_light,
+                "Estimate the light from the photo and --mask (a roughly convex, matte subject); "
+                "printed and stamped as crease:light");
+  sub->add_option("--mask", o->mask, "Subject mask (channel 0 > 0.5), covering the photo");
+  sub->add_option("--range", o->range,
+                  "Imin,Imax: the intensity of shadow and of a surface facing the light "
+                  "(working-space luminance / albedo); auto: the subject's 1st and 99th "
+                  "percentiles")
+      ->capture_default_str();
+  sub->add_option("--calibration", o->calibration,
+                  "Photo of a calibration target under the same light: a sphere gives Imin and "
+                  "Imax, a card facing the light gives Imax");
+  sub->add_option("--calibration-mask", o->calibration_mask,
+                  "Mask of the calibration target (required for a sphere)")
+      ->needs("--calibration");
+  sub->add_option("--calibration-target", o->calibration_target, "What --calibration shows")
+      ->check(CLI::IsMember({"sphere", "card"}))
+      ->capture_default_str()
+      ->needs("--calibration");
+  sub->add_option("--albedo", o->albedo,
+                  "Albedo map (relative to the calibration), divided out before shading");
+  sub->add_option("--denoise", o->denoise,
+                  "Edge-preserving filter of the normals: SPATIAL[,RANGE] sigmas in pixels and "
+                  "degrees (range default 30)");
+  sub->add_option("--gradient-sigma", o->gradient_sigma,
+                  "Derivative-of-Gaussian sigma in pixels for the image gradient; 0: central "
+                  "differences (1 is more accurate on photos and on detailed surfaces alike)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  sub->add_option("--saturation", o->saturation,
+                  "Working-space luminance at or above which pixels are clipped (8/16-bit "
+                  "files: any channel at the top code always is)");
+  sub->add_option("--colorspace", o->colorspace,
+                  "Colour space of the photo (default: as declared; untagged float is ACEScg, "
+                  "untagged 8/16-bit is sRGB texture)");
+  sub->add_option("--channels", o->channels, "Channels or layer of the photo to read");
+  sub->callback([o, &context] { run_sfs(*o, context); });
+}
+
+}  // namespace crease

@@ -1,0 +1,293 @@
+// SPDX-License-Identifier: Apache-2.0
+// `crease sfs` as a user runs it (the built program, CREASE_EXE, via posix_spawn): normals of a
+// rendered sphere round-trip within 1°, the light estimate is printed and stamped, calibration
+// and denoising work from the command line, and each bad input exits 2 naming it, leaving
+// nothing behind.
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <random>
+#include <string>
+#include <vector>
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <numbers>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "io/image_file.h"
+#include "nodes/angular_error.h"
+#include "nodes/lambertian.h"
+#include "tests/test_support.h"
+
+extern char** environ;
+
+namespace crease {
+namespace {
+namespace fs = std::filesystem;
+using test::TempDir;
+
+struct RunResult {
+  int code = -1;
+  std::string err;
+};
+
+std::ostream& operator<<(std::ostream& os, const RunResult& r) {
+  return os << "exit " << r.code << ", stderr:\n" << r.err;
+}
+
+// Runs `crease args...` with stdout discarded and stderr captured to a file (not a terminal, so
+// progress comes as lines). $OCIO is dropped: the expectations use the shipped configuration.
+RunResult crease(const std::vector<std::string>& args) {
+  std::vector<std::string> text{CREASE_EXE};
+  text.insert(text.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  for (std::string& a : text) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::vector<char*> envp;
+  for (char** e = environ; *e; ++e)
+    if (std::strncmp(*e, "OCIO=", 5) != 0) envp.push_back(*e);
+  envp.push_back(nullptr);
+
+  char name[] = "/tmp/crease-cli-sfs-XXXXXX";
+  int err = ::mkostemp(name, O_CLOEXEC);
+  if (err < 0) return {-1, "mkostemp failed"};
+  ::unlink(name);
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_adddup2(&actions, err, STDERR_FILENO);
+  pid_t pid = 0;
+  int spawned = ::posix_spawn(&pid, CREASE_EXE, &actions, nullptr, argv.data(), envp.data());
+  posix_spawn_file_actions_destroy(&actions);
+  RunResult run;
+  if (spawned == 0) {
+    int status = 0;
+    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+    }
+    run.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  }
+  ::lseek(err, 0, SEEK_SET);
+  char buffer[4096];
+  for (ssize_t n; (n = ::read(err, buffer, sizeof buffer)) > 0;)
+    run.err.append(buffer, std::size_t(n));
+  ::close(err);
+  return run;
+}
+
+constexpr int kSize = 161;
+constexpr double kRadius = 70;
+const Eigen::Vector3f kLight = Eigen::Vector3f(0.4f, 0.3f, 0.866f).normalized();
+
+Image sphere_normals() {
+  Image n(Rect::from_size(kSize, kSize), 4);
+  const double c = (kSize - 1) / 2.0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      double u = (x - c) / kRadius, v = (c - y) / kRadius, rr = u * u + v * v;
+      if (rr >= 1) continue;
+      float* p = n.pixel(x, y);
+      p[0] = float(u), p[1] = float(v), p[2] = float(std::sqrt(1 - rr)), p[3] = 1;
+    }
+  return n;
+}
+
+// The pixels within 0.95 of the radius: where the formula is measured (see the node tests).
+Image inner_disk() {
+  Image m(Rect::from_size(kSize, kSize), 1);
+  const double c = (kSize - 1) / 2.0;
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x)
+      m.at(x, y, 0) = std::hypot(x - c, y - c) < 0.95 * kRadius ? 1.0f : 0.0f;
+  return m;
+}
+
+ImageHeader header_for(std::vector<std::string> channels, const Rect& frame) {
+  ImageHeader h;
+  h.data_window = h.display_window = frame;
+  h.channel_types.assign(channels.size(), PixelType::Float);
+  h.channel_names = std::move(channels);
+  return h;
+}
+
+void write(const fs::path& path, const Image& pixels, std::vector<std::string> channels,
+           PixelType type = PixelType::Float) {
+  AtomicOutput out(path, {});
+  WriteOptions options;
+  options.type = type;
+  write_image(out, pixels, header_for(std::move(channels), pixels.bounds()), options);
+}
+
+// A grey photo of the sphere as an RGB float EXR (untagged float: the working space), under
+// `light` with this albedo and ambient, optionally with Gaussian noise.
+void write_photo(const fs::path& path, const Eigen::Vector3f& light, float albedo = 1,
+                 float ambient = 0, float noise = 0) {
+  Image grey(Rect::from_size(kSize, kSize), 1);
+  render_lambertian(grey, sphere_normals(), grey.bounds(), {light, albedo, ambient});
+  std::mt19937 random(17);
+  std::normal_distribution<float> gauss(0, noise > 0 ? noise : 1);
+  Image rgb(grey.bounds(), 3);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      float v = grey.at(x, y, 0) + (noise > 0 ? gauss(random) : 0.0f);
+      for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = v;
+    }
+  write(path, rgb, {"R", "G", "B"});
+}
+
+// The sphere's silhouette as an 8-bit PNG, as masks usually come.
+void write_mask(const fs::path& path) {
+  Image normals = sphere_normals(), mask(normals.bounds(), 1);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) mask.at(x, y, 0) = normals.at(x, y, 3);
+  write(path, mask, {"Y"}, PixelType::UInt8);
+}
+
+double inner_error(const fs::path& normals) {
+  ImageFile file = read_image(normals);
+  EXPECT_EQ(file.header.channel_names, (std::vector<std::string>{"R", "G", "B", "A"}));
+  return angular_error(file.pixels, sphere_normals(), file.pixels.bounds(), inner_disk()).mean_deg;
+}
+
+std::string metadata(const fs::path& path, const std::string& name) {
+  ImageFile file = read_image(path);
+  return std::string(file.header.metadata.get_string(name, ""));
+}
+
+class CliSfs : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    write_photo(dir / "sphere.exr", kLight);
+    write_mask(dir / "mask.png");
+  }
+  std::string at(const std::string& name) const { return (dir / name).string(); }
+  // Nothing but the inputs: no output, no temporary.
+  void expect_only_inputs() const {
+    std::vector<std::string> names;
+    for (const auto& entry : fs::directory_iterator(dir.path()))
+      names.push_back(entry.path().filename().string());
+    std::sort(names.begin(), names.end());
+    EXPECT_EQ(names, (std::vector<std::string>{"mask.png", "sphere.exr"}));
+  }
+  TempDir dir;
+};
+
+TEST_F(CliSfs, RoundTripOfARenderedSphereWithinOneDegree) {
+  RunResult r = crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
+                        "--mask", at("mask.png"), "--range", "0,1"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_LT(inner_error(dir / "n.exr"), 1.0);
+  EXPECT_EQ(metadata(dir / "n.exr", "crease:light_source"), "given");
+  EXPECT_EQ(metadata(dir / "n.exr", "crease:range"), "0,1");
+  EXPECT_NE(metadata(dir / "n.exr", "crease:command").find("sfs"), std::string::npos);
+  // One progress line per unit: read, mask, range, shape from shading, write.
+  EXPECT_NE(r.err.find("sfs 1/5"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("sfs 5/5"), std::string::npos) << r;
+}
+
+TEST_F(CliSfs, EstimatedLightIsPrintedAndStamped) {
+  RunResult r = crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--estimate-light", "--mask",
+                        at("mask.png"), "--range", "0,1"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("estimated light"), std::string::npos) << r;
+  EXPECT_EQ(metadata(dir / "n.exr", "crease:light_source"), "estimated");
+  float x = 0, y = 0, z = 0;
+  ASSERT_EQ(std::sscanf(metadata(dir / "n.exr", "crease:light").c_str(), "%f,%f,%f", &x, &y, &z),
+            3);
+  EXPECT_LT(
+      std::acos(std::min(1.0f, Eigen::Vector3f(x, y, z).dot(kLight))) * 180 / std::numbers::pi,
+      1.0);
+  EXPECT_LT(inner_error(dir / "n.exr"), 1.5);
+}
+
+TEST_F(CliSfs, CalibrationSphereGivesTheRange) {
+  // A dimmer photo with ambient: the range is measured from the same sphere as a target.
+  write_photo(dir / "sphere.exr", kLight, 0.6f, 0.1f);
+  fs::copy_file(dir / "sphere.exr", dir / "target.exr");
+  fs::copy_file(dir / "mask.png", dir / "target_mask.png");
+  RunResult r = crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
+                        "--mask", at("mask.png"), "--calibration", at("target.exr"),
+                        "--calibration-mask", at("target_mask.png")});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_LT(inner_error(dir / "n.exr"), 1.0);
+  float imin = 0, imax = 0;
+  ASSERT_EQ(std::sscanf(metadata(dir / "n.exr", "crease:range").c_str(), "%f,%f", &imin, &imax), 2);
+  EXPECT_NEAR(imin, 0.1f, 0.01f);
+  EXPECT_NEAR(imax, 0.7f, 0.01f);
+}
+
+TEST_F(CliSfs, DenoiseLowersTheErrorOnANoisyPhoto) {
+  write_photo(dir / "sphere.exr", kLight, 1, 0, 0.02f);
+  std::vector<std::string> base{
+      "sfs",          at("sphere.exr"), "--light", "0.4,0.3,0.866",    "--mask",
+      at("mask.png"), "--range",        "0,1",     "--gradient-sigma", "1"};
+  std::vector<std::string> plain = base, filtered = base;
+  plain.insert(plain.end(), {"-o", at("plain.exr")});
+  filtered.insert(filtered.end(), {"-o", at("filtered.exr"), "--denoise", "2,20"});
+  ASSERT_EQ(crease(plain).code, 0);
+  ASSERT_EQ(crease(filtered).code, 0);
+  double before = inner_error(dir / "plain.exr"), after = inner_error(dir / "filtered.exr");
+  EXPECT_LT(after, 0.8 * before) << before << "° → " << after << "°";
+}
+
+TEST_F(CliSfs, ThreadCountDoesNotChangeTheOutput) {
+  for (const char* threads : {"1", "2"})
+    ASSERT_EQ(crease({"--threads", threads, "-q", "sfs", at("sphere.exr"), "-o",
+                      at(std::string("t") + threads + ".exr"), "--light", "0.4,0.3,0.866",
+                      "--gradient-sigma", "1.5", "--denoise", "2"})
+                  .code,
+              0);
+  Image one = read_image(dir / "t1.exr").pixels, two = read_image(dir / "t2.exr").pixels;
+  ASSERT_EQ(one.bounds(), two.bounds());
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), std::size_t(one.bounds().area()) * 4 * 4), 0);
+}
+
+TEST_F(CliSfs, BadInputExitsTwoNamingItAndLeavesNothing) {
+  const std::string out = at("n.exr");
+  struct Case {
+    std::vector<std::string> args;
+    std::string named;
+  };
+  // A flat photo: Imax = Imin inside the mask.
+  const std::vector<Case> cases{
+      {{"--light", "0,0,0"}, "--light 0,0,0"},
+      {{"--light", "nan,0,1"}, "--light nan,0,1"},
+      {{"--light", "0.2,0.1"}, "--light 0.2,0.1"},
+      {{"--light", "0,0.3,-1"}, "--light 0,0.3,-1"},
+      {{"--light", "0,0,1", "--range", "0.6,0.2"}, "--range 0.6,0.2"},
+      {{"--light", "0,0,1", "--mask", at("missing.png")}, "missing.png"},
+      {{"--estimate-light"}, "--mask"},
+      {{"--light", "0,0,1", "--estimate-light", "--mask", at("mask.png")}, "--light"},
+  };
+  for (const Case& c : cases) {
+    std::vector<std::string> args{"sfs", at("sphere.exr"), "-o", out};
+    args.insert(args.end(), c.args.begin(), c.args.end());
+    RunResult r = crease(args);
+    EXPECT_EQ(r.code, 2) << c.named << ": " << r;
+    EXPECT_NE(r.err.find(c.named), std::string::npos) << r;
+    expect_only_inputs();
+  }
+
+  RunResult missing = crease({"sfs", at("nothing.exr"), "-o", out, "--light", "0,0,1"});
+  EXPECT_EQ(missing.code, 2) << missing;
+  EXPECT_NE(missing.err.find("nothing.exr"), std::string::npos) << missing;
+  expect_only_inputs();
+
+  Image flat(Rect::from_size(kSize, kSize), 3, 0.5f);
+  write(dir / "sphere.exr", flat, {"R", "G", "B"});
+  RunResult constant =
+      crease({"sfs", at("sphere.exr"), "-o", out, "--light", "0,0,1", "--mask", at("mask.png")});
+  EXPECT_EQ(constant.code, 2) << constant;
+  EXPECT_NE(constant.err.find("sphere.exr"), std::string::npos) << constant;
+  EXPECT_NE(constant.err.find("Imax"), std::string::npos) << constant;
+  expect_only_inputs();
+}
+
+}  // namespace
+}  // namespace crease
