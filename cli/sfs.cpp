@@ -85,41 +85,54 @@ std::string light_text(const Eigen::Vector3f& s) {
   return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
 }
 
-// Reads an image as a photo: its channels (all, or --channels), in its colour space (declared,
-// or --colorspace), brought to the working space and made grey with the working space's luma.
-// Pixels an integer file stores at its top code are clipped: their intensity is unknown, so NaN,
-// which every node skips.
+// The luminance of an image's colour (its first three channels, or its grey), in the working
+// space, from its colour space (declared, or `colorspace`).
+Image working_luminance(ImageFile& file, const std::string& colorspace) {
+  const ColourConfig& config = ColourConfig::current();
+  const Rect b = file.pixels.bounds();
+  ColourTransformOptions transform{input_colourspace(config, file.header, colorspace),
+                                   config.working_space(), "", -1};
+  for (std::size_t c = 0; c < file.header.channel_names.size(); ++c)
+    if (file.header.channel_names[c] == "A") transform.alpha_channel = int(c);
+  convert_colour(config, file.pixels, file.pixels, b, transform);
+  Image grey(b, 1);
+  LuminanceOptions luma;
+  luma.weights = config.luma();
+  luminance(grey, file.pixels, b, luma);
+  return grey;
+}
+
+// Reads a photo: its channels (all, or --channels) made grey in the working space. A pixel is
+// clipped where an 8/16-bit file stores any colour channel at its top code, or where the
+// luminance reaches `saturation`: its intensity is unknown, so NaN, which every node skips.
 Photo read_photo(const std::string& path, const std::string& colorspace,
                  const std::string& channels, std::optional<float> saturation) {
-  const ColourConfig& config = ColourConfig::current();
   ImageFile file = read_image(path, {channels, ""});
-  ImageHeader& h = file.header;
-  Image& pixels = file.pixels;
-  const Rect b = pixels.bounds();
-  const int colour = std::min(pixels.channels(), 3);
+  const Rect b = file.pixels.bounds();
+  const ImageHeader& h = file.header;
   const bool integer = !h.channel_types.empty() && (h.channel_types[0] == PixelType::UInt8 ||
                                                     h.channel_types[0] == PixelType::UInt16);
   Image clipped(b, 1);
   if (integer)
     for (int y = b.y0; y < b.y1; ++y)
       for (int x = b.x0; x < b.x1; ++x)
-        for (int c = 0; c < colour; ++c)
-          if (pixels.at(x, y, c) >= 1.0f) clipped.at(x, y, 0) = 1;
-
-  ColourTransformOptions transform{input_colourspace(config, h, colorspace), config.working_space(),
-                                   "", -1};
-  for (std::size_t c = 0; c < h.channel_names.size(); ++c)
-    if (h.channel_names[c] == "A") transform.alpha_channel = int(c);
-  convert_colour(config, pixels, pixels, b, transform);
-  Photo photo{path, h, Image(b, 1)};
-  LuminanceOptions luma;
-  luma.weights = config.luma();
-  luminance(photo.luminance, pixels, b, luma);
+        for (int c = 0; c < std::min(file.pixels.channels(), 3); ++c)
+          if (file.pixels.at(x, y, c) >= 1.0f) clipped.at(x, y, 0) = 1;
+  Photo photo{path, h, working_luminance(file, colorspace)};
   for (int y = b.y0; y < b.y1; ++y)
     for (int x = b.x0; x < b.x1; ++x)
       if (clipped.at(x, y, 0) > 0 || (saturation && photo.luminance.at(x, y, 0) >= *saturation))
         photo.luminance.at(x, y, 0) = std::numeric_limits<float>::quiet_NaN();
   return photo;
+}
+
+// An albedo map: its colour's luminance in the working space, covering the photo.
+Image read_albedo(const std::string& path, const Photo& photo) {
+  ImageFile file = read_image(path);
+  Image albedo = working_luminance(file, "");
+  if (!albedo.bounds().contains(photo.luminance.bounds()))
+    throw_bad_input(fmt::format("{}: its pixels do not cover those of {}", path, photo.path));
+  return albedo;
 }
 
 // A mask (channel 0 > 0.5 is the subject), which is data: no colour transform.
@@ -142,7 +155,7 @@ Image read_mask(const std::string& path, const Photo& photo) {
 // Imin and Imax: from a calibration sphere; else --range (auto: the subject's percentiles), with
 // Imax from a calibration card if one is given.
 IntensityRange intensity_range_of(const SfsOptions& o, const Photo& photo, const Image& mask,
-                                  const Photo* albedo, const Eigen::Vector3f& light,
+                                  const Image& albedo, const Eigen::Vector3f& light,
                                   std::string& source) {
   std::optional<Photo> target;
   Image target_mask;
@@ -170,7 +183,7 @@ IntensityRange intensity_range_of(const SfsOptions& o, const Photo& photo, const
     float imax = range.imax;
     if (o.range == "auto") {
       IntensityRangeOptions percentiles;
-      if (albedo) percentiles.albedo = albedo->luminance;
+      percentiles.albedo = albedo;
       range = intensity_range(photo.luminance, mask, photo.luminance.bounds(), percentiles);
       source = fmt::format("{} percentiles {:g}/{:g}", photo.path, percentiles.low_percentile,
                            percentiles.high_percentile);
@@ -220,8 +233,10 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   if (o.images.size() != 1)
     throw_bad_input(fmt::format(
         "sfs: single-light shape from shading takes one image; {} were given", o.images.size()));
-  if (o.light.empty() == !o.estimate_light)
-    throw_bad_input("sfs: give the light (--light X,Y,Z) or --estimate-light, not both");
+  if (o.light.empty() && !o.estimate_light)
+    throw_bad_input("sfs: give the light (--light X,Y,Z) or --estimate-light");
+  if (!o.light.empty() && o.estimate_light)
+    throw_bad_input("sfs: --light and --estimate-light exclude each other");
   if (o.estimate_light && o.mask.empty())
     throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
   if (!is_exr(o.output))
@@ -250,11 +265,9 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     mask = read_mask(o.mask, photo);
     progress.step(fmt::format("read mask {}", o.mask));
   }
-  std::optional<Photo> albedo;
+  Image albedo;
   if (!o.albedo.empty()) {
-    albedo = read_photo(o.albedo, "", "", std::nullopt);
-    if (!albedo->luminance.bounds().contains(frame))
-      throw_bad_input(fmt::format("{}: its pixels do not cover those of {}", o.albedo, input));
+    albedo = read_albedo(o.albedo, photo);
     progress.step(fmt::format("read albedo {}", o.albedo));
   }
 
@@ -264,7 +277,9 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   } else {
     LightEstimate estimate;
     try {
-      estimate = estimate_light(photo.luminance, mask, frame);
+      LightEstimationOptions options;
+      options.albedo = albedo;
+      estimate = estimate_light(photo.luminance, mask, frame, options);
     } catch (const Error& e) {
       throw_bad_input(fmt::format("{} with mask {}: {}", input, o.mask, e.what()));
     }
@@ -275,8 +290,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   }
 
   std::string range_source;
-  const IntensityRange range =
-      intensity_range_of(o, photo, mask, albedo ? &*albedo : nullptr, light, range_source);
+  const IntensityRange range = intensity_range_of(o, photo, mask, albedo, light, range_source);
   progress.step(
       fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, range_source));
 
@@ -285,7 +299,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   sfs.imin = range.imin;
   sfs.imax = range.imax;
   sfs.gradient.sigma = o.gradient_sigma;
-  if (albedo) sfs.albedo = albedo->luminance;
+  sfs.albedo = albedo;
   Image normals(frame, 4);
   shape_from_shading(normals, photo.luminance, mask, frame, sfs);
   progress.step("shape from shading");

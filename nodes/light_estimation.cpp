@@ -51,6 +51,9 @@ Eigen::Vector3d fit_contour(const std::vector<Observation>& outline, int iterati
 }
 
 constexpr int kQuantiles = 200;
+// The light is one vector for the whole photo: larger photos are block-averaged to this many
+// pixels on their longest side, which bounds the Poisson solve's time and memory.
+constexpr int kWorkingSize = 640;
 constexpr int kBins = 4096;
 
 // Sums of the normal equations of y ≈ a + b·x, with a weight.
@@ -100,13 +103,39 @@ ShadingFit fit_shading(const std::vector<Observation>& pixels,
   return f;
 }
 
-}  // namespace
+// The photo and mask in blocks of factor × factor pixels: a block is inside when most of it is,
+// with the mean of its finite inside intensities.
+struct Reduced {
+  Image intensity, mask;
+};
 
-LightEstimate estimate_light(const ConstImageView& intensity, const ConstImageView& mask,
-                             const Rect& region, const LightEstimationOptions& options) {
-  require_covers(intensity, region, "estimate_light", "intensity");
-  if (mask.empty()) throw_bad_input("estimate_light: needs the object's mask");
-  require_covers(mask, region, "estimate_light", "mask");
+Reduced reduce(const ConstImageView& intensity, const ConstImageView& mask, const Rect& region,
+               int factor) {
+  const Rect small = Rect::from_size((region.width() + factor - 1) / factor,
+                                     (region.height() + factor - 1) / factor);
+  Reduced r{Image(small, 1), Image(small, 1)};
+  for (int by = 0; by < small.y1; ++by)
+    for (int bx = 0; bx < small.x1; ++bx) {
+      double inside = 0, count = 0, sum = 0, finite = 0;
+      for (int y = region.y0 + by * factor; y < std::min(region.y0 + (by + 1) * factor, region.y1);
+           ++y)
+        for (int x = region.x0 + bx * factor;
+             x < std::min(region.x0 + (bx + 1) * factor, region.x1); ++x) {
+          count += 1;
+          if (!(mask.pixel(x, y)[0] > 0.5f)) continue;
+          inside += 1;
+          const float v = intensity.pixel(x, y)[0];
+          if (std::isfinite(v)) sum += v, finite += 1;
+        }
+      r.mask.at(bx, by, 0) = inside > 0.5 * count ? 1.0f : 0.0f;
+      r.intensity.at(bx, by, 0) =
+          finite > 0 ? float(sum / finite) : std::numeric_limits<float>::quiet_NaN();
+    }
+  return r;
+}
+
+LightEstimate estimate(const ConstImageView& intensity, const ConstImageView& mask,
+                       const Rect& region, const LightEstimationOptions& options) {
   const Image assumed = silhouette_normals(mask, region);
 
   const auto in = [&](int x, int y) { return region.contains(x, y) && mask.pixel(x, y)[0] > 0.5f; };
@@ -173,6 +202,31 @@ LightEstimate estimate_light(const ConstImageView& intensity, const ConstImageVi
   e.imax = float(fit.a + fit.b);
   e.interior_pixels = std::int64_t(interior.size());
   return e;
+}
+
+}  // namespace
+
+LightEstimate estimate_light(const ConstImageView& intensity, const ConstImageView& mask,
+                             const Rect& region, const LightEstimationOptions& options) {
+  require_covers(intensity, region, "estimate_light", "intensity");
+  if (mask.empty()) throw_bad_input("estimate_light: needs the object's mask");
+  require_covers(mask, region, "estimate_light", "mask");
+  Image shading;
+  if (!options.albedo.empty()) {
+    require_covers(options.albedo, region, "estimate_light", "albedo");
+    shading = Image(region, 1);
+    for (int y = region.y0; y < region.y1; ++y)
+      for (int x = region.x0; x < region.x1; ++x) {
+        const float a = options.albedo.pixel(x, y)[0];
+        shading.at(x, y, 0) =
+            a > 0 ? intensity.pixel(x, y)[0] / a : std::numeric_limits<float>::quiet_NaN();
+      }
+  }
+  const ConstImageView seen = shading.empty() ? intensity : ConstImageView(shading);
+  const int longest = std::max(region.width(), region.height());
+  if (longest <= kWorkingSize) return estimate(seen, mask, region, options);
+  const Reduced r = reduce(seen, mask, region, (longest + kWorkingSize - 1) / kWorkingSize);
+  return estimate(r.intensity, r.mask, r.intensity.bounds(), options);
 }
 
 }  // namespace crease

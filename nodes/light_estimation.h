@@ -22,6 +22,8 @@ struct LightEstimationOptions {
   /// Shadow rejection of the contour fit: it drops the pixels it predicts unlit and fits again,
   /// at most this often.
   int iterations = 6;
+  /// Optional one-channel albedo map: the fits see intensity / albedo, a uniform albedo.
+  ConstImageView albedo;
 };
 
 /// The light of a single-light photo of a roughly convex, matte (Lambertian) object of uniform
@@ -46,7 +48,9 @@ struct LightEstimationOptions {
 ///    to small slants. Exact for a sphere; the error grows as the object departs from its
 ///    inflated silhouette (concavities, a base cut off by the mask; 0–20° on DiLiGenT's objects).
 ///
-/// Deterministic (sums in row order, one thread). Throws BadInput when the mask has no usable
+/// Photos over 640 pixels on their longest side are block-averaged to that size first (the
+/// light is one vector; this bounds the Poisson solve). Deterministic (sums in row order, one
+/// thread). Throws BadInput when the mask has no usable
 /// outline or the image shows no shading to fit.
 LightEstimate estimate_light(const ConstImageView& intensity, const ConstImageView& mask,
                              const Rect& region, const LightEstimationOptions& options = {});

@@ -57,7 +57,6 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
   // Everything the gradient reads, within the intensity's bounds (where it is clamped).
   const Rect read =
       intersect(region.padded(shape_from_shading_footprint(options)), intensity.bounds());
-  require_covers(intensity, read, "shape_from_shading", "intensity (region + gradient footprint)");
   if (!mask.empty()) require_covers(mask, read, "shape_from_shading", "mask");
   if (!options.albedo.empty()) require_covers(options.albedo, read, "shape_from_shading", "albedo");
 

@@ -222,6 +222,27 @@ TEST_F(CliSfs, CalibrationSphereGivesTheRange) {
   EXPECT_NEAR(imax, 0.7f, 0.01f);
 }
 
+TEST_F(CliSfs, AnAlbedoMapIsDividedOut) {
+  // The left half of the sphere has albedo 0.4: without the map its normals tilt toward shadow.
+  Image photo = read_image(dir / "sphere.exr").pixels, albedo(photo.bounds(), 1);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      albedo.at(x, y, 0) = x < kSize / 2 ? 0.4f : 1.0f;
+      for (int c = 0; c < 3; ++c) photo.at(x, y, c) *= albedo.at(x, y, 0);
+    }
+  write(dir / "sphere.exr", photo, {"R", "G", "B"});
+  write(dir / "albedo.exr", albedo, {"Y"});
+  std::vector<std::string> args{"sfs",    at("sphere.exr"), "--light", "0.4,0.3,0.866",
+                                "--mask", at("mask.png"),   "--range", "0,1"};
+  std::vector<std::string> blind = args, divided = args;
+  blind.insert(blind.end(), {"-o", at("blind.exr")});
+  divided.insert(divided.end(), {"-o", at("divided.exr"), "--albedo", at("albedo.exr")});
+  ASSERT_EQ(crease(blind).code, 0);
+  ASSERT_EQ(crease(divided).code, 0);
+  EXPECT_LT(inner_error(dir / "divided.exr"), 1.0);
+  EXPECT_GT(inner_error(dir / "blind.exr"), 5.0);
+}
+
 TEST_F(CliSfs, DenoiseLowersTheErrorOnANoisyPhoto) {
   write_photo(dir / "sphere.exr", kLight, 1, 0, 0.02f);
   std::vector<std::string> base{

@@ -526,6 +526,41 @@ TEST(LightEstimation, SphereUnderSeveralLightsWithinOneDegree) {
   RecordProperty("worst_light_error_deg", std::to_string(worst));
 }
 
+TEST(LightEstimation, AnAlbedoMapIsDividedOut) {
+  Sphere sphere{201, 90};
+  Image truth = sphere.normals();
+  Image photo = render(truth, kOblique), albedo(photo.bounds(), 1);
+  for (int y = 0; y < 201; ++y)
+    for (int x = 0; x < 201; ++x) {
+      albedo.at(x, y, 0) = x < 100 ? 0.4f : 1.0f;
+      photo.at(x, y, 0) *= albedo.at(x, y, 0);
+    }
+  LightEstimationOptions o;
+  const double blind =
+      angle_deg(estimate_light(photo, alpha_mask(truth), photo.bounds()).light, kOblique);
+  o.albedo = albedo;
+  const double divided =
+      angle_deg(estimate_light(photo, alpha_mask(truth), photo.bounds(), o).light, kOblique);
+  EXPECT_LT(divided, 1.0);
+  EXPECT_GT(blind, 3.0);
+}
+
+TEST(LightEstimation, LargePhotosAreEstimatedAtReducedSize) {
+  // 1500 × 320 pixels: reduced by 3 to 500 × 107 before the silhouette is inflated.
+  const Rect frame{0, 0, 1500, 320};
+  Image truth(frame, 4);
+  for (int y = 0; y < 320; ++y)
+    for (int x = 0; x < 1500; ++x) {
+      double u = (x - 900.0) / 150, v = (160.0 - y) / 150, rr = u * u + v * v;
+      if (rr >= 1) continue;
+      float* p = truth.pixel(x, y);
+      p[0] = float(u), p[1] = float(v), p[2] = float(std::sqrt(1 - rr)), p[3] = 1;
+    }
+  const Eigen::Vector3f s = Eigen::Vector3f(-0.6f, 0.2f, 0.77f).normalized();
+  LightEstimate e = estimate_light(render(truth, s), alpha_mask(truth), frame);
+  EXPECT_LT(angle_deg(e.light, s), 1.0);
+}
+
 TEST(LightEstimation, NoOutlineOrNoShadingIsBadInput) {
   Image photo(Rect::from_size(20, 20), 1, 0.5f);
   EXPECT_EQ(kind_of([&] { estimate_light(photo, {}, photo.bounds()); }), ErrorKind::BadInput);
