@@ -6,6 +6,7 @@
 // $CREASE_SHARED_DATA); prints "skipped" and exits 0 when it is absent.
 //
 //   bench_sfs_accuracy [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b,...]
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -207,15 +208,22 @@ int main(int argc, char** argv) {
   settings.gradient.sigma = 1.0f;
 
   std::vector<std::string> only;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    std::string flag = argv[i], value = argv[i + 1];
-    if (flag == "--gradient-sigma") settings.gradient.sigma = std::stof(value);
-    if (flag == "--denoise") {
-      auto parts = split(value);
-      settings.denoise.spatial_sigma = std::stof(parts.at(0));
+  for (int i = 1; i < argc; i += 2) {
+    const std::string flag = argv[i], value = i + 1 < argc ? argv[i + 1] : "";
+    if (flag == "--gradient-sigma" && !value.empty()) {
+      settings.gradient.sigma = std::stof(value);
+    } else if (flag == "--denoise" && !value.empty()) {
+      const std::vector<std::string> parts = split(value);
+      settings.denoise.spatial_sigma = std::stof(parts[0]);
       if (parts.size() > 1) settings.denoise.range_sigma_deg = std::stof(parts[1]);
+    } else if (flag == "--objects" && !value.empty()) {
+      only = split(value);
+    } else {
+      fmt::print(stderr,
+                 "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n",
+                 argv[0]);
+      return 2;
     }
-    if (flag == "--objects") only = split(value);
   }
 
   const fs::path data = data_folder();
@@ -252,8 +260,8 @@ int main(int argc, char** argv) {
       "sphere rendered under the same light and noise; noise: Gaussian sigma {} (seed {}).\n"
       "Gradient: {}; denoise: bilateral, spatial sigma {} px, range sigma {} deg.\n"
       "Mean angular error in degrees over the pixels the formula keeps (valid = their share of "
-      "the mask). est.light = the formula with the estimated light; light est. = its angle to "
-      "the true one.\n\n",
+      "the mask). est.light = the formula with estimate_light's light (range as calibrated); "
+      "light est. = that light's angle to the true one.\n\n",
       kNoiseSigma, kSeed,
       settings.gradient.sigma > 0
           ? fmt::format("derivative of Gaussian, sigma {} px", settings.gradient.sigma)
