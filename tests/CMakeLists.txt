@@ -34,3 +34,6 @@ add_dependencies(cli_test crease)
 
 crease_test(nodes_photometric_stereo_test SOURCES nodes_photometric_stereo_test.cpp LIBS crease_nodes)
 crease_test(io_light_file_test SOURCES io_light_file_test.cpp LIBS crease_io)
+crease_test(nodes_shape_from_shading_test SOURCES nodes_shape_from_shading_test.cpp LIBS crease_nodes)
+crease_test(cli_sfs_test SOURCES cli_sfs_test.cpp LIBS crease_io)
+add_dependencies(cli_sfs_test crease)

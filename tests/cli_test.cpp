@@ -200,7 +200,7 @@ TEST(CliUsage, HelpListsExactlyTheSubcommands) {
     words >> first;
     subcommands.push_back(first);
   }
-  EXPECT_EQ(subcommands, (std::vector<std::string>{"info", "convert"})) << r;
+  EXPECT_EQ(subcommands, (std::vector<std::string>{"info", "convert", "sfs"})) << r;
   EXPECT_NE(r.out.find("--threads"), std::string::npos) << r;
   EXPECT_NE(r.out.find("--quiet"), std::string::npos) << r;
 }
