@@ -16,11 +16,13 @@
 #include "cli/progress.h"
 #include "io/colour.h"
 #include "io/image_file.h"
+#include "io/light_file.h"
 #include "nodes/bilateral_normals.h"
 #include "nodes/intensity_range.h"
 #include "nodes/light_direction.h"
 #include "nodes/light_estimation.h"
 #include "nodes/luminance.h"
+#include "nodes/photometric_stereo.h"
 #include "nodes/shape_from_shading.h"
 
 namespace crease {
@@ -39,6 +41,8 @@ struct SfsOptions {
   float gradient_sigma = 1.0f;
   std::optional<float> saturation;
   std::string colorspace, channels;
+  // Photometric stereo (several images).
+  std::string lights, light_intensities, albedo_output;
 };
 
 /// A photo as the nodes see it: scene-linear luminance in the working space.
@@ -85,70 +89,80 @@ std::string light_text(const Eigen::Vector3f& s) {
   return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
 }
 
-// The luminance of an image's colour (its first three channels, or its grey), in the working
-// space, from its colour space (declared, or `colorspace`).
-Image working_luminance(ImageFile& file, const std::string& colorspace) {
+// Reads a photo and brings its colour (first three channels, or its grey) to the working space,
+// from its colour space (declared, or `colorspace`). A pixel is clipped where an 8/16-bit file
+// stores any colour channel at its top code, or where a working-space colour channel reaches
+// `saturation`: its intensity is unknown, so every channel is NaN, which every node skips.
+// Maps that are not photos (albedo) pass `clip` false: their top code is a real value.
+ImageFile read_working_photo(const std::string& path, const std::string& colorspace,
+                             const std::string& channels, std::optional<float> saturation,
+                             bool clip = true) {
+  ImageFile file = read_image(path, {channels, ""});
   const ColourConfig& config = ColourConfig::current();
   const Rect b = file.pixels.bounds();
-  ColourTransformOptions transform{input_colourspace(config, file.header, colorspace),
-                                   config.working_space(), "", -1};
-  for (std::size_t c = 0; c < file.header.channel_names.size(); ++c)
-    if (file.header.channel_names[c] == "A") transform.alpha_channel = int(c);
-  convert_colour(config, file.pixels, file.pixels, b, transform);
-  Image grey(b, 1);
-  LuminanceOptions luma;
-  luma.weights = config.luma();
-  luminance(grey, file.pixels, b, luma);
-  return grey;
-}
-
-// Reads a photo: its channels (all, or --channels) made grey in the working space. A pixel is
-// clipped where an 8/16-bit file stores any colour channel at its top code, or where the
-// luminance reaches `saturation`: its intensity is unknown, so NaN, which every node skips.
-Photo read_photo(const std::string& path, const std::string& colorspace,
-                 const std::string& channels, std::optional<float> saturation) {
-  ImageFile file = read_image(path, {channels, ""});
-  const Rect b = file.pixels.bounds();
   const ImageHeader& h = file.header;
+  const int colour = std::min(file.pixels.channels(), 3);
   const bool integer = !h.channel_types.empty() && (h.channel_types[0] == PixelType::UInt8 ||
                                                     h.channel_types[0] == PixelType::UInt16);
   Image clipped(b, 1);
-  if (integer)
+  if (integer && clip)
     for (int y = b.y0; y < b.y1; ++y)
       for (int x = b.x0; x < b.x1; ++x)
-        for (int c = 0; c < std::min(file.pixels.channels(), 3); ++c)
+        for (int c = 0; c < colour; ++c)
           if (file.pixels.at(x, y, c) >= 1.0f) clipped.at(x, y, 0) = 1;
-  Photo photo{path, h, working_luminance(file, colorspace)};
+  ColourTransformOptions transform{input_colourspace(config, h, colorspace), config.working_space(),
+                                   "", -1};
+  for (std::size_t c = 0; c < h.channel_names.size(); ++c)
+    if (h.channel_names[c] == "A") transform.alpha_channel = int(c);
+  convert_colour(config, file.pixels, file.pixels, b, transform);
   for (int y = b.y0; y < b.y1; ++y)
-    for (int x = b.x0; x < b.x1; ++x)
-      if (clipped.at(x, y, 0) > 0 || (saturation && photo.luminance.at(x, y, 0) >= *saturation))
-        photo.luminance.at(x, y, 0) = std::numeric_limits<float>::quiet_NaN();
-  return photo;
+    for (int x = b.x0; x < b.x1; ++x) {
+      float* p = file.pixels.pixel(x, y);
+      bool lost = clipped.at(x, y, 0) > 0;
+      for (int c = 0; c < colour && saturation; ++c) lost = lost || p[c] >= *saturation;
+      if (lost)
+        for (int c = 0; c < colour; ++c) p[c] = std::numeric_limits<float>::quiet_NaN();
+    }
+  return file;
+}
+
+// The working-space luminance of a photo read by read_working_photo.
+Image luminance_of(const ImageFile& file) {
+  Image grey(file.pixels.bounds(), 1);
+  LuminanceOptions luma;
+  luma.weights = ColourConfig::current().luma();
+  luminance(grey, file.pixels, grey.bounds(), luma);
+  return grey;
+}
+
+Photo read_photo(const std::string& path, const std::string& colorspace,
+                 const std::string& channels, std::optional<float> saturation) {
+  ImageFile file = read_working_photo(path, colorspace, channels, saturation);
+  Image grey = luminance_of(file);
+  return {path, std::move(file.header), std::move(grey)};
 }
 
 // An albedo map: its colour's luminance in the working space, covering the photo.
 Image read_albedo(const std::string& path, const Photo& photo) {
-  ImageFile file = read_image(path);
-  Image albedo = working_luminance(file, "");
+  Image albedo = luminance_of(read_working_photo(path, "", "", std::nullopt, false));
   if (!albedo.bounds().contains(photo.luminance.bounds()))
     throw_bad_input(fmt::format("{}: its pixels do not cover those of {}", path, photo.path));
   return albedo;
 }
 
 // A mask (channel 0 > 0.5 is the subject), which is data: no colour transform.
-Image read_mask(const std::string& path, const Photo& photo) {
+Image read_mask(const std::string& path, const Rect& need, const std::string& photo_path) {
   Image mask = std::move(read_image(path).pixels);
   const Rect& b = mask.bounds();
-  const Rect& need = photo.luminance.bounds();
   if (!b.contains(need))
     throw_bad_input(
         fmt::format("{}: its pixels [{},{})x[{},{}) do not cover those of {} "
                     "[{},{})x[{},{})",
-                    path, b.x0, b.x1, b.y0, b.y1, photo.path, need.x0, need.x1, need.y0, need.y1));
+                    path, b.x0, b.x1, b.y0, b.y1, photo_path, need.x0, need.x1, need.y0, need.y1));
   std::int64_t inside = 0;
   for (int y = need.y0; y < need.y1; ++y)
     for (int x = need.x0; x < need.x1; ++x) inside += mask.at(x, y, 0) > 0.5f;
-  if (inside == 0) throw_bad_input(fmt::format("{}: selects no pixel of {}", path, photo.path));
+  if (inside == 0) throw_bad_input(fmt::format("{}: selects no pixel of {}", path, photo_path));
   return mask;
 }
 
@@ -161,7 +175,8 @@ IntensityRange intensity_range_of(const SfsOptions& o, const Photo& photo, const
   Image target_mask;
   if (!o.calibration.empty()) {
     target = read_photo(o.calibration, o.colorspace, "", o.saturation);
-    if (!o.calibration_mask.empty()) target_mask = read_mask(o.calibration_mask, *target);
+    if (!o.calibration_mask.empty())
+      target_mask = read_mask(o.calibration_mask, target->luminance.bounds(), target->path);
   }
   const bool sphere = target && o.calibration_target == "sphere";
   IntensityRange range;
@@ -229,7 +244,98 @@ bool is_exr(const std::string& path) {
   return ext == ".exr";
 }
 
+// `crease sfs IMG1 IMG2 IMG3 ... --lights FILE`: photometric stereo, normals and albedo from
+// photos under known lights (nodes/photometric_stereo.h), colour kept in the working space.
+void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) {
+  const std::size_t n = o.images.size();
+  if (o.lights.empty())
+    throw_bad_input(
+        fmt::format("sfs: {} images need --lights FILE (one 'x y z [r g b]' line "
+                    "per image) for photometric stereo",
+                    n));
+  if (n < 3)
+    throw_bad_input(
+        fmt::format("sfs: photometric stereo needs at least three images; {} given", n));
+  if (!o.light.empty() || o.estimate_light || !o.calibration.empty() || !o.albedo.empty() ||
+      o.range != "auto")
+    throw_bad_input(
+        "sfs: --light, --estimate-light, --range, --calibration and --albedo are for one image; "
+        "photometric stereo takes its lights from --lights");
+  if (!is_exr(o.output))
+    throw_bad_input(
+        fmt::format("{}: normal maps are written as float EXR; name the output .exr", o.output));
+  std::vector<PhotometricLight> lights = read_light_file(o.lights);
+  if (!o.light_intensities.empty()) read_light_intensities(o.light_intensities, lights);
+  if (lights.size() != n)
+    throw_bad_input(fmt::format("{}: {} lights for {} images; give one line per image", o.lights,
+                                lights.size(), n));
+  const std::optional<BilateralNormalsOptions> denoise =
+      o.denoise.empty() ? std::nullopt : std::optional(denoise_options(o.denoise));
+
+  std::vector<std::filesystem::path> inputs(o.images.begin(), o.images.end());
+  for (const std::string* extra : {&o.lights, &o.light_intensities, &o.mask})
+    if (!extra->empty()) inputs.emplace_back(*extra);
+  AtomicOutput out(o.output, inputs);
+  std::optional<AtomicOutput> albedo_out;
+  if (!o.albedo_output.empty()) albedo_out.emplace(o.albedo_output, inputs);
+  const ColourConfig& config = ColourConfig::current();
+  Progress progress(
+      "sfs", std::int64_t(n) + 2 + !o.mask.empty() + denoise.has_value() + albedo_out.has_value(),
+      context.quiet);
+
+  std::vector<ImageFile> photos;
+  for (const std::string& path : o.images) {
+    photos.push_back(read_working_photo(path, o.colorspace, o.channels, o.saturation));
+    const ImageFile& first = photos.front();
+    if (photos.back().pixels.bounds() != first.pixels.bounds() ||
+        photos.back().pixels.channels() != first.pixels.channels())
+      throw_bad_input(
+          fmt::format("{}: its size or channels differ from those of {}", path, o.images.front()));
+    progress.step(fmt::format("read {}", path));
+  }
+  const Rect frame = photos.front().pixels.bounds();
+  Image mask;
+  if (!o.mask.empty()) {
+    mask = read_mask(o.mask, frame, o.images.front());
+    progress.step(fmt::format("read mask {}", o.mask));
+  }
+
+  std::vector<ConstImageView> views;
+  for (const ImageFile& photo : photos) views.push_back(photo.pixels);
+  Image normals(frame, 4), albedo(frame, 3);
+  try {
+    photometric_stereo(normals, albedo, views, lights, mask, frame);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::BadInput) throw;
+    throw_bad_input(fmt::format("sfs with lights {} (images counted from 1 in the order given): {}",
+                                o.lights, e.what()));
+  }
+  progress.step(fmt::format("photometric stereo, {} images", n));
+  if (denoise) {
+    Image filtered(frame, 4);
+    bilateral_normals(filtered, normals, frame, *denoise);
+    normals = std::move(filtered);
+    progress.step(fmt::format("denoise spatial {:g} px, range {:g}°", denoise->spatial_sigma,
+                              denoise->range_sigma_deg));
+  }
+
+  ImageHeader header =
+      derived_header(photos.front().header, {"R", "G", "B", "A"}, config.data_space());
+  header.metadata.attribute("crease:lights", o.lights);
+  WriteOptions write;
+  write.command = context.command_line;
+  if (albedo_out) {
+    write_image(*albedo_out, albedo,
+                derived_header(photos.front().header, {"R", "G", "B"}, config.working_space()),
+                write);
+    progress.step(fmt::format("wrote {}", o.albedo_output));
+  }
+  write_image(out, normals, header, write);
+  progress.step(fmt::format("wrote {}", o.output));
+}
+
 void run_sfs(const SfsOptions& o, const CommandContext& context) {
+  if (o.images.size() > 1 || !o.lights.empty()) return run_photometric_stereo(o, context);
   if (o.images.size() != 1)
     throw_bad_input(fmt::format(
         "sfs: single-light shape from shading takes one image; {} were given", o.images.size()));
@@ -262,7 +368,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   progress.step(fmt::format("read {}", input));
   Image mask;
   if (!o.mask.empty()) {
-    mask = read_mask(o.mask, photo);
+    mask = read_mask(o.mask, frame, input);
     progress.step(fmt::format("read mask {}", o.mask));
   }
   Image albedo;
@@ -330,7 +436,8 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
       "sfs",
       "Shape from shading: normals (RGBA float EXR, camera space x right, y up, z toward the "
       "camera; A = validity) from one photo under one directional light");
-  sub->add_option("image", o->images, "The photo (scene-linear after its colour space)")
+  sub->add_option("images", o->images,
+                  "The photo; or three or more photos with --lights (photometric stereo)")
       ->required();
   sub->add_option("-o,--output", o->output, "Output normal map (.exr)")->required();
   sub->add_option("--light", o->light,
@@ -371,6 +478,16 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                   "Colour space of the photo (default: as declared; untagged float is ACEScg, "
                   "untagged 8/16-bit is sRGB texture)");
   sub->add_option("--channels", o->channels, "Channels or layer of the photo to read");
+  sub->add_option("--lights", o->lights,
+                  "Photometric stereo: a file with one 'x y z [r g b]' line per image (direction "
+                  "toward the light, camera space; optional RGB intensity)");
+  sub->add_option("--light-intensities", o->light_intensities,
+                  "Photometric stereo: RGB intensities, one 'r g b' line per image, when kept "
+                  "apart from the directions (as DiLiGenT does)")
+      ->needs("--lights");
+  sub->add_option("--albedo-output", o->albedo_output,
+                  "Photometric stereo: also write the albedo (RGB, working space)")
+      ->needs("--lights");
   sub->callback([o, &context] { run_sfs(*o, context); });
 }
 

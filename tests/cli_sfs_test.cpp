@@ -15,6 +15,7 @@
 #include <vector>
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
@@ -308,6 +309,52 @@ TEST_F(CliSfs, BadInputExitsTwoNamingItAndLeavesNothing) {
   EXPECT_NE(constant.err.find("sphere.exr"), std::string::npos) << constant;
   EXPECT_NE(constant.err.find("Imax"), std::string::npos) << constant;
   expect_only_inputs();
+}
+
+// Photometric stereo from the command line: six rendered photos under known lights (one of them
+// at twice the intensity, given in the lights file) recover the sphere within 0.1°.
+TEST_F(CliSfs, PhotometricStereoRecoversTheSphere) {
+  const std::vector<Eigen::Vector3f> lights{{0.0f, 0.0f, 1.0f},    {0.5f, 0.0f, 0.866f},
+                                            {-0.5f, 0.0f, 0.866f}, {0.0f, 0.5f, 0.866f},
+                                            {0.0f, -0.5f, 0.866f}, {0.35f, 0.35f, 0.866f}};
+  std::string lines;
+  std::vector<std::string> args{"sfs"};
+  for (std::size_t k = 0; k < lights.size(); ++k) {
+    const float intensity = k == 2 ? 2.0f : 1.0f;
+    write_photo(dir / fmt::format("ps{}.exr", k), lights[k].normalized(), intensity);
+    lines += fmt::format("{} {} {} {} {} {}\n", lights[k].x(), lights[k].y(), lights[k].z(),
+                         intensity, intensity, intensity);
+    args.push_back(at(fmt::format("ps{}.exr", k)));
+  }
+  std::FILE* f = std::fopen(at("lights.txt").c_str(), "w");
+  std::fputs(lines.c_str(), f);
+  std::fclose(f);
+  args.insert(args.end(), {"--lights", at("lights.txt"), "--mask", at("mask.png"), "-o",
+                           at("n.exr"), "--albedo-output", at("albedo.exr")});
+  RunResult r = crease(args);
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_LT(inner_error(dir / "n.exr"), 0.1);
+  ImageFile albedo = read_image(dir / "albedo.exr");
+  EXPECT_NEAR(albedo.pixels.at(kSize / 2, kSize / 2, 1), 1.0f, 1e-3f);
+
+  // Fewer than three photos, and a light count that differs from the image count.
+  RunResult two = crease(
+      {"sfs", at("ps0.exr"), at("ps1.exr"), "--lights", at("lights.txt"), "-o", at("m.exr")});
+  EXPECT_EQ(two.code, 2) << two;
+  EXPECT_NE(two.err.find("three"), std::string::npos) << two;
+  RunResult count = crease({"sfs", at("ps0.exr"), at("ps1.exr"), at("ps2.exr"), "--lights",
+                            at("lights.txt"), "-o", at("m.exr")});
+  EXPECT_EQ(count.code, 2) << count;
+  EXPECT_NE(count.err.find("lights.txt"), std::string::npos) << count;
+  // A photo of another size.
+  write(dir / "ps5.exr", Image(Rect::from_size(kSize - 1, kSize), 3, 0.5f), {"R", "G", "B"});
+  args.back() = at("a2.exr");
+  args[args.size() - 3] = at("m.exr");
+  RunResult size = crease(args);
+  EXPECT_EQ(size.code, 2) << size;
+  EXPECT_NE(size.err.find("ps5.exr"), std::string::npos) << size;
+  EXPECT_FALSE(fs::exists(dir / "m.exr"));
+  EXPECT_FALSE(fs::exists(dir / "a2.exr"));
 }
 
 }  // namespace
