@@ -10,3 +10,10 @@ add_library(crease_nodes STATIC
   luminance.cpp
   markers.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
+# The expression space's maths: stabilization, the simplex QP, sequences, regions, evaluation.
+target_sources(crease_nodes PRIVATE
+  expression_weights.cpp
+  leave_one_out.cpp
+  rigid_alignment.cpp
+  simplex_qp.cpp
+  weight_sequence.cpp)

@@ -18,3 +18,8 @@ if(CLANG_FORMAT)
   add_test(NAME clang_format COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT}
            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
 endif()
+
+# The expression space's maths (nodes only).
+crease_test(nodes_expression_space_test
+  SOURCES nodes_expression_space_test.cpp synthetic_expressions.cpp
+  LIBS crease_nodes)
