@@ -21,6 +21,10 @@ constexpr double kOptimality = 1e-11;
 // An example whose squared distance from the passive set's affine hull is below kPivot times its
 // Gram diagonal entry counts as on that hull (its Cholesky pivot would be rounding noise).
 constexpr double kPivot = 1e-12;
+// At most this many examples enter per step, those with the most negative multipliers: fewer
+// steps when the support is large (30 examples all in it: 0.7× the work of one at a time), and
+// little waste when it is small (on average 1.1×, measured with bench_qp's targets).
+constexpr std::size_t kBatch = 4;
 
 // The Cholesky factor H_PP = Uᵀ U of H restricted to the passive set (in passive order), stored
 // as the upper triangle U = Lᵀ by columns so that both substitutions run down contiguous
@@ -57,7 +61,7 @@ class PassiveFactor {
 
   // Drops the example at passive position `q`: deleting column q of U leaves an upper
   // Hessenberg tail, which Givens rotations of neighbouring rows return to triangular form
-  // (Golub and Van Loan §6.5.4); as UᵀU = (GU)ᵀ(GU) the product is unchanged, and the kept
+  // (Golub and Van Loan §6.5); as UᵀU = (GU)ᵀ(GU) the product is unchanged, and the kept
   // y = U⁻ᵀ v follow as G y.
   void remove(int q) {
     for (int c = q; c < k_ - 1; ++c) u_.col(c).head(c + 2) = u_.col(c + 1).head(c + 2);
@@ -141,7 +145,7 @@ SimplexLeastSquaresResult SimplexLeastSquares::solve(const Eigen::VectorXd& targ
 
   const double scale = gram_.diagonal().maxCoeff() + rho_ + lambda;
   const double tolerance = kOptimality * scale;
-  const int max_iterations = 4 * m + 32;
+  const int max_iterations = 10 * m + 50;
 
   // Start at the best single example: the vertex minimising the model.
   int first = 0;
@@ -155,7 +159,8 @@ SimplexLeastSquaresResult SimplexLeastSquares::solve(const Eigen::VectorXd& targ
   factor.append(hessian(first, first), linear[first]);
   weight[0] = 1.0;
   double mu = linear[first] - hessian(first, first);
-  std::vector<char> in_passive(std::size_t(m), 0), refused(std::size_t(m), 0);
+  std::vector<char> in_passive(std::size_t(m), 0), refused(std::size_t(m), 0),
+      fresh(std::size_t(m), 0);
   in_passive[std::size_t(first)] = 1;
 
   // The Gram columns of the passive examples side by side, so the gradient is one product.
@@ -172,45 +177,72 @@ SimplexLeastSquaresResult SimplexLeastSquares::solve(const Eigen::VectorXd& targ
   };
   update_gradient();
 
-  SimplexLeastSquaresResult result;
-  for (;;) {
-    int enter = -1;
-    double most_negative = -tolerance;
-    for (int j = 0; j < m; ++j) {
-      if (in_passive[std::size_t(j)] || refused[std::size_t(j)]) continue;
-      const double nu = gradient[j] + mu;
-      if (nu < most_negative) most_negative = nu, enter = j;
+  auto drop = [&](int r) {  // passive position r leaves
+    const int n = factor.size();
+    in_passive[std::size_t(passive[std::size_t(r)])] = 0;
+    passive.erase(passive.begin() + r);
+    for (int s = r; s < n - 1; ++s) {
+      weight[s] = weight[s + 1];
+      passive_gram.col(s) = passive_gram.col(s + 1);
     }
-    if (enter < 0) break;
-    if (++result.iterations > max_iterations) {
+    factor.remove(r);
+  };
+
+  SimplexLeastSquaresResult result;
+  std::vector<std::pair<double, int>> candidates;
+  bool one_at_a_time = false;
+  for (;;) {
+    candidates.clear();
+    for (int j = 0; j < m; ++j)
+      if (!in_passive[std::size_t(j)] && !refused[std::size_t(j)] && gradient[j] + mu < -tolerance)
+        candidates.emplace_back(gradient[j] + mu, j);
+    if (candidates.empty()) break;
+    const std::size_t batch = one_at_a_time ? 1 : std::min(kBatch, candidates.size());
+    std::partial_sort(candidates.begin(), candidates.begin() + std::ptrdiff_t(batch),
+                      candidates.end());
+    candidates.resize(batch);
+
+    // The examples whose multipliers say they would lower the cost most enter at weight 0
+    // (after a failed batch only the most negative one, as in Lawson and Hanson).
+    const int before = factor.size();
+    for (const auto& [nu, j] : candidates) {
+      const int k = factor.size();
+      double* column = factor.next_column();
+      for (int r = 0; r < k; ++r) column[r] = hessian(passive[std::size_t(r)], j);
+      ++result.iterations;
+      if (!factor.append(hessian(j, j), linear[j])) {
+        refused[std::size_t(j)] = 1;
+        continue;
+      }
+      passive.push_back(j);
+      passive_gram.col(k) = gram_.col(j);
+      in_passive[std::size_t(j)] = 1;
+      fresh[std::size_t(j)] = 1;
+      weight[k] = 0.0;
+    }
+    if (result.iterations > max_iterations) {
       result.converged = false;
       break;
     }
-
-    const int k = factor.size();
-    double* column = factor.next_column();
-    for (int r = 0; r < k; ++r) column[r] = hessian(passive[std::size_t(r)], enter);
-    if (!factor.append(hessian(enter, enter), linear[enter])) {
-      refused[std::size_t(enter)] = 1;
-      continue;
-    }
+    if (factor.size() == before) continue;
     double trial_mu = factor.solve(z);
-    // In exact arithmetic the entering weight is positive (Lawson and Hanson, lemma 23.17);
-    // when rounding says otherwise the example cannot lower the cost: refuse it.
-    if (!(z[k] > 0)) {
-      factor.pop_back();
-      refused[std::size_t(enter)] = 1;
-      continue;
-    }
-    passive.push_back(enter);
-    passive_gram.col(k) = gram_.col(enter);
-    in_passive[std::size_t(enter)] = 1;
-    weight[k] = 0.0;
-    std::fill(refused.begin(), refused.end(), 0);
 
-    // Step from the current weights toward z, stopping where a weight reaches zero, and drop
-    // those examples, until z is non-negative on the whole passive set.
+    // Newcomers (weight 0) that z would make non-positive leave without a step; then step from
+    // the current weights toward z, stopping where a weight reaches zero, and drop those
+    // examples, until z is positive on the whole passive set.
+    bool stepped = false;
     for (;;) {
+      bool left = false;
+      for (int r = factor.size() - 1; r >= 0; --r)
+        if (weight[r] == 0 && z[r] <= 0) {
+          drop(r);
+          ++result.iterations;
+          left = true;
+        }
+      if (left) {
+        trial_mu = factor.solve(z);
+        continue;
+      }
       const int n = factor.size();
       int blocking = -1;
       double alpha = 1.0;
@@ -220,24 +252,36 @@ SimplexLeastSquaresResult SimplexLeastSquares::solve(const Eigen::VectorXd& targ
           if (blocking < 0 || a < alpha) alpha = a, blocking = r;
         }
       if (blocking < 0) break;
+      stepped = true;
       for (int r = 0; r < n; ++r) weight[r] += alpha * (z[r] - weight[r]);
       weight[blocking] = 0.0;
       for (int r = n - 1; r >= 0; --r)
         if (weight[r] <= 0) {
-          in_passive[std::size_t(passive[std::size_t(r)])] = 0;
-          passive.erase(passive.begin() + r);
-          for (int s = r; s < n - 1; ++s) {
-            weight[s] = weight[s + 1];
-            passive_gram.col(s) = passive_gram.col(s + 1);
-          }
-          factor.remove(r);
+          drop(r);
           ++result.iterations;
         }
       trial_mu = factor.solve(z);
     }
+
     weight.head(factor.size()) = z.head(factor.size());
     mu = trial_mu;
     update_gradient();
+
+    // A step, or a newcomer that stayed, strictly lowered the cost. Otherwise nothing moved: in
+    // exact arithmetic a lone entering example keeps a positive weight (Lawson and Hanson,
+    // ch. 23), so retry one at a time, and refuse a lone example that rounding pushed out (it
+    // cannot lower the cost).
+    bool progressed = stepped;
+    for (int r = 0; r < factor.size(); ++r)
+      progressed = progressed || fresh[std::size_t(passive[std::size_t(r)])];
+    std::fill(fresh.begin(), fresh.end(), 0);
+    if (progressed) {
+      one_at_a_time = false;
+      std::fill(refused.begin(), refused.end(), 0);
+    } else {
+      if (one_at_a_time) refused[std::size_t(candidates.front().second)] = 1;
+      one_at_a_time = true;
+    }
   }
 
   const int k = factor.size();

@@ -34,20 +34,22 @@ struct SimplexLeastSquaresResult {
 /// G inside the examples' convex hull is recovered exactly; outside, it is projected onto the hull.
 ///
 /// Method: a primal active-set method, Lawson and Hanson's NNLS ("Solving Least Squares
-/// Problems", 1974, ch. 23, algorithm NNLS) carried over to the simplex: examples enter the
-/// passive set one at a time (the most negative bound multiplier ν_j), the equality-constrained
-/// least squares on the passive set is solved, and a step back to the boundary drops examples
-/// whose weight would turn negative. The equality constraint is handled by the Gram matrix
-/// H = AᵀA + λI + ρ11ᵀ: on Σc = 1 the added ρ(Σc)² is the constant ρ, so the minimiser is
-/// unchanged, while H restricted to a passive set is positive definite exactly when its examples
-/// are affinely independent, which the method maintains (an example can only enter when it lies
-/// off the affine hull of the passive ones). So duplicate and affinely dependent examples, and
-/// more examples than coordinates + 1, need no special case. The Cholesky factor of the passive
-/// block is updated by appending a row when an example enters and by Givens rotations when one
-/// leaves (Golub and Van Loan, Matrix Computations, 4th ed., §6.5), O(k²) per change.
-/// Termination: each outer step strictly lowers the cost (a passive set never repeats); an
-/// entering example whose pivot or weight is lost to rounding is refused (it cannot lower the
-/// cost), and an iteration cap backs that up. Ties go to the lowest index: deterministic.
+/// Problems", 1974, ch. 23, algorithm NNLS) carried over to the simplex. From the best single
+/// example, examples with negative bound multipliers ν_j enter the passive set (up to 4 at a time,
+/// most negative first; after a step that gains nothing, one at a time as in NNLS), the
+/// equality-constrained least squares on the passive set is solved, and a step back to the
+/// boundary drops examples whose weight would turn negative. The equality constraint is handled by
+/// the Gram matrix H = AᵀA + λI + ρ11ᵀ: on Σc = 1 the added ρ(Σc)² is the constant ρ, so the
+/// minimiser is unchanged, while H restricted to a passive set is positive definite exactly when
+/// its examples are affinely independent, which the method maintains (an example can only enter
+/// when it lies off the affine hull of the passive ones). So duplicate and affinely dependent
+/// examples, and more examples than coordinates + 1, need no special case. The Cholesky factor of
+/// the passive block is updated by bordering when an example enters and by Givens rotations when
+/// one leaves (Golub and Van Loan, Matrix Computations, 4th ed., §6.5), O(k²) per change; AᵀA is
+/// formed once per example set.
+/// Termination: every step that keeps a newcomer strictly lowers the cost, so a passive set never
+/// repeats; a lone newcomer whose pivot or weight is lost to rounding is refused (it cannot lower
+/// the cost), and an iteration cap backs that up. Ties go to the lowest index: deterministic.
 ///
 /// The examples are centred on their mean at construction (A c − G = (A − o1ᵀ)c − (G − o) when
 /// Σc = 1), which keeps the Gram matrix well conditioned for absolute positions far from the
