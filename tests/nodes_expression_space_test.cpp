@@ -485,19 +485,7 @@ TEST(ExpressionSolver, FlickerFallsAsLambdaGrows) {
   options.examples = 12;
   const test::SyntheticExpressionSet set = test::make_synthetic_expressions(options);
   const ExpressionSolver solver(set.space);
-  std::mt19937 rng(43);
-  std::normal_distribution<double> noise(0, 0.05);
-  std::vector<Markers> frames;
-  for (int t = 0; t < 60; ++t) {
-    const double s = t / 59.0;
-    Eigen::Matrix3d r;
-    Eigen::Vector3d shift;
-    test::random_head_pose(std::uint32_t(300 + t), 0.5, r, shift);
-    Markers m = test::synthetic_markers({0.2 + 0.5 * s, 0.6 - 0.4 * s, 0.3 + 0.2 * std::sin(6 * s)},
-                                        r, shift);
-    for (Eigen::Index k = 0; k < m.positions.size(); ++k) m.positions.data()[k] += noise(rng);
-    frames.push_back(std::move(m));
-  }
+  const std::vector<Markers> frames = test::synthetic_sequence(60, 0.05, 43);
   double last_flicker = std::numeric_limits<double>::infinity();
   double independent_cost = 0;
   for (double lambda : {0.0, 0.01, 0.1, 1.0, 10.0, 100.0}) {
@@ -572,14 +560,20 @@ TEST(LeaveOneOut, MatchesHandComputedErrors) {
 }
 
 TEST(LeaveOneOut, ExpressionSpaceBeatsTheNearestExampleWhenDetailFollowsMarkers) {
-  const test::SyntheticExpressionSet set = test::make_synthetic_expressions({});
-  const std::vector<ConstImageView> views(set.details.begin(), set.details.end());
-  const LeaveOneOutReport r = leave_one_out(set.space, views, set.region);
-  EXPECT_GT(r.pixels, 1000);
-  EXPECT_LT(r.mean_nearest_example, r.mean_zero_detail);
-  EXPECT_LE(r.mean_expression_space, 0.7 * r.mean_nearest_example)
-      << "expression space " << r.mean_expression_space << ", nearest example "
-      << r.mean_nearest_example << ", zero detail " << r.mean_zero_detail;
+  for (std::uint32_t seed : {1u, 2u, 3u}) {
+    test::SyntheticExpressionOptions options;
+    options.seed = seed;
+    options.marker_noise = 0.01;
+    const test::SyntheticExpressionSet set = test::make_synthetic_expressions(options);
+    const std::vector<ConstImageView> views(set.details.begin(), set.details.end());
+    const LeaveOneOutReport r = leave_one_out(set.space, views, set.region);
+    SCOPED_TRACE("seed " + std::to_string(seed));
+    EXPECT_GT(r.pixels, 1000);
+    EXPECT_LT(r.mean_nearest_example, r.mean_zero_detail);
+    EXPECT_LE(r.mean_expression_space, 0.7 * r.mean_nearest_example)
+        << "expression space " << r.mean_expression_space << ", nearest example "
+        << r.mean_nearest_example << ", zero detail " << r.mean_zero_detail;
+  }
 }
 
 }  // namespace

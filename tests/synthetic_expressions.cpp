@@ -86,6 +86,23 @@ void random_head_pose(std::uint32_t seed, double scale, Eigen::Matrix3d& rotatio
   translation = scale * Eigen::Vector3d(u(rng), u(rng), u(rng));
 }
 
+std::vector<Markers> synthetic_sequence(int frames, double noise, std::uint32_t seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> n(0, noise);
+  std::vector<Markers> out;
+  for (int t = 0; t < frames; ++t) {
+    const double s = frames > 1 ? t / double(frames - 1) : 0.0;
+    Eigen::Matrix3d rotation;
+    Eigen::Vector3d translation;
+    random_head_pose(seed * 1000 + std::uint32_t(t), 0.5, rotation, translation);
+    Markers m = synthetic_markers({0.2 + 0.5 * s, 0.6 - 0.4 * s, 0.3 + 0.2 * std::sin(6 * s)},
+                                  rotation, translation);
+    for (Eigen::Index k = 0; k < m.positions.size(); ++k) m.positions.data()[k] += n(rng);
+    out.push_back(std::move(m));
+  }
+  return out;
+}
+
 Image synthetic_detail(const Eigen::Vector3d& z, int size, double exponent) {
   const Eigen::Vector3d depth = z.array().pow(exponent);
   Image d(Rect::from_size(size, size), 4, 0.0f);

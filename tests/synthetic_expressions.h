@@ -48,6 +48,11 @@ Markers synthetic_markers(const Eigen::Vector3d& z, const Eigen::Matrix3d& rotat
 void random_head_pose(std::uint32_t seed, double scale, Eigen::Matrix3d& rotation,
                       Eigen::Vector3d& translation);
 
+/// A slow performance on the synthetic face: `frames` marker sets along a smooth path in the
+/// latent space, each with its own small head motion and Gaussian noise of deviation `noise` on
+/// every coordinate (what makes independently solved weights flicker).
+std::vector<Markers> synthetic_sequence(int frames, double noise, std::uint32_t seed);
+
 /// The synthetic face's difference map D(z) over size × size pixels (RGBA), wrinkle depth z_k^p.
 Image synthetic_detail(const Eigen::Vector3d& z, int size, double exponent);
 
