@@ -5,8 +5,8 @@ add_library(crease_bench_support STATIC roofline.cpp)
 target_link_libraries(crease_bench_support PUBLIC benchmark::benchmark crease::options Threads::Threads)
 
 function(crease_bench name)
-  cmake_parse_arguments(B "" "" "LIBS" ${ARGN})
-  add_executable(${name} ${name}.cpp)
+  cmake_parse_arguments(B "" "" "LIBS;SOURCES" ${ARGN})
+  add_executable(${name} ${name}.cpp ${B_SOURCES})
   target_link_libraries(${name} PRIVATE crease_bench_support ${B_LIBS})
   target_compile_definitions(${name} PRIVATE CREASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
@@ -22,6 +22,12 @@ crease_bench(bench_ps_speed LIBS crease_nodes)
 
 # Single-light shape from shading: accuracy on renders of real ground truth.
 crease_bench(bench_sfs_accuracy LIBS crease_io)
+
+# The expression space: one QP solve, the leave-one-out table and weight flicker against the
+# temporal weight, on the synthetic face the tests use.
+crease_bench(bench_qp LIBS crease_nodes)
+crease_bench(bench_leave_one_out LIBS crease_nodes SOURCES ../tests/synthetic_expressions.cpp)
+crease_bench(bench_weight_flicker LIBS crease_nodes SOURCES ../tests/synthetic_expressions.cpp)
 
 # Proves the benchmark program runs (one short pass); its numbers mean nothing.
 if(CREASE_BUILD_TESTS)

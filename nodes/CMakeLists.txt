@@ -6,16 +6,21 @@ add_library(crease_nodes STATIC
   bilateral_normals.cpp
   copy_channels.cpp
   depth_normals.cpp
+  expression_weights.cpp
   image.cpp
   image_gradient.cpp
   image_view.cpp
   intensity_range.cpp
   lambertian.cpp
+  leave_one_out.cpp
   light_direction.cpp
   light_estimation.cpp
   luminance.cpp
   markers.cpp
   photometric_stereo.cpp
+  rigid_alignment.cpp
   shape_from_shading.cpp
-  silhouette_normals.cpp)
+  silhouette_normals.cpp
+  simplex_qp.cpp
+  weight_sequence.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)

@@ -37,3 +37,7 @@ crease_test(io_light_file_test SOURCES io_light_file_test.cpp LIBS crease_io)
 crease_test(nodes_shape_from_shading_test SOURCES nodes_shape_from_shading_test.cpp LIBS crease_nodes)
 crease_test(cli_sfs_test SOURCES cli_sfs_test.cpp LIBS crease_io)
 add_dependencies(cli_sfs_test crease)
+# The expression space's maths (nodes only).
+crease_test(nodes_expression_space_test
+  SOURCES nodes_expression_space_test.cpp synthetic_expressions.cpp
+  LIBS crease_nodes)
