@@ -22,6 +22,7 @@ crease_bench(bench_ps_speed LIBS crease_nodes)
 
 # Single-light shape from shading: accuracy on renders of real ground truth.
 crease_bench(bench_sfs_accuracy LIBS crease_io)
+crease_bench(bench_sfs_speed LIBS crease_nodes)
 
 # The expression space: one QP solve, the leave-one-out table and weight flicker against the
 # temporal weight, on the synthetic face the tests use.

@@ -1,0 +1,58 @@
+// SPDX-License-Identifier: Apache-2.0
+// The shape-from-shading formula (nodes/shape_from_shading.h) on a 4096x4096 photo: Mpix/s and
+// the ratio to the memcpy roofline for the bytes it must move, which are its input luminance
+// (4 B per pixel) and its RGBA float normals (16 B per pixel); see bench/roofline.h for the
+// traffic convention. Temporaries the implementation makes are not counted: they are its cost.
+#include <cmath>
+#include <cstdint>
+
+#include <benchmark/benchmark.h>
+
+#include "bench/roofline.h"
+#include "nodes/image.h"
+#include "nodes/shape_from_shading.h"
+
+namespace {
+
+using crease::Image;
+using crease::Rect;
+
+// A field of bumps lit from the upper right: every pixel shaded, none in shadow.
+Image photo(const Rect& r) {
+  Image image(r, 1);
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x)
+      image.at(x, y, 0) = 0.55f + 0.4f * std::sin(0.031f * float(x)) * std::cos(0.027f * float(y));
+  return image;
+}
+
+void BM_shape_from_shading(benchmark::State& state) {
+  const int size = int(state.range(0));
+  const Rect r = Rect::from_size(size, size);
+  Image intensity = photo(r), normals(r, 4);
+  crease::ShapeFromShadingOptions options;
+  options.light = Eigen::Vector3f(0.3f, 0.3f, 0.9f).normalized();
+  options.imin = 0.0f;
+  options.imax = 1.0f;
+  options.gradient.sigma = float(state.range(1)) / 10.0f;
+  crease::shape_from_shading(normals, intensity, {}, r, options);  // warm-up, untimed
+  for (auto _ : state) {
+    crease::shape_from_shading(normals, intensity, {}, r, options);
+    benchmark::DoNotOptimize(normals.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["pixels"] =
+      benchmark::Counter(double(r.area()), benchmark::Counter::kIsIterationInvariantRate);
+  crease::bench::set_traffic_counters(state, r.area() * std::int64_t(sizeof(float)) * (1 + 4));
+}
+
+// Arguments: image size, gradient sigma in tenths of a pixel (0: central differences).
+BENCHMARK(BM_shape_from_shading)
+    ->Args({4096, 0})
+    ->Args({4096, 10})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
+
+}  // namespace
+
+BENCHMARK_MAIN();
