@@ -5,5 +5,10 @@ add_executable(crease
   info.cpp
   main.cpp
   progress.cpp)
+# Detail maps (issue #4).
+target_sources(crease PRIVATE
+  apply.cpp
+  blend.cpp
+  diff.cpp)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

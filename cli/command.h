@@ -16,5 +16,9 @@ struct CommandContext {
 /// Each subcommand lives in its own file and adds itself to the program with one of these.
 void add_info_command(CLI::App& app, CommandContext& context);
 void add_convert_command(CLI::App& app, CommandContext& context);
+// Detail maps (issue #4).
+void add_diff_command(CLI::App& app, CommandContext& context);
+void add_apply_command(CLI::App& app, CommandContext& context);
+void add_blend_command(CLI::App& app, CommandContext& context);
 
 }  // namespace crease

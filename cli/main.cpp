@@ -67,6 +67,9 @@ int main(int argc, char** argv) {
 
   crease::add_info_command(app, context);
   crease::add_convert_command(app, context);
+  crease::add_diff_command(app, context);
+  crease::add_apply_command(app, context);
+  crease::add_blend_command(app, context);
 
   try {
     app.parse(argc, argv);

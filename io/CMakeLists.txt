@@ -9,3 +9,13 @@ target_link_libraries(crease_io
   PUBLIC crease_nodes OpenImageIO::OpenImageIO
   PRIVATE OpenColorIO::OpenColorIO ${CMAKE_DL_LIBS})
 target_compile_definitions(crease_io PRIVATE CREASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Detail maps and the expression space (issue #4): markers, EXAMPLES.json, WEIGHTS.json, frames.
+target_sources(crease_io PRIVATE
+  data_image_file.cpp
+  examples_file.cpp
+  frame_set.cpp
+  json_file.cpp
+  marker_file.cpp
+  weights_file.cpp)
+target_link_libraries(crease_io PUBLIC nlohmann_json::nlohmann_json)

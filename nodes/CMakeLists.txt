@@ -11,3 +11,9 @@ add_library(crease_nodes STATIC
   markers.cpp
   photometric_stereo.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
+
+# Detail maps (issue #4): difference, apply, blend.
+target_sources(crease_nodes PRIVATE
+  apply_detail.cpp
+  blend_detail.cpp
+  normal_difference.cpp)

@@ -200,7 +200,8 @@ TEST(CliUsage, HelpListsExactlyTheSubcommands) {
     words >> first;
     subcommands.push_back(first);
   }
-  EXPECT_EQ(subcommands, (std::vector<std::string>{"info", "convert"})) << r;
+  EXPECT_EQ(subcommands, (std::vector<std::string>{"info", "convert", "diff", "apply", "blend"}))
+      << r;
   EXPECT_NE(r.out.find("--threads"), std::string::npos) << r;
   EXPECT_NE(r.out.find("--quiet"), std::string::npos) << r;
 }

@@ -1,0 +1,157 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "io/frame_set.h"
+
+#include <algorithm>
+#include <cctype>
+#include <charconv>
+#include <cstdint>
+#include <cstdlib>
+#include <limits>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "nodes/error.h"
+
+namespace crease {
+
+namespace {
+
+constexpr std::int64_t kMaxFrames = 10'000'000;
+
+bool is_digit(char c) {
+  return c >= '0' && c <= '9';
+}
+
+std::string_view trim(std::string_view s) {
+  std::size_t first = s.find_first_not_of(" \t");
+  if (first == std::string_view::npos) return {};
+  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
+}
+
+/// An optionally negative integer at the start of `s`; advances `s` past it.
+std::optional<std::int64_t> take_number(std::string_view& s) {
+  std::size_t n = s.size() > 0 && s[0] == '-' ? 1 : 0;
+  const std::size_t digits_start = n;
+  while (n < s.size() && is_digit(s[n])) ++n;
+  if (n == digits_start) return std::nullopt;
+  std::int64_t value = 0;
+  auto [end, err] = std::from_chars(s.data(), s.data() + n, value);
+  if (err != std::errc() || end != s.data() + n) return std::nullopt;
+  s.remove_prefix(n);
+  return value;
+}
+
+[[noreturn]] void bad_set(std::string_view text, std::string_view item, std::string_view why) {
+  throw_bad_input(
+      fmt::format("frame set '{}': '{}' {}; frame sets look like 1001-1100, 1-100x2 or "
+                  "1,5,10-20",
+                  text, item, why));
+}
+
+/// A frame token at `path[i]`: its length in characters and its padding, or nullopt.
+struct Token {
+  std::size_t length = 0;
+  int padding = 0;
+};
+
+std::optional<Token> token_at(std::string_view path, std::size_t i) {
+  const char c = path[i];
+  if (c == '#' || c == '@') {
+    std::size_t n = i;
+    while (n < path.size() && path[n] == c) ++n;
+    return Token{n - i, int(n - i)};
+  }
+  if (c == '%') {
+    std::size_t n = i + 1;
+    while (n < path.size() && is_digit(path[n])) ++n;
+    if (n >= path.size() || path[n] != 'd') return std::nullopt;
+    std::string_view width = path.substr(i + 1, n - i - 1);
+    // %d or %0Nd; a width without the 0 flag would pad with spaces, which no file name wants.
+    if (!width.empty() && (width[0] != '0' || width.size() < 2)) return std::nullopt;
+    int padding = width.empty() ? 0 : std::atoi(std::string(width.substr(1)).c_str());
+    return Token{n - i + 1, padding};
+  }
+  if (c == '$' && i + 1 < path.size() && path[i + 1] == 'F') {
+    std::size_t n = i + 2;
+    while (n < path.size() && is_digit(path[n])) ++n;
+    if (n == i + 2 && n < path.size() &&
+        (std::isalpha(static_cast<unsigned char>(path[n])) || path[n] == '_'))
+      return std::nullopt;
+    int padding = n == i + 2 ? 0 : std::atoi(std::string(path.substr(i + 2, n - i - 2)).c_str());
+    return Token{n - i, padding};
+  }
+  return std::nullopt;
+}
+
+std::string padded(int frame, int digits) {
+  const std::string magnitude = std::to_string(frame < 0 ? -std::int64_t(frame) : frame);
+  std::string text = frame < 0 ? "-" : "";
+  if (std::size_t(std::max(0, digits)) > magnitude.size())
+    text.append(std::size_t(digits) - magnitude.size(), '0');
+  return text.append(magnitude);
+}
+
+}  // namespace
+
+std::vector<int> parse_frame_set(std::string_view text) {
+  if (trim(text).empty()) throw_bad_input("the frame set is empty; give frames such as 1001-1100");
+  std::vector<int> frames;
+  std::string_view rest = text;
+  while (true) {
+    const std::size_t comma = rest.find(',');
+    const std::string_view item = trim(rest.substr(0, comma));
+    if (item.empty()) bad_set(text, item, "is an empty item");
+    std::string_view s = item;
+    const auto first = take_number(s);
+    if (!first) bad_set(text, item, "does not start with a frame number");
+    std::int64_t last = *first, step = 1;
+    if (!s.empty() && s[0] == '-') {
+      s.remove_prefix(1);
+      const auto end = take_number(s);
+      if (!end) bad_set(text, item, "has no frame number after the '-'");
+      last = *end;
+      if (!s.empty() && s[0] == 'x') {
+        s.remove_prefix(1);
+        const auto by = take_number(s);
+        if (!by || *by <= 0) bad_set(text, item, "needs a positive whole step after the 'x'");
+        step = *by;
+      }
+    }
+    if (!s.empty()) bad_set(text, item, fmt::format("has '{}' after its frames", s));
+    constexpr std::int64_t lo = std::numeric_limits<int>::min(),
+                           hi = std::numeric_limits<int>::max();
+    if (*first < lo || *first > hi || last < lo || last > hi)
+      bad_set(text, item, "holds a frame number too large for a frame");
+    if (last < *first) bad_set(text, item, "ends before it starts");
+    if ((last - *first) / step + 1 + std::int64_t(frames.size()) > kMaxFrames)
+      bad_set(text, item, fmt::format("makes more than {} frames", kMaxFrames));
+    for (std::int64_t f = *first; f <= last; f += step) frames.push_back(int(f));
+    if (comma == std::string_view::npos) break;
+    rest.remove_prefix(comma + 1);
+  }
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  return frames;
+}
+
+bool has_frame_token(std::string_view path) {
+  for (std::size_t i = 0; i < path.size(); ++i)
+    if (token_at(path, i)) return true;
+  return false;
+}
+
+std::string expand_frame_path(std::string_view path, int frame) {
+  std::string out;
+  for (std::size_t i = 0; i < path.size();) {
+    if (auto token = token_at(path, i)) {
+      out += padded(frame, token->padding);
+      i += token->length;
+    } else {
+      out += path[i++];
+    }
+  }
+  return out;
+}
+
+}  // namespace crease
