@@ -34,3 +34,6 @@ add_dependencies(cli_test crease)
 
 crease_test(nodes_photometric_stereo_test SOURCES nodes_photometric_stereo_test.cpp LIBS crease_nodes)
 crease_test(io_light_file_test SOURCES io_light_file_test.cpp LIBS crease_io)
+
+# Detail maps and the expression space's files (issue #4).
+crease_test(nodes_detail_test SOURCES nodes_detail_test.cpp LIBS crease_nodes)
