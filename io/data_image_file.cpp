@@ -40,8 +40,9 @@ std::string vector_channels(const ImageHeader& header, const std::string& channe
   if (!channels.empty()) return channels;
   if (has_channel(header, "R") && has_channel(header, "G") && has_channel(header, "B"))
     return has_channel(header, "A") ? "R,G,B,A" : "R,G,B";
-  const std::size_t n = header.channel_names.size();
-  if (n == 3 || n == 4) return fmt::format("{}", fmt::join(header.channel_names, ","));
+  // Three channels can only be xyz; with more, which is the validity is a guess not to make.
+  if (header.channel_names.size() == 3)
+    return fmt::format("{}", fmt::join(header.channel_names, ","));
   throw_bad_input(fmt::format(
       "{}: has the channels {} and no R, G, B; say which hold the vectors with --channels "
       "(e.g. N.x,N.y,N.z)",

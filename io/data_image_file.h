@@ -13,8 +13,8 @@ namespace crease {
 /// EXR, RGB = signed xyz (camera space: x right, y up, z toward the camera), A = validity.
 
 /// The channels a normal or difference map is read from: `channels` when given (names or layers,
-/// as ReadOptions::channels), else R,G,B (and A when present), else every channel of a file with
-/// 3 or 4 of them. Throws BadInput naming the file when that is not 3 or 4 channels.
+/// as ReadOptions::channels), else R,G,B (and A when present), else the channels of a file that
+/// has exactly 3. Throws BadInput naming the file when none of these applies.
 std::string vector_channels(const ImageHeader& header, const std::string& channels,
                             const std::filesystem::path& path);
 

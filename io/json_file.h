@@ -53,7 +53,9 @@ class JsonValue {
 };
 
 /// Reads and parses a JSON file. Throws BadInput naming the file when it is missing or
-/// unreadable, with `FILE:LINE:COLUMN` for a syntax error, and with the path of any object that
+/// unreadable, with `FILE:LINE:COLUMN` for a syntax error (1-based; the column counts bytes and
+/// points at the last character the parser read: the end of the offending token, as nlohmann's
+/// own messages place it), and with the path of any object that
 /// repeats a key (the standard leaves duplicate keys undefined; nlohmann keeps the last
 /// silently, so a repeated example or weight would vanish).
 nlohmann::json read_json_file(const std::filesystem::path& path);
