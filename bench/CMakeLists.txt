@@ -20,6 +20,9 @@ add_dependencies(bench_convert crease)
 crease_bench(bench_ps_accuracy LIBS crease_io)
 crease_bench(bench_ps_speed LIBS crease_nodes)
 
+# Detail maps (issue #4): blend against the memcpy roofline, difference and apply throughput.
+crease_bench(bench_blend LIBS crease_nodes)
+
 # Proves the benchmark program runs (one short pass); its numbers mean nothing.
 if(CREASE_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND bench_copy_channels --benchmark_min_time=0.01)

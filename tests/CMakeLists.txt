@@ -38,3 +38,5 @@ crease_test(io_light_file_test SOURCES io_light_file_test.cpp LIBS crease_io)
 # Detail maps and the expression space's files (issue #4).
 crease_test(nodes_detail_test SOURCES nodes_detail_test.cpp LIBS crease_nodes)
 crease_test(io_detail_files_test SOURCES io_detail_files_test.cpp LIBS crease_io)
+crease_test(cli_detail_test SOURCES cli_detail_test.cpp LIBS crease_io)
+add_dependencies(cli_detail_test crease)

@@ -23,9 +23,8 @@
 
 #include "io/atomic_output.h"
 #include "io/image_file.h"
+#include "tests/cli_run.h"
 #include "tests/test_support.h"
-
-extern char** environ;
 
 namespace crease {
 namespace {
@@ -35,69 +34,10 @@ using test::TempDir;
 // ---------------------------------------------------------------------------------------------
 // Running the program
 
-struct RunResult {
-  int code = -1;  ///< exit status; 128 + signal when killed by one
-  std::string out, err;
-};
+using test::RunResult;
 
-std::ostream& operator<<(std::ostream& os, const RunResult& r) {
-  return os << "exit " << r.code << "\n--- stdout ---\n" << r.out << "--- stderr ---\n" << r.err;
-}
-
-// An unlinked temporary file to capture one stream into.
-int capture_file() {
-  char name[] = "/tmp/crease-cli-test-XXXXXX";
-  int fd = ::mkostemp(name, O_CLOEXEC);
-  if (fd < 0) throw std::runtime_error("mkostemp failed");
-  ::unlink(name);
-  return fd;
-}
-
-std::string read_all(int fd) {
-  std::string text;
-  ::lseek(fd, 0, SEEK_SET);
-  char buffer[4096];
-  for (ssize_t n; (n = ::read(fd, buffer, sizeof buffer)) > 0;) text.append(buffer, std::size_t(n));
-  ::close(fd);
-  return text;
-}
-
-/// Runs `crease args...` with stdin from /dev/null and stdout, stderr captured (files, so neither
-/// is a terminal). The environment is the test's, minus $OCIO: expectations use the shipped config.
 RunResult crease(const std::vector<std::string>& args) {
-  std::vector<std::string> argv_text{CREASE_EXE};
-  argv_text.insert(argv_text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : argv_text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<char*> envp;
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "OCIO=", 5) != 0) envp.push_back(*e);
-  envp.push_back(nullptr);
-
-  int out = capture_file(), err = capture_file();
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, out, STDOUT_FILENO);
-  posix_spawn_file_actions_adddup2(&actions, err, STDERR_FILENO);
-  pid_t pid = 0;
-  int spawned = ::posix_spawn(&pid, CREASE_EXE, &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  RunResult run;
-  if (spawned != 0) {
-    ::close(out);
-    ::close(err);
-    run.err = std::string("posix_spawn failed: ") + std::strerror(spawned);
-    return run;
-  }
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-  }
-  run.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  run.out = read_all(out);
-  run.err = read_all(err);
-  return run;
+  return test::run_crease(args);
 }
 
 // ---------------------------------------------------------------------------------------------
