@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // `crease blend EXAMPLES.json --weights W.json -o DIFF`: a difference map synthesized from the
 // expression space's examples, Σ c_i D_i (per region when the weights file has regions).
+#include <cstdint>
+
 #include <fmt/format.h>
 
 #include "cli/command.h"

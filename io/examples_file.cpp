@@ -154,7 +154,6 @@ ExampleSet read_examples_file(const fs::path& path) {
           throw_bad_input(fmt::format("{}: the mask covers {} but the difference maps cover {}",
                                       region.mask_file.string(), window_text(h.data_window),
                                       window_text(set.data_window)));
-        return 0;
       });
       set.regions.push_back(std::move(region));
     }

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "io/marker_file.h"
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <fstream>

@@ -48,8 +48,17 @@ Eigen::Vector3f rotate(const Eigen::Vector3f& n0, const Eigen::Vector3f& n1, flo
     return v;
   else
     axis = perpendicular(n0);
-  const float phi = w * std::atan2(sine, cosine);
-  const float c = std::cos(phi), s = std::sin(phi);
+  float c = 0, s = 0;
+  if (w == 1) {
+    // The detail as measured (the common case): cos θ and sin θ are at hand, no trigonometry.
+    const float length = std::sqrt(sine * sine + cosine * cosine);
+    c = cosine / length;
+    s = sine / length;
+  } else {
+    const float phi = w * std::atan2(sine, cosine);
+    c = std::cos(phi);
+    s = std::sin(phi);
+  }
   return v * c + axis.cross(v) * s + axis * (axis.dot(v) * (1 - c));
 }
 

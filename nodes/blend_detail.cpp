@@ -75,14 +75,28 @@ Plan make_plan(const ImageView& dst, std::span<const ConstImageView> details,
   return plan;
 }
 
+/// part = Σ_j w_j d_j and lowest = min(1, min_j d_j) over the maps `uses`, lane by lane, with
+/// the sums in the maps' order. Local arrays in, so the compiler keeps them in registers.
+inline void weighted_sum(float (&part)[kLanes], float (&lowest)[kLanes],
+                         const std::vector<const float*>& block, const std::vector<int>& uses,
+                         const float* weights) {
+  std::fill_n(part, kLanes, 0.0f);
+  std::fill_n(lowest, kLanes, 1.0f);
+  for (int j : uses) {
+    const float w = weights[j];
+    const float* d = block[std::size_t(j)];
+    for (int k = 0; k < kLanes; ++k) part[k] += w * d[k];
+    for (int k = 0; k < kLanes; ++k) lowest[k] = d[k] < lowest[k] ? d[k] : lowest[k];
+  }
+}
+
 /// One row's blocks of 8 pixels: gathers (for strided views and the last, partial block),
 /// accumulates Σ c D and the validity lane by lane, then stores. Every lane sees the same
 /// operations in the same order wherever its block starts, so tiles match the whole.
 template <bool kRegional>
 void blend_rows(const ImageView& dst, const Plan& plan, const Rect& region, int y0, int y1) {
   const std::size_t n = plan.maps.size(), regions = plan.uses.size();
-  std::vector<float> gathered(n * kLanes), mask_lanes(kRegional ? regions * kLanes : 0),
-      coefficients(kRegional ? n * kLanes : 0);
+  std::vector<float> gathered(n * kLanes);
   std::vector<const float*> block(n);
   bool packed_maps = true;
   for (const ConstImageView& map : plan.maps) packed_maps = packed_maps && packed_rgba(map);
@@ -102,43 +116,31 @@ void blend_rows(const ImageView& dst, const Plan& plan, const Rect& region, int 
         block[j] = g;
       }
 
-      float acc[kLanes] = {}, valid[kLanes] = {};
-      if constexpr (kRegional) {
-        std::fill(mask_lanes.begin(), mask_lanes.end(), 0.0f);
-        for (std::size_t r = 0; r < regions; ++r)
-          for (int p = 0; p < count; ++p)
-            std::fill_n(&mask_lanes[r * kLanes + 4 * p], 4,
-                        unit_clamp(plan.masks[r].pixel(x + p, y)[0]));
-        std::fill(coefficients.begin(), coefficients.end(), 0.0f);
-        for (std::size_t r = 0; r < regions; ++r)
-          for (std::size_t j = 0; j < n; ++j) {
-            const float w = plan.weights[r * n + j];
-            const float* m = &mask_lanes[r * kLanes];
-            float* c = &coefficients[j * kLanes];
-            for (int k = 0; k < kLanes; ++k) c[k] += m[k] * w;
-          }
-        for (std::size_t j = 0; j < n; ++j) {
-          const float* c = &coefficients[j * kLanes];
-          const float* d = block[j];
-          for (int k = 0; k < kLanes; ++k) acc[k] += c[k] * d[k];
-        }
-        for (std::size_t r = 0; r < regions; ++r) {
-          float lowest[kLanes];
-          std::fill_n(lowest, kLanes, 1.0f);
-          for (int j : plan.uses[r]) {
-            const float* d = block[std::size_t(j)];
-            for (int k = 0; k < kLanes; ++k) lowest[k] = d[k] < lowest[k] ? d[k] : lowest[k];
-          }
-          const float* m = &mask_lanes[r * kLanes];
-          for (int k = 0; k < kLanes; ++k) valid[k] += m[k] * lowest[k];
-        }
+      float acc[kLanes], valid[kLanes];
+      if constexpr (!kRegional) {
+        weighted_sum(acc, valid, block, plan.uses[0], plan.weights.data());
       } else {
-        std::fill_n(valid, kLanes, 1.0f);
-        for (std::size_t j = 0; j < n; ++j) {
-          const float w = plan.weights[j];
-          const float* d = block[j];
-          for (int k = 0; k < kLanes; ++k) acc[k] += w * d[k];
-          for (int k = 0; k < kLanes; ++k) valid[k] = d[k] < valid[k] ? d[k] : valid[k];
+        std::fill_n(acc, kLanes, 0.0f);
+        std::fill_n(valid, kLanes, 0.0f);
+        for (std::size_t r = 0; r < regions; ++r) {
+          float m[kBlockPixels] = {};
+          bool any = false;
+          for (int p = 0; p < count; ++p) {
+            m[p] = unit_clamp(plan.masks[r].pixel(x + p, y)[0]);
+            any = any || m[p] > 0;
+          }
+          // A pixel outside a region takes nothing from it (not even a NaN), so skipping a block
+          // the region does not touch changes no bit: acc is never −0, adding +0 is exact.
+          if (!any) continue;
+          float part[kLanes], lowest[kLanes];
+          weighted_sum(part, lowest, block, plan.uses[r], &plan.weights[r * n]);
+          for (int p = 0; p < kBlockPixels; ++p) {
+            if (!(m[p] > 0)) continue;
+            for (int c = 0; c < 4; ++c) {
+              acc[4 * p + c] += m[p] * part[4 * p + c];
+              valid[4 * p + c] += m[p] * lowest[4 * p + c];
+            }
+          }
         }
       }
       for (int p = 0; p < kBlockPixels; ++p) acc[4 * p + 3] = valid[4 * p + 3];

@@ -41,8 +41,9 @@ struct RegionalBlendOptions {
 /// m_r = channel 0 of `masks[r]` clamped to [0, 1]. The masks are soft and should sum to 1 per
 /// pixel (region_mask_sum_error() measures it): then a smooth mask blends neighbouring regions'
 /// weights with no seam, and where every mask is 0 the result is RGBA = 0 (no region claims the
-/// pixel). With one mask that is 1 everywhere this is blend_detail. Same determinism, aliasing
-/// and reading rules as blend_detail.
+/// pixel). A region adds nothing where its mask is 0, not even a NaN, and costs nothing there. With
+/// one mask that is 1 everywhere this is blend_detail. Same determinism, aliasing and reading rules
+/// as blend_detail.
 void blend_detail_regions(const ImageView& dst, std::span<const ConstImageView> details,
                           std::span<const ConstImageView> masks, const Rect& region,
                           const RegionalBlendOptions& options);

@@ -43,8 +43,9 @@ std::vector<float> gaussian_taps(int radius) {
 }
 
 /// Horizontal pass of the low-pass for one source row: h(x) = Σ_k g(k) w(x + k), x over the
-/// region's columns, k over the taps whose pixel lies inside `src`. Each value depends on its
-/// own (x, y) only, so every tiling computes the same bits.
+/// region's columns, k rising over the taps whose pixel lies inside `src`. Each value depends on
+/// its own (x, y) and the source bounds only, so every tiling computes the same bits; the loop
+/// runs tap by tap over the whole row so that it vectorises.
 void horizontal_pass(const ConstImageView& expression, const ConstImageView& neutral,
                      const Rect& src, const Rect& region, const std::vector<float>& taps, int y,
                      std::vector<float>& weighted, float* h) {
@@ -55,15 +56,16 @@ void horizontal_pass(const ConstImageView& expression, const ConstImageView& neu
     difference(expression, neutral, x, y, w);
     for (int c = 0; c < 3; ++c) w[c] *= w[3];
   }
-  for (int x = region.x0; x < region.x1; ++x) {
-    float sum[4] = {0, 0, 0, 0};
-    const int k0 = std::max(-radius, cx0 - x), k1 = std::min(radius, cx1 - 1 - x);
-    for (int k = k0; k <= k1; ++k) {
-      const float g = taps[std::size_t(k + radius)];
-      const float* w = &weighted[std::size_t(x + k - cx0) * 4];
-      for (int c = 0; c < 4; ++c) sum[c] += g * w[c];
-    }
-    std::copy(sum, sum + 4, h + std::size_t(x - region.x0) * 4);
+  std::fill_n(h, std::size_t(region.width()) * 4, 0.0f);
+  for (int k = -radius; k <= radius; ++k) {
+    // The columns whose tap k lands inside the source.
+    const int x0 = std::max(region.x0, cx0 - k), x1 = std::min(region.x1, cx1 - k);
+    if (x0 >= x1) continue;
+    const float g = taps[std::size_t(k + radius)];
+    const float* w = &weighted[std::size_t(x0 + k - cx0) * 4];
+    float* out = h + std::size_t(x0 - region.x0) * 4;
+    const std::size_t n = std::size_t(x1 - x0) * 4;
+    for (std::size_t i = 0; i < n; ++i) out[i] += g * w[i];
   }
 }
 
@@ -93,25 +95,27 @@ void highpass_rows(const ImageView& dst, const ConstImageView& expression,
     return ring.data() +
            std::size_t((y % int(taps.size()) + int(taps.size())) % int(taps.size())) * row_floats;
   };
+  std::vector<float> low(row_floats);
   int next = std::max(y0 - radius, src.y0);  // the first source row not yet in the ring
   for (int y = y0; y < y1; ++y) {
     const int ry0 = std::max(y - radius, src.y0), ry1 = std::min(y + radius + 1, src.y1);
     for (; next < ry1; ++next)
       horizontal_pass(expression, neutral, src, region, taps, next, weighted, ring_row(next));
+    // Vertical pass, row by row over the window (rising), so it vectorises along the row.
+    std::fill(low.begin(), low.end(), 0.0f);
+    for (int ry = ry0; ry < ry1; ++ry) {
+      const float g = taps[std::size_t(ry - y + radius)];
+      const float* h = ring_row(ry);
+      for (std::size_t i = 0; i < row_floats; ++i) low[i] += g * h[i];
+    }
     for (int x = region.x0; x < region.x1; ++x) {
-      float low[4] = {0, 0, 0, 0};
-      const std::size_t column = std::size_t(x - region.x0) * 4;
-      for (int ry = ry0; ry < ry1; ++ry) {
-        const float g = taps[std::size_t(ry - y + radius)];
-        const float* h = ring_row(ry) + column;
-        for (int c = 0; c < 4; ++c) low[c] += g * h[c];
-      }
+      const float* l = &low[std::size_t(x - region.x0) * 4];
       float d[4];
       difference(expression, neutral, x, y, d);
       const float v = d[3];
       float* out = dst.pixel(x, y);
-      // low[3] ≥ g(0)² v > 0 wherever v > 0: the pixel itself is in its window.
-      for (int c = 0; c < 3; ++c) out[c] = v > 0 ? d[c] - low[c] / low[3] : 0.0f;
+      // l[3] ≥ g(0)² v > 0 wherever v > 0: the pixel itself is in its window.
+      for (int c = 0; c < 3; ++c) out[c] = v > 0 ? d[c] - l[c] / l[3] : 0.0f;
       out[3] = mask.empty() ? v : v * unit_clamp(mask.pixel(x, y)[0]);
     }
   }
