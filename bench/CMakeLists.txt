@@ -30,6 +30,9 @@ crease_bench(bench_qp LIBS crease_nodes)
 crease_bench(bench_leave_one_out LIBS crease_nodes SOURCES ../tests/synthetic_expressions.cpp)
 crease_bench(bench_weight_flicker LIBS crease_nodes SOURCES ../tests/synthetic_expressions.cpp)
 
+# Detail maps (issue #4): blend against the memcpy roofline, difference and apply throughput.
+crease_bench(bench_blend LIBS crease_nodes)
+
 # Proves the benchmark program runs (one short pass); its numbers mean nothing.
 if(CREASE_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND bench_copy_channels --benchmark_min_time=0.01)

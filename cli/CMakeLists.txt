@@ -6,5 +6,12 @@ add_executable(crease
   main.cpp
   progress.cpp
   sfs.cpp)
+# Detail maps and the expression space (issue #4).
+target_sources(crease PRIVATE
+  apply.cpp
+  blend.cpp
+  diff.cpp
+  example_solver.cpp
+  solve.cpp)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

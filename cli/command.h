@@ -17,5 +17,10 @@ struct CommandContext {
 void add_info_command(CLI::App& app, CommandContext& context);
 void add_convert_command(CLI::App& app, CommandContext& context);
 void add_sfs_command(CLI::App& app, CommandContext& context);
+// Detail maps (issue #4).
+void add_diff_command(CLI::App& app, CommandContext& context);
+void add_apply_command(CLI::App& app, CommandContext& context);
+void add_blend_command(CLI::App& app, CommandContext& context);
+void add_solve_command(CLI::App& app, CommandContext& context);
 
 }  // namespace crease

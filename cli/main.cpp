@@ -68,6 +68,10 @@ int main(int argc, char** argv) {
   crease::add_info_command(app, context);
   crease::add_convert_command(app, context);
   crease::add_sfs_command(app, context);
+  crease::add_diff_command(app, context);
+  crease::add_apply_command(app, context);
+  crease::add_blend_command(app, context);
+  crease::add_solve_command(app, context);
 
   try {
     app.parse(argc, argv);

@@ -41,3 +41,10 @@ add_dependencies(cli_sfs_test crease)
 crease_test(nodes_expression_space_test
   SOURCES nodes_expression_space_test.cpp synthetic_expressions.cpp
   LIBS crease_nodes)
+
+
+# Detail maps and the expression space's files (issue #4).
+crease_test(nodes_detail_test SOURCES nodes_detail_test.cpp LIBS crease_nodes)
+crease_test(io_detail_files_test SOURCES io_detail_files_test.cpp LIBS crease_io)
+crease_test(cli_detail_test SOURCES cli_detail_test.cpp LIBS crease_io nlohmann_json::nlohmann_json)
+add_dependencies(cli_detail_test crease)
