@@ -102,18 +102,20 @@ void blend_rows(const ImageView& dst, const Plan& plan, const Rect& region, int 
   for (const ConstImageView& map : plan.maps) packed_maps = packed_maps && packed_rgba(map);
   const bool packed_dst = packed_rgba(dst);
 
-  for (int y = y0; y < y1; ++y)
+  std::vector<const float*> rows(n);
+  for (int y = y0; y < y1; ++y) {
+    for (std::size_t j = 0; j < n; ++j) rows[j] = plan.maps[j].pixel(region.x0, y);
     for (int x = region.x0; x < region.x1; x += kBlockPixels) {
       const int count = std::min(kBlockPixels, region.x1 - x);
-      for (std::size_t j = 0; j < n; ++j) {
-        if (packed_maps && count == kBlockPixels) {
-          block[j] = plan.maps[j].pixel(x, y);
-          continue;
+      if (packed_maps && count == kBlockPixels) {
+        for (std::size_t j = 0; j < n; ++j) block[j] = rows[j] + 4 * (x - region.x0);
+      } else {
+        for (std::size_t j = 0; j < n; ++j) {
+          float* g = &gathered[j * kLanes];
+          std::fill(g, g + kLanes, 0.0f);
+          for (int p = 0; p < count; ++p) std::memcpy(g + 4 * p, plan.maps[j].pixel(x + p, y), 16);
+          block[j] = g;
         }
-        float* g = &gathered[j * kLanes];
-        std::fill(g, g + kLanes, 0.0f);
-        for (int p = 0; p < count; ++p) std::memcpy(g + 4 * p, plan.maps[j].pixel(x + p, y), 16);
-        block[j] = g;
       }
 
       float acc[kLanes], valid[kLanes];
@@ -151,6 +153,7 @@ void blend_rows(const ImageView& dst, const Plan& plan, const Rect& region, int 
         for (int p = 0; p < count; ++p) std::memcpy(dst.pixel(x + p, y), acc + 4 * p, 16);
       }
     }
+  }
 }
 
 }  // namespace
