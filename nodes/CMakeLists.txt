@@ -9,3 +9,11 @@ add_library(crease_nodes STATIC
   lambertian.cpp
   luminance.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
+# Normal integration and shape-from-shading refinement (issue 3, item 5).
+target_sources(crease_nodes PRIVATE
+  integrability.cpp
+  normal_integration.cpp
+  pixel_domain.cpp
+  sphere_quadratic.cpp
+  sfs_refinement.cpp
+  sparse_spd_solve.cpp)

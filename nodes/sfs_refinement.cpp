@@ -1,0 +1,312 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "nodes/sfs_refinement.h"
+
+#include <cmath>
+#include <vector>
+
+#include <Eigen/SparseCore>
+
+#include "nodes/integrability.h"
+#include "nodes/parallel.h"
+#include "nodes/pixel_domain.h"
+#include "nodes/sparse_spd_solve.h"
+#include "nodes/sphere_quadratic.h"
+
+namespace crease {
+
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+
+/// One resolution of the problem: its domain and, per unknown, the observed intensity and the
+/// initial normal.
+struct Level {
+  PixelDomain domain;
+  std::vector<double> intensity;
+  std::vector<Vec3> initial;
+};
+
+/// The level at half the resolution. A coarse pixel sees the mean intensity of its fine pixels
+/// in the domain (on lit pixels the model is linear in N, so that is the brightness of their
+/// mean normal) and their mean initial normal, renormalised.
+Level coarsen(const Level& fine) {
+  PixelDomain domain = fine.domain.coarsened();
+  const std::size_t n = std::size_t(domain.size());
+  Level coarse{std::move(domain), std::vector<double>(n), std::vector<Vec3>(n)};
+  for (int k = 0; k < coarse.domain.size(); ++k) {
+    double sum = 0;
+    Vec3 normal = Vec3::Zero();
+    int count = 0;
+    for (int i = 0; i < 4; ++i)
+      if (int c = coarse.domain.child(fine.domain, k, i); c >= 0) {
+        sum += fine.intensity[c];
+        normal += fine.initial[c];
+        ++count;
+      }
+    coarse.intensity[k] = sum / count;
+    coarse.initial[k] = normal.norm() > 0 ? Vec3(normal.normalized()) : Vec3(0, 0, 1);
+  }
+  return coarse;
+}
+
+// The Cauchy loss σ² log(1 + r²/σ²) (r² itself for σ = 0) and the weight 1/(1 + r²/σ²) of its
+// quadratic majoriser at r: minimising the majoriser with the weights held lowers the loss
+// (half-quadratic minimisation; Geman & Reynolds, PAMI 1992).
+double cauchy(double r2, double sigma) {
+  return sigma > 0 ? sigma * sigma * std::log1p(r2 / (sigma * sigma)) : r2;
+}
+double cauchy_weight(double r2, double sigma) {
+  return sigma > 0 ? 1.0 / (1.0 + r2 / (sigma * sigma)) : 1.0;
+}
+
+/// The unknowns and the objective (see the header) at one level: normals n and heights z on the
+/// domain, minimised alternately over z (a weighted Poisson problem) and over n (each pixel's
+/// unit normal exactly, red pixels then black ones so that a pixel's neighbours are held), with
+/// the robust weights refreshed before each. Every step lowers the objective.
+class Refinement {
+ public:
+  Refinement(const Level& level, Eigen::VectorXd z_start, std::vector<Vec3> n_start,
+             const SfsRefinementOptions& o, double smoothness)
+      : d_(level.domain),
+        intensity_(level.intensity),
+        n0_(level.initial),
+        n_(std::move(n_start)),
+        z0_(std::move(z_start)),
+        z_(z0_),
+        s_(o.light.normalized()),
+        o_(o),
+        smoothness_(smoothness),
+        anchor_(Eigen::VectorXd::Constant(d_.size(), o.anchor)),
+        edge_weight_(2 * std::size_t(d_.size()), 1.0) {}
+
+  const std::vector<Vec3>& normals() const { return n_; }
+  const Eigen::VectorXd& heights() const { return z_; }
+
+  /// The objective, and the rms of (model − I) over the pixels with a brightness term.
+  double energy(double& brightness_rms) const {
+    std::vector<double> e(std::size_t(d_.size())), b(std::size_t(d_.size()));
+    tbb::parallel_for(tbb::blocked_range<int>(0, d_.size()), [&](const tbb::blocked_range<int>& r) {
+      for (int k = r.begin(); k < r.end(); ++k) {
+        const Vec3& n = n_[k];
+        const double res = lit(k) ? o_.albedo * n.dot(s_) + o_.ambient - intensity_[k] : 0.0;
+        double ek = b[k] = res * res;
+        for (int axis = 0; axis < 2; ++axis)  // each edge once: rightward and upward
+          if (int q = axis == 0 ? d_.right(k) : d_.up(k); q >= 0) {
+            const double ri = integrability_residual(n, n_[q], axis, z_[q] - z_[k]);
+            ek += o_.integrability * cauchy(ri * ri, o_.integrability_scale) +
+                  smoothness_ * (n - n_[q]).squaredNorm();
+          }
+        ek +=
+            o_.prior * (n - n0_[k]).squaredNorm() + o_.anchor * (z_[k] - z0_[k]) * (z_[k] - z0_[k]);
+        e[k] = ek;
+      }
+    });
+    // Summed in pixel order, so the bits do not depend on how the rows were shared out.
+    double sum = 0, bsum = 0;
+    long count = 0;
+    for (int k = 0; k < d_.size(); ++k) {
+      sum += e[k];
+      bsum += b[k];
+      count += lit(k);
+    }
+    brightness_rms = count ? std::sqrt(bsum / double(count)) : 0.0;
+    return sum;
+  }
+
+  /// z = argmin of the integrability and anchor terms for the current normals.
+  void solve_heights() {
+    update_weights();
+    integrability_system(d_, n_, o_.integrability, edge_weight_, anchor_, z0_, a_, b_);
+    solver_.solve(a_, b_, z_, 200, 1e-8);
+  }
+
+  /// Each pixel's normal, exactly, with its neighbours' held: the red pixels ((x + y) even), then
+  /// the black ones. A pixel's terms are all quadratic in its unit normal.
+  void solve_normals() {
+    for (int colour = 0; colour < 2; ++colour) {
+      update_weights();
+      tbb::parallel_for(tbb::blocked_range<int>(0, d_.size()),
+                        [&](const tbb::blocked_range<int>& r) {
+                          for (int k = r.begin(); k < r.end(); ++k) {
+                            const auto& p = d_.pixels()[k];
+                            if (((p.x + p.y) & 1) == colour) n_[k] = best_normal(k);
+                          }
+                        });
+    }
+  }
+
+ private:
+  // Pixels observed at or below the ambient level say only that N·S ≤ 0: no brightness term
+  // there (the clamped model is flat in N on that side).
+  bool lit(int k) const { return intensity_[k] > o_.ambient; }
+
+  // Edge e = 2k + axis joins pixel k to its right (axis 0) or upper (axis 1) neighbour.
+  void update_weights() {
+    tbb::parallel_for(tbb::blocked_range<int>(0, d_.size()), [&](const tbb::blocked_range<int>& r) {
+      for (int k = r.begin(); k < r.end(); ++k)
+        for (int axis = 0; axis < 2; ++axis)
+          if (int q = axis == 0 ? d_.right(k) : d_.up(k); q >= 0) {
+            const double ri = integrability_residual(n_[k], n_[q], axis, z_[q] - z_[k]);
+            edge_weight_[2 * std::size_t(k) + axis] =
+                cauchy_weight(ri * ri, o_.integrability_scale);
+          }
+    });
+  }
+
+  Vec3 best_normal(int k) const {
+    // On the sphere |n|² = 1, so the smoothness and prior terms only contribute linear parts.
+    Eigen::Matrix3d m = Eigen::Matrix3d::Zero();
+    Vec3 c = o_.prior * n0_[k];
+    if (lit(k)) {
+      m += o_.albedo * o_.albedo * s_ * s_.transpose();
+      c += o_.albedo * (intensity_[k] - o_.ambient) * s_;
+    }
+    // An edge's integrability residual is (n + n_q)·b/2 with b = e_axis + dz·e_z, dz the rise
+    // from the edge's near end (left or lower pixel) to its far end.
+    auto edge = [&](int q, int axis, bool q_is_far) {
+      if (q < 0) return;
+      const double w = o_.integrability * edge_weight_[2 * std::size_t(q_is_far ? k : q) + axis];
+      Vec3 b = Vec3::Zero();
+      b[axis] = 1.0;
+      b.z() = q_is_far ? z_[q] - z_[k] : z_[k] - z_[q];
+      m += 0.25 * w * b * b.transpose();
+      c -= 0.25 * w * n_[q].dot(b) * b;
+      c += smoothness_ * n_[q];
+    };
+    edge(d_.right(k), 0, true);
+    edge(d_.left(k), 0, false);
+    edge(d_.up(k), 1, true);
+    edge(d_.down(k), 1, false);
+    return minimise_quadratic_on_sphere(m, c);
+  }
+
+  const PixelDomain& d_;
+  const std::vector<double>& intensity_;
+  const std::vector<Vec3>& n0_;
+  std::vector<Vec3> n_;
+  Eigen::VectorXd z0_, z_;
+  Vec3 s_;
+  const SfsRefinementOptions& o_;
+  double smoothness_;
+  Eigen::VectorXd anchor_;
+  std::vector<double> edge_weight_;
+  Eigen::SparseMatrix<double> a_;
+  Eigen::VectorXd b_;
+  SparseSpdSolver solver_;
+};
+
+struct Solution {
+  Eigen::VectorXd z;
+  std::vector<Vec3> n;
+};
+
+/// Refines `level`, started from the solution at half its resolution (recursively) or, at the
+/// coarsest level, from its initial normals and their integral.
+Solution solve(const Level& level, int depth, const SfsRefinementOptions& o) {
+  const int n = level.domain.size();
+  Solution start;
+  if (depth + 1 < o.levels && n >= 4 * o.coarsest_pixels) {
+    const Level coarse = coarsen(level);
+    const Solution c = solve(coarse, depth + 1, o);
+    start.z.resize(n);
+    start.n.resize(std::size_t(n));
+    for (int k = 0; k < n; ++k) {
+      const auto& p = level.domain.pixels()[k];
+      const Prolongation st = prolongation(coarse.domain, p.x, p.y);
+      double z = 0;
+      Vec3 normal = Vec3::Zero();
+      for (int i = 0; i < st.count; ++i) {
+        z += st.weight[i] * c.z[st.index[i]];
+        normal += st.weight[i] * c.n[st.index[i]];
+      }
+      start.z[k] = 2.0 * z;  // heights are in pixels: a coarse pixel is two fine ones
+      start.n[k] = normal.norm() > 0 ? Vec3(normal.normalized()) : level.initial[k];
+    }
+  } else {
+    start.n = level.initial;
+    Eigen::SparseMatrix<double> a;
+    Eigen::VectorXd b;
+    integrability_system(level.domain, start.n, o.integrability, {},
+                         Eigen::VectorXd::Constant(n, o.anchor), Eigen::VectorXd::Zero(n), a, b);
+    start.z = Eigen::VectorXd::Zero(n);
+    SparseSpdSolver().solve(a, b, start.z, 200, 1e-10);
+  }
+
+  // Σ_edges |Δn|² approximates ∫|∇n|² whatever the pixel size h, while the per-pixel terms sum
+  // to ∫(·)/h²; dividing the smoothness weight by 4 per level keeps every level's objective a
+  // discretisation of the same continuous one.
+  Refinement r(level, std::move(start.z), std::move(start.n), o,
+               o.smoothness / double(1 << (2 * depth)));
+  double rms = 0, energy = r.energy(rms);
+  if (o.progress) o.progress({depth, 0, energy, rms});
+  for (int it = 1; it <= o.iterations && n > 0; ++it) {
+    r.solve_heights();
+    r.solve_normals();
+    const double next = r.energy(rms);
+    if (o.progress) o.progress({depth, it, next, rms});
+    const bool converged = energy - next <= o.tolerance * energy;
+    energy = next;
+    if (converged) break;
+  }
+  return {r.heights(), r.normals()};
+}
+
+bool masked_in(const ConstImageView& mask, int x, int y) {
+  return mask.empty() || mask.pixel(x, y)[0] > 0.5f;
+}
+
+bool valid_normal(const float* v) {
+  return v[3] > 0.5f && std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]) &&
+         v[2] > 0.0f;
+}
+
+}  // namespace
+
+void refine_shape_from_shading(const ImageView& normals_out, const ConstImageView& initial_normals,
+                               const ConstImageView& intensity, const ConstImageView& mask,
+                               const Rect& region, const SfsRefinementOptions& options) {
+  const char* op = "refine_shape_from_shading";
+  require_covers(normals_out, region, op, "output normals");
+  require_covers(initial_normals, region, op, "initial normals");
+  require_covers(intensity, region, op, "intensity");
+  if (!mask.empty()) require_covers(mask, region, op, "mask");
+  if (normals_out.channels() < 4 || initial_normals.channels() < 4)
+    throw_processing("refine_shape_from_shading: normal maps need four channels");
+  if (!options.light.allFinite() || !(options.light.norm() > 0))
+    throw_bad_input("refine_shape_from_shading: the light direction must be finite and non-zero");
+  if (!(options.albedo > 0) || !std::isfinite(options.ambient))
+    throw_bad_input(
+        "refine_shape_from_shading: the albedo must be positive and the ambient finite");
+  if (!(options.integrability > 0) || !(options.integrability_scale >= 0) ||
+      !(options.smoothness >= 0) || !(options.prior >= 0) || !(options.anchor > 0) ||
+      options.levels < 1 || options.iterations < 0)
+    throw_processing(
+        "refine_shape_from_shading: weights must be non-negative (integrability and anchor "
+        "positive), levels at least 1");
+
+  const PixelDomain domain(region, [&](int x, int y) {
+    return masked_in(mask, x, y) && std::isfinite(intensity.pixel(x, y)[0]) &&
+           valid_normal(initial_normals.pixel(x, y));
+  });
+  const std::size_t n = std::size_t(domain.size());
+  Level level{domain, std::vector<double>(n), std::vector<Vec3>(n)};
+  for (int k = 0; k < domain.size(); ++k) {
+    const auto& p = domain.pixels()[k];
+    level.intensity[k] = intensity.pixel(p.x, p.y)[0];
+    const float* v = initial_normals.pixel(p.x, p.y);
+    level.initial[k] = Vec3(v[0], v[1], v[2]).normalized();
+  }
+  const Solution result = solve(level, 0, options);
+
+  parallel_rows(region, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = region.x0; x < region.x1; ++x) {
+        const int k = level.domain.index(x, y);
+        float* out = normals_out.pixel(x, y);
+        for (int c = 0; c < 3; ++c) out[c] = k < 0 ? 0.0f : float(result.n[k][c]);
+        out[3] = k < 0 ? 0.0f : 1.0f;
+      }
+  });
+}
+
+}  // namespace crease
