@@ -38,3 +38,6 @@ if(CREASE_BUILD_TESTS)
   add_test(NAME bench_smoke COMMAND bench_copy_channels --benchmark_min_time=0.01)
   set_tests_properties(bench_smoke PROPERTIES TIMEOUT 300)
 endif()
+
+# Accuracy of the shape-from-shading refinement on the shared data.
+crease_bench(bench_sfs_refinement LIBS crease_io)

@@ -3,13 +3,16 @@
 # Depends on Eigen, TBB and fmt only: no files, no hosts, no global state.
 add_library(crease_nodes STATIC
   angular_error.cpp
+  apply_detail.cpp
   bilateral_normals.cpp
+  blend_detail.cpp
   copy_channels.cpp
   depth_normals.cpp
   expression_weights.cpp
   image.cpp
   image_gradient.cpp
   image_view.cpp
+  integrability.cpp
   intensity_range.cpp
   lambertian.cpp
   leave_one_out.cpp
@@ -17,16 +20,16 @@ add_library(crease_nodes STATIC
   light_estimation.cpp
   luminance.cpp
   markers.cpp
+  normal_difference.cpp
+  normal_integration.cpp
   photometric_stereo.cpp
+  pixel_domain.cpp
   rigid_alignment.cpp
+  sfs_refinement.cpp
   shape_from_shading.cpp
   silhouette_normals.cpp
   simplex_qp.cpp
+  sparse_spd_solve.cpp
+  sphere_quadratic.cpp
   weight_sequence.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
-
-# Detail maps (issue #4): difference, apply, blend.
-target_sources(crease_nodes PRIVATE
-  apply_detail.cpp
-  blend_detail.cpp
-  normal_difference.cpp)

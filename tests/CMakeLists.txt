@@ -48,3 +48,6 @@ crease_test(nodes_detail_test SOURCES nodes_detail_test.cpp LIBS crease_nodes)
 crease_test(io_detail_files_test SOURCES io_detail_files_test.cpp LIBS crease_io)
 crease_test(cli_detail_test SOURCES cli_detail_test.cpp LIBS crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_detail_test crease)
+
+# Normal integration and shape-from-shading refinement (issue 3, item 5).
+crease_test(nodes_sfs_refinement_test SOURCES nodes_sfs_refinement_test.cpp LIBS crease_nodes)
