@@ -23,6 +23,7 @@
 #include "nodes/light_estimation.h"
 #include "nodes/luminance.h"
 #include "nodes/photometric_stereo.h"
+#include "nodes/sfs_refinement.h"
 #include "nodes/shape_from_shading.h"
 
 namespace crease {
@@ -41,6 +42,8 @@ struct SfsOptions {
   float gradient_sigma = 1.0f;
   std::optional<float> saturation;
   std::string colorspace, channels;
+  bool refine = false;
+  int refine_iterations = 40;
   // Photometric stereo (several images).
   std::string lights, light_intensities, albedo_output;
 };
@@ -257,9 +260,10 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
     throw_bad_input(
         fmt::format("sfs: photometric stereo needs at least three images; {} given", n));
   if (!o.light.empty() || o.estimate_light || !o.calibration.empty() || !o.albedo.empty() ||
-      o.range != "auto")
+      o.range != "auto" || o.refine)
     throw_bad_input(
-        "sfs: --light, --estimate-light, --range, --calibration and --albedo are for one image; "
+        "sfs: --light, --estimate-light, --range, --calibration, --albedo and --refine are for "
+        "one image; "
         "photometric stereo takes its lights from --lights");
   if (!is_exr(o.output))
     throw_bad_input(
@@ -360,7 +364,8 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   AtomicOutput out(o.output, inputs);
   const ColourConfig& config = ColourConfig::current();
   Progress progress(
-      "sfs", 4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light + denoise.has_value(),
+      "sfs",
+      4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light + denoise.has_value() + o.refine,
       context.quiet);
 
   const Photo photo = read_photo(input, o.colorspace, o.channels, o.saturation);
@@ -409,6 +414,24 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   Image normals(frame, 4);
   shape_from_shading(normals, photo.luminance, mask, frame, sfs);
   progress.step("shape from shading");
+
+  if (o.refine) {
+    // The refinement's model has one albedo: divide an albedo map out of the photo first.
+    Image shading(frame, 1);
+    for (int y = frame.y0; y < frame.y1; ++y)
+      for (int x = frame.x0; x < frame.x1; ++x)
+        shading.at(x, y, 0) =
+            photo.luminance.at(x, y, 0) / (albedo.empty() ? 1.0f : albedo.at(x, y, 0));
+    SfsRefinementOptions refinement;
+    refinement.light = light.cast<double>();
+    refinement.ambient = range.imin;
+    refinement.albedo = range.imax - range.imin;
+    refinement.iterations = o.refine_iterations;
+    Image refined(frame, 4);
+    refine_shape_from_shading(refined, normals, shading, mask, frame, refinement);
+    normals = std::move(refined);
+    progress.step(fmt::format("refine ({} iterations per level at most)", o.refine_iterations));
+  }
 
   if (denoise) {
     Image filtered(frame, 4);
@@ -478,6 +501,14 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                   "Colour space of the photo (default: as declared; untagged float is ACEScg, "
                   "untagged 8/16-bit is sRGB texture)");
   sub->add_option("--channels", o->channels, "Channels or layer of the photo to read");
+  sub->add_flag("--refine", o->refine,
+                "Refine the formula's normals by optimisation: brightness equation, smoothness "
+                "and integrability (a height field), coarse to fine");
+  sub->add_option("--refine-iterations", o->refine_iterations,
+                  "Iterations per pyramid level of --refine")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str()
+      ->needs("--refine");
   sub->add_option("--lights", o->lights,
                   "Photometric stereo: a file with one 'x y z [r g b]' line per image (direction "
                   "toward the light, camera space; optional RGB intensity)");

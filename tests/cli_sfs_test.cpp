@@ -357,5 +357,15 @@ TEST_F(CliSfs, PhotometricStereoRecoversTheSphere) {
   EXPECT_FALSE(fs::exists(dir / "a2.exr"));
 }
 
+// --refine runs the optimisation after the formula: on the sphere, where the formula is already
+// accurate, it must stay within a degree and say so in its progress.
+TEST_F(CliSfs, RefineKeepsTheSphereAccurate) {
+  RunResult r = crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
+                        "--mask", at("mask.png"), "--range", "0,1", "--refine"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("refine"), std::string::npos) << r;
+  EXPECT_LT(inner_error(dir / "n.exr"), 1.0);
+}
+
 }  // namespace
 }  // namespace crease
