@@ -28,6 +28,7 @@
 #include "nodes/intensity_range.h"
 #include "nodes/lambertian.h"
 #include "nodes/light_estimation.h"
+#include "nodes/sfs_refinement.h"
 #include "nodes/shape_from_shading.h"
 
 namespace fs = std::filesystem;
@@ -185,6 +186,17 @@ Image denoised(const Image& normals, const Settings& s) {
   return out;
 }
 
+// The formula's normals refined by optimisation (nodes/sfs_refinement.h), with its defaults.
+Image refined(const Case& c, const Image& formula_normals) {
+  SfsRefinementOptions o;
+  o.light = c.light->direction.cast<double>();
+  o.ambient = c.range.imin;
+  o.albedo = c.range.imax - c.range.imin;
+  Image out(formula_normals.bounds(), 4);
+  refine_shape_from_shading(out, formula_normals, c.intensity, c.mask, out.bounds(), o);
+  return out;
+}
+
 /// A column of the table: normals from the case, given the formula's (which every later stage
 /// starts from). Adding a method is adding one of these.
 struct Method {
@@ -251,6 +263,7 @@ int main(int argc, char** argv) {
   const std::vector<Method> methods{
       {"formula", [](const Case&, const Image& f) { return f; }},
       {"+denoise", [&](const Case&, const Image& f) { return denoised(f, settings); }},
+      {"refine", refined},
       {"est.light",
        [&](const Case& c, const Image&) { return formula(c, c.estimated.light, settings); }},
   };
