@@ -240,6 +240,15 @@ BilateralNormalsOptions denoise_options(const std::string& text) {
   return d;
 }
 
+// The edge-preserving filter of the normals, in place, as one unit of progress.
+void denoise_normals(Image& normals, const BilateralNormalsOptions& denoise, Progress& progress) {
+  Image filtered(normals.bounds(), 4);
+  bilateral_normals(filtered, normals, normals.bounds(), denoise);
+  normals = std::move(filtered);
+  progress.step(fmt::format("denoise spatial {:g} px, range {:g}°", denoise.spatial_sigma,
+                            denoise.range_sigma_deg));
+}
+
 bool is_exr(const std::string& path) {
   std::string ext = std::filesystem::path(path).extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
@@ -316,11 +325,7 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
   }
   progress.step(fmt::format("photometric stereo, {} images", n));
   if (denoise) {
-    Image filtered(frame, 4);
-    bilateral_normals(filtered, normals, frame, *denoise);
-    normals = std::move(filtered);
-    progress.step(fmt::format("denoise spatial {:g} px, range {:g}°", denoise->spatial_sigma,
-                              denoise->range_sigma_deg));
+    denoise_normals(normals, *denoise, progress);
   }
 
   ImageHeader header =
@@ -434,11 +439,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   }
 
   if (denoise) {
-    Image filtered(frame, 4);
-    bilateral_normals(filtered, normals, frame, *denoise);
-    normals = std::move(filtered);
-    progress.step(fmt::format("denoise spatial {:g} px, range {:g}°", denoise->spatial_sigma,
-                              denoise->range_sigma_deg));
+    denoise_normals(normals, *denoise, progress);
   }
 
   ImageHeader header = derived_header(photo.header, {"R", "G", "B", "A"}, config.data_space());
@@ -495,8 +496,8 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
   sub->add_option("--saturation", o->saturation,
-                  "Working-space luminance at or above which pixels are clipped (8/16-bit "
-                  "files: any channel at the top code always is)");
+                  "Working-space value at or above which a pixel's colour channel is clipped "
+                  "(8/16-bit files: any channel at the top code always is)");
   sub->add_option("--colorspace", o->colorspace,
                   "Colour space of the photo (default: as declared; untagged float is ACEScg, "
                   "untagged 8/16-bit is sRGB texture)");

@@ -4,7 +4,6 @@
 // and denoising work from the command line, and each bad input exits 2 naming it, leaving
 // nothing behind.
 #include <algorithm>
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -17,70 +16,21 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "io/image_file.h"
 #include "nodes/angular_error.h"
 #include "nodes/lambertian.h"
+#include "tests/cli_run.h"
 #include "tests/test_support.h"
-
-extern char** environ;
 
 namespace crease {
 namespace {
 namespace fs = std::filesystem;
 using test::TempDir;
 
-struct RunResult {
-  int code = -1;
-  std::string err;
-};
-
-std::ostream& operator<<(std::ostream& os, const RunResult& r) {
-  return os << "exit " << r.code << ", stderr:\n" << r.err;
-}
-
-// Runs `crease args...` with stdout discarded and stderr captured to a file (not a terminal, so
-// progress comes as lines). $OCIO is dropped: the expectations use the shipped configuration.
-RunResult crease(const std::vector<std::string>& args) {
-  std::vector<std::string> text{CREASE_EXE};
-  text.insert(text.end(), args.begin(), args.end());
-  std::vector<char*> argv;
-  for (std::string& a : text) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::vector<char*> envp;
-  for (char** e = environ; *e; ++e)
-    if (std::strncmp(*e, "OCIO=", 5) != 0) envp.push_back(*e);
-  envp.push_back(nullptr);
-
-  char name[] = "/tmp/crease-cli-sfs-XXXXXX";
-  int err = ::mkostemp(name, O_CLOEXEC);
-  if (err < 0) return {-1, "mkostemp failed"};
-  ::unlink(name);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&actions, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_adddup2(&actions, err, STDERR_FILENO);
-  pid_t pid = 0;
-  int spawned = ::posix_spawn(&pid, CREASE_EXE, &actions, nullptr, argv.data(), envp.data());
-  posix_spawn_file_actions_destroy(&actions);
-  RunResult run;
-  if (spawned == 0) {
-    int status = 0;
-    while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-    }
-    run.code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  ::lseek(err, 0, SEEK_SET);
-  char buffer[4096];
-  for (ssize_t n; (n = ::read(err, buffer, sizeof buffer)) > 0;)
-    run.err.append(buffer, std::size_t(n));
-  ::close(err);
-  return run;
-}
+using test::run_crease;
+using test::RunResult;
 
 constexpr int kSize = 161;
 constexpr double kRadius = 70;
@@ -180,8 +130,8 @@ class CliSfs : public ::testing::Test {
 };
 
 TEST_F(CliSfs, RoundTripOfARenderedSphereWithinOneDegree) {
-  RunResult r = crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
-                        "--mask", at("mask.png"), "--range", "0,1"});
+  RunResult r = run_crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
+                            "--mask", at("mask.png"), "--range", "0,1"});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_LT(inner_error(dir / "n.exr"), 1.0);
   EXPECT_EQ(metadata(dir / "n.exr", "crease:light_source"), "given");
@@ -193,8 +143,8 @@ TEST_F(CliSfs, RoundTripOfARenderedSphereWithinOneDegree) {
 }
 
 TEST_F(CliSfs, EstimatedLightIsPrintedAndStamped) {
-  RunResult r = crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--estimate-light", "--mask",
-                        at("mask.png"), "--range", "0,1"});
+  RunResult r = run_crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--estimate-light",
+                            "--mask", at("mask.png"), "--range", "0,1"});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_NE(r.err.find("estimated light"), std::string::npos) << r;
   EXPECT_EQ(metadata(dir / "n.exr", "crease:light_source"), "estimated");
@@ -212,9 +162,9 @@ TEST_F(CliSfs, CalibrationSphereGivesTheRange) {
   write_photo(dir / "sphere.exr", kLight, 0.6f, 0.1f);
   fs::copy_file(dir / "sphere.exr", dir / "target.exr");
   fs::copy_file(dir / "mask.png", dir / "target_mask.png");
-  RunResult r = crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
-                        "--mask", at("mask.png"), "--calibration", at("target.exr"),
-                        "--calibration-mask", at("target_mask.png")});
+  RunResult r = run_crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
+                            "--mask", at("mask.png"), "--calibration", at("target.exr"),
+                            "--calibration-mask", at("target_mask.png")});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_LT(inner_error(dir / "n.exr"), 1.0);
   float imin = 0, imax = 0;
@@ -238,8 +188,8 @@ TEST_F(CliSfs, AnAlbedoMapIsDividedOut) {
   std::vector<std::string> blind = args, divided = args;
   blind.insert(blind.end(), {"-o", at("blind.exr")});
   divided.insert(divided.end(), {"-o", at("divided.exr"), "--albedo", at("albedo.exr")});
-  ASSERT_EQ(crease(blind).code, 0);
-  ASSERT_EQ(crease(divided).code, 0);
+  ASSERT_EQ(run_crease(blind).code, 0);
+  ASSERT_EQ(run_crease(divided).code, 0);
   EXPECT_LT(inner_error(dir / "divided.exr"), 1.0);
   EXPECT_GT(inner_error(dir / "blind.exr"), 5.0);
 }
@@ -252,17 +202,17 @@ TEST_F(CliSfs, DenoiseLowersTheErrorOnANoisyPhoto) {
   std::vector<std::string> plain = base, filtered = base;
   plain.insert(plain.end(), {"-o", at("plain.exr")});
   filtered.insert(filtered.end(), {"-o", at("filtered.exr"), "--denoise", "2,20"});
-  ASSERT_EQ(crease(plain).code, 0);
-  ASSERT_EQ(crease(filtered).code, 0);
+  ASSERT_EQ(run_crease(plain).code, 0);
+  ASSERT_EQ(run_crease(filtered).code, 0);
   double before = inner_error(dir / "plain.exr"), after = inner_error(dir / "filtered.exr");
   EXPECT_LT(after, 0.8 * before) << before << "° → " << after << "°";
 }
 
 TEST_F(CliSfs, ThreadCountDoesNotChangeTheOutput) {
   for (const char* threads : {"1", "2"})
-    ASSERT_EQ(crease({"--threads", threads, "-q", "sfs", at("sphere.exr"), "-o",
-                      at(std::string("t") + threads + ".exr"), "--light", "0.4,0.3,0.866",
-                      "--gradient-sigma", "1.5", "--denoise", "2"})
+    ASSERT_EQ(run_crease({"--threads", threads, "-q", "sfs", at("sphere.exr"), "-o",
+                          at(std::string("t") + threads + ".exr"), "--light", "0.4,0.3,0.866",
+                          "--gradient-sigma", "1.5", "--denoise", "2"})
                   .code,
               0);
   Image one = read_image(dir / "t1.exr").pixels, two = read_image(dir / "t2.exr").pixels;
@@ -290,21 +240,21 @@ TEST_F(CliSfs, BadInputExitsTwoNamingItAndLeavesNothing) {
   for (const Case& c : cases) {
     std::vector<std::string> args{"sfs", at("sphere.exr"), "-o", out};
     args.insert(args.end(), c.args.begin(), c.args.end());
-    RunResult r = crease(args);
+    RunResult r = run_crease(args);
     EXPECT_EQ(r.code, 2) << c.named << ": " << r;
     EXPECT_NE(r.err.find(c.named), std::string::npos) << r;
     expect_only_inputs();
   }
 
-  RunResult missing = crease({"sfs", at("nothing.exr"), "-o", out, "--light", "0,0,1"});
+  RunResult missing = run_crease({"sfs", at("nothing.exr"), "-o", out, "--light", "0,0,1"});
   EXPECT_EQ(missing.code, 2) << missing;
   EXPECT_NE(missing.err.find("nothing.exr"), std::string::npos) << missing;
   expect_only_inputs();
 
   Image flat(Rect::from_size(kSize, kSize), 3, 0.5f);
   write(dir / "sphere.exr", flat, {"R", "G", "B"});
-  RunResult constant =
-      crease({"sfs", at("sphere.exr"), "-o", out, "--light", "0,0,1", "--mask", at("mask.png")});
+  RunResult constant = run_crease(
+      {"sfs", at("sphere.exr"), "-o", out, "--light", "0,0,1", "--mask", at("mask.png")});
   EXPECT_EQ(constant.code, 2) << constant;
   EXPECT_NE(constant.err.find("sphere.exr"), std::string::npos) << constant;
   EXPECT_NE(constant.err.find("Imax"), std::string::npos) << constant;
@@ -331,26 +281,26 @@ TEST_F(CliSfs, PhotometricStereoRecoversTheSphere) {
   std::fclose(f);
   args.insert(args.end(), {"--lights", at("lights.txt"), "--mask", at("mask.png"), "-o",
                            at("n.exr"), "--albedo-output", at("albedo.exr")});
-  RunResult r = crease(args);
+  RunResult r = run_crease(args);
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_LT(inner_error(dir / "n.exr"), 0.1);
   ImageFile albedo = read_image(dir / "albedo.exr");
   EXPECT_NEAR(albedo.pixels.at(kSize / 2, kSize / 2, 1), 1.0f, 1e-3f);
 
   // Fewer than three photos, and a light count that differs from the image count.
-  RunResult two = crease(
+  RunResult two = run_crease(
       {"sfs", at("ps0.exr"), at("ps1.exr"), "--lights", at("lights.txt"), "-o", at("m.exr")});
   EXPECT_EQ(two.code, 2) << two;
   EXPECT_NE(two.err.find("three"), std::string::npos) << two;
-  RunResult count = crease({"sfs", at("ps0.exr"), at("ps1.exr"), at("ps2.exr"), "--lights",
-                            at("lights.txt"), "-o", at("m.exr")});
+  RunResult count = run_crease({"sfs", at("ps0.exr"), at("ps1.exr"), at("ps2.exr"), "--lights",
+                                at("lights.txt"), "-o", at("m.exr")});
   EXPECT_EQ(count.code, 2) << count;
   EXPECT_NE(count.err.find("lights.txt"), std::string::npos) << count;
   // A photo of another size.
   write(dir / "ps5.exr", Image(Rect::from_size(kSize - 1, kSize), 3, 0.5f), {"R", "G", "B"});
   args.back() = at("a2.exr");
   args[args.size() - 3] = at("m.exr");
-  RunResult size = crease(args);
+  RunResult size = run_crease(args);
   EXPECT_EQ(size.code, 2) << size;
   EXPECT_NE(size.err.find("ps5.exr"), std::string::npos) << size;
   EXPECT_FALSE(fs::exists(dir / "m.exr"));
@@ -360,8 +310,8 @@ TEST_F(CliSfs, PhotometricStereoRecoversTheSphere) {
 // --refine runs the optimisation after the formula: on the sphere, where the formula is already
 // accurate, it must stay within a degree and say so in its progress.
 TEST_F(CliSfs, RefineKeepsTheSphereAccurate) {
-  RunResult r = crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
-                        "--mask", at("mask.png"), "--range", "0,1", "--refine"});
+  RunResult r = run_crease({"sfs", at("sphere.exr"), "-o", at("n.exr"), "--light", "0.4,0.3,0.866",
+                            "--mask", at("mask.png"), "--range", "0,1", "--refine"});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_NE(r.err.find("refine"), std::string::npos) << r;
   EXPECT_LT(inner_error(dir / "n.exr"), 1.0);
