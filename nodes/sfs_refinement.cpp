@@ -61,8 +61,8 @@ double cauchy_weight(double r2, double sigma) {
 
 /// The unknowns and the objective (see the header) at one level: normals n and heights z on the
 /// domain, minimised alternately over z (a weighted Poisson problem) and over n (each pixel's
-/// unit normal exactly, red pixels then black ones so that a pixel's neighbours are held), with
-/// the robust weights refreshed before each. Every step lowers the objective.
+/// unit normal exactly, in three interleaved colours so that the pixels updated together share
+/// no term), with the robust weights refreshed before each. Every step lowers the objective.
 class Refinement {
  public:
   Refinement(const Level& level, Eigen::VectorXd z_start, std::vector<Vec3> n_start,
@@ -93,9 +93,11 @@ class Refinement {
         for (int axis = 0; axis < 2; ++axis)  // each edge once: rightward and upward
           if (int q = axis == 0 ? d_.right(k) : d_.up(k); q >= 0) {
             const double ri = integrability_residual(n, n_[q], axis, z_[q] - z_[k]);
-            ek += o_.integrability * cauchy(ri * ri, o_.integrability_scale) +
-                  smoothness_ * (n - n_[q]).squaredNorm();
+            ek += o_.integrability * cauchy(ri * ri, o_.integrability_scale);
           }
+        for (int axis = 0; axis < 2; ++axis)  // second differences centred here
+          if (int lo = low(k, axis), hi = high(k, axis); lo >= 0 && hi >= 0)
+            ek += smoothness_ * (n_[lo] + n_[hi] - 2 * n).squaredNorm();
         ek +=
             o_.prior * (n - n0_[k]).squaredNorm() + o_.anchor * (z_[k] - z0_[k]) * (z_[k] - z0_[k]);
         e[k] = ek;
@@ -113,29 +115,39 @@ class Refinement {
     return sum;
   }
 
-  /// z = argmin of the integrability and anchor terms for the current normals.
+  /// Lowers the integrability and anchor terms over z for the current normals: a few
+  /// conjugate-gradient steps toward their minimum. Each step lowers the objective, and the next
+  /// iteration continues from here, so an exact solve would only cost time.
   void solve_heights() {
     update_weights();
     integrability_system(d_, n_, o_.integrability, edge_weight_, anchor_, z0_, a_, b_);
-    solver_.solve(a_, b_, z_, 200, 1e-8);
+    solver_.solve(a_, b_, z_, 15, 1e-6);
   }
 
-  /// Each pixel's normal, exactly, with its neighbours' held: the red pixels ((x + y) even), then
-  /// the black ones. A pixel's terms are all quadratic in its unit normal.
+  /// Each pixel's normal, exactly, with its neighbours' held, one colour at a time (see
+  /// colour_of). A pixel's terms are all quadratic in its unit normal.
   void solve_normals() {
-    for (int colour = 0; colour < 2; ++colour) {
+    for (int colour = 0; colour < 3; ++colour) {
       update_weights();
       tbb::parallel_for(tbb::blocked_range<int>(0, d_.size()),
                         [&](const tbb::blocked_range<int>& r) {
                           for (int k = r.begin(); k < r.end(); ++k) {
                             const auto& p = d_.pixels()[k];
-                            if (((p.x + p.y) & 1) == colour) n_[k] = best_normal(k);
+                            if (colour_of(p) == colour) n_[k] = best_normal(k);
                           }
                         });
     }
   }
 
  private:
+  // The neighbours below and above k along an axis (0: left/right, 1: down/up in camera y).
+  int low(int k, int axis) const { return axis == 0 ? d_.left(k) : d_.down(k); }
+  int high(int k, int axis) const { return axis == 0 ? d_.right(k) : d_.up(k); }
+
+  // Pixels of one colour share no term: (x + 2y) mod 3 differs between any two pixels less
+  // than three apart along a row or a column, the reach of the second differences.
+  static int colour_of(const PixelDomain::Pixel& p) { return ((p.x + 2 * p.y) % 3 + 3) % 3; }
+
   // Pixels observed at or below the ambient level say only that N·S ≤ 0: no brightness term
   // there (the clamped model is flat in N on that side).
   bool lit(int k) const { return intensity_[k] > o_.ambient; }
@@ -171,12 +183,22 @@ class Refinement {
       b.z() = q_is_far ? z_[q] - z_[k] : z_[k] - z_[q];
       m += 0.25 * w * b * b.transpose();
       c -= 0.25 * w * n_[q].dot(b) * b;
-      c += smoothness_ * n_[q];
     };
     edge(d_.right(k), 0, true);
     edge(d_.left(k), 0, false);
     edge(d_.up(k), 1, true);
     edge(d_.down(k), 1, false);
+    // Second differences: the one centred here, |n_lo + n_hi − 2n|², and those centred on each
+    // neighbour q, |n + n_far − 2n_q|² with n_far the pixel beyond q; with |n| = 1 both are
+    // linear in n.
+    for (int axis = 0; axis < 2; ++axis) {
+      const int lo = low(k, axis), hi = high(k, axis);
+      if (lo >= 0 && hi >= 0) c += 2 * smoothness_ * (n_[lo] + n_[hi]);
+      if (lo >= 0)
+        if (int far = low(lo, axis); far >= 0) c += smoothness_ * (2 * n_[lo] - n_[far]);
+      if (hi >= 0)
+        if (int far = high(hi, axis); far >= 0) c += smoothness_ * (2 * n_[hi] - n_[far]);
+    }
     return minimise_quadratic_on_sphere(m, c);
   }
 
@@ -192,7 +214,7 @@ class Refinement {
   std::vector<double> edge_weight_;
   Eigen::SparseMatrix<double> a_;
   Eigen::VectorXd b_;
-  SparseSpdSolver solver_;
+  SparseSpdSolver solver_{8};  // refactor once the factor needs more than 8 steps
 };
 
 struct Solution {
@@ -232,9 +254,10 @@ Solution solve(const Level& level, int depth, const SfsRefinementOptions& o) {
     SparseSpdSolver().solve(a, b, start.z, 200, 1e-10);
   }
 
-  // Σ_edges |Δn|² approximates ∫|∇n|² whatever the pixel size h, while the per-pixel terms sum
-  // to ∫(·)/h²; dividing the smoothness weight by 4 per level keeps every level's objective a
-  // discretisation of the same continuous one.
+  // The smoothness weight is divided by 4 per level: coarse levels, which settle the shape's low
+  // frequencies, are smoothed more than a scale-consistent weight (1/16 per level for second
+  // differences) would, which the benchmark found to help where the initial estimate's concave
+  // and convex parts are confused (Mozart), at little cost elsewhere.
   Refinement r(level, std::move(start.z), std::move(start.n), o,
                o.smoothness / double(1 << (2 * depth)));
   double rms = 0, energy = r.energy(rms);

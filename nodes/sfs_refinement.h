@@ -27,18 +27,18 @@ struct SfsRefinementOptions {
   double ambient = 0.0;
   /// Weights of the objective's terms, relative to the brightness term (see below). The defaults
   /// were tuned on bench/bench_sfs_refinement (Lambertian renders of Mozart and DiLiGenT).
-  double integrability = 0.2;
+  double integrability = 0.3;
   /// σ of the Cauchy loss on integrability residuals (0: plain least squares). Residuals are
   /// sines of angles, roughly; edges much beyond σ (depth discontinuities, occlusions inside
   /// the mask) stop pulling the normals toward a continuous surface.
   double integrability_scale = 0.2;
-  double smoothness = 0.3;
+  double smoothness = 0.7;
   double prior = 0.0;
   /// Weight of Σ (z − z_start)², which only fixes each component's height.
   double anchor = 1e-6;
   /// Iterations per level, and the stopping rule: a level stops early when an iteration lowers
   /// its objective by less than `tolerance` times its value.
-  int iterations = 40;
+  int iterations = 60;
   double tolerance = 1e-4;
   /// Coarse to fine: up to `levels` resolutions, halving while the domain keeps at least
   /// `coarsest_pixels` pixels; each level starts from the one below it.
@@ -54,16 +54,18 @@ struct SfsRefinementOptions {
 ///
 ///   E(n, z) = Σ_p (albedo·n_p·S + ambient − I_p)²                           brightness
 ///           + λ_i Σ_pq ρ_σ(m_axis + m_z (z_q − z_p)),  m = (n_p + n_q)/2       integrability
-///           + λ_s Σ_pq |n_p − n_q|²                                           smoothness
+///           + λ_s Σ_p Σ_axis |n_p−e − 2 n_p + n_p+e|²                        smoothness
 ///           + λ_p Σ_p |n_p − n0_p|² + λ_a Σ_p (z_p − z_start,p)²               prior, anchor
 ///
 /// over 4-neighbour pairs pq (q right of or above p), with ρ_σ the Cauchy loss of scale σ
-/// (integrability_scale). The integrability term ties the normals to a height field in the
-/// n_z-weighted form of nodes/integrability.h, so that the normals become (nearly) the gradient
-/// field of a surface; that, not the brightness alone, is what fixes the normal's azimuth about
-/// S that a single image leaves open. The brightness term uses the unclamped model on lit pixels
-/// (I > ambient), so a normal turned away from the light is pulled back; pixels at or below
-/// the ambient level get no brightness term (the clamped model says only N·S ≤ 0).
+/// (integrability_scale), and second differences along x and y (e: one pixel) where both
+/// neighbours are in the domain: they penalise changes of curvature, not curvature, so a sphere
+/// or a cylinder costs nothing and is not flattened. The integrability term ties the normals to a
+/// height field in the n_z-weighted form of nodes/integrability.h, so that the normals become
+/// (nearly) the gradient field of a surface; that, not the brightness alone, is what fixes the
+/// normal's azimuth about S that a single image leaves open. The brightness term uses the unclamped
+/// model on lit pixels (I > ambient), so a normal turned away from the light is pulled back; pixels
+/// at or below the ambient level get no brightness term (the clamped model says only N·S ≤ 0).
 ///
 /// Formulation: Horn & Brooks, "The variational approach to shape from shading" (CVGIP 1986)
 /// and Horn, "Height and gradient from shading" (IJCV 1990), which couple normals and heights by
@@ -71,7 +73,7 @@ struct SfsRefinementOptions {
 /// contours), surveyed in Zhang, Tsai, Cryer & Shah, "Shape from shading: a survey" (PAMI 1999);
 /// the height step is Poisson integration (Frankot & Chellappa 1988; Quéau, Durou & Aujol,
 /// "Normal integration: a survey", JMIV 2018). Solver: alternating exact minimisation, z by a
-/// weighted Poisson solve, each unit normal by a 3×3 quadratic on the sphere (red/black order),
+/// weighted Poisson solve, each unit normal by a 3×3 quadratic on the sphere (three colours),
 /// the Cauchy loss by iterative reweighting (Geman & Reynolds 1992), so that each iteration lowers
 /// E; coarse to fine over a pyramid of the domain (the smoothness weight divided by 4 per level),
 /// which lets the low frequencies that a local method moves slowly settle at the coarse levels.

@@ -38,12 +38,12 @@ Eigen::Vector3d minimise_quadratic_on_sphere(const Eigen::Matrix3d& m, const Eig
     n = n_of(mu);
     if (hi - lo <= 1e-15 * (1.0 + std::abs(hi))) break;
   }
-  // The hard case (c nearly orthogonal to the first eigenvector): |n| stays below 1 up to λ₀,
-  // and the rest of the unit length goes along that eigenvector.
-  if (const double len2 = n.squaredNorm(); len2 < 1.0) {
-    const double rest = std::sqrt(1.0 - len2);
-    n[0] += n[0] < 0 || (n[0] == 0 && beta[0] < 0) ? -rest : rest;
-  }
+  // The hard case (c orthogonal, or nearly, to the first eigenvector): |n| reaches 1 only
+  // within rounding of λ₀, and the bracket closes first. The other components are then those
+  // at λ₀, and the first takes the rest of the unit length.
+  if (const double rest2 = n[1] * n[1] + n[2] * n[2];
+      std::abs(n.norm() - 1.0) > 1e-9 && rest2 < 1.0)
+    n[0] = (n[0] < 0 || (n[0] == 0 && beta[0] < 0) ? -1.0 : 1.0) * std::sqrt(1.0 - rest2);
   return (eig.eigenvectors() * n).normalized();
 }
 

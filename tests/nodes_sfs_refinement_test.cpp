@@ -60,15 +60,17 @@ Surface sphere(double cx, double cy, double radius, double max_slant_deg) {
       [=](double x, double y) { return (x - cx) * (x - cx) + (y - cy) * (y - cy) < rmax * rmax; }};
 }
 
-// Wrinkles: z = A sin(kx) sin(ky) on top of a gentle dome, a field of saddles and bumps.
-Surface wrinkles(double amplitude, double wavelength) {
-  const double k = 2 * M_PI / wavelength;
+// Wrinkles: parallel sinusoidal furrows (amplitude A, wavelength L, at 29° to the x axis) on a
+// dome centred at camera (cx, cy), like furrows on a forehead.
+Surface wrinkles(double amplitude, double wavelength, double cx, double cy) {
+  const double k = 2 * M_PI / wavelength, ca = std::cos(0.5), sa = std::sin(0.5), dome = 0.004;
   return {[=](double x, double y) {
-            return amplitude * std::sin(k * x) * std::sin(k * y) - 0.002 * (x * x + y * y);
+            double u = x - cx, v = y - cy;
+            return amplitude * std::sin(k * (ca * u + sa * v)) - dome * (u * u + v * v);
           },
           [=](double x, double y) {
-            return Eigen::Vector2d(amplitude * k * std::cos(k * x) * std::sin(k * y) - 0.004 * x,
-                                   amplitude * k * std::sin(k * x) * std::cos(k * y) - 0.004 * y);
+            double u = x - cx, v = y - cy, c = amplitude * k * std::cos(k * (ca * u + sa * v));
+            return Eigen::Vector2d(c * ca - 2 * dome * u, c * sa - 2 * dome * v);
           }};
 }
 
@@ -132,7 +134,7 @@ TEST(NormalIntegration, SphereRoundTripWithinTolerance) {
 TEST(NormalIntegration, WrinklesOnAnArbitraryMaskRoundTrip) {
   // A ring-shaped mask (a hole in the middle) with two separate pieces: each integrates alone.
   const Rect r = Rect::from_size(80, 64);
-  Surface s = wrinkles(2.0, 24);
+  Surface s = wrinkles(1.0, 16, 40, -32);
   Image n = true_normals(s, r);
   Image mask(r, 1, 0.0f);
   for (int y = 0; y < r.y1; ++y)
@@ -147,9 +149,9 @@ TEST(NormalIntegration, WrinklesOnAnArbitraryMaskRoundTrip) {
   normals_from_heights(back, h, mask, r);
   AngularErrorStats e = angular_error(back, n, r, mask);
   EXPECT_GT(e.pixels, 1000);
-  // Slopes up to 0.52 on a 24-pixel wavelength: second-order errors of (kh)²/6 ≈ 1% of the
-  // slope, and one-sided differences along the ring's edges. Measured 0.48.
-  EXPECT_LT(e.mean_deg, 0.7);
+  // Furrow slopes up to 0.39 on a 16-pixel wavelength, on a dome: second-order errors of about
+  // (kh)²/6 ≈ 2.6% of the furrow slope, and one-sided differences along the ring's edges.
+  EXPECT_LT(e.mean_deg, 0.7);  // measured 0.49
   // Outside the mask: no height; each piece has mean height 0.
   double ring_sum = 0, island_sum = 0;
   for (int y = 0; y < r.y1; ++y)
@@ -167,7 +169,7 @@ TEST(NormalIntegration, WrinklesOnAnArbitraryMaskRoundTrip) {
 
 TEST(NormalIntegration, NormalsFromHeightsMatchOnTiles) {
   const Rect r = Rect::from_size(40, 30);
-  Image n = true_normals(wrinkles(1.5, 16), r);
+  Image n = true_normals(wrinkles(1.0, 12, 20, -15), r);
   Image h(r, 2);
   integrate_normals(h, n, {}, r);
   Image whole(r, 4), tiled(r, 4);
@@ -177,5 +179,274 @@ TEST(NormalIntegration, NormalsFromHeightsMatchOnTiles) {
   normals_from_heights(tiled, h, {}, Rect{17, 13, 40, 30});
   EXPECT_EQ(std::memcmp(whole.data(), tiled.data(), sizeof(float) * 4 * r.area()), 0);
 }
+// --- the quadratic on the sphere ---------------------------------------------------------------
+
+TEST(SphereQuadratic, BeatsEveryPointOfADenseSampling) {
+  std::uint64_t seed = 7;
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return double(seed >> 11) / double(1ULL << 53) * 2 - 1;
+  };
+  auto f = [](const Eigen::Matrix3d& m, const Vec3& c, const Vec3& n) {
+    return n.dot(m * n) - 2 * c.dot(n);
+  };
+  for (int trial = 0; trial < 40; ++trial) {
+    Eigen::Matrix3d a;
+    for (int i = 0; i < 9; ++i) a(i / 3, i % 3) = uniform();
+    Eigen::Matrix3d m =
+        a * a.transpose() + (trial % 3 == 0 ? -1.5 : 0.0) * Eigen::Matrix3d::Identity();
+    Vec3 c(uniform(), uniform(), uniform());
+    if (trial % 5 == 0) {  // the hard case: c orthogonal to the lowest eigenvector
+      Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+      c -= c.dot(eig.eigenvectors().col(0)) * eig.eigenvectors().col(0);
+    }
+    const Vec3 n = minimise_quadratic_on_sphere(m, c);
+    EXPECT_NEAR(n.norm(), 1.0, 1e-12);
+    double best = 1e300;
+    for (int i = 0; i < 200; ++i)
+      for (int j = 0; j <= 100; ++j) {
+        double phi = 2 * M_PI * i / 200, theta = M_PI * j / 100;
+        Vec3 p(std::sin(theta) * std::cos(phi), std::sin(theta) * std::sin(phi), std::cos(theta));
+        best = std::min(best, f(m, c, p));
+      }
+    EXPECT_LE(f(m, c, n), best + 1e-12) << "trial " << trial;
+  }
+}
+
+// --- the refinement ----------------------------------------------------------------------------
+
+const Vec3 kFrontal(0, 0, 1);
+const Vec3 kOblique = Vec3(0.35, 0.35, 0.87).normalized();
+
+Image render(const Image& normals, const Vec3& light) {
+  Image image(normals.bounds(), 1);
+  LambertianOptions o;
+  o.light = light.cast<float>();
+  render_lambertian(image, normals, normals.bounds(), o);
+  return image;
+}
+
+Image mask_of(const Image& normals) {
+  Image m(normals.bounds(), 1);
+  const Rect& r = normals.bounds();
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) m.at(x, y, 0) = normals.at(x, y, 3);
+  return m;
+}
+
+// The closed-form estimate with the minus sign (exact for a sphere under frontal light):
+// N = C·S − sqrt(1 − C²)·G/|G|, C = I (albedo 1, no ambient), G = ∇I − (∇I·S)S, ∇I by central
+// differences in the y-up frame, one-sided at the mask's edge.
+Image formula_estimate(const Image& image, const Image& mask, const Vec3& s) {
+  const Rect& r = image.bounds();
+  Image n(r, 4, 0.0f);
+  auto in = [&](int x, int y) { return r.contains(x, y) && mask.at(x, y, 0) > 0.5f; };
+  auto d = [&](int xm, int ym, int xp, int yp, int x, int y) {
+    bool m = in(xm, ym), p = in(xp, yp);
+    double c = image.at(x, y, 0);
+    if (m && p) return 0.5 * (image.at(xp, yp, 0) - image.at(xm, ym, 0));
+    if (p) return image.at(xp, yp, 0) - c;
+    if (m) return c - image.at(xm, ym, 0);
+    return 0.0;
+  };
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      double c = image.at(x, y, 0);
+      if (!in(x, y) || !(c > 0)) continue;
+      Vec3 grad(d(x - 1, y, x + 1, y, x, y), d(x, y + 1, x, y - 1, x, y), 0);
+      Vec3 g = grad - grad.dot(s) * s;
+      if (!(g.norm() > 0)) continue;
+      c = std::min(c, 1.0);
+      Vec3 v = c * s - std::sqrt(1 - c * c) * g.normalized();
+      for (int k = 0; k < 3; ++k) n.at(x, y, k) = float(v[k]);
+      n.at(x, y, 3) = 1.0f;
+    }
+  return n;
+}
+
+// The true normals with a smooth tilt error (up to ~12°) and noise (σ ≈ 3°), renormalised.
+Image perturbed(const Image& truth) {
+  const Rect& r = truth.bounds();
+  Image n(r, 4, 0.0f);
+  std::uint64_t seed = 99;
+  auto noise = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return (double(seed >> 11) / double(1ULL << 53) - 0.5) * 0.1;
+  };
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      if (truth.at(x, y, 3) < 0.5f) continue;
+      Vec3 v(truth.at(x, y, 0), truth.at(x, y, 1), truth.at(x, y, 2));
+      v += Vec3(0.15 * std::sin(x / 13.0) + noise(), 0.12 * std::cos(y / 11.0) + noise(), noise());
+      v.normalize();
+      for (int k = 0; k < 3; ++k) n.at(x, y, k) = float(v[k]);
+      n.at(x, y, 3) = 1.0f;
+    }
+  return n;
+}
+
+struct Case {
+  const char* name;
+  Image truth;
+};
+
+std::vector<Case> analytic_cases() {
+  std::vector<Case> cases;
+  cases.push_back({"sphere", true_normals(sphere(48, -48, 40, 75), Rect::from_size(96, 96))});
+  cases.push_back({"wrinkles", true_normals(wrinkles(0.6, 20, 40, -40), Rect::from_size(80, 80))});
+  cases.push_back({"plane", true_normals(plane(0.3, -0.2), Rect::from_size(48, 48))});
+  return cases;
+}
+
+// Mean angular errors of the start and of its refinement, on the pixels valid in both.
+struct Outcome {
+  double before, after;
+  std::vector<SfsRefinementProgress> progress;
+};
+
+Outcome refine(const Image& truth, const Image& start, const Vec3& light,
+               SfsRefinementOptions o = {}) {
+  const Rect& r = truth.bounds();
+  Image image = render(truth, light);
+  o.light = light;
+  Outcome out;
+  o.progress = [&](const SfsRefinementProgress& p) { out.progress.push_back(p); };
+  Image refined(r, 4);
+  refine_shape_from_shading(refined, start, image, mask_of(truth), r, o);
+  Image both(r, 1, 0.0f);
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x)
+      both.at(x, y, 0) = start.at(x, y, 3) > 0.5f && refined.at(x, y, 3) > 0.5f ? 1.0f : 0.0f;
+  out.before = angular_error(start, truth, r, both).mean_deg;
+  out.after = angular_error(refined, truth, r, both).mean_deg;
+  return out;
+}
+
+TEST(SfsRefinement, ReducesTheErrorOfPerturbedNormals) {
+  for (const Case& c : analytic_cases())
+    for (const Vec3& light : {kFrontal, kOblique}) {
+      Outcome o = refine(c.truth, perturbed(c.truth), light);
+      // Measured ratios 0.43 to 0.67: the perturbation's smooth part is nearly integrable, so
+      // only the brightness can see it.
+      EXPECT_LT(o.after, 0.8 * o.before) << c.name << ", light z " << light.z();
+    }
+}
+
+TEST(SfsRefinement, NeverWorsensTheFormula) {
+  // On a plane the image is uniform and the formula has no gradient to work with, so it gives
+  // no normals: the sphere and the wrinkles only. (Measured: sphere 0.07° → 0.02° frontal,
+  // 0.11° → 0.04° oblique; wrinkles 13.6° → 11.7° and 31.5° → 28.7°.)
+  for (const Case& c : analytic_cases()) {
+    if (std::string(c.name) == "plane") continue;
+    for (const Vec3& light : {kFrontal, kOblique}) {
+      Image start = formula_estimate(render(c.truth, light), mask_of(c.truth), light);
+      Outcome o = refine(c.truth, start, light);
+      EXPECT_LE(o.after, o.before) << c.name << ", light z " << light.z();
+    }
+  }
+}
+
+TEST(SfsRefinement, ObjectiveNeverRisesAndBrightnessImproves) {
+  for (const Case& c : analytic_cases())
+    for (const Vec3& light : {kFrontal, kOblique}) {
+      const Image start = perturbed(c.truth);
+      SfsRefinementOptions options;
+      options.coarsest_pixels = 400;  // two or three levels on these small images
+      Outcome o = refine(c.truth, start, light, options);
+      ASSERT_GE(o.progress.size(), 2u);
+      EXPECT_GE(o.progress.front().level, 1);
+      EXPECT_EQ(o.progress.back().level, 0);
+      for (std::size_t i = 1; i < o.progress.size(); ++i) {
+        if (o.progress[i].level != o.progress[i - 1].level) continue;
+        EXPECT_LE(o.progress[i].energy, o.progress[i - 1].energy * (1 + 1e-12))
+            << c.name << " level " << o.progress[i].level << " iteration "
+            << o.progress[i].iteration;
+      }
+      // The perturbed normals' own brightness error, against the refined one.
+      const Image image = render(c.truth, light), rendered = render(start, light);
+      double sum = 0;
+      long count = 0;
+      for (int y = 0; y < image.bounds().y1; ++y)
+        for (int x = 0; x < image.bounds().x1; ++x)
+          if (c.truth.at(x, y, 3) > 0.5f && image.at(x, y, 0) > 0) {
+            double d = rendered.at(x, y, 0) - image.at(x, y, 0);
+            sum += d * d;
+            ++count;
+          }
+      // Measured ratios 0.2 to 0.55.
+      EXPECT_LT(o.progress.back().brightness_rms, 0.75 * std::sqrt(sum / count)) << c.name;
+    }
+}
+
+TEST(SfsRefinement, SameBitsForOneAndTwoThreads) {
+  const Image truth = true_normals(wrinkles(0.6, 20, 40, -40), Rect::from_size(80, 80));
+  const Image image = render(truth, kOblique), start = perturbed(truth), mask = mask_of(truth);
+  SfsRefinementOptions o;
+  o.light = kOblique;
+  o.coarsest_pixels = 400;  // through the pyramid too
+  auto run = [&](int threads) {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+    Image out(truth.bounds(), 4);
+    refine_shape_from_shading(out, start, image, mask, truth.bounds(), o);
+    return out;
+  };
+  const Image one = run(1), two = run(2);
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(float) * 4 * truth.bounds().area()), 0);
+}
+
+TEST(SfsRefinement, WritesTheDomainInsideTheRegionOnly) {
+  const Rect r = Rect::from_size(96, 96);
+  const Image truth = true_normals(sphere(48, -48, 40, 75), r);
+  const Image image = render(truth, kFrontal);
+  Image start = perturbed(truth), mask = mask_of(truth);
+  for (int y = 0; y < 96; ++y) {
+    start.at(10 + y / 2, y, 3) = 0.0f;  // invalid initial normals along a line
+    mask.at(60, y, 0) = 0.0f;           // and a masked-out column
+  }
+  const Rect region{8, 4, 90, 92};
+  Image out(r, 4, -7.0f);
+  refine_shape_from_shading(out, start, image, mask, region, {});
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      const float* p = out.pixel(x, y);
+      if (!region.contains(x, y)) {
+        EXPECT_EQ(p[0], -7.0f);
+        EXPECT_EQ(p[3], -7.0f);
+        continue;
+      }
+      const bool domain = start.at(x, y, 3) > 0.5f && mask.at(x, y, 0) > 0.5f;
+      EXPECT_EQ(p[3], domain ? 1.0f : 0.0f) << x << "," << y;
+      if (domain) {
+        EXPECT_NEAR(std::sqrt(p[0] * p[0] + p[1] * p[1] + p[2] * p[2]), 1.0, 1e-5);
+      }
+    }
+}
+
+TEST(SfsRefinement, RejectsBadLightsAndCalibration) {
+  const Rect r = Rect::from_size(8, 8);
+  const Image n = true_normals(plane(0, 0), r), image = render(n, kFrontal);
+  Image out(r, 4);
+  auto kind = [&](const SfsRefinementOptions& o) {
+    try {
+      refine_shape_from_shading(out, n, image, {}, r, o);
+    } catch (const Error& e) {
+      return int(e.kind());
+    }
+    return -1;
+  };
+  SfsRefinementOptions o;
+  o.light = Vec3::Zero();
+  EXPECT_EQ(kind(o), int(ErrorKind::BadInput));
+  o.light = Vec3(std::nan(""), 0, 1);
+  EXPECT_EQ(kind(o), int(ErrorKind::BadInput));
+  o.light = Vec3(0, 0, 3);  // not unit: normalised, accepted
+  EXPECT_EQ(kind(o), -1);
+  o.albedo = 0;
+  EXPECT_EQ(kind(o), int(ErrorKind::BadInput));
+  o.albedo = 1;
+  Image small(Rect::from_size(4, 4), 4);
+  EXPECT_THROW(refine_shape_from_shading(small, n, image, {}, r, o), Error);
+}
+
 }  // namespace
 }  // namespace crease
