@@ -42,9 +42,10 @@ struct NormalIntegrationOptions {
 /// that stays bounded at occluding contours (n_z → 0) instead of clipping the slope. The
 /// least-squares solution solves a weighted Poisson equation (weights m_z²) with natural
 /// (Neumann) boundaries at the domain's edge; each 4-connected component is fixed to mean height
-/// 0. Solved by a sparse LDLᵀ factorisation (refined by conjugate gradients). A smooth surface's
-/// own normals are reproduced to second order in the pixel size (normals_from_heights of the
-/// result; see the tests for measured tolerances).
+/// 0. Solved by a sparse LDLᵀ factorisation (refined by conjugate gradients). The equations are
+/// exact for planes and for spheres (the mean of two radial normals is perpendicular to the
+/// chord between their points) and second order in the pixel size for other smooth surfaces;
+/// see tests/nodes_sfs_refinement_test.cpp for the measured round-trip tolerances.
 ///
 /// This is a global operation over the domain inside `region`: it is not tile-separable, and a
 /// host must pass the whole image as the region. `heights` (one or two channels, see above)
