@@ -2,6 +2,7 @@
 # Everything that touches a file: images (OpenImageIO), colour (OpenColorIO), the atomic writer.
 add_library(crease_io STATIC
   atomic_output.cpp
+  camera_file.cpp
   colour.cpp
   image_file.cpp
   light_file.cpp)

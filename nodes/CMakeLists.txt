@@ -6,6 +6,7 @@ add_library(crease_nodes STATIC
   apply_detail.cpp
   bilateral_normals.cpp
   blend_detail.cpp
+  camera.cpp
   copy_channels.cpp
   depth_normals.cpp
   expression_weights.cpp
