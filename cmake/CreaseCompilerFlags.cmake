@@ -8,7 +8,12 @@ target_compile_options(crease_options INTERFACE
   -march=${CREASE_ARCH}
   # Contracting a*b+c into an FMA changes rounding; keep every expression as written so the same
   # source gives the same bits in Debug, Release and on every machine.
-  -ffp-contract=off)
+  -ffp-contract=off
+  # These two change no value: they free the compiler from setting errno after sqrt and from
+  # keeping floating-point exception flags exact, neither of which Crease reads. Without them GCC
+  # vectorises no loop with a square root, nor one that selects between (possibly trapping)
+  # computed values: the branch-free pixel loops in nodes/.
+  -fno-math-errno -fno-trapping-math)
 # GCC 12 reports false -Wmaybe-uninitialized inside Eigen's vectorised kernels.
 target_compile_options(crease_options INTERFACE -Wno-maybe-uninitialized)
 

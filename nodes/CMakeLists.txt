@@ -11,6 +11,7 @@ add_library(crease_nodes STATIC
   depth_normals.cpp
   expression_weights.cpp
   image.cpp
+  gradient_rows.cpp
   image_gradient.cpp
   image_view.cpp
   integrability.cpp

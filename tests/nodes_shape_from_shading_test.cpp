@@ -15,6 +15,7 @@
 
 #include "nodes/angular_error.h"
 #include "nodes/bilateral_normals.h"
+#include "nodes/copy_channels.h"
 #include "nodes/depth_normals.h"
 #include "nodes/error.h"
 #include "nodes/image.h"
@@ -164,6 +165,77 @@ TEST(ImageGradient, TilesMatchTheWholeImageWhenGivenTheirFootprint) {
         image_gradient(tiled, part, tile, {sigma});
       }
     EXPECT_TRUE(same_bits(whole, tiled)) << sigma;
+  }
+}
+
+// image_gradient.h's definition evaluated directly, per pixel and in double: a second
+// implementation for the streaming one, which works in float on strips of columns and bands of
+// rows.
+Eigen::Vector2d gradient_by_definition(const Image& src, int x, int y, float sigma) {
+  const Rect& b = src.bounds();
+  const auto at = [&](int u, int v) {
+    return double(src.at(std::clamp(u, b.x0, b.x1 - 1), std::clamp(v, b.y0, b.y1 - 1), 0));
+  };
+  if (sigma == 0) {
+    const int left = std::max(x - 1, b.x0), right = std::min(x + 1, b.x1 - 1);
+    const int up = std::max(y - 1, b.y0), down = std::min(y + 1, b.y1 - 1);
+    return {right > left ? (at(right, y) - at(left, y)) / (right - left) : 0.0,
+            down > up ? (at(x, up) - at(x, down)) / (down - up) : 0.0};
+  }
+  const int r = image_gradient_footprint({sigma});
+  std::vector<double> w;
+  double sum = 0, moment = 0;
+  for (int k = -r; k <= r; ++k) {
+    w.push_back(std::exp(-0.5 * k * k / (double(sigma) * sigma)));
+    sum += w.back();
+    moment += double(k) * k * w.back();
+  }
+  Eigen::Vector2d g(0, 0);
+  for (int i = -r; i <= r; ++i)
+    for (int k = -r; k <= r; ++k) {
+      const double wi = w[std::size_t(i + r)], wk = w[std::size_t(k + r)];
+      g.x() += wi / sum * (k * wk / moment) * at(x + k, y + i);
+      g.y() -= (i * wi / moment) * (wk / sum) * at(x + k, y + i);
+    }
+  return g;
+}
+
+TEST(ImageGradient, StripsAndBandsMatchTheDefinition) {
+  // Wider than the engine's strips of columns, taller than its bands of rows, offset origin.
+  Image src(Rect{-3, 5, 1100, 150}, 1);
+  std::mt19937 random(5);
+  std::uniform_real_distribution<float> value(0, 1);
+  for (int y = 5; y < 150; ++y)
+    for (int x = -3; x < 1100; ++x) src.at(x, y, 0) = value(random);
+  for (float sigma : {0.0f, 1.0f, 2.5f}) {
+    Image g(src.bounds(), 2);
+    image_gradient(g, src, src.bounds(), {sigma});
+    double worst = 0;
+    for (int y = 5; y < 150; ++y)
+      for (int x = -3; x < 1100; ++x) {
+        const Eigen::Vector2d d = gradient_by_definition(src, x, y, sigma);
+        worst = std::max({worst, std::abs(g.at(x, y, 0) - d.x()), std::abs(g.at(x, y, 1) - d.y())});
+      }
+    // Float sums of at most 15 x 15 products of values below 1.
+    EXPECT_LT(worst, 2e-6) << "sigma " << sigma;
+  }
+}
+
+TEST(ImageGradient, StridedViewsGiveTheSameBitsAsPackedOnes) {
+  Image packed(Rect::from_size(700, 40), 1), interleaved(packed.bounds(), 3);
+  std::mt19937 random(8);
+  std::uniform_real_distribution<float> value(0, 1);
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 700; ++x)
+      for (int c = 0; c < 3; ++c) interleaved.at(x, y, c) = value(random);
+  copy_channels(packed, ConstImageView(interleaved).channel_range(1, 1), packed.bounds());
+  for (float sigma : {0.0f, 1.5f}) {
+    Image a(packed.bounds(), 2), wide(packed.bounds(), 5), b(packed.bounds(), 2);
+    image_gradient(a, packed, packed.bounds(), {sigma});
+    image_gradient(ImageView(wide).channel_range(2, 2),
+                   ConstImageView(interleaved).channel_range(1, 1), packed.bounds(), {sigma});
+    copy_channels(b, ConstImageView(wide).channel_range(2, 2), b.bounds());
+    EXPECT_TRUE(same_bits(a, b)) << sigma;
   }
 }
 
@@ -424,6 +496,24 @@ TEST(ShapeFromShading, TilesAndThreadCountsGiveTheSameBits) {
                          ConstImageView(mask).cropped(tile.padded(r)), tile, t);
     }
   EXPECT_TRUE(same_bits(whole, tiled));
+}
+
+TEST(ShapeFromShading, StridedViewsGiveTheSameBitsAsPackedOnes) {
+  // A sphere wider than the engine's strips, its photo in channel 1 of an RGB buffer and the
+  // normals written into channels 1-4 of a six-channel one: the strided loops against the packed.
+  Sphere sphere{600, 250};
+  Image truth = sphere.normals();
+  Image photo = render(truth, kOblique), rgb(photo.bounds(), 3), mask = alpha_mask(truth);
+  copy_channels(ImageView(rgb).channel_range(1, 1), photo, photo.bounds());
+  for (float sigma : {0.0f, 1.0f}) {
+    ShapeFromShadingOptions o = lit_by(kOblique);
+    o.gradient.sigma = sigma;
+    Image packed = sfs(photo, mask, o), six(photo.bounds(), 6), strided(photo.bounds(), 4);
+    shape_from_shading(ImageView(six).channel_range(1, 4), ConstImageView(rgb).channel_range(1, 1),
+                       mask, photo.bounds(), o);
+    copy_channels(strided, ConstImageView(six).channel_range(1, 4), strided.bounds());
+    EXPECT_TRUE(same_bits(packed, strided)) << sigma;
+  }
 }
 
 // ---------------------------------------------------------------------------------------------

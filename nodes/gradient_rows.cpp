@@ -1,0 +1,133 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "nodes/gradient_rows.h"
+
+#include <cmath>
+
+namespace crease {
+namespace {
+
+// Σ_t taps[t]·rows[t][x] for two sets of taps and rows: each sum in order t = 0, 1, ..., from 0,
+// as image_gradient's definition reads. kTaps > 0 fixes the count: the tap loop unrolls and the
+// column loop becomes the vector loop, with both sums in registers.
+template <int kTaps>
+void weighted_sums(int taps, const float* const* rows_a, const float* taps_a,
+                   const float* const* rows_b, const float* taps_b, int width,
+                   float* __restrict sum_a, float* __restrict sum_b) {
+  const int n = kTaps > 0 ? kTaps : taps;
+  for (int x = 0; x < width; ++x) {
+    float a = 0, b = 0;
+    for (int t = 0; t < n; ++t) {
+      a += taps_a[t] * rows_a[t][x];
+      b += taps_b[t] * rows_b[t][x];
+    }
+    sum_a[x] = a;
+    sum_b[x] = b;
+  }
+}
+
+// The fixed-count version for 2r + 1 taps, r = 1..7 (σ up to 7/3 px: GCC unrolls at most 16
+// iterations completely); the general one, not vectorised, beyond.
+GradientRows::WeightedSums weighted_sums_for(int taps) {
+  constexpr GradientRows::WeightedSums kFixed[] = {
+      weighted_sums<3>,  weighted_sums<5>,  weighted_sums<7>, weighted_sums<9>,
+      weighted_sums<11>, weighted_sums<13>, weighted_sums<15>};
+  const int radius = (taps - 1) / 2;
+  return radius >= 1 && radius <= 7 ? kFixed[radius - 1] : weighted_sums<0>;
+}
+
+}  // namespace
+
+GradientRows::GradientRows(const ImageGradientOptions& options, const Rect& bounds, int channels,
+                           int scratch_rows, int max_width)
+    : bounds_(bounds),
+      radius_(image_gradient_footprint(options)),
+      channels_(channels),
+      max_width_(max_width),
+      padded_(max_width + 2 * radius_),
+      slots_(2 * radius_ + 1),
+      gaussian_(options.sigma > 0),
+      slot_size_(std::size_t(channels * padded_ + (gaussian_ ? 2 * max_width : 0))),
+      ring_(std::size_t(slots_) * slot_size_),
+      gx_(std::size_t(max_width)),
+      gy_(std::size_t(max_width)),
+      scratch_(std::size_t(scratch_rows) * std::size_t(max_width)),
+      fill_rows_(std::size_t(channels)),
+      emit_rows_(std::size_t(channels)),
+      taps_rows_(std::size_t(slots_)),
+      other_rows_(std::size_t(slots_)),
+      weighted_sums_(weighted_sums_for(slots_)) {
+  for (int i = 0; i < scratch_rows; ++i)
+    scratch_rows_.push_back(scratch_.data() + std::size_t(i) * std::size_t(max_width));
+  if (!gaussian_) return;
+  // Weights in double, rounded once to float taps.
+  const double sigma = options.sigma;
+  double sum = 0, moment = 0;
+  std::vector<double> w;
+  for (int i = -radius_; i <= radius_; ++i) {
+    w.push_back(std::exp(-0.5 * double(i) * i / (sigma * sigma)));
+    sum += w.back();
+    moment += double(i) * i * w.back();
+  }
+  for (int i = -radius_; i <= radius_; ++i) {
+    const double weight = w[std::size_t(i + radius_)];
+    smooth_.push_back(float(weight / sum));
+    slope_.push_back(float(i * weight / moment));
+    rise_.push_back(-slope_.back());
+  }
+}
+
+// Samples beyond the bounds take the nearest edge value (image_gradient.h).
+void GradientRows::pad(float* values, int begin, int end, int width) const {
+  std::fill(values, values + begin, values[begin]);
+  std::fill(values + end, values + width + 2 * radius_, values[end - 1]);
+}
+
+// The row's slope along x and smoothed value: taps applied to the columns x − r .. x + r.
+void GradientRows::horizontal(const float* values, float* slope, float* smooth, int width) {
+  for (int t = 0; t < slots_; ++t) taps_rows_[std::size_t(t)] = values + t;
+  weighted_sums_(slots_, taps_rows_.data(), slope_.data(), taps_rows_.data(), smooth_.data(), width,
+                 slope, smooth);
+}
+
+// Across rows: the smoothed slope along x, and the slope along y of the smoothed values (with
+// rise_, minus the slope: camera y runs up); rows beyond the bounds are the edge rows.
+void GradientRows::gaussian_row(int y, int width) {
+  for (int i = -radius_; i <= radius_; ++i) {
+    const int slot = slot_of(std::clamp(y + i, bounds_.y0, bounds_.y1 - 1));
+    taps_rows_[std::size_t(i + radius_)] = slope_x(slot);
+    other_rows_[std::size_t(i + radius_)] = smooth_x(slot);
+  }
+  weighted_sums_(slots_, taps_rows_.data(), smooth_.data(), other_rows_.data(), rise_.data(), width,
+                 gx_.data(), gy_.data());
+}
+
+// (I(x+1) − I(x−1)) / 2 inside the bounds, one-sided at their edges. The divisions by a distance
+// of 1 or 2 are multiplications by its reciprocal, which is exact, so the same bits.
+void GradientRows::central_row(int y, const Rect& tile) {
+  const Rect& b = bounds_;
+  const int width = tile.width();
+  const float* v = channel(slot_of(y), 0) + 1;  // v[j]: column tile.x0 + j
+  float* gx = gx_.data();
+  float* gy = gy_.data();
+  const int inner0 = std::max(tile.x0, b.x0 + 1) - tile.x0;
+  const int inner1 = std::min(tile.x1, b.x1 - 1) - tile.x0;
+  for (int j = inner0; j < inner1; ++j) gx[j] = (v[j + 1] - v[j - 1]) * 0.5f;
+  for (const int x : {b.x0, b.x1 - 1}) {
+    if (x < tile.x0 || x >= tile.x1) continue;
+    const int left = std::max(x - 1, b.x0), right = std::min(x + 1, b.x1 - 1);
+    gx[x - tile.x0] =
+        right > left ? (v[right - tile.x0] - v[left - tile.x0]) / float(right - left) : 0.0f;
+  }
+
+  const int up = std::max(y - 1, b.y0), down = std::min(y + 1, b.y1 - 1);
+  if (down == up) {
+    std::fill(gy, gy + width, 0.0f);
+    return;
+  }
+  const float* above = channel(slot_of(up), 0) + 1;
+  const float* below = channel(slot_of(down), 0) + 1;
+  const float inverse = 1.0f / float(down - up);
+  for (int j = 0; j < width; ++j) gy[j] = (above[j] - below[j]) * inverse;
+}
+
+}  // namespace crease

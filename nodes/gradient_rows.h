@@ -1,0 +1,130 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+// Internal to nodes/: the streaming engine behind image_gradient and shape_from_shading.
+
+#include <algorithm>
+#include <vector>
+
+#include <tbb/enumerable_thread_specific.h>
+
+#include "nodes/image_gradient.h"
+#include "nodes/parallel.h"
+
+namespace crease {
+
+/// The gradient of image_gradient.h over one tile, computed row by row: each input row the tile
+/// reads is filled once, its horizontal pass made once, and kept in a ring of 2·footprint + 1 rows
+/// until the last output row that reads it. So the working set is a few rows of the tile's width
+/// (cache-sized), never an image, and a caller can fuse its own per-pixel work with the gradient.
+///
+/// The caller's values come through `fill(y, x0, x1, rows)`: it writes rows[c][x − x0] for x in
+/// [x0, x1) (the part of the tile's row, grown by the footprint, inside `bounds`) for each of its
+/// `channels` channels; channel 0 is differentiated, the others travel with their row and come back
+/// to `emit(const GradientRow&)` with the tile's output rows.
+///
+/// Every output pixel sees the same input values through the same arithmetic wherever the tile's
+/// edges fall (the horizontal pass of a row does not depend on the tile's rows, and rows beyond
+/// `bounds` are clamped ones, not the tile's), so tiles reproduce the whole image bit for bit.
+/// One output row of a tile, as GradientRows hands it over: row y, columns [x0, x1), element
+/// x − x0 of each array.
+struct GradientRow {
+  int y, x0, x1;
+  const float* gx;               ///< ∂/∂x, camera frame (x right)
+  const float* gy;               ///< ∂/∂y, camera frame (y up: minus the derivative along rows)
+  const float* const* channels;  ///< the caller's channels of row y, as filled
+  float* const* scratch;         ///< the caller's scratch rows, free for its use until it returns
+};
+
+class GradientRows {
+ public:
+  /// Two weighted sums of rows, element by element (gradient_rows.cpp).
+  using WeightedSums = void (*)(int taps, const float* const* rows_a, const float* taps_a,
+                                const float* const* rows_b, const float* taps_b, int width,
+                                float* sum_a, float* sum_b);
+
+  /// `bounds`: the source's extent, where reads are clamped. Tiles are at most `max_width` wide.
+  /// `scratch_rows`: rows of that width for emit's own use.
+  GradientRows(const ImageGradientOptions& options, const Rect& bounds, int channels,
+               int scratch_rows, int max_width);
+
+  template <class Fill, class Emit>
+  void run(const Rect& tile, Fill& fill, Emit& emit);
+
+ private:
+  int slot_of(int y) const { return (y - first_row_) % slots_; }
+  float* channel(int slot, int c) { return &ring_[std::size_t(slot) * slot_size_ + c * padded_]; }
+  // The horizontal pass of a slot's row (Gaussian only): slope along x, and smoothed value.
+  float* slope_x(int slot) { return channel(slot, channels_); }
+  float* smooth_x(int slot) { return channel(slot, channels_) + max_width_; }
+
+  void pad(float* values, int begin, int end, int width) const;
+  void horizontal(const float* values, float* slope, float* smooth, int width);
+  void central_row(int y, const Rect& tile);
+  void gaussian_row(int y, int width);
+
+  Rect bounds_;
+  int radius_, channels_, max_width_, padded_, slots_;
+  bool gaussian_;
+  // Taps k = −r..r: smoothing (unit sum), slope k·w(k) / Σ k² w(k), and minus the slope (the
+  // derivative along camera y is minus the one along rows).
+  std::vector<float> smooth_, slope_, rise_;
+  std::size_t slot_size_;
+  std::vector<float> ring_, gx_, gy_, scratch_;
+  std::vector<float*> fill_rows_, scratch_rows_;
+  std::vector<const float*> emit_rows_, taps_rows_, other_rows_;
+  WeightedSums weighted_sums_;
+  int first_row_ = 0;
+};
+
+template <class Fill, class Emit>
+void GradientRows::run(const Rect& tile, Fill& fill, Emit& emit) {
+  const int r = radius_, width = tile.width();
+  // Buffer index 0 is column tile.x0 − r; the columns beyond bounds are padding.
+  const int x0 = std::max(tile.x0 - r, bounds_.x0), x1 = std::min(tile.x1 + r, bounds_.x1);
+  const int begin = x0 - (tile.x0 - r), end = x1 - (tile.x0 - r);
+  first_row_ = std::max(tile.y0 - r, bounds_.y0);
+  int next = first_row_;
+  for (int y = tile.y0; y < tile.y1; ++y) {
+    for (const int last = std::min(y + r, bounds_.y1 - 1); next <= last; ++next) {
+      const int slot = slot_of(next);
+      for (int c = 0; c < channels_; ++c) fill_rows_[std::size_t(c)] = channel(slot, c) + begin;
+      fill(next, x0, x1, fill_rows_.data());
+      if (gaussian_) {
+        pad(channel(slot, 0), begin, end, width);
+        horizontal(channel(slot, 0), slope_x(slot), smooth_x(slot), width);
+      }
+    }
+    if (gaussian_)
+      gaussian_row(y, width);
+    else
+      central_row(y, tile);
+    for (int c = 0; c < channels_; ++c) emit_rows_[std::size_t(c)] = channel(slot_of(y), c) + r;
+    emit(GradientRow{y, tile.x0, tile.x1, gx_.data(), gy_.data(), emit_rows_.data(),
+                     scratch_rows_.data()});
+  }
+}
+
+/// Runs GradientRows over `region` in parallel: bands of rows, each in strips of columns, with one
+/// engine (and its ring) per worker thread.
+template <class Fill, class Emit>
+void stream_gradient(const ImageGradientOptions& options, const Rect& bounds, const Rect& region,
+                     int channels, int scratch_rows, Fill&& fill, Emit&& emit) {
+  if (region.empty()) return;
+  // A strip 1024 columns wide keeps a σ = 1 ring of two channels at ~120 KiB, in L2; bands of
+  // at least 32 rows keep the rows re-read above and below a band a small share of the work.
+  constexpr int kStripWidth = 512, kBandRows = 64;
+  const int strip = std::min(region.width(), kStripWidth);
+  tbb::enumerable_thread_specific<GradientRows> engines(
+      [&] { return GradientRows(options, bounds, channels, scratch_rows, strip); });
+  parallel_rows(
+      region,
+      [&](int y0, int y1) {
+        GradientRows& engine = engines.local();
+        for (int x = region.x0; x < region.x1; x += strip)
+          engine.run({x, y0, std::min(x + strip, region.x1), y1}, fill, emit);
+      },
+      kBandRows);
+}
+
+}  // namespace crease
