@@ -17,7 +17,6 @@ target_compile_definitions(bench_convert PRIVATE CREASE_EXE="$<TARGET_FILE:creas
 add_dependencies(bench_convert crease)
 
 # Photometric stereo: accuracy on DiLiGenT ball and speed.
-crease_bench(bench_ps_accuracy LIBS crease_io)
 crease_bench(bench_ps_speed LIBS crease_nodes)
 
 # Single-light shape from shading: accuracy on renders of real ground truth.

@@ -2,22 +2,19 @@
 // Detail maps at 4096×4096 RGBA float (256 MiB per map): blend_detail of 8 maps against the
 // memcpy roofline (issue #4's goal: ≥ 0.6), the regional blend, and normal_difference and
 // apply_detail throughput. Counters: pixels (per second, "M/s" = Mpix/s), bytes_per_second and
-// roofline (bench/roofline.h: bytes read + written, each once).
+// roofline (bench/roofline.h: bytes read + written, each once). Images of this size are on huge
+// pages (nodes/image.h), as the roofline's buffers are.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
-#include <memory>
-#include <new>
 #include <vector>
 
 #include <benchmark/benchmark.h>
-#include <sys/mman.h>
 
 #include "bench/roofline.h"
 #include "nodes/apply_detail.h"
 #include "nodes/blend_detail.h"
-#include "nodes/image_view.h"
+#include "nodes/image.h"
 #include "nodes/normal_difference.h"
 
 namespace {
@@ -30,39 +27,10 @@ constexpr std::int64_t kMapBytes = std::int64_t(kSize) * kSize * 4 * sizeof(floa
 constexpr std::int64_t kMaskBytes = std::int64_t(kSize) * kSize * sizeof(float);
 const Rect kFrame = Rect::from_size(kSize, kSize);
 
-/// Pixel memory on transparent huge pages where the kernel allows them, as the roofline's own
-/// buffers are (bench/roofline.h: the best case): with 4 KiB pages a blend's nine streams each
-/// cross a page every 256 pixels, and a memcpy on huge pages would not be a fair reference.
-/// (Image's std::vector gets huge pages only when the kernel's THP mode is "always".)
-class HugeImage {
- public:
-  HugeImage(Rect bounds, int channels) {
-    const std::size_t bytes = std::size_t(bounds.area()) * std::size_t(channels) * sizeof(float);
-    const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
-    data_.reset(static_cast<float*>(std::aligned_alloc(kHugePage, rounded)));
-    if (!data_) throw std::bad_alloc();
-    ::madvise(data_.get(), rounded, MADV_HUGEPAGE);
-    std::fill_n(data_.get(), rounded / sizeof(float), 0.0f);  // touch every page
-    view_ = ImageView(data_.get(), bounds, channels);
-  }
-  const ImageView& view() const { return view_; }
-  operator ImageView() const { return view_; }
-  operator ConstImageView() const { return view_; }
-  float* data() const { return data_.get(); }
-
- private:
-  static constexpr std::size_t kHugePage = std::size_t(2) << 20;
-  struct Free {
-    void operator()(float* p) const { std::free(p); }
-  };
-  std::unique_ptr<float, Free> data_;
-  ImageView view_;
-};
-
 /// A map whose pixels are unit-ish vectors that vary per pixel and per `seed`, A = 1: values a
 /// compiler cannot fold.
-HugeImage vectors(int seed) {
-  HugeImage image(kFrame, 4);
+Image vectors(int seed) {
+  Image image(kFrame, 4);
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
       float* p = image.view().pixel(x, y);
@@ -74,9 +42,9 @@ HugeImage vectors(int seed) {
 }
 
 /// The eight difference maps, made once for every benchmark (2 GiB; first touch takes seconds).
-const std::vector<HugeImage>& details() {
-  static const std::vector<HugeImage> maps = [] {
-    std::vector<HugeImage> m;
+const std::vector<Image>& details() {
+  static const std::vector<Image> maps = [] {
+    std::vector<Image> m;
     for (int i = 0; i < kMaps; ++i) m.push_back(vectors(i));
     return m;
   }();
@@ -96,7 +64,7 @@ void set_pixel_counter(benchmark::State& state) {
 void BM_memcpy_blend_traffic(benchmark::State& state) {
   const std::size_t bytes = std::size_t((kMaps + 1) * kMapBytes / 2);
   const Rect as_pixels = Rect::from_size(int(bytes / (4 * sizeof(float)) / kSize), kSize);
-  HugeImage src(as_pixels, 4), dst(as_pixels, 4);
+  Image src(as_pixels, 4), dst(as_pixels, 4);
   const int threads = crease::bench::default_threads();
   crease::bench::parallel_memcpy(dst.data(), src.data(), bytes, threads);  // warm-up, untimed
   for (auto _ : state) {
@@ -110,7 +78,7 @@ void BM_memcpy_blend_traffic(benchmark::State& state) {
 // Σ c_i D_i over 8 maps: reads 8 × 16 B and writes 16 B per pixel (2.25 GiB per iteration).
 void BM_blend_8_maps(benchmark::State& state) {
   std::vector<ConstImageView> views(details().begin(), details().end());
-  HugeImage out(kFrame, 4);
+  Image out(kFrame, 4);
   BlendDetailOptions options;
   for (int i = 0; i < kMaps; ++i) options.weights.push_back(0.125f);
   blend_detail(out, views, kFrame, options);  // warm-up, untimed
@@ -126,7 +94,7 @@ void BM_blend_8_maps(benchmark::State& state) {
 // Three soft regions over the same 8 maps: + 3 one-channel masks read (4 B each per pixel).
 void BM_blend_8_maps_3_regions(benchmark::State& state) {
   std::vector<ConstImageView> views(details().begin(), details().end());
-  std::vector<HugeImage> masks;
+  std::vector<Image> masks;
   for (int r = 0; r < 3; ++r) masks.emplace_back(kFrame, 1);
   for (int y = 0; y < kSize; ++y)
     for (int x = 0; x < kSize; ++x) {
@@ -141,7 +109,7 @@ void BM_blend_8_maps_3_regions(benchmark::State& state) {
     for (int i = 0; i < kMaps; ++i) w[std::size_t(i)] = float((i + r) % 3) / 8.0f;
     options.weights.push_back(w);
   }
-  HugeImage out(kFrame, 4);
+  Image out(kFrame, 4);
   blend_detail_regions(out, views, mask_views, kFrame, options);  // warm-up, untimed
   for (auto _ : state) {
     blend_detail_regions(out, views, mask_views, kFrame, options);
@@ -155,7 +123,7 @@ void BM_blend_8_maps_3_regions(benchmark::State& state) {
 // D = E − N: reads 2 × 16 B, writes 16 B per pixel. range(0) is the high-pass radius (0: none).
 void BM_normal_difference(benchmark::State& state) {
   const ConstImageView e = details()[0], n = details()[1];
-  HugeImage out(kFrame, 4);
+  Image out(kFrame, 4);
   const NormalDifferenceOptions options{int(state.range(0))};
   normal_difference(out, e, n, {}, kFrame, options);  // warm-up, untimed
   for (auto _ : state) {
@@ -170,7 +138,7 @@ void BM_normal_difference(benchmark::State& state) {
 // N = add or rnm of D onto a base: reads 2 × 16 B, writes 16 B per pixel.
 void BM_apply_detail(benchmark::State& state) {
   const ConstImageView base = details()[2], d = details()[3];
-  HugeImage out(kFrame, 4);
+  Image out(kFrame, 4);
   ApplyDetailOptions options;
   options.mode = state.range(0) == 0 ? DetailMode::Add : DetailMode::Rnm;
   options.strength = 0.8f;

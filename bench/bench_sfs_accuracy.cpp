@@ -1,9 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
-// Accuracy of single-light shape from shading against real ground truth: Lambertian renders of the
-// nine DiLiGenT ground-truth normal maps and of Mozart (normals from its depth), under a frontal
-// and an oblique light, clean and with noise. Prints one table of mean angular error (degrees)
-// per method, and the light-estimation error. Reads ../shared/data in place (or
-// $CREASE_SHARED_DATA); prints "skipped" and exits 0 when it is absent.
+// Accuracy of normals from photos against real ground truth, in one table of mean angular error
+// (degrees):
+// - single-light shape from shading on Lambertian renders of the nine DiLiGenT ground-truth normal
+//   maps and of Mozart (normals from its depth), under a frontal and an oblique light, clean and
+//   with noise: the formula, formula + denoise, refinement, the formula with an estimated light,
+//   and the light-estimation error;
+// - photometric stereo on DiLiGenT "ball" (Shi et al. 2016/2019), all 96 real photos: plain least
+//   squares and the robust fit, beside the benchmark's own least-squares result.
+// Reads ../shared/data in place (or $CREASE_SHARED_DATA); prints "skipped" and exits 0 when it is
+// absent.
 //
 //   bench_sfs_accuracy [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b,...]
 #include <algorithm>
@@ -22,12 +27,15 @@
 #include <fmt/format.h>
 
 #include "io/image_file.h"
+#include "io/light_file.h"
 #include "nodes/angular_error.h"
 #include "nodes/bilateral_normals.h"
+#include "nodes/copy_channels.h"
 #include "nodes/depth_normals.h"
 #include "nodes/intensity_range.h"
 #include "nodes/lambertian.h"
 #include "nodes/light_estimation.h"
+#include "nodes/photometric_stereo.h"
 #include "nodes/sfs_refinement.h"
 #include "nodes/shape_from_shading.h"
 
@@ -204,6 +212,68 @@ struct Method {
   std::function<Image(const Case&, const Image& formula)> run;
 };
 
+Rect mask_bounds(const ConstImageView& mask) {
+  const Rect& b = mask.bounds();
+  Rect r{b.x1, b.y1, b.x0, b.y0};
+  for (int y = b.y0; y < b.y1; ++y)
+    for (int x = b.x0; x < b.x1; ++x)
+      if (mask.pixel(x, y)[0] > 0.5f) {
+        r.x0 = std::min(r.x0, x);
+        r.y0 = std::min(r.y0, y);
+        r.x1 = std::max(r.x1, x + 1);
+        r.y1 = std::max(r.y1, y + 1);
+      }
+  return r;
+}
+
+Image cropped(const ConstImageView& src, const Rect& region) {
+  Image out(region, src.channels());
+  copy_channels(out, src, region);
+  return out;
+}
+
+/// The photometric-stereo rows: DiLiGenT ball's 96 photos and lights, each method's mean (and
+/// median, share under 5°) angular error over the evaluation mask, as `print_row` lays them out.
+void photometric_stereo_rows(const fs::path& ball,
+                             const std::function<void(const std::string&, const AngularErrorStats&,
+                                                      double seconds)>& print_row) {
+  std::vector<PhotometricLight> lights = read_light_file(ball / "light_directions.txt");
+  read_light_intensities(ball / "light_intensities.txt", lights);
+  ReadOptions red;
+  red.channels = "R";
+  ImageFile mask_file = read_image(ball / "mask.png", red);
+  const Rect region = mask_bounds(mask_file.pixels);
+  Image mask = cropped(mask_file.pixels, region);
+  std::vector<std::string> names;
+  std::ifstream list(ball / "filenames.txt");
+  for (std::string name; list >> name;) names.push_back(name);
+  // The PNGs say sRGB but hold linear values (DiLiGenT's own description), so no colour
+  // transform: the file's numbers as read, scaled to [0, 1].
+  std::vector<Image> photos;
+  for (const std::string& name : names)
+    photos.push_back(cropped(read_image(ball / name).pixels, region));
+  std::vector<ConstImageView> views(photos.begin(), photos.end());
+  Image truth = cropped(read_image(ball / "normal_gt.exr").pixels, region);
+  Image baseline = cropped(read_image(ball / "normal_l2_baseline.exr").pixels, region);
+
+  print_row("DiLiGenT's own least squares", angular_error(baseline, truth, region, mask), 0);
+  const auto run = [&](const std::string& method, const PhotometricStereoOptions& options) {
+    Image normals(region, 4);
+    const auto t0 = std::chrono::steady_clock::now();
+    photometric_stereo(normals, {}, views, lights, mask, region, options);
+    const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    print_row(method, angular_error(normals, truth, region, mask), s);
+  };
+  run("least squares", PhotometricStereoOptions::least_squares());
+  PhotometricStereoOptions trimmed;
+  trimmed.robust_iterations = 0;
+  run("rank trimmed", trimmed);
+  run("robust (default)", {});
+  PhotometricStereoOptions clipped;
+  clipped.saturation_level = 1.0f;  // 16-bit white: these values were clipped
+  run("robust, clipped rejected", clipped);
+}
+
 std::vector<std::string> split(const std::string& text) {
   std::vector<std::string> parts;
   std::size_t start = 0;
@@ -327,7 +397,21 @@ int main(int argc, char** argv) {
   for (std::size_t m = 0; m < sums.size(); ++m)
     mean += m < methods.size() ? fmt::format(" {:>9.2f}", sums[m] / rows)
                                : fmt::format(" {:>10.2f}", sums[m] / rows);
-  fmt::print("{}\n{}\n\n{} rows in {:.1f} s\n", std::string(header.size(), '-'), mean, rows,
+  fmt::print("{}\n{}\n", std::string(header.size(), '-'), mean);
+
+  // The same table, continued: photometric stereo, its methods in the rows.
+  if (only.empty() || std::find(only.begin(), only.end(), "ball") != only.end()) {
+    const fs::path ball = data / "diligent" / "ball";
+    fmt::print("{:<9} {:<8} {:<6} {:>6} {:<26} {:>9} {:>9} {:>7} {:>7}\n", "ball", "96 real",
+               "photos", "", "photometric stereo", "mean", "median", "<5 deg", "time s");
+    photometric_stereo_rows(
+        ball, [](const std::string& method, const AngularErrorStats& e, double seconds) {
+          fmt::print("{:<9} {:<8} {:<6} {:>6} {:<26} {:>9.2f} {:>9.2f} {:>6.1f}% {:>7.2f}\n", "",
+                     "", "", "", method, e.mean_deg, e.median_deg, 100 * e.within_5_deg, seconds);
+        });
+    fmt::print("{}\n", std::string(header.size(), '-'));
+  }
+  fmt::print("\n{} single-light rows in {:.1f} s\n", rows,
              std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
   return 0;
 }
