@@ -5,6 +5,7 @@ add_library(crease_nodes STATIC
   angular_error.cpp
   apply_detail.cpp
   bilateral_normals.cpp
+  blob_detection.cpp
   blend_detail.cpp
   camera.cpp
   copy_channels.cpp
@@ -20,6 +21,8 @@ add_library(crease_nodes STATIC
   light_direction.cpp
   light_estimation.cpp
   luminance.cpp
+  marker_naming.cpp
+  marker_score.cpp
   markers.cpp
   normal_difference.cpp
   normal_integration.cpp
@@ -32,5 +35,6 @@ add_library(crease_nodes STATIC
   simplex_qp.cpp
   sparse_spd_solve.cpp
   sphere_quadratic.cpp
+  triangulation.cpp
   weight_sequence.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)

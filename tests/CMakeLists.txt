@@ -51,3 +51,7 @@ add_dependencies(cli_detail_test crease)
 
 # Normal integration and shape-from-shading refinement (issue 3, item 5).
 crease_test(nodes_sfs_refinement_test SOURCES nodes_sfs_refinement_test.cpp LIBS crease_nodes)
+
+# Markers to 3D (issue #5): detection, naming, tracking, triangulation, cameras.
+crease_test(nodes_marker_detection_test
+  SOURCES nodes_marker_detection_test.cpp synthetic_markers.cpp LIBS crease_nodes)
