@@ -5,7 +5,8 @@ add_executable(crease
   info.cpp
   main.cpp
   progress.cpp
-  sfs.cpp)
+  sfs.cpp
+  working_photo.cpp)
 # Detail maps and the expression space (issue #4).
 target_sources(crease PRIVATE
   apply.cpp
@@ -13,5 +14,9 @@ target_sources(crease PRIVATE
   diff.cpp
   example_solver.cpp
   solve.cpp)
+# Markers to 3D (issue #5).
+target_sources(crease PRIVATE
+  markers.cpp
+  triangulate.cpp)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

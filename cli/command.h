@@ -22,5 +22,8 @@ void add_diff_command(CLI::App& app, CommandContext& context);
 void add_apply_command(CLI::App& app, CommandContext& context);
 void add_blend_command(CLI::App& app, CommandContext& context);
 void add_solve_command(CLI::App& app, CommandContext& context);
+// Markers to 3D (issue #5).
+void add_markers_command(CLI::App& app, CommandContext& context);
+void add_triangulate_command(CLI::App& app, CommandContext& context);
 
 }  // namespace crease

@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
   crease::add_apply_command(app, context);
   crease::add_blend_command(app, context);
   crease::add_solve_command(app, context);
+  crease::add_markers_command(app, context);
+  crease::add_triangulate_command(app, context);
 
   try {
     app.parse(argc, argv);

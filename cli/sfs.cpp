@@ -14,6 +14,7 @@
 
 #include "cli/command.h"
 #include "cli/progress.h"
+#include "cli/working_photo.h"
 #include "io/colour.h"
 #include "io/image_file.h"
 #include "io/light_file.h"
@@ -90,43 +91,6 @@ Eigen::Vector3f parse_light(const std::string& text) {
 
 std::string light_text(const Eigen::Vector3f& s) {
   return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
-}
-
-// Reads a photo and brings its colour (first three channels, or its grey) to the working space,
-// from its colour space (declared, or `colorspace`). A pixel is clipped where an 8/16-bit file
-// stores any colour channel at its top code, or where a working-space colour channel reaches
-// `saturation`: its intensity is unknown, so every channel is NaN, which every node skips.
-// Maps that are not photos (albedo) pass `clip` false: their top code is a real value.
-ImageFile read_working_photo(const std::string& path, const std::string& colorspace,
-                             const std::string& channels, std::optional<float> saturation,
-                             bool clip = true) {
-  ImageFile file = read_image(path, {channels, ""});
-  const ColourConfig& config = ColourConfig::current();
-  const Rect b = file.pixels.bounds();
-  const ImageHeader& h = file.header;
-  const int colour = std::min(file.pixels.channels(), 3);
-  const bool integer = !h.channel_types.empty() && (h.channel_types[0] == PixelType::UInt8 ||
-                                                    h.channel_types[0] == PixelType::UInt16);
-  Image clipped(b, 1);
-  if (integer && clip)
-    for (int y = b.y0; y < b.y1; ++y)
-      for (int x = b.x0; x < b.x1; ++x)
-        for (int c = 0; c < colour; ++c)
-          if (file.pixels.at(x, y, c) >= 1.0f) clipped.at(x, y, 0) = 1;
-  ColourTransformOptions transform{input_colourspace(config, h, colorspace), config.working_space(),
-                                   "", -1};
-  for (std::size_t c = 0; c < h.channel_names.size(); ++c)
-    if (h.channel_names[c] == "A") transform.alpha_channel = int(c);
-  convert_colour(config, file.pixels, file.pixels, b, transform);
-  for (int y = b.y0; y < b.y1; ++y)
-    for (int x = b.x0; x < b.x1; ++x) {
-      float* p = file.pixels.pixel(x, y);
-      bool lost = clipped.at(x, y, 0) > 0;
-      for (int c = 0; c < colour && saturation; ++c) lost = lost || p[c] >= *saturation;
-      if (lost)
-        for (int c = 0; c < colour; ++c) p[c] = std::numeric_limits<float>::quiet_NaN();
-    }
-  return file;
 }
 
 // The working-space luminance of a photo read by read_working_photo.

@@ -19,4 +19,7 @@ target_sources(crease_io PRIVATE
   json_file.cpp
   marker_file.cpp
   weights_file.cpp)
+
+# Markers to 3D (issue #5): the triangulation report.
+target_sources(crease_io PRIVATE triangulation_report.cpp)
 target_link_libraries(crease_io PUBLIC nlohmann_json::nlohmann_json)

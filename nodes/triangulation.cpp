@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "nodes/triangulation.h"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 
@@ -133,7 +134,9 @@ StereoTriangulation triangulate_markers(const Markers& left, const Markers& righ
                                         const std::string& what) {
   if (left.dimensions() != 2 || right.dimensions() != 2)
     throw_processing("triangulation: marker sets must be 2D (pixels)");
-  if (!((left_camera.centre() - right_camera.centre()).norm() > 0))
+  const Eigen::Vector3d cl = left_camera.centre(), cr = right_camera.centre();
+  // Centres 1e-9 apart relative to their distance from the origin are one centre to rounding.
+  if (!((cl - cr).norm() > 1e-9 * std::max(cl.norm(), cr.norm())))
     throw_bad_input(fmt::format(
         "{}: the left and right cameras have the same centre, so no ray pair can fix a depth",
         what));

@@ -81,8 +81,8 @@ struct StereoTriangulation {
 /// A marker whose point is behind either camera (depth ≤ 0 in its frame) or whose rays meet at
 /// infinity is rejected, not placed: such a point comes from a wrong name or calibration, and a
 /// face fitted to it would be wrong. Throws BadInput, prefixed by `what` (the cameras' file),
-/// when the two cameras share a centre (no baseline); Processing when a marker set is not 2D
-/// (callers check their files, which they can name).
+/// when the two cameras share a centre (to 1e-9 relative: no baseline); Processing when a marker
+/// set is not 2D (callers check their files, which they can name).
 StereoTriangulation triangulate_markers(const Markers& left, const Markers& right,
                                         const Camera& left_camera, const Camera& right_camera,
                                         const std::string& what);

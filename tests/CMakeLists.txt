@@ -55,3 +55,9 @@ crease_test(nodes_sfs_refinement_test SOURCES nodes_sfs_refinement_test.cpp LIBS
 # Markers to 3D (issue #5): detection, naming, tracking, triangulation, cameras.
 crease_test(nodes_marker_detection_test
   SOURCES nodes_marker_detection_test.cpp synthetic_markers.cpp LIBS crease_nodes)
+crease_test(nodes_triangulation_test
+  SOURCES nodes_triangulation_test.cpp synthetic_markers.cpp LIBS crease_nodes)
+crease_test(io_camera_file_test SOURCES io_camera_file_test.cpp LIBS crease_io)
+crease_test(cli_markers_test SOURCES cli_markers_test.cpp synthetic_markers.cpp
+  LIBS crease_io nlohmann_json::nlohmann_json)
+add_dependencies(cli_markers_test crease)

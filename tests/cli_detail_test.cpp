@@ -22,9 +22,11 @@
 namespace crease {
 namespace {
 namespace fs = std::filesystem;
+using test::expect_bad_input;
 using test::run_crease;
 using test::RunResult;
 using test::TempDir;
+using test::write_text;
 
 constexpr Rect kDisplay{0, 0, 56, 40};
 constexpr Rect kData{6, 4, 46, 32};
@@ -58,18 +60,6 @@ fs::path write_exr(const fs::path& path, const ConstImageView& pixels,
   return path;
 }
 
-fs::path write_text(const fs::path& path, const std::string& text) {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
-
-bool has_temporary(const fs::path& folder) {
-  for (const auto& entry : fs::directory_iterator(folder))
-    if (entry.path().filename().string().find(".crease-tmp") != std::string::npos) return true;
-  return false;
-}
-
 double max_difference(const ConstImageView& a, const ConstImageView& b, const Rect& r) {
   double worst = 0;
   for (int y = r.y0; y < r.y1; ++y)
@@ -77,18 +67,6 @@ double max_difference(const ConstImageView& a, const ConstImageView& b, const Re
       for (int c = 0; c < 4; ++c)
         worst = std::max(worst, std::abs(double(a.pixel(x, y)[c]) - b.pixel(x, y)[c]));
   return worst;
-}
-
-/// `crease args` must fail with exit 2 and a message holding every needle, leaving no output
-/// and no temporary beside it.
-void expect_bad_input(const std::vector<std::string>& args, const fs::path& output,
-                      const std::vector<std::string>& needles) {
-  RunResult r = run_crease(args);
-  EXPECT_EQ(r.code, 2) << r;
-  for (const std::string& needle : needles)
-    EXPECT_NE(r.err.find(needle), std::string::npos) << "'" << needle << "' not in\n" << r;
-  EXPECT_FALSE(fs::exists(output)) << r;
-  EXPECT_FALSE(has_temporary(output.parent_path())) << r;
 }
 
 // ---------------------------------------------------------------------------------------------

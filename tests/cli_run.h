@@ -5,12 +5,15 @@
 
 #include <cerrno>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <ostream>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -86,6 +89,34 @@ inline RunResult run_crease(const std::vector<std::string>& args) {
   run.out = detail::read_all(out);
   run.err = detail::read_all(err);
   return run;
+}
+
+/// Writes `text` to `path` as is, creating its folder.
+inline std::filesystem::path write_text(const std::filesystem::path& path,
+                                        const std::string& text) {
+  std::filesystem::create_directories(path.parent_path());
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+/// True when `folder` holds an output's temporary (a command that failed left it behind).
+inline bool has_temporary(const std::filesystem::path& folder) {
+  for (const auto& entry : std::filesystem::directory_iterator(folder))
+    if (entry.path().filename().string().find(".crease-tmp") != std::string::npos) return true;
+  return false;
+}
+
+/// `crease args` must fail with exit 2 and a message holding every needle, leaving no output
+/// and no temporary beside it.
+inline void expect_bad_input(const std::vector<std::string>& args,
+                             const std::filesystem::path& output,
+                             const std::vector<std::string>& needles) {
+  RunResult r = run_crease(args);
+  EXPECT_EQ(r.code, 2) << r;
+  for (const std::string& needle : needles)
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "'" << needle << "' not in\n" << r;
+  EXPECT_FALSE(std::filesystem::exists(output)) << r;
+  EXPECT_FALSE(has_temporary(output.parent_path())) << r;
 }
 
 }  // namespace crease::test

@@ -1,0 +1,28 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+
+#include "io/image_file.h"
+
+namespace crease {
+
+/// Reads a photo and brings its colour (first three channels, or its grey) to the working space,
+/// from its colour space (declared, or `colorspace`; see input_colourspace). A pixel is clipped
+/// where an 8/16-bit file stores any colour channel at its top code, or where a working-space
+/// colour channel reaches `saturation`: its intensity is unknown, so every channel is NaN, which
+/// every node skips. Maps that are not photos (albedo) pass `clip` false: their top code is a
+/// real value.
+ImageFile read_working_photo(const std::string& path, const std::string& colorspace,
+                             const std::string& channels, std::optional<float> saturation,
+                             bool clip = true);
+
+/// An RGB colour given as a file with `header` stores it (0..1 for 8- and 16-bit files: what a
+/// colour picker shows), in the working space, converted as read_working_photo converts the
+/// file's pixels.
+std::array<float, 3> working_colour(const ImageHeader& header, const std::string& colorspace,
+                                    const std::array<float, 3>& stored);
+
+}  // namespace crease
