@@ -41,3 +41,7 @@ endif()
 
 # Accuracy of the shape-from-shading refinement on the shared data.
 crease_bench(bench_sfs_refinement LIBS crease_io)
+
+# Markers to 3D (issue #5): triangulation error against pixel noise, detection error on rendered
+# dots (a plain program that prints two tables).
+crease_bench(bench_triangulate LIBS crease_nodes SOURCES ../tests/synthetic_markers.cpp)
