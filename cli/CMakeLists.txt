@@ -13,5 +13,9 @@ target_sources(crease PRIVATE
   diff.cpp
   example_solver.cpp
   solve.cpp)
+# Meshes: fitting and baking (issue #5).
+target_sources(crease PRIVATE
+  bake.cpp
+  fit.cpp)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

@@ -22,5 +22,8 @@ void add_diff_command(CLI::App& app, CommandContext& context);
 void add_apply_command(CLI::App& app, CommandContext& context);
 void add_blend_command(CLI::App& app, CommandContext& context);
 void add_solve_command(CLI::App& app, CommandContext& context);
+// Meshes (issue #5).
+void add_fit_command(CLI::App& app, CommandContext& context);
+void add_bake_command(CLI::App& app, CommandContext& context);
 
 }  // namespace crease

@@ -72,6 +72,8 @@ int main(int argc, char** argv) {
   crease::add_apply_command(app, context);
   crease::add_blend_command(app, context);
   crease::add_solve_command(app, context);
+  crease::add_fit_command(app, context);
+  crease::add_bake_command(app, context);
 
   try {
     app.parse(argc, argv);

@@ -20,3 +20,11 @@ target_sources(crease_io PRIVATE
   marker_file.cpp
   weights_file.cpp)
 target_link_libraries(crease_io PUBLIC nlohmann_json::nlohmann_json)
+
+# Meshes (tinyobjloader lives here only) and the fit's landmarks (issue #5).
+target_sources(crease_io PRIVATE
+  landmarks_file.cpp
+  mesh_file.cpp
+  number_text.cpp
+  obj_scan.cpp)
+target_link_libraries(crease_io PRIVATE tinyobjloader::tinyobjloader_double)

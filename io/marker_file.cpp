@@ -2,7 +2,6 @@
 #include "io/marker_file.h"
 
 #include <cctype>
-#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <optional>
@@ -13,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "io/number_text.h"
 #include "nodes/error.h"
 
 namespace crease {
@@ -67,15 +67,6 @@ std::optional<std::string> split_fields(std::string_view line, std::vector<std::
 std::string lower(std::string s) {
   for (char& c : s) c = char(std::tolower(static_cast<unsigned char>(c)));
   return s;
-}
-
-std::optional<double> parse_number(std::string_view text) {
-  // from_chars takes no leading '+', which hand-written files do use.
-  if (text.size() > 1 && text[0] == '+' && text[1] != '-' && text[1] != '+') text.remove_prefix(1);
-  double value = 0;
-  auto [end, err] = std::from_chars(text.data(), text.data() + text.size(), value);
-  if (err != std::errc() || end != text.data() + text.size() || text.empty()) return std::nullopt;
-  return value;
 }
 
 bool needs_quotes(const std::string& name) {
@@ -188,7 +179,8 @@ void write_marker_file(AtomicOutput& out, const Markers& markers) {
     } else {
       text += name;
     }
-    for (int c = 0; c < dimensions; ++c) text += fmt::format(",{}", markers.positions(i, c));
+    for (int c = 0; c < dimensions; ++c)
+      text += fmt::format(",{}", format_number(markers.positions(i, c)));
     text += '\n';
   }
   {

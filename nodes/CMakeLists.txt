@@ -34,3 +34,17 @@ add_library(crease_nodes STATIC
   sphere_quadratic.cpp
   weight_sequence.cpp)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
+
+# Meshes, tangent frames, fitting and baking (issue #5).
+target_sources(crease_nodes PRIVATE
+  bake.cpp
+  bilinear_sample.cpp
+  depth_buffer.cpp
+  face_fit.cpp
+  fan_triangles.cpp
+  mesh.cpp
+  mesh_shading.cpp
+  tangent_frame.cpp
+  thin_plate_spline.cpp
+  triangle_raster.cpp
+  uv_padding.cpp)

@@ -51,3 +51,7 @@ add_dependencies(cli_detail_test crease)
 
 # Normal integration and shape-from-shading refinement (issue 3, item 5).
 crease_test(nodes_sfs_refinement_test SOURCES nodes_sfs_refinement_test.cpp LIBS crease_nodes)
+
+# Meshes, fitting and baking (issue #5).
+crease_test(nodes_mesh_test SOURCES nodes_mesh_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
+crease_test(nodes_face_fit_test SOURCES nodes_face_fit_test.cpp synthetic_meshes.cpp LIBS crease_nodes)

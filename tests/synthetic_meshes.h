@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+// Generated meshes with analytic parametrisations, and a synthetic camera, for the mesh, fit and
+// bake tests and the bake benchmark. Every mesh's UVs are its parameters, so a point's uv gives
+// the analytic surface point and derivatives to compare with.
+
+#include <functional>
+
+#include <Eigen/Core>
+
+#include "nodes/camera.h"
+#include "nodes/mesh.h"
+
+namespace crease::test {
+
+/// A parametrised surface: uv ∈ [0, 1]² → world point.
+using Surface = std::function<Eigen::Vector3d(const Eigen::Vector2d&)>;
+
+/// An n × n grid of quads over `surface`, its UVs mapped affinely into [uv0, uv1] (so several
+/// grids can share one layout), corners counter-clockwise in UV (outward normal where the
+/// surface's dP/du × dP/dv points out).
+Mesh grid_mesh(const Surface& surface, int n, const Eigen::Vector2d& uv0 = {0, 0},
+               const Eigen::Vector2d& uv1 = {1, 1});
+
+/// `b` appended to `a` (indices shifted).
+void append_mesh(Mesh& a, const Mesh& b);
+
+/// The sphere of `radius` about the origin as P(u, v): φ = 2π(u − 0.5) around +y, θ = π(1 − v)
+/// from +y: P = r (sin θ sin φ, cos θ, sin θ cos φ). uv (0.5, 0.5) is the point facing +z, where
+/// dP/du points +x and dP/dv +y.
+Eigen::Vector3d sphere_point(const Eigen::Vector2d& uv, double radius);
+
+/// A UV sphere: `rings` bands of latitude and `segments` of longitude, quads with triangles at
+/// the poles, a UV seam at u = 0/1 (positions shared, UVs not), positions shared at the poles.
+Mesh uv_sphere(double radius, int rings, int segments);
+
+/// A face-like height field over [−0.5, 0.5]² seen from +z: a rounded dome with a nose-like bump
+/// and a brow ridge, P(u, v) = (u − 0.5, v − 0.5, h(u, v)); dP/du ≈ +x, dP/dv ≈ +y.
+Eigen::Vector3d face_point(const Eigen::Vector2d& uv);
+
+/// A pinhole camera at `eye` looking at `target` (`up` toward the image's top), horizontal field
+/// of view `fov_degrees`, principal point at the image centre, square pixels.
+Camera look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up,
+               double fov_degrees, int width, int height);
+
+}  // namespace crease::test
