@@ -64,9 +64,16 @@ bool DepthBuffer::sees(const Eigen::Vector3d& world, double tolerance) const {
   if (!(c.z() > 0)) return false;
   const Eigen::Vector2d p = (camera_.K * c).hnormalized();
   if (!(p.x() >= 0 && p.y() >= 0 && p.x() < camera_.width && p.y() < camera_.height)) return false;
-  const int t = triangle(int(p.x()), int(p.y()));
-  if (t < 0) return false;
-  return c.z() <= intersect(t, p).depth * (1 + tolerance);
+  const int x0 = int(std::floor(p.x() - 0.5)), y0 = int(std::floor(p.y() - 0.5));
+  for (int y = y0; y <= y0 + 1; ++y)
+    for (int x = x0; x <= x0 + 1; ++x) {
+      if (x < 0 || y < 0 || x >= camera_.width || y >= camera_.height) continue;
+      const int t = triangle(x, y);
+      if (t < 0) continue;
+      const RayHit hit = intersect(t, p);
+      if (hit.barycentric.minCoeff() >= -1e-6 && hit.depth < c.z() * (1 - tolerance)) return false;
+    }
+  return true;
 }
 
 }  // namespace crease

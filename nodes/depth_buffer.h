@@ -37,11 +37,13 @@ class DepthBuffer {
   };
   RayHit intersect(int t, const Eigen::Vector2d& pixel) const;
 
-  /// Whether the camera sees `world`, a point on the mesh: in front of the camera, projecting
-  /// into the image, onto a pixel where a triangle is seen, and no deeper than that triangle's
-  /// plane at the point's own projection by more than `tolerance` × its depth. (Comparing with the
-  /// plane at the exact projection, not the depth at the pixel centre, keeps slanted surfaces
-  /// from occluding themselves.)
+  /// Whether the camera sees `world`, a point on the mesh: it is in front of the camera, projects
+  /// into the image, and none of the triangles seen at the (up to) four pixel centres around its
+  /// projection p both holds p (the ray to the point meets it inside, to 1e-6 in barycentric
+  /// terms) and meets that ray nearer than the point by more than `tolerance` × its depth.
+  /// Only triangles that hold p count, so a neighbouring facet of the point's own surface, whose
+  /// plane extended to p can pass well in front of it on a coarse mesh at a grazing view, never
+  /// occludes it. Within a pixel of an occluder's outline the answer follows the pixel centres.
   bool sees(const Eigen::Vector3d& world, double tolerance) const;
 
  private:

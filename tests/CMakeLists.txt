@@ -55,3 +55,7 @@ crease_test(nodes_sfs_refinement_test SOURCES nodes_sfs_refinement_test.cpp LIBS
 # Meshes, fitting and baking (issue #5).
 crease_test(nodes_mesh_test SOURCES nodes_mesh_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
 crease_test(nodes_face_fit_test SOURCES nodes_face_fit_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
+crease_test(nodes_bake_test SOURCES nodes_bake_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
+crease_test(io_mesh_file_test SOURCES io_mesh_file_test.cpp synthetic_meshes.cpp LIBS crease_io)
+crease_test(cli_mesh_test SOURCES cli_mesh_test.cpp synthetic_meshes.cpp LIBS crease_io)
+add_dependencies(cli_mesh_test crease)
