@@ -41,3 +41,6 @@ endif()
 
 # Accuracy of the shape-from-shading refinement on the shared data.
 crease_bench(bench_sfs_refinement LIBS crease_io)
+
+# Meshes (issue #5): bake and un-bake on the generated face patch, error and throughput.
+crease_bench(bench_bake LIBS crease_nodes SOURCES ../tests/synthetic_meshes.cpp)
