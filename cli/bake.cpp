@@ -26,7 +26,7 @@ struct BakeCommandOptions {
   BakeOptions bake;
 };
 
-/// The share of `region` with A > 0, for the progress line.
+/// The share of `image`'s pixels with A > 0, for the progress line.
 double seen_fraction(const Image& image) {
   std::int64_t seen = 0;
   for (int y = image.bounds().y0; y < image.bounds().y1; ++y)
@@ -41,7 +41,7 @@ void run_bake(const BakeCommandOptions& o, const CommandContext& context) {
     throw_bad_input("bake: give the UV layout's size with --size N (N x N texels)");
   AtomicOutput out(o.output, {o.mesh, o.map, o.camera});
   require_exr_output(o.output);
-  Progress progress("bake", 6, context.quiet);
+  Progress progress("bake", o.inverse ? 6 : 7, context.quiet);
 
   const Mesh mesh = read_mesh_file(o.mesh);
   if (!mesh.has_uvs())
@@ -76,7 +76,6 @@ void run_bake(const BakeCommandOptions& o, const CommandContext& context) {
     bake_to_camera(result, map.pixels, scene, image, o.bake);
     progress.step(
         fmt::format("UV map to the camera, {:.1f}% of pixels seen", 100 * seen_fraction(result)));
-    progress.step("no padding in the camera's image");
     like.display_window = image;
     write_vector_image(out, result, like, context.command_line);
   } else {
@@ -91,6 +90,7 @@ void run_bake(const BakeCommandOptions& o, const CommandContext& context) {
     like.display_window = layout;
     write_vector_image(out, padded, like, context.command_line);
   }
+  progress.step(fmt::format("wrote {}", o.output));
 }
 
 }  // namespace
