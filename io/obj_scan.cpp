@@ -179,6 +179,7 @@ class Scanner {
       }
     }
     if (scan_.face_sizes.empty()) {
+      first_face_line_ = line_;
       scan_.faces_have_uvs = first_has_uv;
       scan_.faces_have_normals = first_has_normal;
     } else if (first_has_uv != scan_.faces_have_uvs ||
@@ -188,17 +189,17 @@ class Scanner {
       fail((uv ? first_has_uv : first_has_normal)
                ? fmt::format("this face has {} but the first face (line {}) has none; Crease needs "
                              "{} on every face or on none",
-                             what, scan_.face_lines.front(), what)
+                             what, first_face_line_, what)
                : fmt::format("this face has no {} but the first face (line {}) has them; Crease "
                              "needs {} on every face or on none",
-                             what, scan_.face_lines.front(), what));
+                             what, first_face_line_, what));
     }
     scan_.face_sizes.push_back(int(corners));
-    scan_.face_lines.push_back(line_);
   }
 
   const std::string& file_;
   int line_ = 0;
+  int first_face_line_ = 0;
   ObjScan scan_;
   Referenced positions_{"vertex", "vertices", "v"};
   Referenced uvs_{"texture coordinate", "texture coordinates", "vt"};

@@ -10,7 +10,7 @@
 namespace crease {
 
 /// What the validating pass over an OBJ file's text finds: the coordinates, read correctly
-/// rounded, and the size and line of every face.
+/// rounded, and the size of every face.
 ///
 /// The pass exists because tinyobjloader (2.0rc10) accepts broken files silently: a vertex line
 /// with two numbers gets z = 0, a non-numeric coordinate reads as 0, a face index beyond the
@@ -24,7 +24,6 @@ struct ObjScan {
   std::vector<Eigen::Vector2d> uvs;
   std::vector<Eigen::Vector3d> normals;
   std::vector<int> face_sizes;  ///< in file order
-  std::vector<int> face_lines;  ///< 1-based line of each face
   bool faces_have_uvs = false;
   bool faces_have_normals = false;
 };
