@@ -35,8 +35,6 @@ double seen_fraction(const Image& image) {
 }
 
 void run_bake(const BakeCommandOptions& o, const CommandContext& context) {
-  if (o.inverse && o.size != 0)
-    throw_bad_input("bake --inverse: the UV map's own size is used; --size is for baking to UV");
   if (!o.inverse && o.size < 1)
     throw_bad_input("bake: give the UV layout's size with --size N (N x N texels)");
   AtomicOutput out(o.output, {o.mesh, o.map, o.camera});
@@ -108,13 +106,16 @@ void add_bake_command(CLI::App& app, CommandContext& context) {
       ->required();
   sub->add_option("--camera", o->camera, "Camera JSON (K, R, t, width, height)")->required();
   sub->add_option("-o,--output", o->output, "Map to write (float EXR)")->required();
-  sub->add_option("--size", o->size, "UV layout size N: N x N texels (not with --inverse)")
-      ->check(CLI::PositiveNumber);
+  CLI::Option* inverse =
+      sub->add_flag("--inverse", o->inverse,
+                    "Map a UV map (square EXR, tangent space) back into the camera's image");
+  sub->add_option("--size", o->size, "UV layout size N: N x N texels")
+      ->check(CLI::PositiveNumber)
+      ->excludes(inverse);
   sub->add_option("--padding", o->padding,
                   "Texels of padding around what was seen (RGB extrapolated, A = 0); 0 = none")
-      ->check(CLI::NonNegativeNumber);
-  sub->add_flag("--inverse", o->inverse,
-                "Map a UV map (square EXR, tangent space) back into the camera's image");
+      ->check(CLI::NonNegativeNumber)
+      ->excludes(inverse);
   sub->add_option("--min-facing", o->bake.min_facing,
                   "Seen only where N.V exceeds this (N normal, V toward the camera)")
       ->check(CLI::Range(-1.0, 1.0));
