@@ -216,7 +216,10 @@ TEST(FaceFit, RejectsLandmarksThatCannotFixAFit) {
   EXPECT_NE(message.find("'b' and 'e' are at the same place"), std::string::npos) << message;
   EXPECT_EQ(kind_of(
                 [&] {
-                  fit_face(face, {at("a", 0), at("b", 8), at("c", 80), at("d", 999)}, {}, "f.obj");
+                  fit_face(face,
+                           {at("a", 0), at("b", 8), at("c", 80),
+                            FitLandmark{"d", 999, Eigen::Vector3d::Zero()}},
+                           {}, "f.obj");
                 },
                 &message),
             ErrorKind::BadInput);
