@@ -44,3 +44,5 @@ crease_bench(bench_sfs_refinement LIBS crease_io)
 # Markers to 3D (issue #5): triangulation error against pixel noise, detection error on rendered
 # dots (a plain program that prints two tables).
 crease_bench(bench_triangulate LIBS crease_nodes SOURCES ../tests/synthetic_markers.cpp)
+# Meshes (issue #5): bake and un-bake on the generated face patch, error and throughput.
+crease_bench(bench_bake LIBS crease_nodes SOURCES ../tests/synthetic_meshes.cpp)

@@ -18,5 +18,9 @@ target_sources(crease PRIVATE
 target_sources(crease PRIVATE
   markers.cpp
   triangulate.cpp)
+# Meshes: fitting and baking (issue #5).
+target_sources(crease PRIVATE
+  bake.cpp
+  fit.cpp)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

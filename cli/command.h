@@ -25,5 +25,8 @@ void add_solve_command(CLI::App& app, CommandContext& context);
 // Markers to 3D (issue #5).
 void add_markers_command(CLI::App& app, CommandContext& context);
 void add_triangulate_command(CLI::App& app, CommandContext& context);
+// Meshes (issue #5).
+void add_fit_command(CLI::App& app, CommandContext& context);
+void add_bake_command(CLI::App& app, CommandContext& context);
 
 }  // namespace crease

@@ -74,6 +74,8 @@ int main(int argc, char** argv) {
   crease::add_solve_command(app, context);
   crease::add_markers_command(app, context);
   crease::add_triangulate_command(app, context);
+  crease::add_fit_command(app, context);
+  crease::add_bake_command(app, context);
 
   try {
     app.parse(argc, argv);

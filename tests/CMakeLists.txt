@@ -61,3 +61,10 @@ crease_test(io_camera_file_test SOURCES io_camera_file_test.cpp LIBS crease_io)
 crease_test(cli_markers_test SOURCES cli_markers_test.cpp synthetic_markers.cpp
   LIBS crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_markers_test crease)
+# Meshes, fitting and baking (issue #5).
+crease_test(nodes_mesh_test SOURCES nodes_mesh_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
+crease_test(nodes_face_fit_test SOURCES nodes_face_fit_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
+crease_test(nodes_bake_test SOURCES nodes_bake_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
+crease_test(io_mesh_file_test SOURCES io_mesh_file_test.cpp synthetic_meshes.cpp LIBS crease_io)
+crease_test(cli_mesh_test SOURCES cli_mesh_test.cpp synthetic_meshes.cpp LIBS crease_io)
+add_dependencies(cli_mesh_test crease)
