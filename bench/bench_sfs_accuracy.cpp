@@ -11,6 +11,10 @@
 // absent.
 //
 //   bench_sfs_accuracy [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b,...]
+//                      [--refine NAME=VALUE,...]
+//
+// --refine overrides SfsRefinementOptions for exploring (names: integrability, scale, smoothness,
+// prior, iterations, levels); the table's numbers are those of the defaults.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -71,6 +75,7 @@ struct Case {
 struct Settings {
   ImageGradientOptions gradient;
   BilateralNormalsOptions denoise;
+  SfsRefinementOptions refine;
 };
 
 fs::path data_folder() {
@@ -194,9 +199,10 @@ Image denoised(const Image& normals, const Settings& s) {
   return out;
 }
 
-// The formula's normals refined by optimisation (nodes/sfs_refinement.h), with its defaults.
-Image refined(const Case& c, const Image& formula_normals) {
-  SfsRefinementOptions o;
+// The formula's normals refined by optimisation (nodes/sfs_refinement.h), with its defaults
+// unless --refine says otherwise.
+Image refined(const Case& c, const Image& formula_normals, const Settings& s) {
+  SfsRefinementOptions o = s.refine;
   o.light = c.light->direction.cast<double>();
   o.ambient = c.range.imin;
   o.albedo = c.range.imax - c.range.imin;
@@ -274,13 +280,35 @@ void photometric_stereo_rows(const fs::path& ball,
   run("robust, clipped rejected", clipped);
 }
 
-std::vector<std::string> split(const std::string& text) {
+std::vector<std::string> split(const std::string& text, char separator = ',') {
   std::vector<std::string> parts;
   std::size_t start = 0;
-  for (std::size_t comma; (comma = text.find(',', start)) != std::string::npos; start = comma + 1)
-    parts.push_back(text.substr(start, comma - start));
+  for (std::size_t at; (at = text.find(separator, start)) != std::string::npos; start = at + 1)
+    parts.push_back(text.substr(start, at - start));
   parts.push_back(text.substr(start));
   return parts;
+}
+
+// One NAME=VALUE of --refine; false for an unknown name.
+bool set_refine_option(SfsRefinementOptions& o, const std::string& assignment) {
+  const std::vector<std::string> kv = split(assignment, '=');
+  if (kv.size() != 2 || kv[1].empty()) return false;
+  const double v = std::stod(kv[1]);
+  if (kv[0] == "integrability")
+    o.integrability = v;
+  else if (kv[0] == "scale")
+    o.integrability_scale = v;
+  else if (kv[0] == "smoothness")
+    o.smoothness = v;
+  else if (kv[0] == "prior")
+    o.prior = v;
+  else if (kv[0] == "iterations")
+    o.iterations = int(v);
+  else if (kv[0] == "levels")
+    o.levels = int(v);
+  else
+    return false;
+  return true;
 }
 
 }  // namespace
@@ -290,6 +318,14 @@ int main(int argc, char** argv) {
   settings.gradient.sigma = 1.0f;
 
   std::vector<std::string> only;
+  const auto usage = [&] {
+    fmt::print(stderr,
+               "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n"
+               "          [--refine NAME=VALUE,...]  (integrability, scale, smoothness, prior,\n"
+               "          iterations, levels: SfsRefinementOptions for exploring)\n",
+               argv[0]);
+    return 2;
+  };
   for (int i = 1; i < argc; i += 2) {
     const std::string flag = argv[i], value = i + 1 < argc ? argv[i + 1] : "";
     if (flag == "--gradient-sigma" && !value.empty()) {
@@ -300,11 +336,11 @@ int main(int argc, char** argv) {
       if (parts.size() > 1) settings.denoise.range_sigma_deg = std::stof(parts[1]);
     } else if (flag == "--objects" && !value.empty()) {
       only = split(value);
+    } else if (flag == "--refine" && !value.empty()) {
+      for (const std::string& assignment : split(value))
+        if (!set_refine_option(settings.refine, assignment)) return usage();
     } else {
-      fmt::print(stderr,
-                 "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n",
-                 argv[0]);
-      return 2;
+      return usage();
     }
   }
 
@@ -333,7 +369,7 @@ int main(int argc, char** argv) {
   const std::vector<Method> methods{
       {"formula", [](const Case&, const Image& f) { return f; }},
       {"+denoise", [&](const Case&, const Image& f) { return denoised(f, settings); }},
-      {"refine", refined},
+      {"refine", [&](const Case& c, const Image& f) { return refined(c, f, settings); }},
       {"est.light",
        [&](const Case& c, const Image&) { return formula(c, c.estimated.light, settings); }},
   };
