@@ -222,10 +222,21 @@ struct Solution {
   std::vector<Vec3> n;
 };
 
+/// The initial normal n0 or its mirror 2(n0·S)S − n0, whichever is closer to `guide` (and faces
+/// the camera): the mirror has the same brightness and the opposite tilt about S, the alternative
+/// a single image cannot tell apart (concave for convex; see nodes/shape_from_shading.h), which
+/// the coarser, integrated solution `guide` settles. The level thus starts from the initial
+/// normals' detail rather than from the coarse solution's blur.
+Vec3 resolve_ambiguity(const Vec3& n0, const Vec3& guide, const Vec3& s) {
+  const Vec3 mirror = 2 * n0.dot(s) * s - n0;
+  return mirror.z() > 0 && mirror.dot(guide) > n0.dot(guide) ? mirror : n0;
+}
+
 /// Refines `level`, started from the solution at half its resolution (recursively) or, at the
 /// coarsest level, from its initial normals and their integral.
 Solution solve(const Level& level, int depth, const SfsRefinementOptions& o) {
   const int n = level.domain.size();
+  const Vec3 s = o.light.normalized();
   Solution start;
   if (depth + 1 < o.levels && n >= 4 * o.coarsest_pixels) {
     const Level coarse = coarsen(level);
@@ -242,7 +253,7 @@ Solution solve(const Level& level, int depth, const SfsRefinementOptions& o) {
         normal += st.weight[i] * c.n[st.index[i]];
       }
       start.z[k] = 2.0 * z;  // heights are in pixels: a coarse pixel is two fine ones
-      start.n[k] = normal.norm() > 0 ? Vec3(normal.normalized()) : level.initial[k];
+      start.n[k] = resolve_ambiguity(level.initial[k], normal, s);
     }
   } else {
     start.n = level.initial;
@@ -262,7 +273,8 @@ Solution solve(const Level& level, int depth, const SfsRefinementOptions& o) {
                o.smoothness / double(1 << (2 * depth)));
   double rms = 0, energy = r.energy(rms);
   if (o.progress) o.progress({depth, 0, energy, rms});
-  for (int it = 1; it <= o.iterations && n > 0; ++it) {
+  const int iterations = o.iterations << depth;
+  for (int it = 1; it <= iterations && n > 0; ++it) {
     r.solve_heights();
     r.solve_normals();
     const double next = r.energy(rms);

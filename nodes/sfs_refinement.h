@@ -25,19 +25,24 @@ struct SfsRefinementOptions {
   /// the closed-form estimate's terms, Imin = ambient and Imax = ambient + albedo.
   double albedo = 1.0;
   double ambient = 0.0;
-  /// Weights of the objective's terms, relative to the brightness term (see below). The defaults
-  /// were tuned on bench/bench_sfs_refinement (Lambertian renders of Mozart and DiLiGenT).
+  /// Weights of the objective's terms, relative to the brightness term (see below). The
+  /// integrability weight and scale were tuned on bench/bench_sfs_refinement (Lambertian renders
+  /// of Mozart and DiLiGenT); the smoothness was lowered from 0.7 on bench/bench_sfs_accuracy's
+  /// buddha, pot2 and Mozart rows once levels started from the ambiguity-resolved initial normals
+  /// (refined from the true normals, 0.7 drifts 13° away from them; 0.2, 9°), and checked on its
+  /// other seven objects.
   double integrability = 0.3;
   /// σ of the Cauchy loss on integrability residuals (0: plain least squares). Residuals are
   /// sines of angles, roughly; edges much beyond σ (depth discontinuities, occlusions inside
   /// the mask) stop pulling the normals toward a continuous surface.
   double integrability_scale = 0.2;
-  double smoothness = 0.7;
+  double smoothness = 0.2;
   double prior = 0.0;
   /// Weight of Σ (z − z_start)², which only fixes each component's height.
   double anchor = 1e-6;
-  /// Iterations per level, and the stopping rule: a level stops early when an iteration lowers
-  /// its objective by less than `tolerance` times its value.
+  /// Iterations at the image's level, doubled per coarser level (where they are cheap, and the
+  /// low frequencies that local updates move slowly need them), and the stopping rule: a level
+  /// stops early when an iteration lowers its objective by less than `tolerance` times its value.
   int iterations = 60;
   double tolerance = 1e-4;
   /// Coarse to fine: up to `levels` resolutions, halving while the domain keeps at least
@@ -77,7 +82,11 @@ struct SfsRefinementOptions {
 /// the Cauchy loss by iterative reweighting (Geman & Reynolds 1992), so that each iteration lowers
 /// E; coarse to fine over a pyramid of the domain (the smoothness weight divided by 4 per level),
 /// which lets the low frequencies that a local method moves slowly settle at the coarse levels.
-/// Starts, at the coarsest level, from the (averaged) initial normals and their integral.
+/// Starts, at the coarsest level, from the (averaged) initial normals and their integral; each
+/// finer level from the coarser heights and, per pixel, the initial normal or its mirror about S
+/// (same brightness, opposite tilt: the concave/convex ambiguity of the closed-form estimate),
+/// whichever is closer to the coarser solution, so that the initial normals' fine detail is kept
+/// where their sign was wrong.
 /// Deterministic: the bits do not depend on the thread count.
 ///
 /// The domain is the pixels of `region` where the initial normals are valid (A > 0.5, finite,
