@@ -44,7 +44,7 @@ struct SfsOptions {
   std::optional<float> saturation;
   std::string colorspace, channels;
   bool refine = false;
-  int refine_iterations = 40;
+  int refine_iterations = SfsRefinementOptions{}.iterations;
   // Photometric stereo (several images).
   std::string lights, light_intensities, albedo_output;
 };
@@ -399,7 +399,8 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     Image refined(frame, 4);
     refine_shape_from_shading(refined, normals, shading, mask, frame, refinement);
     normals = std::move(refined);
-    progress.step(fmt::format("refine ({} iterations per level at most)", o.refine_iterations));
+    progress.step(
+        fmt::format("refine ({} iterations at the finest level at most)", o.refine_iterations));
   }
 
   if (denoise) {
@@ -470,7 +471,7 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                 "Refine the formula's normals by optimisation: brightness equation, smoothness "
                 "and integrability (a height field), coarse to fine");
   sub->add_option("--refine-iterations", o->refine_iterations,
-                  "Iterations per pyramid level of --refine")
+                  "Iterations at the finest pyramid level of --refine (coarser levels run more)")
       ->check(CLI::PositiveNumber)
       ->capture_default_str()
       ->needs("--refine");
