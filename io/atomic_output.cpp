@@ -2,6 +2,7 @@
 #include "io/atomic_output.h"
 
 #include <atomic>
+#include <fstream>
 #include <system_error>
 
 #include <fcntl.h>
@@ -76,6 +77,16 @@ void AtomicOutput::commit() {
     throw_processing(fmt::format("{}: could not move the finished file into place: {}",
                                  target_.string(), ec.message()));
   committed_ = true;
+}
+
+void AtomicOutput::commit_text(std::string_view text) {
+  {
+    std::ofstream file(temporary_, std::ios::binary | std::ios::trunc);
+    file << text;
+    file.close();
+    if (!file) throw_processing(fmt::format("{}: writing failed", target_.string()));
+  }
+  commit();
 }
 
 }  // namespace crease

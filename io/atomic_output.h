@@ -2,6 +2,7 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 #include <vector>
 
 namespace crease {
@@ -26,6 +27,9 @@ class AtomicOutput {
   const std::filesystem::path& temporary() const { return temporary_; }
   /// Renames the finished temporary over the target.
   void commit();
+  /// Writes `text` as the whole temporary, then commits: for the text formats (CSV, OBJ).
+  /// Throws Processing naming the target when the write fails.
+  void commit_text(std::string_view text);
 
  private:
   std::filesystem::path target_;

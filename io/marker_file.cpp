@@ -183,13 +183,7 @@ void write_marker_file(AtomicOutput& out, const Markers& markers) {
       text += fmt::format(",{}", format_number(markers.positions(i, c)));
     text += '\n';
   }
-  {
-    std::ofstream file(out.temporary(), std::ios::binary | std::ios::trunc);
-    file << text;
-    file.close();
-    if (!file) throw_processing(fmt::format("{}: writing failed", target));
-  }
-  out.commit();
+  out.commit_text(text);
 }
 
 }  // namespace crease

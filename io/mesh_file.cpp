@@ -100,13 +100,7 @@ void write_mesh_file(AtomicOutput& out, const Mesh& mesh) {
     }
     text += '\n';
   }
-  {
-    std::ofstream file(out.temporary(), std::ios::binary | std::ios::trunc);
-    file << text;
-    file.close();
-    if (!file) throw_processing(fmt::format("{}: writing failed", target));
-  }
-  out.commit();
+  out.commit_text(text);
 }
 
 }  // namespace crease

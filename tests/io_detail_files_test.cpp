@@ -20,6 +20,7 @@
 #include "io/marker_file.h"
 #include "io/weights_file.h"
 #include "nodes/error.h"
+#include "tests/expect_error.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -33,19 +34,7 @@ fs::path write(const fs::path& p, const std::string& text) {
   return p;
 }
 
-/// Runs `f`, which must throw a BadInput whose message contains every one of `needles`.
-template <class F>
-void expect_bad_input(F&& f, std::initializer_list<std::string> needles) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one mentioning '" << *needles.begin() << "'";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::BadInput) << e.what();
-    for (const std::string& needle : needles)
-      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos)
-          << "'" << needle << "' not in: " << e.what();
-  }
-}
+using crease::test::expect_bad_input;
 
 template <class F>
 void expect_processing(F&& f) {
