@@ -35,7 +35,7 @@ struct PhotometricLight {
 ///
 /// Defaults: the first fit uses the middle half of each pixel's values (25% trimmed at each end),
 /// wide enough to start inside the reweighting's reach with a highlight on every other light of a
-/// shiny sphere (tests: 10% trimmed is not). On DiLiGenT ball (bench/bench_ps_accuracy) the mean
+/// shiny sphere (tests: 10% trimmed is not). On DiLiGenT ball (bench/bench_sfs_accuracy) the mean
 /// error is 1.95-1.98° for any fractions in 0.1-0.4 after 3 passes, 2.0-2.35° after 1, 1.94°
 /// after 10: 3 passes take most of the gain at a third of the cost of 10. With few photos the
 /// trims shrink so that `min_inliers` remain.
