@@ -66,11 +66,7 @@ int main(int argc, char** argv) {
   for (int y = 2; y < camera.height - 2; ++y)
     for (int x = 2; x < camera.width - 2; ++x) {
       seen += back.at(x, y, 3) > 0;
-      bool interior = true;
-      for (int dy = -2; dy <= 2 && interior; ++dy)
-        for (int dx = -2; dx <= 2 && interior; ++dx)
-          interior = back.at(x + dx, y + dy, 3) >= 0.999f;
-      if (!interior) continue;
+      if (!test::full_weight_around(back, x, y, 2)) continue;
       const Eigen::Vector3d a(back.at(x, y, 0), back.at(x, y, 1), back.at(x, y, 2));
       const Eigen::Vector3d b(map.at(x, y, 0), map.at(x, y, 1), map.at(x, y, 2));
       const double deg = std::atan2(a.cross(b).norm(), a.dot(b)) * 180 / std::numbers::pi;

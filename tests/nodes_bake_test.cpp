@@ -225,11 +225,7 @@ TEST(Bake, RoundTripReproducesTheMapAwayFromSilhouettes) {
   for (int y = 2; y < camera.height - 2; ++y)
     for (int x = 2; x < camera.width - 2; ++x) {
       seen += back.at(x, y, 3) > 0;
-      bool interior = true;
-      for (int dy = -2; dy <= 2 && interior; ++dy)
-        for (int dx = -2; dx <= 2 && interior; ++dx)
-          interior = back.at(x + dx, y + dy, 3) >= 0.999f;
-      if (!interior) continue;
+      if (!test::full_weight_around(back, x, y, 2)) continue;
       const double e = (rgb(back, x, y) - rgb(map, x, y)).norm();
       sum += e;
       worst = std::max(worst, e);

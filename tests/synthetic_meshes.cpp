@@ -102,4 +102,11 @@ Camera look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const 
   return camera;
 }
 
+bool full_weight_around(const Image& back, int x, int y, int radius) {
+  for (int dy = -radius; dy <= radius; ++dy)
+    for (int dx = -radius; dx <= radius; ++dx)
+      if (!(back.at(x + dx, y + dy, 3) >= 0.999f)) return false;
+  return true;
+}
+
 }  // namespace crease::test

@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "nodes/camera.h"
+#include "nodes/image.h"
 #include "nodes/mesh.h"
 
 namespace crease::test {
@@ -43,5 +44,10 @@ Eigen::Vector3d face_point(const Eigen::Vector2d& uv);
 /// of view `fov_degrees`, principal point at the image centre, square pixels.
 Camera look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up,
                double fov_degrees, int width, int height);
+
+/// Whether every pixel within `radius` of (x, y) came back from a bake round trip with full
+/// weight (A ≥ 0.999): away from outlines and occlusion edges, where a texel's footprint
+/// straddles both sides and the round trip cannot be exact. (x, y) must be `radius` inside.
+bool full_weight_around(const Image& back, int x, int y, int radius);
 
 }  // namespace crease::test
