@@ -43,3 +43,6 @@ crease_bench(bench_sfs_refinement LIBS crease_io)
 
 # Meshes (issue #5): bake and un-bake on the generated face patch, error and throughput.
 crease_bench(bench_bake LIBS crease_nodes SOURCES ../tests/synthetic_meshes.cpp)
+
+# The renderer (issue #6): ray rates, path-tracing and preview speed on a ~1M-triangle face.
+crease_bench(bench_render LIBS crease_renderer SOURCES ../tests/synthetic_meshes.cpp)

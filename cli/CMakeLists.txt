@@ -17,5 +17,8 @@ target_sources(crease PRIVATE
 target_sources(crease PRIVATE
   bake.cpp
   fit.cpp)
+# The renderer (issue #6).
+target_sources(crease PRIVATE render.cpp)
+target_link_libraries(crease PRIVATE crease_renderer)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

@@ -25,5 +25,7 @@ void add_solve_command(CLI::App& app, CommandContext& context);
 // Meshes (issue #5).
 void add_fit_command(CLI::App& app, CommandContext& context);
 void add_bake_command(CLI::App& app, CommandContext& context);
+// The renderer (issue #6).
+void add_render_command(CLI::App& app, CommandContext& context);
 
 }  // namespace crease

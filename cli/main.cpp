@@ -74,6 +74,7 @@ int main(int argc, char** argv) {
   crease::add_solve_command(app, context);
   crease::add_fit_command(app, context);
   crease::add_bake_command(app, context);
+  crease::add_render_command(app, context);
 
   try {
     app.parse(argc, argv);

@@ -64,6 +64,25 @@ Eigen::Vector3f rotate(const Eigen::Vector3f& n0, const Eigen::Vector3f& n1, flo
 
 }  // namespace
 
+Eigen::Vector3f detail_normal(const Eigen::Vector3f& n_base, const Eigen::Vector3f& n_neutral,
+                              const Eigen::Vector3f& d, float w, DetailMode mode) {
+  Eigen::Vector3f result = Eigen::Vector3f::Zero();
+  if (mode == DetailMode::Add) {
+    result = n_base + w * d;
+  } else if (w == 0) {
+    result = n_base;
+  } else {
+    const Eigen::Vector3f expression = n_neutral + d;
+    // No expression direction (D = −N_neutral) or no neutral: nothing to rotate by.
+    result = expression.squaredNorm() > 0 && n_neutral.squaredNorm() > 0
+                 ? rotate(n_neutral, expression.normalized(), w, n_base)
+                 : n_base;
+  }
+  const float length = result.norm();
+  if (!(length > 0) || !std::isfinite(length)) return Eigen::Vector3f::Zero();
+  return result / length;
+}
+
 void apply_detail(const ImageView& dst, const ConstImageView& base, const ConstImageView& detail,
                   const ConstImageView& neutral, const Rect& region,
                   const ApplyDetailOptions& options) {
@@ -78,7 +97,6 @@ void apply_detail(const ImageView& dst, const ConstImageView& base, const ConstI
   if (!std::isfinite(options.strength))
     throw_bad_input(
         fmt::format("{}: the strength {} is not a finite number", kOp, options.strength));
-  const bool rnm = options.mode == DetailMode::Rnm;
 
   parallel_rows(region, [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y)
@@ -95,22 +113,10 @@ void apply_detail(const ImageView& dst, const ConstImageView& base, const ConstI
           n0 = rgb(n).normalized();
         }
 
-        Eigen::Vector3f result = Eigen::Vector3f::Zero();
-        if (!rnm) {
-          result = n_base + w * rgb(d);
-        } else if (w == 0) {
-          result = n_base;
-        } else {
-          const Eigen::Vector3f expression = n0 + rgb(d);
-          // No expression direction (D = −N_neutral) or no neutral: nothing to rotate by.
-          result = expression.squaredNorm() > 0 && n0.squaredNorm() > 0
-                       ? rotate(n0, expression.normalized(), w, n_base)
-                       : n_base;
-        }
-        const float length = result.norm();
+        const Eigen::Vector3f result = detail_normal(n_base, n0, rgb(d), w, options.mode);
         float* out = dst.pixel(x, y);
-        const bool valid = a > 0 && length > 0 && std::isfinite(length);
-        for (int c = 0; c < 3; ++c) out[c] = valid ? result[c] / length : 0.0f;
+        const bool valid = a > 0 && result.squaredNorm() > 0;
+        for (int c = 0; c < 3; ++c) out[c] = valid ? result[c] : 0.0f;
         out[3] = valid ? a : 0.0f;
       }
   });

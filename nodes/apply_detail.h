@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <Eigen/Core>
+
 #include "nodes/image_view.h"
 
 namespace crease {
@@ -23,6 +25,15 @@ struct ApplyDetailOptions {
   float strength = 1.0f;
   DetailMode mode = DetailMode::Add;
 };
+
+/// The per-vector formula apply_detail() runs at every pixel, and the renderer at every shading
+/// point (in tangent space): the unit normal that detail `d` at weight `w` gives the unit base
+/// normal `n_base`, with `n_neutral` the unit neutral normal (Rnm; pass n_base when there is
+/// none). Add: normalize(n_base + w·d); Rnm: n_base rotated by w times the shortest arc from
+/// n_neutral to normalize(n_neutral + d) (details below). Zero when the result has no direction
+/// (or is not finite); n_base unchanged when w = 0 in Rnm mode.
+Eigen::Vector3f detail_normal(const Eigen::Vector3f& n_base, const Eigen::Vector3f& n_neutral,
+                              const Eigen::Vector3f& d, float w, DetailMode mode);
 
 /// Puts a difference map onto a base normal map over `region`.
 ///

@@ -2,7 +2,9 @@
 #include "nodes/camera.h"
 
 #include <cmath>
+#include <numbers>
 
+#include <Eigen/Geometry>
 #include <Eigen/LU>
 #include <fmt/format.h>
 
@@ -33,6 +35,23 @@ Eigen::Vector3d Camera::world_from_image_vector(const Eigen::Vector3d& v) const 
 
 Eigen::Vector3d Camera::image_vector_from_world(const Eigen::Vector3d& d) const {
   return (R * d).cwiseProduct(kFlipYZ);
+}
+
+Camera look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up,
+               double fov_degrees, int width, int height) {
+  const Eigen::Vector3d forward = (target - eye).normalized();
+  const Eigen::Vector3d right = forward.cross(up).normalized();
+  const Eigen::Vector3d down = forward.cross(right);
+  Camera camera;
+  camera.width = width;
+  camera.height = height;
+  camera.R.row(0) = right.transpose();
+  camera.R.row(1) = down.transpose();
+  camera.R.row(2) = forward.transpose();
+  camera.t = -camera.R * eye;
+  const double focal = 0.5 * width / std::tan(0.5 * fov_degrees * std::numbers::pi / 180);
+  camera.K << focal, 0, 0.5 * width, 0, focal, 0.5 * height, 0, 0, 1;
+  return camera;
 }
 
 void validate_camera(const Camera& camera, const std::string& what) {

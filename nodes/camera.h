@@ -40,6 +40,13 @@ struct Camera {
   Eigen::Vector3d image_vector_from_world(const Eigen::Vector3d& d) const;
 };
 
+/// A pinhole camera at `eye` looking at `target`, `up` toward the image's top (it need not be
+/// perpendicular to the view direction, only not parallel to it), horizontal field of view
+/// `fov_degrees`, principal point at the image centre, square pixels: the look-at camera of
+/// SCENE.json and of the tests' synthetic views.
+Camera look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up,
+               double fov_degrees, int width, int height);
+
 /// Throws BadInput, prefixed by `what` (e.g. "cams.json: left"), when `camera` cannot be used:
 /// width or height not positive, a non-finite entry, K singular or not upper triangular with
 /// positive focal lengths and K(2,2) = 1 (to 1e-9 relative), or R not a rotation (RᵀR = I within

@@ -59,3 +59,11 @@ crease_test(nodes_bake_test SOURCES nodes_bake_test.cpp synthetic_meshes.cpp LIB
 crease_test(io_mesh_file_test SOURCES io_mesh_file_test.cpp synthetic_meshes.cpp LIBS crease_io)
 crease_test(cli_mesh_test SOURCES cli_mesh_test.cpp synthetic_meshes.cpp LIBS crease_io)
 add_dependencies(cli_mesh_test crease)
+
+# The renderer (issue #6).
+crease_test(renderer_subdivision_test SOURCES renderer_subdivision_test.cpp synthetic_meshes.cpp
+            LIBS crease_renderer)
+crease_test(renderer_integrator_test SOURCES renderer_integrator_test.cpp synthetic_meshes.cpp
+            LIBS crease_renderer)
+crease_test(cli_render_test SOURCES cli_render_test.cpp synthetic_meshes.cpp LIBS crease_renderer)
+add_dependencies(cli_render_test crease)

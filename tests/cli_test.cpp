@@ -141,7 +141,7 @@ TEST(CliUsage, HelpListsExactlyTheSubcommands) {
     subcommands.push_back(first);
   }
   EXPECT_EQ(subcommands, (std::vector<std::string>{"info", "convert", "sfs", "diff", "apply",
-                                                   "blend", "solve", "fit", "bake"}))
+                                                   "blend", "solve", "fit", "bake", "render"}))
       << r;
   EXPECT_NE(r.out.find("--threads"), std::string::npos) << r;
   EXPECT_NE(r.out.find("--quiet"), std::string::npos) << r;

@@ -40,6 +40,24 @@ void append_mesh(Mesh& a, const Mesh& b) {
   for (int i : b.normal_indices) a.normal_indices.push_back(i + normals);
 }
 
+Mesh cube_mesh(double half) {
+  Mesh mesh;
+  for (int i = 0; i < 8; ++i)
+    mesh.positions.emplace_back(i & 1 ? half : -half, i & 2 ? half : -half, i & 4 ? half : -half);
+  mesh.uvs = {{0, 0}, {1, 0}, {1, 1}, {0, 1}};
+  // Bit 0 = +x, bit 1 = +y, bit 2 = +z; each face listed counter-clockwise from outside.
+  const int faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  for (const auto& face : faces) {
+    mesh.face_sizes.push_back(4);
+    for (int c = 0; c < 4; ++c) {
+      mesh.position_indices.push_back(face[c]);
+      mesh.uv_indices.push_back(c);
+    }
+  }
+  return mesh;
+}
+
 Eigen::Vector3d sphere_point(const Eigen::Vector2d& uv, double radius) {
   const double phi = 2 * std::numbers::pi * (uv.x() - 0.5), theta = std::numbers::pi * (1 - uv.y());
   return radius * Eigen::Vector3d(std::sin(theta) * std::sin(phi), std::cos(theta),
@@ -83,23 +101,6 @@ Eigen::Vector3d face_point(const Eigen::Vector2d& uv) {
   const double nose = 0.1 * std::exp(-(x * x / 0.01 + (y + 0.02) * (y + 0.02) / 0.03));
   const double brow = 0.03 * std::exp(-(y - 0.18) * (y - 0.18) / 0.006) * std::cos(3 * x);
   return {x, y, dome + nose + brow};
-}
-
-Camera look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up,
-               double fov_degrees, int width, int height) {
-  const Eigen::Vector3d forward = (target - eye).normalized();
-  const Eigen::Vector3d right = forward.cross(up).normalized();
-  const Eigen::Vector3d down = forward.cross(right);
-  Camera camera;
-  camera.width = width;
-  camera.height = height;
-  camera.R.row(0) = right.transpose();
-  camera.R.row(1) = down.transpose();
-  camera.R.row(2) = forward.transpose();
-  camera.t = -camera.R * eye;
-  const double focal = 0.5 * width / std::tan(0.5 * fov_degrees * std::numbers::pi / 180);
-  camera.K << focal, 0, 0.5 * width, 0, focal, 0.5 * height, 0, 0, 1;
-  return camera;
 }
 
 }  // namespace crease::test

@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-// Generated meshes with analytic parametrisations, and a synthetic camera, for the mesh, fit and
-// bake tests and the bake benchmark. Every mesh's UVs are its parameters, so a point's uv gives
-// the analytic surface point and derivatives to compare with.
+// Generated meshes with analytic parametrisations for the mesh, fit, bake and renderer tests and
+// the benchmarks (their synthetic cameras are nodes/camera.h's look_at). Every mesh's UVs are its
+// parameters, so a point's uv gives the analytic surface point and derivatives to compare with.
 
 #include <functional>
 
@@ -35,13 +35,12 @@ Eigen::Vector3d sphere_point(const Eigen::Vector2d& uv, double radius);
 /// the poles, a UV seam at u = 0/1 (positions shared, UVs not), positions shared at the poles.
 Mesh uv_sphere(double radius, int rings, int segments);
 
+/// The cube [−h, h]³ as 6 quads (counter-clockwise seen from outside) on 8 shared positions; each
+/// face has its own UV square ([0, 1]², seams on every edge).
+Mesh cube_mesh(double half);
+
 /// A face-like height field over [−0.5, 0.5]² seen from +z: a rounded dome with a nose-like bump
 /// and a brow ridge, P(u, v) = (u − 0.5, v − 0.5, h(u, v)); dP/du ≈ +x, dP/dv ≈ +y.
 Eigen::Vector3d face_point(const Eigen::Vector2d& uv);
-
-/// A pinhole camera at `eye` looking at `target` (`up` toward the image's top), horizontal field
-/// of view `fov_degrees`, principal point at the image centre, square pixels.
-Camera look_at(const Eigen::Vector3d& eye, const Eigen::Vector3d& target, const Eigen::Vector3d& up,
-               double fov_degrees, int width, int height);
 
 }  // namespace crease::test

@@ -1,0 +1,20 @@
+# SPDX-License-Identifier: Apache-2.0
+# The relighting renderer (issue #6): scene description, OpenSubdiv refinement, the Embree scene,
+# lights, materials, the path tracer and its AOVs. Reads files only in scene_file.cpp (through
+# io/); the integrator works on plain pixel views, as the OpenFX Relight node will call it.
+add_library(crease_renderer STATIC
+  aov.cpp
+  embree_scene.cpp
+  integrator.cpp
+  lights.cpp
+  materials.cpp
+  microfacet.cpp
+  render_scene.cpp
+  sampling.cpp
+  scene_file.cpp
+  subdivision.cpp
+  subsurface.cpp
+  texture.cpp)
+target_link_libraries(crease_renderer
+  PUBLIC crease_io crease_nodes
+  PRIVATE embree OpenSubdiv::osdCPU)

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "renderer/embree_scene.h"
+
+#include <string>
+
+#include <embree3/rtcore.h>
+#include <fmt/format.h>
+#include <pmmintrin.h>
+#include <xmmintrin.h>
+
+#include "nodes/error.h"
+
+namespace crease::render {
+namespace {
+
+void check(RTCDevice device, const char* step) {
+  const RTCError error = rtcGetDeviceError(device);
+  if (error != RTC_ERROR_NONE)
+    throw_processing(fmt::format("Embree: {} failed (error {})", step, int(error)));
+}
+
+RTCRay embree_ray(const Ray& ray) {
+  RTCRay r;
+  r.org_x = ray.origin.x();
+  r.org_y = ray.origin.y();
+  r.org_z = ray.origin.z();
+  r.dir_x = ray.direction.x();
+  r.dir_y = ray.direction.y();
+  r.dir_z = ray.direction.z();
+  r.tnear = ray.t_min;
+  r.tfar = ray.t_max;
+  r.time = 0;
+  r.mask = ~0u;
+  r.id = 0;
+  r.flags = 0;
+  return r;
+}
+
+}  // namespace
+
+EmbreeScene::EmbreeScene(const std::vector<const MeshShading*>& meshes) {
+  DenormalsFlushed flushed;
+  device_ = rtcNewDevice(nullptr);
+  if (!device_) throw_processing("Embree: no device (rtcNewDevice failed)");
+  scene_ = rtcNewScene(device_);
+  check(device_, "rtcNewScene");
+  for (std::size_t m = 0; m < meshes.size(); ++m) {
+    const std::vector<MeshShading::Triangle>& triangles = meshes[m]->triangles();
+    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
+                                3 * sizeof(float), 3 * triangles.size()));
+    auto* indices = static_cast<unsigned*>(
+        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
+                                3 * sizeof(unsigned), triangles.size()));
+    check(device_, "allocating the triangle buffers");
+    for (std::size_t t = 0; t < triangles.size(); ++t)
+      for (int c = 0; c < 3; ++c) {
+        const Eigen::Vector3f p = triangles[t].positions[std::size_t(c)].cast<float>();
+        for (int k = 0; k < 3; ++k) vertices[9 * t + 3 * std::size_t(c) + std::size_t(k)] = p[k];
+        indices[3 * t + std::size_t(c)] = unsigned(3 * t + std::size_t(c));
+        bounds_.extend(p);
+      }
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometryByID(scene_, geometry, unsigned(m));
+    rtcReleaseGeometry(geometry);
+    check(device_, "adding a mesh");
+  }
+  rtcCommitScene(scene_);
+  check(device_, "building the BVH");
+}
+
+EmbreeScene::~EmbreeScene() {
+  if (scene_) rtcReleaseScene(scene_);
+  if (device_) rtcReleaseDevice(device_);
+}
+
+std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRayHit rayhit;
+  rayhit.ray = embree_ray(ray);
+  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  rtcIntersect1(scene_, &context, &rayhit);
+  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return Hit{rayhit.ray.tfar, int(rayhit.hit.geomID), int(rayhit.hit.primID), rayhit.hit.u,
+             rayhit.hit.v};
+}
+
+bool EmbreeScene::occluded(const Ray& ray) const {
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  RTCRay r = embree_ray(ray);
+  rtcOccluded1(scene_, &context, &r);
+  return r.tfar < 0;  // Embree sets tfar to -inf when it finds a hit
+}
+
+DenormalsFlushed::DenormalsFlushed() : previous_(_mm_getcsr()) {
+  _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
+  _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
+}
+
+DenormalsFlushed::~DenormalsFlushed() {
+  _mm_setcsr(previous_);
+}
+
+}  // namespace crease::render

@@ -1,0 +1,308 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "renderer/integrator.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "nodes/error.h"
+#include "nodes/parallel.h"
+#include "renderer/materials.h"
+#include "renderer/sampling.h"
+#include "renderer/subsurface.h"
+
+namespace crease::render {
+namespace {
+
+constexpr float kInfinity = std::numeric_limits<float>::infinity();
+constexpr int kRouletteDepth = 3;
+
+/// The channel offsets of the AOVs a sample adds to (−1: not written).
+struct Offsets {
+  int beauty, albedo, normal, depth, diffuse, specular;
+  std::vector<int> lights;
+  Offsets(const AovLayout& layout, int light_count)
+      : beauty(layout.offset(AovKind::Beauty)),
+        albedo(layout.offset(AovKind::Albedo)),
+        normal(layout.offset(AovKind::Normal)),
+        depth(layout.offset(AovKind::Depth)),
+        diffuse(layout.offset(AovKind::Diffuse)),
+        specular(layout.offset(AovKind::Specular)) {
+    for (int i = 0; i < light_count; ++i) lights.push_back(layout.offset(AovKind::Light, i));
+  }
+};
+
+void add(float* pixel, int offset, const Rgb& c) {
+  if (offset < 0) return;
+  for (int k = 0; k < 3; ++k) pixel[offset + k] += c[k];
+}
+
+/// Pinhole camera rays (nodes/camera.h's model): the pixel position (x right, y down) through
+/// K⁻¹ into the camera frame (y down, z forward), then Rᵀ into the world.
+struct CameraRays {
+  Eigen::Matrix3f world_from_pixel;
+  Eigen::Vector3f origin;
+  Eigen::Vector3f axis;  ///< the optical axis in world space (camera-frame +z)
+  explicit CameraRays(const Camera& camera)
+      : world_from_pixel((camera.R.transpose() * camera.K.inverse()).cast<float>()),
+        origin(camera.centre().cast<float>()),
+        axis(camera.R.row(2).transpose().cast<float>()) {}
+  Ray ray(float x, float y) const {
+    return {origin, (world_from_pixel * Eigen::Vector3f(x, y, 1)).normalized(), 0, kInfinity};
+  }
+};
+
+/// One path's contributions, split among the AOVs: after the first scattering event the path's
+/// throughput is the sum of a diffuse and a specular part, both scaled alike by later events.
+class Path {
+ public:
+  Path(float* pixel, const Offsets& o) : pixel_(pixel), o_(o) {}
+
+  /// Adds radiance `l` arriving at the current vertex with weight already in it (for the first
+  /// vertex: `diffuse` and `specular` say how it splits; later they are ignored).
+  void add_first(int light, const Rgb& diffuse, const Rgb& specular) {
+    const Rgb total = diffuse + specular;
+    add(pixel_, o_.beauty, total);
+    add(pixel_, o_.diffuse, diffuse);
+    add(pixel_, o_.specular, specular);
+    if (light >= 0) add(pixel_, o_.lights[std::size_t(light)], total);
+  }
+  void add_later(int light, const Rgb& l) {
+    add_first(light, beta_diffuse_ * l, beta_specular_ * l);
+  }
+  /// Emission seen directly from the camera: the beauty (and its light) only.
+  void add_direct(int light, const Rgb& l) {
+    add(pixel_, o_.beauty, l);
+    if (light >= 0) add(pixel_, o_.lights[std::size_t(light)], l);
+  }
+
+  void start(const Rgb& diffuse, const Rgb& specular) {
+    beta_diffuse_ = diffuse;
+    beta_specular_ = specular;
+  }
+  void scale(const Rgb& factor) {
+    beta_diffuse_ *= factor;
+    beta_specular_ *= factor;
+  }
+  Rgb beta() const { return beta_diffuse_ + beta_specular_; }
+
+ private:
+  float* pixel_;
+  const Offsets& o_;
+  Rgb beta_diffuse_ = Rgb::Zero(), beta_specular_ = Rgb::Zero();
+};
+
+/// Preview finds direct light by next-event estimation only (weight 1), saving the BSDF ray.
+RenderOptions preview_options(RenderOptions o) {
+  if (o.preview) o.sampling = LightSampling::LightOnly;
+  return o;
+}
+
+class Integrator {
+ public:
+  Integrator(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options)
+      : scene_(scene),
+        lights_(scene.lights()),
+        camera_(scene.camera()),
+        offsets_(layout, scene.lights().count()),
+        options_(preview_options(options)),
+        max_depth_(
+            options.preview ? 1 : (options.max_depth > 0 ? options.max_depth : scene.max_depth())),
+        epsilon_(scene.ray_epsilon()) {}
+
+  void sample(int x, int y, int s, float* pixel) const;
+
+ private:
+  /// The MIS weight of a BSDF-sampled ray that reached a light whose sampler has `light_pdf`.
+  float emission_weight(float bsdf_pdf, float light_pdf) const {
+    switch (options_.sampling) {
+      case LightSampling::LightOnly:
+        return 0;
+      case LightSampling::BsdfOnly:
+        return 1;
+      default:
+        return power_heuristic(bsdf_pdf, light_pdf * lights_.pick_probability());
+    }
+  }
+
+  /// Next-event estimation at a vertex: one light, chosen uniformly, one direction toward it.
+  void direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
+                    const Eigen::Vector3f& wo, bool first, SampleStream& random, Path& path) const;
+
+  const RenderScene& scene_;
+  const SceneLights& lights_;
+  CameraRays camera_;
+  Offsets offsets_;
+  RenderOptions options_;
+  int max_depth_;
+  float epsilon_;
+};
+
+void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
+                              const Eigen::Vector3f& wo, bool first, SampleStream& random,
+                              Path& path) const {
+  const float u_light = random.next();
+  const Eigen::Vector2f u = random.next2();
+  if (lights_.count() == 0) return;
+  const int i = std::min(int(u_light * float(lights_.count())), lights_.count() - 1);
+  const LightSample ls = lights_.sample(i, p, u);
+  if (!(ls.pdf > 0) || (ls.radiance <= 0).all()) return;
+  if (!ls.delta && options_.sampling == LightSampling::BsdfOnly) return;
+  if (ls.wi.dot(ng) <= 0) return;  // below the geometric surface: no light leaks through
+  const Bsdf::Value f = bsdf.eval(wo, ls.wi);
+  const float cosine = std::abs(ls.wi.dot(bsdf.frame().n));
+  if (((f.diffuse + f.specular) <= 0).all() || cosine <= 0) return;
+  const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
+  if (scene_.embree().occluded({p + epsilon_ * ng, ls.wi, 0.0f, t_max})) return;
+  const float light_pdf = ls.pdf * lights_.pick_probability();
+  const float w = ls.delta || options_.sampling == LightSampling::LightOnly
+                      ? 1.0f
+                      : power_heuristic(light_pdf, f.pdf);
+  const Rgb l = ls.radiance * (w * cosine / light_pdf);
+  if (first)
+    path.add_first(i, f.diffuse * l, f.specular * l);
+  else
+    path.add_later(i, (f.diffuse + f.specular) * l);
+}
+
+void Integrator::sample(int x, int y, int s, float* pixel) const {
+  SampleStream random(options_.frame, x, y, s);
+  const Eigen::Vector2f jitter = options_.preview ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
+  Ray ray = camera_.ray(float(x) + jitter.x(), float(y) + jitter.y());
+  Path path(pixel, offsets_);
+  float bsdf_pdf = 0;       // of the last BSDF sample, for MIS at the light it reaches
+  std::optional<Hit> exit;  // a subsurface walk's exit: the next vertex, already found
+  for (int depth = 0;; ++depth) {
+    std::optional<Hit> hit = exit ? exit : scene_.embree().intersect(ray);
+    if (!exit) {
+      Ray to_light = ray;
+      to_light.t_max = hit ? hit->t : kInfinity;
+      std::optional<LightHit> light = lights_.hit_area_light(to_light);
+      if (!light && !hit) light = lights_.environment(ray.direction);
+      if (light) {
+        if (depth == 0)
+          path.add_direct(light->light, light->radiance);
+        else
+          path.add_later(light->light, light->radiance * emission_weight(bsdf_pdf, light->pdf));
+        break;
+      }
+    }
+    if (!hit || depth >= max_depth_) break;
+
+    const MeshShading::Point point =
+        scene_.mesh(hit->mesh).evaluate(hit->triangle, hit->barycentric());
+    const Material& material = scene_.materials()[std::size_t(scene_.material_of(hit->mesh))];
+    const Eigen::Vector3f p = point.position.cast<float>();
+    Eigen::Vector3f ng =
+        scene_.mesh(hit->mesh).triangles()[std::size_t(hit->triangle)].face_normal.cast<float>();
+    Eigen::Vector3f wo = -ray.direction;
+    const bool from_walk = exit.has_value();
+    if (from_walk) wo = -ray.direction;  // ray.direction: the walk's last step, leaving
+    if ((from_walk ? -1.0f : 1.0f) * ng.dot(wo) < 0) ng = -ng;
+    exit.reset();
+    const Bsdf bsdf =
+        from_walk ? Bsdf::subsurface_exit(point.frame.normal.cast<float>().dot(ng) >= 0
+                                              ? Eigen::Vector3f(point.frame.normal.cast<float>())
+                                              : Eigen::Vector3f(-point.frame.normal.cast<float>()))
+                  : Bsdf(material, point, wo, !options_.preview);
+    const Eigen::Vector3f wo_bsdf = from_walk ? ng : wo;
+    if (depth == 0) {
+      if (offsets_.beauty >= 0) pixel[offsets_.beauty + 3] += 1;
+      add(pixel, offsets_.albedo, bsdf.albedo());
+      if (offsets_.normal >= 0)
+        for (int k = 0; k < 3; ++k) pixel[offsets_.normal + k] += bsdf.frame().n[k];
+      if (offsets_.depth >= 0) {
+        const float z = (p - camera_.origin).dot(camera_.axis);
+        pixel[offsets_.depth] = std::min(pixel[offsets_.depth], z);
+      }
+    }
+
+    direct_light(bsdf, p, ng, wo_bsdf, depth == 0, random, path);
+    if (options_.preview) break;  // direct light by next-event estimation alone: one shadow ray
+
+    const float u_lobe = random.next();
+    const std::optional<Bsdf::Sample> bs = bsdf.sample(wo_bsdf, u_lobe, random.next2());
+    if (!bs) break;
+    if (bs->subsurface) {
+      const Rgb entry = Rgb::Constant(bs->entry_weight);
+      if (depth == 0)
+        path.start(entry, Rgb::Zero());
+      else
+        path.scale(entry);
+      Rgb throughput = Rgb::Ones();
+      Eigen::Vector3f direction = bs->wi;
+      exit = subsurface_walk(scene_.embree(), p - epsilon_ * ng, direction,
+                             1 / material.mean_free_path, single_scattering_albedo(bsdf.albedo()),
+                             random, throughput);
+      if (!exit) break;
+      path.scale(throughput);
+      ray = {p, direction, 0.0f, kInfinity};
+    } else {
+      if (bs->wi.dot(ng) <= 0) break;
+      const float cosine = std::abs(bs->wi.dot(bsdf.frame().n));
+      const Rgb weight_diffuse = bs->value.diffuse * (cosine / bs->value.pdf);
+      const Rgb weight_specular = bs->value.specular * (cosine / bs->value.pdf);
+      if (depth == 0)
+        path.start(weight_diffuse, weight_specular);
+      else
+        path.scale(weight_diffuse + weight_specular);
+      bsdf_pdf = bs->value.pdf;
+      ray = {p + epsilon_ * ng, bs->wi, 0.0f, kInfinity};
+    }
+    if (depth + 1 >= kRouletteDepth) {
+      const float survive = std::min(0.95f, path.beta().maxCoeff());
+      if (!(random.next() < survive)) break;
+      path.scale(Rgb::Constant(1 / survive));
+    }
+  }
+}
+
+}  // namespace
+
+void render(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options,
+            const Rect& region, const ImageView& out,
+            const std::function<void(int done, int total)>& on_pass) {
+  require_covers(out, region, "render", "output");
+  if (out.channels() != layout.channels())
+    throw_processing(fmt::format("render: the output has {} channels; the AOVs need {}",
+                                 out.channels(), layout.channels()));
+  const int samples =
+      options.preview ? 1 : (options.samples > 0 ? options.samples : scene.samples());
+  const Integrator integrator(scene, layout, options);
+  const int depth = layout.offset(AovKind::Depth);
+  parallel_rows(region, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = region.x0; x < region.x1; ++x) {
+        float* p = out.pixel(x, y);
+        std::fill(p, p + layout.channels(), 0.0f);
+        if (depth >= 0) p[depth] = kInfinity;
+      }
+  });
+  for (int s = 0; s < samples; ++s) {
+    parallel_rows(region, [&](int y0, int y1) {
+      const DenormalsFlushed flushed;
+      for (int y = y0; y < y1; ++y)
+        for (int x = region.x0; x < region.x1; ++x) integrator.sample(x, y, s, out.pixel(x, y));
+    });
+    if (on_pass) on_pass(s + 1, samples);
+  }
+  const int normal = layout.offset(AovKind::Normal);
+  parallel_rows(region, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = region.x0; x < region.x1; ++x) {
+        float* p = out.pixel(x, y);
+        for (int c = 0; c < layout.channels(); ++c)
+          if (c != depth) p[c] /= float(samples);
+        if (normal >= 0) {
+          Eigen::Map<Eigen::Vector3f> n(p + normal);
+          if (n.norm() > 0) n.normalize();
+        }
+      }
+  });
+}
+
+}  // namespace crease::render

@@ -1,0 +1,78 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "renderer/embree_scene.h"
+#include "renderer/rgb.h"
+#include "renderer/sampling.h"
+#include "renderer/scene.h"
+
+namespace crease::render {
+
+/// A direction toward a light, drawn for next-event estimation from a shading point.
+struct LightSample {
+  Eigen::Vector3f wi;  ///< unit, toward the light
+  float distance = 0;  ///< to the light's surface along wi; infinity for lights at infinity
+  Rgb radiance;        ///< arriving along wi; a delta light's irradiance instead
+  float pdf = 0;       ///< per sr (0: no sample); 1 for delta lights
+  bool delta = false;  ///< directional: no other strategy can find it (MIS weight 1)
+};
+
+/// Light reached by a ray (a BSDF sample or a camera ray): what it emits toward the ray's
+/// origin and the density with which sample() would have chosen that direction.
+struct LightHit {
+  int light = -1;
+  float t = 0;
+  Rgb radiance;
+  float pdf = 0;  ///< of sample(light, origin, ...) giving this direction, per sr
+};
+
+/// The scene's lights, ready to sample: each is chosen with probability 1/N (N lights), then
+/// - directional: its direction (a delta distribution);
+/// - sphere: uniformly within the cone it subtends (pdf 1 / (2π(1 − cos θ_max)), exact for any
+///   point outside it; a point inside sees no light);
+/// - rect: uniformly over its area, pdf d² / (A cos θ_light) per sr; one-sided, emitting toward
+///   edge_u × edge_v;
+/// - environment: a constant colour uniformly over the sphere (pdf 1/4π); a map in proportion to
+///   its luminance × sin θ texel by texel (a 2D piecewise-constant distribution, pdf per sr =
+///   pdf(x, y) / (2π² sin θ)) and looked up per texel (nearest), so the density matches the
+///   radiance it stands for.
+///
+/// The lat-long axes: world +y is up (the map's top row), and the direction of map position
+/// (x, y) ∈ [0, 1)², x right and y down, is (sin θ sin φ, cos θ, sin θ cos φ) with θ = π y and
+/// φ = 2π (x − 1/2): the map's centre looks toward +z, its quarter width toward −x.
+///
+/// Lights are not geometry: they cast no shadows on each other and the meshes' BVH does not
+/// hold them; sphere and rect lights are intersected here, analytically.
+class SceneLights {
+ public:
+  explicit SceneLights(const std::vector<Light>& lights);
+
+  int count() const { return int(lights_.size()); }
+  const Light& light(int i) const { return lights_[std::size_t(i)]; }
+  float pick_probability() const { return lights_.empty() ? 0.0f : 1.0f / float(lights_.size()); }
+
+  /// A direction toward light `i` from point `p` (two uniform numbers `u`).
+  LightSample sample(int i, const Eigen::Vector3f& p, const Eigen::Vector2f& u) const;
+
+  /// The closest sphere or rect light on `ray` before ray.t_max, if any.
+  std::optional<LightHit> hit_area_light(const Ray& ray) const;
+  /// The environment seen along unit `direction` (index -1: there is none).
+  std::optional<LightHit> environment(const Eigen::Vector3f& direction) const;
+
+ private:
+  Rgb environment_radiance(const Eigen::Vector3f& direction) const;
+  float environment_pdf(const Eigen::Vector3f& direction) const;
+  std::optional<LightHit> hit_sphere(int i, const Ray& ray) const;
+  std::optional<LightHit> hit_rect(int i, const Ray& ray) const;
+
+  std::vector<Light> lights_;
+  int environment_ = -1;
+  std::optional<Distribution2D> environment_distribution_;
+};
+
+}  // namespace crease::render

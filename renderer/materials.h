@@ -1,0 +1,95 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "nodes/mesh_shading.h"
+#include "renderer/microfacet.h"
+#include "renderer/rgb.h"
+#include "renderer/scene.h"
+
+namespace crease::render {
+
+/// Skin's fixed parameters (Material's roughness and specular scale them):
+/// - specular reflectance at normal incidence F0 = 0.028, that of a dielectric of index 1.4
+///   (((n − 1)/(n + 1))², the index of the skin's oily stratum corneum), with Schlick's Fresnel;
+/// - two GGX lobes, α = 0.3 (weight 0.85: the sharp sheen of the oil layer) and α = 0.6
+///   (weight 0.15: the broader reflection of the rougher, drier skin underneath), the two-lobe
+///   shape that fits measured skin better than one lobe (Crease's choice of numbers);
+/// - a diffuse base of the albedo, scaled by (1 − F(cos θ_i))(1 − F(cos θ_o)): light the
+///   specular layer reflects does not reach it, and the product keeps the BRDF reciprocal.
+///   With subsurface scattering on, that base is the random walk of renderer/subsurface.h.
+struct SkinParameters {
+  static constexpr float kF0 = 0.028f;
+  static constexpr float kAlpha[2] = {0.3f, 0.6f};
+  static constexpr float kWeight[2] = {0.85f, 0.15f};
+};
+
+/// An orthonormal shading frame: t, b, n (n the shading normal, out of the surface).
+struct ShadingFrame {
+  Eigen::Vector3f t, b, n;
+  Eigen::Vector3f to_local(const Eigen::Vector3f& w) const {
+    return {t.dot(w), b.dot(w), n.dot(w)};
+  }
+  Eigen::Vector3f to_world(const Eigen::Vector3f& l) const {
+    return l.x() * t + l.y() * b + l.z() * n;
+  }
+};
+
+/// The shading normal of `material` at `point`: the tangent-space normal map's vector (else
+/// +z), with the detail map put on by nodes' detail_normal() (neutral = that base, weight
+/// strength × the map's validity), taken to world space through the point's tangent frame
+/// (nodes/tangent_frame.h: x = T toward +u, y = B toward +v, z = N). Unit.
+Eigen::Vector3f shading_normal(const Material& material, const MeshShading::Point& point);
+
+/// The BSDF at one shading point: f(ωo, ωi) as a diffuse and a specular part (the diffuse and
+/// specular AOVs), the density of the mixture that sample() draws from, in world directions
+/// pointing away from the surface.
+class Bsdf {
+ public:
+  /// `subsurface`: skin's diffuse base goes under the surface (sample() returns entries, eval()
+  /// has no diffuse part); false for Lambert, in preview, and when the mean free path is 0.
+  Bsdf(const Material& material, const MeshShading::Point& point, const Eigen::Vector3f& wo,
+       bool subsurface);
+
+  /// Where a subsurface walk leaves the surface: a white Lambertian about the outward normal
+  /// `n` (the diffuse transmission out; the walk carried the colour).
+  static Bsdf subsurface_exit(const Eigen::Vector3f& n);
+
+  struct Value {
+    Rgb diffuse = Rgb::Zero(), specular = Rgb::Zero();  ///< f, per sr (no cosine)
+    float pdf = 0;  ///< of sample() returning ωi as a reflection, per sr
+  };
+  Value eval(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
+
+  struct Sample {
+    Eigen::Vector3f wi;
+    Value value;
+    /// Subsurface entry: ωi points into the surface and `entry_weight` (f cos / pdf of the
+    /// diffuse transmission, colourless: the walk colours it) multiplies the throughput.
+    bool subsurface = false;
+    float entry_weight = 0;
+  };
+  std::optional<Sample> sample(const Eigen::Vector3f& wo, float u_lobe,
+                               const Eigen::Vector2f& u) const;
+
+  const ShadingFrame& frame() const { return frame_; }
+  const Rgb& albedo() const { return albedo_; }
+  bool has_subsurface() const { return subsurface_; }
+
+ private:
+  Bsdf() = default;
+  float fresnel(float cos_theta) const { return schlick_fresnel(f0_, cos_theta); }
+
+  ShadingFrame frame_;
+  Rgb albedo_ = Rgb::Ones();
+  bool subsurface_ = false;
+  int lobes_ = 0;  ///< 0: Lambert; 2: skin
+  Ggx ggx_[2] = {{1}, {1}};
+  float f0_ = 0;
+  float p_specular_ = 0;  ///< probability that sample() picks a specular lobe
+};
+
+}  // namespace crease::render

@@ -1,0 +1,57 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "renderer/microfacet.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include <Eigen/Geometry>
+
+namespace crease::render {
+
+float Ggx::d(const Eigen::Vector3f& m) const {
+  if (m.z() <= 0) return 0;
+  const float a2 = alpha * alpha, c2 = m.z() * m.z();
+  const float denominator = c2 * (a2 - 1) + 1;
+  return a2 / (std::numbers::pi_v<float> * denominator * denominator);
+}
+
+float Ggx::lambda(const Eigen::Vector3f& w) const {
+  const float c2 = w.z() * w.z(), s2 = std::max(0.0f, 1 - c2);
+  if (c2 <= 0) return std::numeric_limits<float>::infinity();
+  return 0.5f * (std::sqrt(1 + alpha * alpha * s2 / c2) - 1);
+}
+
+Eigen::Vector3f Ggx::sample_visible_normal(const Eigen::Vector3f& wo,
+                                           const Eigen::Vector2f& u) const {
+  // Stretch to the hemisphere configuration, sample the projected disk, unstretch (Heitz 2018).
+  const Eigen::Vector3f vh = Eigen::Vector3f(alpha * wo.x(), alpha * wo.y(), wo.z()).normalized();
+  const float length2 = vh.x() * vh.x() + vh.y() * vh.y();
+  const Eigen::Vector3f t1 =
+      length2 > 0 ? Eigen::Vector3f(Eigen::Vector3f(-vh.y(), vh.x(), 0) / std::sqrt(length2))
+                  : Eigen::Vector3f(Eigen::Vector3f::UnitX());
+  const Eigen::Vector3f t2 = vh.cross(t1);
+  const float r = std::sqrt(u.x()), phi = 2 * std::numbers::pi_v<float> * u.y();
+  const float p1 = r * std::cos(phi);
+  const float s = 0.5f * (1 + vh.z());
+  const float p2 = (1 - s) * std::sqrt(std::max(0.0f, 1 - p1 * p1)) + s * r * std::sin(phi);
+  const Eigen::Vector3f nh =
+      p1 * t1 + p2 * t2 + std::sqrt(std::max(0.0f, 1 - p1 * p1 - p2 * p2)) * vh;
+  return Eigen::Vector3f(alpha * nh.x(), alpha * nh.y(), std::max(1e-6f, nh.z())).normalized();
+}
+
+float Ggx::pdf_reflection(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
+  if (wo.z() <= 0 || wi.z() <= 0) return 0;
+  const Eigen::Vector3f m = (wo + wi).normalized();
+  const float om = wo.dot(m);
+  if (om <= 0) return 0;
+  return g1(wo) * d(m) / (4 * wo.z());  // D_ωo(m) / (4 ωo·m), the ωo·m cancelling
+}
+
+float Ggx::brdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
+  if (wo.z() <= 0 || wi.z() <= 0) return 0;
+  const Eigen::Vector3f m = (wo + wi).normalized();
+  return d(m) * g2(wo, wi) / (4 * wo.z() * wi.z());
+}
+
+}  // namespace crease::render

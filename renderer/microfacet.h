@@ -1,0 +1,42 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <Eigen/Core>
+
+namespace crease::render {
+
+/// The GGX (Trowbridge-Reitz) microfacet distribution, isotropic with width α, in a local frame
+/// whose +z is the (shading) normal. Directions are unit and point away from the surface.
+///
+/// D(m) = α² / (π (cos²θ_m (α² − 1) + 1)²) (Walter, Marschner, Li & Torrance, "Microfacet models
+/// for refraction through rough surfaces", EGSR 2007, eq. 33); Smith's Λ(ω) =
+/// (√(1 + α² tan²θ) − 1) / 2, with the height-correlated masking-shadowing
+/// G₂ = 1 / (1 + Λ(ωo) + Λ(ωi)) (Heitz, "Understanding the masking-shadowing function", JCGT 2014);
+/// sampling of the visible normals D_ωo(m) = G₁(ωo) max(0, ωo·m) D(m) / cos θ_o (Heitz, "Sampling
+/// the GGX distribution of visible normals", JCGT 2018).
+struct Ggx {
+  float alpha;
+
+  float d(const Eigen::Vector3f& m) const;
+  float lambda(const Eigen::Vector3f& w) const;
+  float g1(const Eigen::Vector3f& w) const { return 1 / (1 + lambda(w)); }
+  float g2(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
+    return 1 / (1 + lambda(wo) + lambda(wi));
+  }
+  /// A visible normal for `wo` (cos θ_o > 0) from two uniform numbers.
+  Eigen::Vector3f sample_visible_normal(const Eigen::Vector3f& wo, const Eigen::Vector2f& u) const;
+  /// The density of ωi = reflect(ωo, m) when m is drawn by sample_visible_normal():
+  /// D_ωo(m) / (4 ωo·m).
+  float pdf_reflection(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
+  /// The reflection BRDF without Fresnel: D G₂ / (4 cos θ_o cos θ_i).
+  float brdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
+};
+
+/// Schlick's approximation of the Fresnel reflectance, F0 + (1 − F0)(1 − cos θ)⁵.
+inline float schlick_fresnel(float f0, float cos_theta) {
+  const float c = 1 - (cos_theta > 0 ? (cos_theta < 1 ? cos_theta : 1) : 0);
+  const float c2 = c * c;
+  return f0 + (1 - f0) * c2 * c2 * c;
+}
+
+}  // namespace crease::render

@@ -1,0 +1,118 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nodes/apply_detail.h"
+#include "nodes/camera.h"
+#include "nodes/image.h"
+#include "nodes/mesh.h"
+#include "renderer/rgb.h"
+
+namespace crease::render {
+
+/// The scene the renderer draws, as plain data: what SCENE.json describes (renderer/scene_file.h
+/// reads one) and what a host such as the OpenFX Relight node builds from its own inputs.
+///
+/// World space is the meshes' (after their transforms), in their units; directions are world
+/// directions. The camera is nodes/camera.h's pinhole model. Colours are ACEScg (renderer/rgb.h).
+
+/// OpenSubdiv's schemes: Catmull-Clark (any polygons), Loop (triangles only), or none (the
+/// polygons as they are, fan-triangulated, shaded with their smoothed corner normals).
+enum class SubdivScheme { None, Catmark, Loop };
+
+/// An edge made sharper than the scheme's smooth rule (OpenSubdiv's semi-sharp creases: 0 smooth,
+/// 10 and above infinitely sharp), between two position indices of the mesh.
+struct CreaseEdge {
+  int v0 = 0, v1 = 0;
+  float sharpness = 0;
+};
+
+struct Subdivision {
+  SubdivScheme scheme = SubdivScheme::None;
+  int level = 0;  ///< uniform refinement levels (catmark, loop: 1 or more)
+  std::vector<CreaseEdge> creases;
+};
+
+struct SceneMesh {
+  std::string name;  ///< for messages: the OBJ file, or what the host calls it
+  Mesh mesh;         ///< world positions and normals (the transform already applied)
+  Subdivision subdivision;
+  int material = 0;  ///< index into Scene::materials
+};
+
+/// An image read for lookup by UV (nodes/uv_layout.h's convention, v up, any size, bilinear
+/// between texel centres): always 4 channels, RGB and A = validity (1 where the file had no
+/// alpha). Colour maps hold ACEScg; data maps (normals, roughness, detail) hold their numbers.
+struct TextureMap {
+  std::shared_ptr<const Image> image;  ///< null: no map
+  std::string file;                    ///< for messages
+  explicit operator bool() const { return image != nullptr; }
+};
+
+/// The detail difference map of the bake (issue #5): UV space, RGB = D in tangent space
+/// (nodes/tangent_frame.h), A = validity, put onto the shading normal by nodes' detail_normal()
+/// with weight strength · A.
+struct DetailMap {
+  TextureMap map;
+  float strength = 1;
+  DetailMode mode = DetailMode::Add;
+};
+
+enum class MaterialType {
+  Lambert,  ///< albedo / π
+  /// Skin: a diffuse base (subsurface random walk, or Lambert in preview) under two GGX
+  /// specular lobes; the parameters are in renderer/materials.h.
+  Skin,
+};
+
+struct Material {
+  std::string name;
+  MaterialType type = MaterialType::Lambert;
+  Rgb albedo = Rgb::Constant(0.8f);  ///< diffuse reflectance (× albedo_map's RGB)
+  float roughness = 1;               ///< skin: scales both lobes' GGX α (× roughness_map's R)
+  float specular = 1;        ///< skin: scales the specular reflectance (× specular_map's R)
+  float mean_free_path = 0;  ///< skin: subsurface mean free path, world units; 0: none
+  TextureMap albedo_map, specular_map, roughness_map;
+  TextureMap normal_map;  ///< tangent space, RGB = signed unit xyz (not 0..1 encoded)
+  DetailMap detail;
+  bool needs_uvs() const {
+    return albedo_map || specular_map || roughness_map || normal_map || detail.map;
+  }
+};
+
+enum class LightType {
+  Directional,  ///< from `direction` (toward the light), `irradiance` on a surface facing it
+  Sphere,       ///< `centre`, `radius`, uniform `radiance` leaving its surface
+  Rect,  ///< parallelogram `centre` ± edge_u/2 ± edge_v/2, `radiance` toward edge_u × edge_v
+  Environment,  ///< at infinity: `radiance` × `map` (lat-long, 2:1) when there is one
+};
+
+struct Light {
+  LightType type = LightType::Directional;
+  std::string name;  ///< names its AOV; "light<i>" when the scene gives none
+  Eigen::Vector3f direction = Eigen::Vector3f::UnitZ();  ///< unit
+  Rgb irradiance = Rgb::Ones();
+  Eigen::Vector3f centre = Eigen::Vector3f::Zero();
+  float radius = 1;
+  Eigen::Vector3f edge_u = Eigen::Vector3f::UnitX(), edge_v = Eigen::Vector3f::UnitY();
+  Rgb radiance = Rgb::Ones();  ///< sphere, rect; environment: the colour (multiplies the map)
+  /// Environment map: RGB radiance in ACEScg, lat-long over the sphere of directions (see
+  /// renderer/lights.h for the axes), width = 2 × height.
+  std::shared_ptr<const Image> map;
+};
+
+struct Scene {
+  Camera camera;
+  std::vector<SceneMesh> meshes;
+  std::vector<Material> materials;
+  std::vector<Light> lights;
+  int samples = 16;   ///< samples per pixel
+  int max_depth = 8;  ///< scattering events per path (1: direct lighting only)
+};
+
+}  // namespace crease::render

@@ -1,0 +1,360 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "renderer/scene_file.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+
+#include <Eigen/Geometry>
+#include <Eigen/LU>
+#include <fmt/format.h>
+
+#include "io/camera_file.h"
+#include "io/colour.h"
+#include "io/frame_set.h"
+#include "io/image_file.h"
+#include "io/json_file.h"
+#include "io/mesh_file.h"
+#include "nodes/error.h"
+#include "renderer/subdivision.h"
+
+namespace crease::render {
+namespace fs = std::filesystem;
+namespace {
+
+/// Runs `read`, turning a BadInput from it into one that also says where in SCENE.json the file
+/// was named: "scene.json: meshes[0].obj: face.obj:12: ...".
+template <class Read>
+auto named_at(const JsonValue& at, Read&& read) {
+  try {
+    return read();
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::BadInput) throw;
+    at.fail(e.what());
+  }
+}
+
+struct Reader {
+  fs::path folder;
+  std::optional<int> frame;
+  std::vector<fs::path>* inputs;
+
+  fs::path file(const JsonValue& value) const {
+    std::string name = value.string("a file name (a string)");
+    if (frame) name = expand_frame_path(name, *frame);
+    fs::path p = name;
+    p = p.is_absolute() ? p : folder / p;
+    inputs->push_back(p);
+    return p;
+  }
+};
+
+double number_in(const JsonValue& value, double lo, double hi, const char* what) {
+  const double v = value.number();
+  if (v < lo || v > hi) value.fail(fmt::format("expected {}, got {}", what, v));
+  return v;
+}
+
+int whole_number(const JsonValue& value, int lo, int hi) {
+  const double v = value.number();
+  if (v != std::floor(v) || v < lo || v > hi)
+    value.fail(fmt::format("expected a whole number from {} to {}, got {}", lo, hi, v));
+  return int(v);
+}
+
+Eigen::Vector3d vector3(const JsonValue& value) {
+  const std::vector<JsonValue> e = value.array();
+  if (e.size() != 3) value.fail(fmt::format("expected 3 numbers, got {}", e.size()));
+  return {e[0].number(), e[1].number(), e[2].number()};
+}
+
+Eigen::Vector3d direction(const JsonValue& value) {
+  const Eigen::Vector3d d = vector3(value);
+  if (!(d.norm() > 0)) value.fail("a direction cannot have length 0");
+  return d.normalized();
+}
+
+Rgb colour(const JsonValue& value) {
+  const Eigen::Vector3d c = vector3(value);
+  if (c.minCoeff() < 0) value.fail("colours cannot be negative");
+  return c.cast<float>().array();
+}
+
+/// The 4 × 4 affine mesh-to-world matrix, row-major; its linear part must be invertible.
+Eigen::Matrix4d transform(const JsonValue& value) {
+  const std::vector<JsonValue> rows = value.array();
+  if (rows.size() != 4) value.fail("expected 4 rows of 4 numbers");
+  Eigen::Matrix4d m;
+  for (int r = 0; r < 4; ++r) {
+    const std::vector<JsonValue> row = rows[std::size_t(r)].array();
+    if (row.size() != 4) rows[std::size_t(r)].fail("expected 4 numbers");
+    for (int c = 0; c < 4; ++c) m(r, c) = row[std::size_t(c)].number();
+  }
+  if (m.row(3) != Eigen::RowVector4d(0, 0, 0, 1))
+    value.fail("the last row must be [0, 0, 0, 1] (an affine transform)");
+  if (!(std::abs(m.topLeftCorner<3, 3>().determinant()) > 0))
+    value.fail("the transform is singular (it flattens the mesh)");
+  return m;
+}
+
+void apply_transform(Mesh& mesh, const Eigen::Matrix4d& m) {
+  const Eigen::Matrix3d linear = m.topLeftCorner<3, 3>();
+  const Eigen::Matrix3d normal_matrix = linear.inverse().transpose();
+  for (Eigen::Vector3d& p : mesh.positions) p = linear * p + m.topRightCorner<3, 1>();
+  for (Eigen::Vector3d& n : mesh.normals) n = (normal_matrix * n).normalized();
+  // A mirroring transform turns counter-clockwise corners clockwise: reverse every face's corners
+  // so that the right-hand rule still gives the outward normal (nodes/mesh.h).
+  if (linear.determinant() < 0) {
+    const std::vector<int> offsets = face_offsets(mesh);
+    for (int f = 0; f < mesh.face_count(); ++f) {
+      auto reverse = [&](std::vector<int>& indices) {
+        if (!indices.empty())
+          std::reverse(indices.begin() + offsets[std::size_t(f)] + 1,
+                       indices.begin() + offsets[std::size_t(f) + 1]);
+      };
+      reverse(mesh.position_indices);
+      reverse(mesh.uv_indices);
+      reverse(mesh.normal_indices);
+    }
+  }
+}
+
+/// A texture as 4 channels (RGB, A): a grey file's one channel is copied to RGB; colour maps
+/// are converted to the working space from the space the file declares.
+TextureMap read_texture(const fs::path& path, bool colour_map) {
+  ImageFile file = read_image(path);
+  const std::vector<std::string>& names = file.header.channel_names;
+  auto find = [&](const char* name) {
+    auto it = std::find(names.begin(), names.end(), name);
+    return it == names.end() ? -1 : int(it - names.begin());
+  };
+  int rgb[3] = {find("R"), find("G"), find("B")};
+  if (rgb[0] < 0 || rgb[1] < 0 || rgb[2] < 0) rgb[0] = rgb[1] = rgb[2] = 0;
+  const int a = find("A");
+  const Image& src = file.pixels;
+  auto image = std::make_shared<Image>(src.bounds(), 4);
+  for (int y = src.bounds().y0; y < src.bounds().y1; ++y)
+    for (int x = src.bounds().x0; x < src.bounds().x1; ++x) {
+      float* out = image->pixel(x, y);
+      for (int c = 0; c < 3; ++c) out[c] = src.at(x, y, rgb[c]);
+      out[3] = a < 0 ? 1.0f : src.at(x, y, a);
+    }
+  if (colour_map) {
+    const ColourConfig& config = ColourConfig::current();
+    ColourTransformOptions options;
+    options.from = input_colourspace(config, file.header);
+    options.to = config.working_space();
+    options.alpha_channel = 3;
+    convert_colour(config, *image, *image, image->bounds(), options);
+  }
+  return {std::move(image), path.string()};
+}
+
+Camera read_scene_camera(const JsonValue& value, const Reader& reader) {
+  if (value.has("capture")) {
+    value.require_object({"capture"});
+    const fs::path path = reader.file(value["capture"]);
+    return named_at(value["capture"], [&] { return read_camera_file(path); });
+  }
+  value.require_object({"eye", "target", "up", "fov_deg", "width", "height"});
+  const Eigen::Vector3d eye = vector3(value["eye"]), target = vector3(value["target"]);
+  const Eigen::Vector3d up = direction(value["up"]);
+  if (!((target - eye).norm() > 0)) value["target"].fail("the target is the eye");
+  if ((target - eye).normalized().cross(up).norm() < 1e-6)
+    value["up"].fail("up is along the view direction; it must say which way is up in the image");
+  const double fov = number_in(value["fov_deg"], 1e-3, 179, "a field of view in (0, 180) degrees");
+  const int width = whole_number(value["width"], 1, 65536);
+  const int height = whole_number(value["height"], 1, 65536);
+  return look_at(eye, target, up, fov, width, height);
+}
+
+Subdivision read_subdivision(const JsonValue& value) {
+  value.require_object({"scheme", "level", "creases"});
+  Subdivision s;
+  const std::string scheme = value["scheme"].string();
+  if (scheme == "catmark")
+    s.scheme = SubdivScheme::Catmark;
+  else if (scheme == "loop")
+    s.scheme = SubdivScheme::Loop;
+  else if (scheme == "none")
+    s.scheme = SubdivScheme::None;
+  else
+    value["scheme"].fail(
+        fmt::format("unknown scheme \"{}\"; expected catmark, loop or none", scheme));
+  if (s.scheme != SubdivScheme::None) s.level = whole_number(value["level"], 1, 8);
+  if (value.has("creases"))
+    for (const JsonValue& c : value["creases"].array()) {
+      c.require_object({"edge", "sharpness"});
+      const std::vector<JsonValue> edge = c["edge"].array();
+      if (edge.size() != 2) c["edge"].fail("expected two vertex indices");
+      s.creases.push_back({whole_number(edge[0], 0, 1 << 30), whole_number(edge[1], 0, 1 << 30),
+                           float(number_in(c["sharpness"], 0, 10, "a sharpness from 0 to 10"))});
+    }
+  return s;
+}
+
+Material read_material(const std::string& name, const JsonValue& value, const Reader& reader) {
+  value.require_object({"type", "albedo", "roughness", "specular", "mean_free_path", "maps"});
+  Material m;
+  m.name = name;
+  const std::string type = value["type"].string();
+  if (type == "lambert")
+    m.type = MaterialType::Lambert;
+  else if (type == "skin")
+    m.type = MaterialType::Skin;
+  else
+    value["type"].fail(fmt::format("unknown material type \"{}\"; expected lambert or skin", type));
+  if (m.type == MaterialType::Lambert)
+    value.require_object({"type", "albedo", "maps"});  // the skin-only keys are errors here
+  if (value.has("albedo")) m.albedo = colour(value["albedo"]);
+  if (value.has("roughness"))
+    m.roughness = float(number_in(value["roughness"], 0.01, 10, "a roughness scale in [0.01, 10]"));
+  if (value.has("specular"))
+    m.specular = float(number_in(value["specular"], 0, 10, "a specular scale in [0, 10]"));
+  if (value.has("mean_free_path"))
+    m.mean_free_path = float(number_in(value["mean_free_path"], 0, 1e30, "a length ≥ 0"));
+  if (!value.has("maps")) return m;
+  const JsonValue maps = value["maps"];
+  if (m.type == MaterialType::Lambert)
+    maps.require_object({"albedo", "normal", "detail"});
+  else
+    maps.require_object({"albedo", "specular", "roughness", "normal", "detail"});
+  auto texture = [&](const JsonValue& at, bool colour_map) {
+    const fs::path path = reader.file(at);
+    return named_at(at, [&] { return read_texture(path, colour_map); });
+  };
+  if (maps.has("albedo")) m.albedo_map = texture(maps["albedo"], true);
+  if (maps.has("specular")) m.specular_map = texture(maps["specular"], false);
+  if (maps.has("roughness")) m.roughness_map = texture(maps["roughness"], false);
+  if (maps.has("normal")) m.normal_map = texture(maps["normal"], false);
+  if (maps.has("detail")) {
+    const JsonValue detail = maps["detail"];
+    detail.require_object({"file", "strength", "mode"});
+    m.detail.map = texture(detail["file"], false);
+    if (detail.has("strength"))
+      m.detail.strength = float(number_in(detail["strength"], -100, 100, "a strength in ±100"));
+    if (detail.has("mode")) {
+      const std::string mode = detail["mode"].string();
+      if (mode == "add")
+        m.detail.mode = DetailMode::Add;
+      else if (mode == "rnm")
+        m.detail.mode = DetailMode::Rnm;
+      else
+        detail["mode"].fail(fmt::format("unknown mode \"{}\"; expected add or rnm", mode));
+    }
+  }
+  return m;
+}
+
+Light read_light(const JsonValue& value, std::size_t index, const Reader& reader) {
+  Light l;
+  const std::string type = value["type"].string();
+  l.name = value.has("name") ? value["name"].string() : fmt::format("light{}", index);
+  if (type == "directional") {
+    value.require_object({"type", "name", "direction", "irradiance"});
+    l.type = LightType::Directional;
+    l.direction = direction(value["direction"]).cast<float>();
+    l.irradiance = colour(value["irradiance"]);
+  } else if (type == "sphere") {
+    value.require_object({"type", "name", "center", "radius", "radiance"});
+    l.type = LightType::Sphere;
+    l.centre = vector3(value["center"]).cast<float>();
+    l.radius = float(number_in(value["radius"], 1e-30, 1e30, "a positive radius"));
+    l.radiance = colour(value["radiance"]);
+  } else if (type == "rect") {
+    value.require_object({"type", "name", "center", "edge_u", "edge_v", "radiance"});
+    l.type = LightType::Rect;
+    l.centre = vector3(value["center"]).cast<float>();
+    l.edge_u = vector3(value["edge_u"]).cast<float>();
+    l.edge_v = vector3(value["edge_v"]).cast<float>();
+    if (!(l.edge_u.cross(l.edge_v).norm() > 0))
+      value["edge_v"].fail("the rectangle's edges are parallel: it has no area");
+    l.radiance = colour(value["radiance"]);
+  } else if (type == "environment") {
+    value.require_object({"type", "name", "color", "map"});
+    l.type = LightType::Environment;
+    if (value.has("color")) l.radiance = colour(value["color"]);
+    if (value.has("map")) {
+      const fs::path path = reader.file(value["map"]);
+      TextureMap map = named_at(value["map"], [&] { return read_texture(path, true); });
+      const Rect b = map.image->bounds();
+      if (b.width() != 2 * b.height())
+        value["map"].fail(
+            fmt::format("{}: a lat-long environment is twice as wide as it is high; "
+                        "this one is {}x{}",
+                        path.string(), b.width(), b.height()));
+      l.map = map.image;
+    }
+  } else {
+    value["type"].fail(fmt::format(
+        "unknown light type \"{}\"; expected directional, sphere, rect or environment", type));
+  }
+  return l;
+}
+
+}  // namespace
+
+SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
+  SceneFile result;
+  result.inputs.push_back(path);
+  const nlohmann::json document = read_json_file(path);
+  const JsonValue root(path, document, "");
+  root.require_object({"camera", "meshes", "materials", "lights", "samples", "max_depth"});
+  const Reader reader{path.parent_path(), frame, &result.inputs};
+  Scene& scene = result.scene;
+
+  scene.camera = read_scene_camera(root["camera"], reader);
+  if (root.has("samples")) scene.samples = whole_number(root["samples"], 1, 1 << 20);
+  if (root.has("max_depth")) scene.max_depth = whole_number(root["max_depth"], 1, 1024);
+
+  std::map<std::string, int> material_index;
+  const JsonValue materials = root["materials"];
+  if (!materials.json().is_object()) materials.fail("expected an object of named materials");
+  for (const auto& [name, json] : materials.json().items()) {
+    material_index[name] = int(scene.materials.size());
+    scene.materials.push_back(read_material(name, materials[name], reader));
+  }
+
+  const std::vector<JsonValue> meshes = root["meshes"].array();
+  if (meshes.empty()) root["meshes"].fail("the scene holds no meshes");
+  for (const JsonValue& m : meshes) {
+    m.require_object({"obj", "material", "transform", "subdiv"});
+    SceneMesh mesh;
+    const fs::path obj = reader.file(m["obj"]);
+    mesh.name = obj.string();
+    mesh.mesh = named_at(m["obj"], [&] { return read_mesh_file(obj); });
+    const std::string material = m["material"].string("a material name (a string)");
+    auto it = material_index.find(material);
+    if (it == material_index.end())
+      m["material"].fail(fmt::format("no material is called \"{}\"", material));
+    mesh.material = it->second;
+    if (scene.materials[std::size_t(mesh.material)].needs_uvs() && !mesh.mesh.has_uvs())
+      m["obj"].fail(
+          fmt::format("{}: the mesh has no texture coordinates (vt), which material "
+                      "\"{}\"'s maps need",
+                      obj.string(), material));
+    if (m.has("transform")) apply_transform(mesh.mesh, transform(m["transform"]));
+    if (m.has("subdiv")) mesh.subdivision = read_subdivision(m["subdiv"]);
+    if (std::string problem = subdivision_problem(mesh.mesh, mesh.subdivision); !problem.empty())
+      m["subdiv"].fail(fmt::format("{}: {}", obj.string(), problem));
+    scene.meshes.push_back(std::move(mesh));
+  }
+
+  const std::vector<JsonValue> lights = root["lights"].array();
+  if (lights.empty()) root["lights"].fail("the scene holds no lights; it would render black");
+  int environments = 0;
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    scene.lights.push_back(read_light(lights[i], i, reader));
+    for (std::size_t j = 0; j < i; ++j)
+      if (scene.lights[j].name == scene.lights.back().name)
+        lights[i].fail(
+            fmt::format("lights[{}] has the same name, \"{}\"; each light's AOV needs "
+                        "its own",
+                        j, scene.lights[j].name));
+    if (scene.lights.back().type == LightType::Environment && ++environments > 1)
+      lights[i].fail("a scene has at most one environment");
+  }
+  return result;
+}
+
+}  // namespace crease::render

@@ -1,0 +1,50 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <filesystem>
+#include <optional>
+#include <vector>
+
+#include "renderer/scene.h"
+
+namespace crease::render {
+
+/// A scene as read from SCENE.json, with the files it names (the output must be none of them).
+struct SceneFile {
+  Scene scene;
+  std::vector<std::filesystem::path> inputs;  ///< the JSON itself, meshes, cameras, maps
+};
+
+/// Reads SCENE.json (interface contract, README "The renderer" for every key):
+///
+///     {"camera": {"eye": [x,y,z], "target": [x,y,z], "up": [x,y,z], "fov_deg": F,
+///                 "width": W, "height": H}            (fov_deg: the horizontal field of view)
+///        or {"capture": "cam.json"}                   (a camera JSON, io/camera_file.h),
+///      "meshes": [{"obj": "face.obj", "material": "skin",
+///                  "transform": [[4 numbers] x 4]     (optional, row-major, affine, mesh to
+///                  world), "subdiv": {"scheme": "catmark"|"loop"|"none", "level": L,
+///                             "creases": [{"edge": [i, j], "sharpness": s}, ...]}}],
+///      "materials": {"skin": {"type": "lambert"|"skin", "albedo": [r,g,b], "roughness": r,
+///                    "specular": s, "mean_free_path": d,
+///                    "maps": {"albedo": F, "specular": F, "roughness": F, "normal": F,
+///                             "detail": {"file": F, "strength": s, "mode": "add"|"rnm"}}}},
+///      "lights": [{"type": "directional", "direction": [x,y,z], "irradiance": [r,g,b]},
+///                 {"type": "sphere", "center": [x,y,z], "radius": r, "radiance": [r,g,b]},
+///                 {"type": "rect", "center": [x,y,z], "edge_u": [x,y,z], "edge_v": [x,y,z],
+///                  "radiance": [r,g,b]},
+///                 {"type": "environment", "color": [r,g,b]} or {..., "map": "sky.exr"}],
+///                 (each may have a "name", which names its AOV)
+///      "samples": N, "max_depth": D}
+///
+/// File names are relative to the JSON's folder; with `frame`, frame tokens in them
+/// (io/frame_set.h) are replaced by it. Colour maps (albedo, environment) are converted from the
+/// colour space they declare to ACEScg; data maps are read as stored.
+///
+/// Throws BadInput naming the file and the JSON path ("scene.json: lights[1].type: ...") for an
+/// unknown key or type, a missing mesh, camera or map (with the reader's own message), a bad
+/// number (not finite, out of range, a direction of length 0), a mesh without UVs whose material
+/// has maps, a Loop mesh with non-triangles, a crease on an edge the mesh lacks, and an
+/// environment map that is not 2:1.
+SceneFile read_scene_file(const std::filesystem::path& path, std::optional<int> frame = {});
+
+}  // namespace crease::render

@@ -1,0 +1,31 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "renderer/subsurface.h"
+
+#include <cmath>
+
+namespace crease::render {
+namespace {
+constexpr int kMaxEvents = 256;
+}
+
+Rgb single_scattering_albedo(const Rgb& albedo) {
+  const Rgb a = albedo.min(1.0f).max(0.0f);
+  const Rgb root = (9.59217f + 41.6808f * a + 17.7126f * a * a).sqrt();
+  const Rgb s = 4.09712f + 4.20863f * a - root;
+  return (1.0f - s * s).min(1.0f).max(0.0f);
+}
+
+std::optional<Hit> subsurface_walk(const EmbreeScene& scene, Eigen::Vector3f origin,
+                                   Eigen::Vector3f& direction, float sigma_t, const Rgb& alpha,
+                                   SampleStream& random, Rgb& throughput) {
+  for (int event = 0; event < kMaxEvents; ++event) {
+    const float distance = -std::log1p(-random.next()) / sigma_t;  // free flight, pdf σt e^(−σt s)
+    if (std::optional<Hit> hit = scene.intersect({origin, direction, 0.0f, distance})) return hit;
+    origin += distance * direction;
+    throughput *= alpha;
+    direction = uniform_sphere(random.next2());
+  }
+  return std::nullopt;
+}
+
+}  // namespace crease::render

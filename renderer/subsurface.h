@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <optional>
+
+#include <Eigen/Core>
+
+#include "renderer/embree_scene.h"
+#include "renderer/rgb.h"
+#include "renderer/sampling.h"
+
+namespace crease::render {
+
+/// Skin's subsurface scattering: a volumetric random walk inside the mesh (the approach of
+/// Chiang, Kutz & Burley, "Practical and controllable subsurface scattering for production path
+/// tracing", SIGGRAPH 2016 talk), chosen because it is simple and correct for any shape — no
+/// diffusion profile, no planar assumption — with the mesh as the medium's boundary.
+///
+/// The medium: isotropic scattering, one extinction σt = 1 / mean free path for every channel
+/// (so free-flight distances need no spectral MIS), and a per-channel single-scattering albedo α
+/// chosen so that a semi-infinite slab's multiple-scattering albedo is the material's albedo A
+/// (Chiang et al.'s fit: α = 1 − (4.09712 + 4.20863 A − √(9.59217 + 41.6808 A + 17.7126 A²))²).
+/// Entry and exit are diffuse transmissions (cosine-distributed, scaled by 1 − F), so the
+/// overall albedo is close to, not exactly, A. Red light goes as far as blue: a colour-dependent
+/// radius would need per-channel σt.
+///
+/// Limits: the mesh must be closed (a walk that leaves through a hole is lost, darkening
+/// open edges), and a walk ends after 256 scattering events (absorbed: a bias below 1e-3 for
+/// A ≤ 0.9).
+Rgb single_scattering_albedo(const Rgb& albedo);
+
+/// Walks from `origin` (just inside the surface) along unit `direction` through a medium of
+/// extinction `sigma_t` and single-scattering albedo `alpha`; `throughput` is multiplied by α at
+/// every scattering event. Returns where the walk reaches the surface (with the ray direction it
+/// arrived along in `direction`), or nothing when it ran out of events.
+std::optional<Hit> subsurface_walk(const EmbreeScene& scene, Eigen::Vector3f origin,
+                                   Eigen::Vector3f& direction, float sigma_t, const Rgb& alpha,
+                                   SampleStream& random, Rgb& throughput);
+
+}  // namespace crease::render

@@ -1,0 +1,214 @@
+// SPDX-License-Identifier: Apache-2.0
+// `crease render` as users and scripts see it: a round trip through SCENE.json, OBJ and EXR
+// files (the file holds exactly what the library renders), frame sequences, and the issue's bad
+// input (exit 2, a message naming the file and the JSON path, nothing written).
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "io/atomic_output.h"
+#include "io/image_file.h"
+#include "io/mesh_file.h"
+#include "renderer/integrator.h"
+#include "renderer/scene_file.h"
+#include "tests/cli_run.h"
+#include "tests/synthetic_meshes.h"
+#include "tests/test_support.h"
+
+namespace crease {
+namespace {
+namespace fs = std::filesystem;
+using test::run_crease;
+using test::RunResult;
+using test::TempDir;
+
+fs::path write_text(const fs::path& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+  return path;
+}
+
+fs::path write_mesh(const fs::path& path, const Mesh& mesh) {
+  AtomicOutput out(path, {});
+  write_mesh_file(out, mesh);
+  return path;
+}
+
+fs::path write_exr(const fs::path& path, const Image& pixels) {
+  ImageHeader header;
+  header.format = "openexr";
+  header.display_window = pixels.bounds();
+  header.channel_names = {"R", "G", "B", "A"};
+  AtomicOutput out(path, {});
+  write_image(out, pixels, header, {});
+  return path;
+}
+
+/// A scene of a subdivided cube under a key light and a sky; `material` and `lights` replace
+/// the defaults when given (JSON text).
+std::string scene_json(
+    const std::string& obj = "cube.obj",
+    const std::string& material = R"({"type": "lambert", "albedo": [0.7, 0.6, 0.5]})",
+    const std::string& lights =
+        R"([{"type": "directional", "name": "key", "direction": [1, 2, 3],
+                                "irradiance": [2, 2, 2]},
+                               {"type": "environment", "color": [0.2, 0.3, 0.4]}])") {
+  return fmt::format(R"({{"camera": {{"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
+                                      "fov_deg": 40, "width": 16, "height": 12}},
+      "meshes": [{{"obj": "{}", "subdiv": {{"scheme": "catmark", "level": 2}}, "material": "m"}}],
+      "materials": {{"m": {}}}, "lights": {}, "samples": 2, "max_depth": 3}})",
+                     obj, material, lights);
+}
+
+class CliRender : public ::testing::Test {
+ protected:
+  void SetUp() override { write_mesh(dir / "cube.obj", test::cube_mesh(1)); }
+  /// Runs `crease render` on `json` and expects bad input naming `fragments`, nothing written.
+  void expect_bad(const std::string& json, const std::vector<std::string>& fragments) {
+    write_text(dir / "scene.json", json);
+    const RunResult r =
+        run_crease({"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string()});
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_NE(r.err.find("scene.json"), std::string::npos) << r;
+    for (const std::string& f : fragments)
+      EXPECT_NE(r.err.find(f), std::string::npos) << f << "\n" << r;
+    EXPECT_FALSE(fs::exists(dir / "out.exr"));
+  }
+  TempDir dir;
+};
+
+TEST_F(CliRender, RoundTripHoldsWhatTheLibraryRenders) {
+  write_text(dir / "scene.json", scene_json());
+  const RunResult r = run_crease({"render", (dir / "scene.json").string(), "-o",
+                                  (dir / "out.exr").string(), "--png", (dir / "out.png").string(),
+                                  "--aov", "albedo,N,Z,diffuse,specular,lights"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("sample pass 2/2"), std::string::npos) << r;
+  const ImageFile file = read_image(dir / "out.exr");
+  EXPECT_EQ(file.header.colorspace, "ACEScg");
+  const std::vector<std::string> expected{
+      "R",         "G",         "B",          "A",          "albedo.R",   "albedo.G",
+      "albedo.B",  "N.x",       "N.y",        "N.z",        "Z",          "diffuse.R",
+      "diffuse.G", "diffuse.B", "specular.R", "specular.G", "specular.B", "key.R",
+      "key.G",     "key.B",     "light1.R",   "light1.G",   "light1.B"};
+  // OIIO orders the channels it reads as the file stores them: compare as sets of names.
+  std::vector<std::string> names = file.header.channel_names, sorted = expected;
+  std::sort(names.begin(), names.end());
+  std::sort(sorted.begin(), sorted.end());
+  ASSERT_EQ(names, sorted);
+
+  // The library, called directly on the same scene, gives the same floats.
+  const render::SceneFile scene_file = render::read_scene_file(dir / "scene.json");
+  const render::RenderScene scene(scene_file.scene);
+  const render::AovLayout layout({"albedo", "N", "Z", "diffuse", "specular", "lights"},
+                                 scene_file.scene.lights);
+  Image direct(Rect::from_size(16, 12), layout.channels());
+  render::render(scene, layout, {}, direct.bounds(), direct);
+  const std::vector<std::string> ours = layout.channel_names();
+  for (std::size_t c = 0; c < ours.size(); ++c) {
+    const auto it =
+        std::find(file.header.channel_names.begin(), file.header.channel_names.end(), ours[c]);
+    const int fc = int(it - file.header.channel_names.begin());
+    for (int y = 0; y < 12; ++y)
+      for (int x = 0; x < 16; ++x)
+        ASSERT_EQ(file.pixels.at(x, y, fc), direct.at(x, y, int(c)))
+            << ours[c] << " " << x << "," << y;
+  }
+  const ImageFile png = read_image(dir / "out.png");
+  EXPECT_EQ(png.pixels.bounds(), Rect::from_size(16, 12));
+  EXPECT_EQ(png.header.channel_names.size(), 4u);
+}
+
+TEST_F(CliRender, FramesExpandTokensAndChangeTheNoise) {
+  write_text(dir / "scene.json", scene_json());
+  const RunResult r =
+      run_crease({"render", (dir / "scene.json").string(), "-o", (dir / "out.####.exr").string(),
+                  "--frames", "7-8", "--spp", "1"});
+  ASSERT_EQ(r.code, 0) << r;
+  const ImageFile a = read_image(dir / "out.0007.exr"), b = read_image(dir / "out.0008.exr");
+  EXPECT_NE(std::memcmp(a.pixels.data(), b.pixels.data(), a.pixels.size() * sizeof(float)), 0);
+  const RunResult no_token = run_crease({"render", (dir / "scene.json").string(), "-o",
+                                         (dir / "out.exr").string(), "--frames", "1-2"});
+  EXPECT_EQ(no_token.code, 2) << no_token;
+}
+
+TEST_F(CliRender, PreviewIsOneDirectSample) {
+  write_text(dir / "scene.json", scene_json());
+  const RunResult r = run_crease(
+      {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string(), "--preview"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("sample pass 1/1"), std::string::npos) << r;
+}
+
+TEST_F(CliRender, MeshWithOutOfRangeIndexIsBadInput) {
+  write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  expect_bad(scene_json("bad.obj"), {"meshes[0].obj", "bad.obj"});
+}
+
+TEST_F(CliRender, MeshWithNanVertexIsBadInput) {
+  write_text(dir / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
+  expect_bad(scene_json("nan.obj"), {"meshes[0].obj", "nan.obj"});
+}
+
+TEST_F(CliRender, MapWithoutUvsIsBadInput) {
+  Mesh no_uvs = test::cube_mesh(1);
+  no_uvs.uvs.clear();
+  no_uvs.uv_indices.clear();
+  write_mesh(dir / "plain.obj", no_uvs);
+  write_exr(dir / "albedo.exr", Image(Rect::from_size(4, 4), 4, 0.5f));
+  expect_bad(scene_json("plain.obj", R"({"type": "lambert", "maps": {"albedo": "albedo.exr"}})"),
+             {"meshes[0].obj", "no texture coordinates"});
+}
+
+TEST_F(CliRender, MissingTextureIsBadInput) {
+  expect_bad(
+      scene_json("cube.obj", R"({"type": "skin", "maps": {"detail": {"file": "gone.exr"}}})"),
+      {"materials.m.maps.detail.file", "gone.exr"});
+}
+
+TEST_F(CliRender, EnvironmentThatIsNotTwoToOneIsBadInput) {
+  write_exr(dir / "sky.exr", Image(Rect::from_size(8, 8), 4, 1.0f));
+  expect_bad(scene_json("cube.obj", R"({"type": "lambert"})",
+                        R"([{"type": "environment", "map": "sky.exr"}])"),
+             {"lights[0].map", "8x8"});
+}
+
+TEST_F(CliRender, UnknownTypesAreBadInput) {
+  expect_bad(scene_json("cube.obj", R"({"type": "velvet"})"), {"materials.m.type", "velvet"});
+  expect_bad(scene_json("cube.obj", R"({"type": "lambert"})", R"([{"type": "laser"}])"),
+             {"lights[0].type", "laser"});
+}
+
+TEST_F(CliRender, SceneJsonErrorsAreBadInput) {
+  expect_bad("{\"camera\": ", {"scene.json:1"});
+  expect_bad(scene_json("cube.obj", R"({"type": "lambert", "albedo": [1, -1, 0]})"),
+             {"materials.m.albedo", "negative"});
+  expect_bad(scene_json("cube.obj", R"({"type": "lambert", "shine": 1})"), {"shine"});
+  expect_bad(scene_json("missing.obj"), {"meshes[0].obj", "missing.obj"});
+}
+
+TEST(SceneFile, CaptureCameraAndTransformAreRead) {
+  TempDir dir;
+  write_mesh(dir / "cube.obj", test::cube_mesh(1));
+  write_text(dir / "cam.json",
+             R"({"width": 8, "height": 6, "K": [[10, 0, 4], [0, 10, 3], [0, 0, 1]],
+                                   "R": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "t": [0, 0, 5]})");
+  write_text(dir / "scene.json", R"({"camera": {"capture": "cam.json"},
+      "meshes": [{"obj": "cube.obj", "material": "m",
+                  "transform": [[2, 0, 0, 1], [0, 2, 0, 0], [0, 0, 2, 0], [0, 0, 0, 1]]}],
+      "materials": {"m": {"type": "lambert"}},
+      "lights": [{"type": "rect", "center": [0, 0, 3], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0],
+                  "radiance": [1, 1, 1]}]})");
+  const render::SceneFile file = render::read_scene_file(dir / "scene.json");
+  EXPECT_EQ(file.scene.camera.width, 8);
+  EXPECT_EQ(file.scene.camera.t.z(), 5);
+  EXPECT_EQ(file.scene.meshes[0].mesh.positions[7], Eigen::Vector3d(3, 2, 2));
+  EXPECT_EQ(file.inputs.size(), 3u);  // scene, camera, mesh
+}
+
+}  // namespace
+}  // namespace crease

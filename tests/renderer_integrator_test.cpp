@@ -1,0 +1,394 @@
+// SPDX-License-Identifier: Apache-2.0
+// The path tracer (renderer/integrator.h) against analytic radiance: the white furnace, the
+// cosine law, normal and detail maps, Lambert's polygon formula for a rect light and the
+// point-source law of a sphere light under all three light-sampling strategies, and determinism.
+#include <cmath>
+#include <cstring>
+#include <numbers>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+#include <tbb/global_control.h>
+
+#include "renderer/integrator.h"
+#include "renderer/subsurface.h"
+#include "tests/synthetic_meshes.h"
+
+namespace crease::render {
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+
+Scene one_mesh_scene(const Camera& camera, Mesh mesh, Material material, std::vector<Light> lights,
+                     Subdivision subdivision = {}) {
+  Scene scene;
+  scene.camera = camera;
+  scene.meshes.push_back({"test mesh", std::move(mesh), subdivision, 0});
+  scene.materials.push_back(std::move(material));
+  scene.lights = std::move(lights);
+  return scene;
+}
+
+Light directional(const Eigen::Vector3f& toward, float irradiance) {
+  Light l;
+  l.type = LightType::Directional;
+  l.direction = toward.normalized();
+  l.irradiance = Rgb::Constant(irradiance);
+  return l;
+}
+
+Image render_image(const RenderScene& scene, const AovLayout& layout, const RenderOptions& o) {
+  const Rect image = Rect::from_size(scene.camera().width, scene.camera().height);
+  Image out(image, layout.channels());
+  render(scene, layout, o, image, out);
+  return out;
+}
+
+/// A constant texture of 4 × 4 texels.
+TextureMap constant_map(const Eigen::Vector4f& value) {
+  auto image = std::make_shared<Image>(Rect::from_size(4, 4), 4);
+  for (int y = 0; y < 4; ++y)
+    for (int x = 0; x < 4; ++x)
+      for (int c = 0; c < 4; ++c) image->at(x, y, c) = value[c];
+  return {image, "constant map"};
+}
+
+/// The mean and standard deviation of values, and the standard error of their mean.
+struct Stats {
+  double mean = 0, sd = 0;
+  int n = 0;
+  double error() const { return sd / std::sqrt(std::max(1, n)); }
+};
+Stats stats(const std::vector<double>& v) {
+  Stats s;
+  s.n = int(v.size());
+  for (double x : v) s.mean += x / double(v.size());
+  for (double x : v)
+    s.sd += (x - s.mean) * (x - s.mean) / double(std::max<std::size_t>(1, v.size() - 1));
+  s.sd = std::sqrt(s.sd);
+  return s;
+}
+
+TEST(Integrator, WhiteFurnace) {
+  // An albedo-1 Lambertian, closed and convex (the Catmull-Clark limit of a cube), inside a
+  // uniform white environment reflects exactly what arrives: radiance 1 everywhere, whatever
+  // the number of bounces. The sphere pixels' mean must be within 4 standard errors of 1.
+  Material white;
+  white.albedo = Rgb::Ones();
+  Light sky;
+  sky.type = LightType::Environment;
+  sky.radiance = Rgb::Ones();
+  const RenderScene scene(one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 30, 24, 24),
+                                         test::cube_mesh(1), white, {sky},
+                                         {SubdivScheme::Catmark, 3, {}}));
+  const AovLayout layout({}, {});
+  RenderOptions o;
+  o.samples = 16;
+  o.max_depth = 8;
+  const Image image = render_image(scene, layout, o);
+  std::vector<double> values;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x) {
+      if (image.at(x, y, 3) < 1) continue;
+      values.push_back(image.at(x, y, 0));  // grey: G and B are the same samples
+    }
+  const Stats s = stats(values);
+  ASSERT_GT(s.n, 100);
+  EXPECT_NEAR(s.mean, 1.0, 4 * s.error() + 1e-6) << "sd " << s.sd;
+  RecordProperty("furnace_error", std::to_string(s.mean - 1));
+  std::printf("white furnace: mean %.5f (error %.2e, standard error %.2e)\n", s.mean, s.mean - 1,
+              s.error());
+}
+
+TEST(Integrator, LambertSphereFollowsTheCosineLaw) {
+  // Preview (direct light, pixel centres): L = albedo/π · E · max(0, N·l) with N the exact
+  // sphere's normal where the pixel's ray meets it; the tessellation (64 × 128 quads) moves the
+  // surface by < 1e-3 of the radius, hence the tolerance.
+  const float albedo = 0.6f, irradiance = 3;
+  const Eigen::Vector3f l = Eigen::Vector3f(0.5f, 0.6f, 0.8f).normalized();
+  Material m;
+  m.albedo = Rgb::Constant(albedo);
+  const Camera camera = look_at({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 30, 40, 40);
+  const RenderScene scene(
+      one_mesh_scene(camera, test::uv_sphere(1, 64, 128), m, {directional(l, irradiance)}));
+  const AovLayout layout({"N"}, {});
+  RenderOptions o;
+  o.preview = true;
+  const Image image = render_image(scene, layout, o);
+  const int normal = layout.offset(AovKind::Normal);
+  double worst = 0;
+  int checked = 0;
+  for (int y = 0; y < 40; ++y)
+    for (int x = 0; x < 40; ++x) {
+      // The pixel centre's ray against the exact unit sphere.
+      const Eigen::Vector3d d =
+          (camera.R.transpose() * camera.K.inverse() * Eigen::Vector3d(x + 0.5, y + 0.5, 1))
+              .normalized();
+      const Eigen::Vector3d o3 = camera.centre();
+      const double b = o3.dot(d), c = o3.squaredNorm() - 1, disc = b * b - c;
+      if (disc <= 0) continue;
+      const Eigen::Vector3d n = o3 + (-b - std::sqrt(disc)) * d;
+      if (n.dot(-d) < 0.3) continue;  // the silhouette, where the tessellation shows
+      ASSERT_EQ(image.at(x, y, 3), 1.0f);
+      const double expected = albedo / kPi * irradiance * std::max(0.0, n.dot(l.cast<double>()));
+      worst = std::max(worst, std::abs(image.at(x, y, 0) - expected));
+      // The radiance follows the rendered normal exactly, and that normal is the sphere's.
+      const Eigen::Vector3d rendered(image.at(x, y, normal), image.at(x, y, normal + 1),
+                                     image.at(x, y, normal + 2));
+      EXPECT_NEAR(image.at(x, y, 1),
+                  albedo / kPi * irradiance * std::max(0.0, rendered.dot(l.cast<double>())), 1e-5);
+      EXPECT_NEAR((rendered - n).norm(), 0, 2e-3);
+      ++checked;
+    }
+  EXPECT_GT(checked, 300);
+  EXPECT_LT(worst, 2e-3 * albedo / kPi * irradiance) << "largest |L − L_exact|";
+  std::printf("cosine law: largest error %.3e of the peak %.3e over %d pixels\n", worst,
+              albedo / kPi * irradiance, checked);
+}
+
+/// A square facing +z whose UV axes are turned by 90°: dP/du = +y, dP/dv = −x, so the tangent
+/// frame (nodes/tangent_frame.h) is T = +y, B = −x, N = +z.
+Mesh turned_plane() {
+  return test::grid_mesh(
+      [](const Eigen::Vector2d& uv) { return Eigen::Vector3d(0.5 - uv.y(), uv.x() - 0.5, 0); }, 1);
+}
+
+Eigen::Vector3d turned_to_world(const Eigen::Vector3d& t) {
+  return t.x() * Eigen::Vector3d::UnitY() - t.y() * Eigen::Vector3d::UnitX() +
+         t.z() * Eigen::Vector3d::UnitZ();
+}
+
+/// The plane's centre pixel rendered in preview; returns (radiance R, the shading normal).
+std::pair<double, Eigen::Vector3d> plane_centre(const Material& m, const Eigen::Vector3f& l,
+                                                float irradiance) {
+  const RenderScene scene(one_mesh_scene(look_at({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 10, 9, 9),
+                                         turned_plane(), m, {directional(l, irradiance)}));
+  const AovLayout layout({"N"}, {});
+  RenderOptions o;
+  o.preview = true;
+  const Image image = render_image(scene, layout, o);
+  const int n = layout.offset(AovKind::Normal);
+  return {image.at(4, 4, 0), {image.at(4, 4, n), image.at(4, 4, n + 1), image.at(4, 4, n + 2)}};
+}
+
+TEST(Integrator, TangentSpaceNormalMapShadesAsItsNormalsPredict) {
+  const Eigen::Vector3d tangent_normal = Eigen::Vector3d(0.3, -0.4, 0.866).normalized();
+  const Eigen::Vector3f l = Eigen::Vector3f(-0.2f, 0.5f, 0.8f).normalized();
+  Material m;
+  m.albedo = Rgb::Constant(0.5f);
+  m.normal_map = constant_map(
+      {float(tangent_normal.x()), float(tangent_normal.y()), float(tangent_normal.z()), 1});
+  const auto [radiance, normal] = plane_centre(m, l, 2);
+  const Eigen::Vector3d world = turned_to_world(tangent_normal);
+  EXPECT_NEAR((normal - world).norm(), 0, 1e-6);
+  EXPECT_NEAR(radiance, 0.5 / kPi * 2 * world.dot(l.cast<double>()), 1e-6);
+}
+
+TEST(Integrator, DetailMapBendsTheNormalInTangentSpace) {
+  // D at weight w = strength × A: normalize(N_t + w D) (add); at w = 1 rnm is the same.
+  const Eigen::Vector3d d(0.2, 0.1, -0.05);
+  const Eigen::Vector3f l = Eigen::Vector3f(0.3f, 0.3f, 0.9f).normalized();
+  for (DetailMode mode : {DetailMode::Add, DetailMode::Rnm})
+    for (float strength : {1.0f, 0.5f}) {
+      if (mode == DetailMode::Rnm && strength != 1) continue;
+      const float validity = mode == DetailMode::Add ? 0.5f : 1.0f;
+      Material m;
+      m.detail.map = constant_map({float(d.x()), float(d.y()), float(d.z()), validity});
+      m.detail.strength = strength;
+      m.detail.mode = mode;
+      const auto [radiance, normal] = plane_centre(m, l, 1);
+      const Eigen::Vector3d expected =
+          turned_to_world((Eigen::Vector3d::UnitZ() + validity * strength * d).normalized());
+      EXPECT_NEAR((normal - expected).norm(), 0, 1e-6) << "strength " << strength;
+      EXPECT_NEAR(radiance, 0.8 / kPi * expected.dot(l.cast<double>()), 1e-6);
+    }
+}
+
+/// Per-pixel analytic radiance of a Lambertian floor (z = 0) of albedo `albedo` under one light,
+/// rendered with one strategy: returns the z-statistic of the mean difference to the truth.
+struct Agreement {
+  Stats difference;  ///< rendered − analytic, over the floor's pixels
+  double mean_truth = 0;
+};
+
+template <class Truth>
+Agreement floor_agreement(const Light& light, LightSampling sampling, Truth&& truth) {
+  const float albedo = 0.5f;
+  Material m;
+  m.albedo = Rgb::Constant(albedo);
+  const Camera camera = look_at({0, -3, 3}, {0, 0, 0}, {0, 0, 1}, 50, 32, 24);
+  const RenderScene scene(one_mesh_scene(camera,
+                                         test::grid_mesh(
+                                             [](const Eigen::Vector2d& uv) {
+                                               return Eigen::Vector3d(4 * uv.x() - 2,
+                                                                      4 * uv.y() - 2, 0);
+                                             },
+                                             1),
+                                         m, {light}));
+  const AovLayout layout({}, {});
+  RenderOptions o;
+  o.samples = 64;
+  o.max_depth = 1;
+  o.sampling = sampling;
+  o.preview = false;
+  const Image image = render_image(scene, layout, o);
+  std::vector<double> difference;
+  Agreement a;
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 32; ++x) {
+      if (image.at(x, y, 3) < 1) continue;
+      const Eigen::Vector3d d =
+          (camera.R.transpose() * camera.K.inverse() * Eigen::Vector3d(x + 0.5, y + 0.5, 1));
+      const Eigen::Vector3d p = camera.centre() - camera.centre().z() / d.z() * d;
+      const double expected = albedo / kPi * truth(p);
+      difference.push_back(image.at(x, y, 0) - expected);
+      a.mean_truth += expected;
+    }
+  a.difference = stats(difference);
+  a.mean_truth /= std::max(1, a.difference.n);
+  return a;
+}
+
+void expect_agreement(const char* what, const Light& light,
+                      const std::function<double(const Eigen::Vector3d&)>& irradiance) {
+  for (LightSampling s : {LightSampling::Mis, LightSampling::LightOnly, LightSampling::BsdfOnly}) {
+    const Agreement a = floor_agreement(light, s, irradiance);
+    ASSERT_GT(a.difference.n, 300);
+    // Pixel footprints average the smooth truth over a pixel: a bias far below the noise here.
+    EXPECT_NEAR(a.difference.mean, 0, 4 * a.difference.error() + 1e-3 * a.mean_truth)
+        << what << " strategy " << int(s);
+    std::printf("%s, strategy %d: mean error %+.2e (standard error %.2e, mean radiance %.3e)\n",
+                what, int(s), a.difference.mean, a.difference.error(), a.mean_truth);
+  }
+}
+
+TEST(Integrator, SphereLightAgreesUnderEveryStrategy) {
+  // A sphere wholly above a point's horizon lights it as a point source of the same power:
+  // E = π L (r/d)² cos θ.
+  Light sphere;
+  sphere.type = LightType::Sphere;
+  sphere.centre = {0.3f, 0.2f, 1.2f};
+  sphere.radius = 0.4f;
+  sphere.radiance = Rgb::Constant(5);
+  expect_agreement("sphere light", sphere, [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d to = sphere.centre.cast<double>() - p;
+    const double d = to.norm();
+    return kPi * 5 * std::pow(0.4 / d, 2) * to.z() / d;
+  });
+}
+
+TEST(Integrator, RectLightAgreesUnderEveryStrategy) {
+  // Lambert's formula for a polygon of radiance L: E = L/2 Σ_edges Θ_k (n · u_k), Θ_k the angle
+  // the edge subtends and u_k the unit normal of the plane through the point and the edge.
+  Light rect;
+  rect.type = LightType::Rect;
+  rect.centre = {0, 0.2f, 1.0f};
+  rect.edge_u = {1.2f, 0, 0};
+  rect.edge_v = {0, -0.8f, 0};  // edge_u × edge_v = −z: it shines down
+  rect.radiance = Rgb::Constant(3);
+  expect_agreement("rect light", rect, [&](const Eigen::Vector3d& p) {
+    const Eigen::Vector3d c = rect.centre.cast<double>(), u = rect.edge_u.cast<double>(),
+                          v = rect.edge_v.cast<double>();
+    const Eigen::Vector3d corners[4] = {c - u / 2 - v / 2, c + u / 2 - v / 2, c + u / 2 + v / 2,
+                                        c - u / 2 + v / 2};
+    double sum = 0;
+    for (int k = 0; k < 4; ++k) {
+      const Eigen::Vector3d a = (corners[k] - p).normalized(),
+                            b = (corners[(k + 1) % 4] - p).normalized();
+      sum += std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * a.cross(b).normalized().z();
+    }
+    return 3 / 2.0 * std::abs(sum);
+  });
+}
+
+TEST(Integrator, ImagesAreBitIdenticalForOneAndTwoThreads) {
+  // Skin (two GGX lobes and the subsurface walk) with maps, under an environment and a sphere.
+  Material skin;
+  skin.type = MaterialType::Skin;
+  skin.albedo = {0.8f, 0.5f, 0.4f};
+  skin.mean_free_path = 0.3f;
+  skin.detail.map = constant_map({0.1f, 0, 0, 1});
+  Light sky;
+  sky.type = LightType::Environment;
+  sky.radiance = {0.3f, 0.4f, 0.5f};
+  Light sphere;
+  sphere.type = LightType::Sphere;
+  sphere.centre = {2, 2, 2};
+  sphere.radius = 0.5f;
+  sphere.radiance = Rgb::Constant(8);
+  const RenderScene scene(one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 35, 20, 16),
+                                         test::cube_mesh(1), skin, {sky, sphere},
+                                         {SubdivScheme::Catmark, 2, {}}));
+  const AovLayout layout(AovLayout::default_names(), {sky, sphere});
+  RenderOptions o;
+  o.samples = 4;
+  Image one, two;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    one = render_image(scene, layout, o);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    two = render_image(scene, layout, o);
+  }
+  ASSERT_EQ(one.size(), two.size());
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
+  // And a region renders the same bits as the whole image does there.
+  const Rect band{3, 5, 17, 9};
+  Image part(band, layout.channels());
+  render(scene, layout, o, band, part);
+  for (int y = band.y0; y < band.y1; ++y)
+    EXPECT_EQ(std::memcmp(part.pixel(band.x0, y), one.pixel(band.x0, y),
+                          std::size_t(band.width() * layout.channels()) * sizeof(float)),
+              0);
+}
+
+TEST(Integrator, AovsSplitTheBeauty) {
+  // diffuse + specular = beauty on surfaces (nothing there is emission seen directly).
+  Material skin;
+  skin.type = MaterialType::Skin;
+  Light key = directional({0.3f, 0.5f, 1}, 2);
+  key.name = "key";
+  const RenderScene scene(one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 35, 12, 12),
+                                         test::cube_mesh(1), skin, {key},
+                                         {SubdivScheme::Catmark, 2, {}}));
+  const AovLayout layout({"diffuse", "specular", "lights"}, {key});
+  RenderOptions o;
+  o.samples = 2;
+  const Image image = render_image(scene, layout, o);
+  const int d = layout.offset(AovKind::Diffuse), s = layout.offset(AovKind::Specular),
+            k = layout.offset(AovKind::Light, 0);
+  EXPECT_EQ(layout.channel_names()[std::size_t(k)], "key.R");
+  for (int y = 0; y < 12; ++y)
+    for (int x = 0; x < 12; ++x) {
+      const float* p = image.pixel(x, y);
+      EXPECT_NEAR(p[d] + p[s], p[0], 1e-5f * (1 + p[0]));
+      EXPECT_NEAR(p[k], p[0], 1e-5f * (1 + p[0]));  // one light: it has all of the beauty
+    }
+}
+
+TEST(Subsurface, AlbedoInversionAndLosslessWalk) {
+  // α(0) = 0, α(1) = 1, increasing in between.
+  const Rgb a = single_scattering_albedo({0.0f, 0.5f, 1.0f});
+  EXPECT_NEAR(a[0], 0, 1e-5);
+  EXPECT_NEAR(a[2], 1, 1e-5);
+  EXPECT_GT(a[1], 0.5f);  // multiple scattering darkens: α must exceed A
+  // A walk with α = 1 inside a closed surface always comes out, with its throughput intact.
+  Mesh cube = test::cube_mesh(1);
+  MeshShading shading(cube, "cube");
+  const EmbreeScene embree({&shading});
+  int exits = 0;
+  for (int i = 0; i < 200; ++i) {
+    SampleStream random(0, i, 0, 0);
+    Eigen::Vector3f direction = uniform_sphere(random.next2());
+    Rgb throughput = Rgb::Ones();
+    if (subsurface_walk(embree, Eigen::Vector3f::Zero(), direction, 4, Rgb::Ones(), random,
+                        throughput))
+      ++exits;
+    EXPECT_EQ(throughput[0], 1.0f);
+  }
+  EXPECT_EQ(exits, 200);
+}
+
+}  // namespace
+}  // namespace crease::render

@@ -1,0 +1,150 @@
+// SPDX-License-Identifier: Apache-2.0
+// OpenSubdiv refinement (renderer/subdivision.h) against properties of the limit surface that
+// follow from the schemes themselves.
+#include <map>
+
+#include <Eigen/Geometry>
+#include <gtest/gtest.h>
+
+#include "nodes/error.h"
+#include "renderer/subdivision.h"
+#include "tests/synthetic_meshes.h"
+
+namespace crease::render {
+namespace {
+
+Subdivision catmark(int level) {
+  return {SubdivScheme::Catmark, level, {}};
+}
+
+/// The refined vertex nearest `p`.
+int nearest(const Mesh& mesh, const Eigen::Vector3d& p) {
+  int best = 0;
+  for (int i = 1; i < mesh.vertex_count(); ++i)
+    if ((mesh.positions[std::size_t(i)] - p).norm() <
+        (mesh.positions[std::size_t(best)] - p).norm())
+      best = i;
+  return best;
+}
+
+TEST(Subdivision, CubeCornerReachesTheCatmullClarkLimitPoint) {
+  // The limit of a vertex of valence n whose faces are quads is (n² v + 4 Σ e_j + Σ f_j) /
+  // (n (n + 5)), e_j its edge neighbours and f_j the opposite corners of its faces (Halstead,
+  // Kass & DeRose 1993). For the cube's corner (1, 1, 1): n = 3, Σ e = (1, 1, 1),
+  // Σ f = (−1, −1, −1), so the limit is (9 + 4 − 1) / 24 (1, 1, 1) = (1/2, 1/2, 1/2).
+  for (int level : {1, 3}) {
+    const Mesh refined = subdivide(test::cube_mesh(1), catmark(level), "cube");
+    const Eigen::Vector3d corner = refined.positions[std::size_t(nearest(refined, {1, 1, 1}))];
+    EXPECT_NEAR((corner - Eigen::Vector3d(0.5, 0.5, 0.5)).norm(), 0, 1e-6) << "level " << level;
+    // By the corner's threefold symmetry its limit normal is the diagonal, outward.
+    const Eigen::Vector3d n = refined.normals[std::size_t(nearest(refined, {1, 1, 1}))];
+    EXPECT_NEAR((n - Eigen::Vector3d::Ones().normalized()).norm(), 0, 1e-6);
+  }
+}
+
+TEST(Subdivision, CubeLimitIsInsideTheHullAndKeepsItsSymmetry) {
+  const Mesh refined = subdivide(test::cube_mesh(1), catmark(3), "cube");
+  EXPECT_EQ(refined.face_count(), 6 * 64);
+  double max_coordinate = 0;
+  for (const Eigen::Vector3d& p : refined.positions) {
+    EXPECT_LE(p.cwiseAbs().maxCoeff(), 1 + 1e-12);  // convex hull property
+    max_coordinate = std::max(max_coordinate, p.cwiseAbs().maxCoeff());
+    // The cube's mirror symmetries: every mirrored limit point is a limit point too.
+    for (const Eigen::Vector3d& mirrored :
+         {Eigen::Vector3d(-p.x(), p.y(), p.z()), Eigen::Vector3d(p.y(), p.x(), p.z())})
+      EXPECT_NEAR((refined.positions[std::size_t(nearest(refined, mirrored))] - mirrored).norm(), 0,
+                  1e-9);
+  }
+  // The face centres are on the limit surface's extreme points, strictly inside the hull.
+  EXPECT_LT(max_coordinate, 1.0);
+  EXPECT_GT(max_coordinate, 0.5);
+  // Limit normals point out (away from the centre) everywhere on the closed convex limit.
+  for (int i = 0; i < refined.vertex_count(); ++i)
+    EXPECT_GT(refined.normals[std::size_t(i)].dot(refined.positions[std::size_t(i)]), 0);
+}
+
+TEST(Subdivision, SharpCreaseKeepsTheCubeEdge) {
+  // With all 12 edges infinitely sharp every corner has three sharp edges, which makes it a
+  // corner vertex of the crease rules (DeRose, Kass & Truong 1998): it stays where it is.
+  Subdivision s = catmark(2);
+  const Mesh cube = test::cube_mesh(1);
+  for (int a = 0; a < 8; ++a)
+    for (int bit : {1, 2, 4})
+      if (!(a & bit)) s.creases.push_back({a, a | bit, 10});
+  const Mesh refined = subdivide(cube, s, "cube");
+  const Eigen::Vector3d corner = refined.positions[std::size_t(nearest(refined, {1, 1, 1}))];
+  EXPECT_NEAR((corner - Eigen::Vector3d(1, 1, 1)).norm(), 0, 1e-6);
+}
+
+TEST(Subdivision, UvsAreContinuousAcrossSharedEdges) {
+  // Two quads side by side sharing an edge and its UVs: after refinement every position on the
+  // shared edge has one UV, whichever face's corner it is read from.
+  const Mesh strip = test::grid_mesh(
+      [](const Eigen::Vector2d& uv) {
+        return Eigen::Vector3d(uv.x(), uv.y(), 0.2 * uv.x() * uv.x());
+      },
+      2);
+  const Mesh refined = subdivide(strip, catmark(3), "strip");
+  ASSERT_TRUE(refined.has_uvs());
+  std::map<int, Eigen::Vector2d> uv_of_position;
+  int shared = 0;
+  for (int c = 0; c < refined.corner_count(); ++c) {
+    const int p = refined.position_indices[std::size_t(c)];
+    const Eigen::Vector2d uv = refined.uvs[std::size_t(refined.uv_indices[std::size_t(c)])];
+    auto [it, inserted] = uv_of_position.emplace(p, uv);
+    if (!inserted) {
+      EXPECT_NEAR((it->second - uv).norm(), 0, 1e-12) << "position " << p;
+      ++shared;
+    }
+  }
+  EXPECT_GT(shared, 0);
+  // The limit UVs stay in the layout and the layout's corners stay put (linear at corners);
+  // OpenSubdiv's weights are floats, hence the tolerance.
+  for (const Eigen::Vector2d& uv : refined.uvs) {
+    EXPECT_GE(uv.minCoeff(), -1e-6);
+    EXPECT_LE(uv.maxCoeff(), 1 + 1e-6);
+  }
+  bool corner_kept = false;
+  for (const Eigen::Vector2d& uv : refined.uvs)
+    corner_kept |= (uv - Eigen::Vector2d(1, 1)).norm() < 1e-9;
+  EXPECT_TRUE(corner_kept);
+}
+
+TEST(Subdivision, UvSeamsStaySeams) {
+  // The cube's faces each have their own UV square: positions on its edges have one UV per side.
+  const Mesh refined = subdivide(test::cube_mesh(1), catmark(2), "cube");
+  std::map<int, std::vector<Eigen::Vector2d>> uvs;
+  for (int c = 0; c < refined.corner_count(); ++c)
+    uvs[refined.position_indices[std::size_t(c)]].push_back(
+        refined.uvs[std::size_t(refined.uv_indices[std::size_t(c)])]);
+  const std::vector<Eigen::Vector2d>& corner = uvs[nearest(refined, {1, 1, 1})];
+  ASSERT_EQ(corner.size(), 3u);
+  for (const Eigen::Vector2d& uv : corner)  // each face's corner keeps its square's corner
+    EXPECT_NEAR(std::min({uv.x(), 1 - uv.x()}) + std::min({uv.y(), 1 - uv.y()}), 0, 1e-9);
+}
+
+TEST(Subdivision, LoopRefinesTrianglesOnly) {
+  Mesh tetra;
+  tetra.positions = {{1, 1, 1}, {1, -1, -1}, {-1, 1, -1}, {-1, -1, 1}};
+  tetra.face_sizes = {3, 3, 3, 3};
+  tetra.position_indices = {0, 1, 2, 0, 3, 1, 0, 2, 3, 1, 3, 2};
+  const Mesh refined = subdivide(tetra, {SubdivScheme::Loop, 2, {}}, "tetra");
+  EXPECT_EQ(refined.face_count(), 4 * 16);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int i = 0; i < refined.vertex_count(); ++i) {
+    sum += refined.positions[std::size_t(i)];
+    EXPECT_GT(refined.normals[std::size_t(i)].dot(refined.positions[std::size_t(i)]), 0);
+  }
+  EXPECT_NEAR(sum.norm(), 0, 1e-9);  // the tetrahedron's symmetry group fixes only its centre
+  EXPECT_NE(subdivision_problem(test::cube_mesh(1), {SubdivScheme::Loop, 1, {}}), "");
+  EXPECT_THROW(subdivide(test::cube_mesh(1), {SubdivScheme::Loop, 1, {}}, "cube"), Error);
+}
+
+TEST(Subdivision, CreaseOffTheMeshIsBadInput) {
+  Subdivision s = catmark(1);
+  s.creases.push_back({0, 7, 2});  // the cube's body diagonal is no edge
+  EXPECT_NE(subdivision_problem(test::cube_mesh(1), s).find("no edge"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace crease::render
