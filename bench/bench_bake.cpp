@@ -33,7 +33,7 @@ int main(int argc, char** argv) {
   int size = 2048;
   for (int i = 1; i + 1 < argc; ++i)
     if (std::strcmp(argv[i], "--size") == 0) size = std::atoi(argv[i + 1]);
-  const Camera camera = test::look_at({0.9, 0.3, 2.2}, {0, 0, 0.2}, {0, 1, 0}, 35, 1024, 1024);
+  const Camera camera = look_at({0.9, 0.3, 2.2}, {0, 0, 0.2}, {0, 1, 0}, 35, 1024, 1024);
   const Mesh mesh = test::grid_mesh(test::face_point, 256);
 
   // A smooth unit-normal field in the image: tilts of up to about 17°.

@@ -2,7 +2,7 @@
 // The renderer on a face of about a million triangles at 1920 × 1080: LeePerrySmith from the
 // shared data (17.7k triangles, Loop level 3: 1.13M) when present, else a generated head-like
 // ellipsoid (Catmull-Clark level 2 of 128 × 256 quads: 1.05M). Prints
-// - scene build time (subdivision + shading fields, and the Embree BVH alone) and peak memory;
+// - scene build time (subdivision, shading fields and BVH; the Embree BVH alone) and peak memory;
 // - raw Embree closest-hit rates for coherent primary rays and for incoherent random rays;
 // - the renderer's primary-visibility rate (camera rays, shading, AOVs, no lights) and its ratio
 //   to the raw coherent rate (goal ≥ 0.8);
@@ -89,15 +89,16 @@ int main() {
   const Mesh refined = subdivide(mesh.mesh, mesh.subdivision, mesh.name);
   const double subdivide_s = seconds_since(start);
   start = std::chrono::steady_clock::now();
-  const RenderScene dark(scene);  // no lights: primary visibility alone
+  const auto geometry = std::make_shared<const SceneGeometry>(scene.meshes);
   const double build_s = seconds_since(start);
   start = std::chrono::steady_clock::now();
-  const EmbreeScene bvh({&dark.mesh(0)});
+  const EmbreeScene bvh({&geometry->mesh(0)});
   const double bvh_s = seconds_since(start);
   std::printf(
-      "scene: %zu triangles; subdivision %.2f s; RenderScene (subdivision, shading, BVH) "
-      "%.2f s; Embree BVH alone %.2f s; peak memory %.0f MiB\n",
-      dark.triangle_count(), subdivide_s, build_s, bvh_s, peak_memory_mib());
+      "scene: %zu triangles; subdivision %.2f s; SceneGeometry (subdivision, shading "
+      "fields, BVH) %.2f s; Embree BVH alone %.2f s; peak memory %.0f MiB\n",
+      geometry->triangle_count(), subdivide_s, build_s, bvh_s, peak_memory_mib());
+  const RenderScene dark(scene, geometry);  // no lights: primary visibility alone
 
   const int w = 1920, h = 1080;
   const Eigen::Matrix3f world_from_pixel =
@@ -125,7 +126,7 @@ int main() {
   RenderOptions preview;
   preview.preview = true;
   start = std::chrono::steady_clock::now();
-  render(dark, layout, preview, image.bounds(), image);
+  render::render(dark, layout, preview, image.bounds(), image);
   const double primary = double(w) * h / seconds_since(start);
   std::printf(
       "renderer primary visibility (shading + AOVs): %.2f Mrays/s = %.2f x raw coherent "
@@ -140,22 +141,22 @@ int main() {
   sky.type = LightType::Environment;
   sky.radiance = {0.3f, 0.35f, 0.4f};
   scene.lights = {key, sky};
-  const RenderScene lit(scene);
+  const RenderScene lit(scene, geometry);
   RenderOptions path;
   path.samples = 1;
   path.max_depth = 4;
   start = std::chrono::steady_clock::now();
-  render(lit, layout, path, image.bounds(), image);
+  render::render(lit, layout, path, image.bounds(), image);
   std::printf("path tracing (skin + subsurface, depth 4): %.2f M samples/s at 1920x1080\n",
               double(w) * h / seconds_since(start) / 1e6);
 
   scene.camera = look_at(eye, target, {0, 1, 0}, 35, 960, 540);
-  const RenderScene small(scene);
+  const RenderScene small(scene, geometry);
   Image half(Rect::from_size(960, 540), layout.channels());
   double best = 1e9;
   for (int run = 0; run < 5; ++run) {
     start = std::chrono::steady_clock::now();
-    render(small, layout, preview, half.bounds(), half);
+    render::render(small, layout, preview, half.bounds(), half);
     best = std::min(best, seconds_since(start));
   }
   std::printf("preview 960x540 (key + sky, best of 5): %.1f ms (goal <= 100 ms)\n", best * 1e3);

@@ -77,7 +77,8 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
   progress.step(fmt::format("{}read {} ({} meshes, {} lights)", label, scene_path,
                             file.scene.meshes.size(), file.scene.lights.size()));
   const render::RenderScene scene(file.scene);
-  progress.step(fmt::format("{}built the scene ({} triangles)", label, scene.triangle_count()));
+  progress.step(
+      fmt::format("{}built the scene ({} triangles)", label, scene.geometry().triangle_count()));
 
   render::RenderOptions options;
   options.frame = frame.value_or(0);

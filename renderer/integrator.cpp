@@ -112,7 +112,7 @@ class Integrator {
         options_(preview_options(options)),
         max_depth_(
             options.preview ? 1 : (options.max_depth > 0 ? options.max_depth : scene.max_depth())),
-        epsilon_(scene.ray_epsilon()) {}
+        epsilon_(scene.geometry().ray_epsilon()) {}
 
   void sample(int x, int y, int s, float* pixel) const;
 
@@ -157,7 +157,7 @@ void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const 
   const float cosine = std::abs(ls.wi.dot(bsdf.frame().n));
   if (((f.diffuse + f.specular) <= 0).all() || cosine <= 0) return;
   const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
-  if (scene_.embree().occluded({p + epsilon_ * ng, ls.wi, 0.0f, t_max})) return;
+  if (scene_.geometry().embree().occluded({p + epsilon_ * ng, ls.wi, 0.0f, t_max})) return;
   const float light_pdf = ls.pdf * lights_.pick_probability();
   const float w = ls.delta || options_.sampling == LightSampling::LightOnly
                       ? 1.0f
@@ -177,7 +177,7 @@ void Integrator::sample(int x, int y, int s, float* pixel) const {
   float bsdf_pdf = 0;       // of the last BSDF sample, for MIS at the light it reaches
   std::optional<Hit> exit;  // a subsurface walk's exit: the next vertex, already found
   for (int depth = 0;; ++depth) {
-    std::optional<Hit> hit = exit ? exit : scene_.embree().intersect(ray);
+    std::optional<Hit> hit = exit ? exit : scene_.geometry().embree().intersect(ray);
     if (!exit) {
       Ray to_light = ray;
       to_light.t_max = hit ? hit->t : kInfinity;
@@ -194,11 +194,14 @@ void Integrator::sample(int x, int y, int s, float* pixel) const {
     if (!hit || depth >= max_depth_) break;
 
     const MeshShading::Point point =
-        scene_.mesh(hit->mesh).evaluate(hit->triangle, hit->barycentric());
-    const Material& material = scene_.materials()[std::size_t(scene_.material_of(hit->mesh))];
+        scene_.geometry().mesh(hit->mesh).evaluate(hit->triangle, hit->barycentric());
+    const Material& material =
+        scene_.materials()[std::size_t(scene_.geometry().material_of(hit->mesh))];
     const Eigen::Vector3f p = point.position.cast<float>();
-    Eigen::Vector3f ng =
-        scene_.mesh(hit->mesh).triangles()[std::size_t(hit->triangle)].face_normal.cast<float>();
+    Eigen::Vector3f ng = scene_.geometry()
+                             .mesh(hit->mesh)
+                             .triangles()[std::size_t(hit->triangle)]
+                             .face_normal.cast<float>();
     Eigen::Vector3f wo = -ray.direction;
     const bool from_walk = exit.has_value();
     if (from_walk) wo = -ray.direction;  // ray.direction: the walk's last step, leaving
@@ -235,7 +238,7 @@ void Integrator::sample(int x, int y, int s, float* pixel) const {
         path.scale(entry);
       Rgb throughput = Rgb::Ones();
       Eigen::Vector3f direction = bs->wi;
-      exit = subsurface_walk(scene_.embree(), p - epsilon_ * ng, direction,
+      exit = subsurface_walk(scene_.geometry().embree(), p - epsilon_ * ng, direction,
                              1 / material.mean_free_path, single_scattering_albedo(bsdf.albedo()),
                              random, throughput);
       if (!exit) break;

@@ -169,7 +169,7 @@ TEST(CliFit, BadInputNamesTheFile) {
 // ---------------------------------------------------------------------------------------------
 // bake
 
-const Camera kCamera = test::look_at({0.6, 0.2, 2.4}, {0, 0, 0.2}, {0, 1, 0}, 35, 120, 100);
+const Camera kCamera = look_at({0.6, 0.2, 2.4}, {0, 0, 0.2}, {0, 1, 0}, 35, 120, 100);
 
 Image analytic_map() {
   Image map(Rect::from_size(kCamera.width, kCamera.height), 4);

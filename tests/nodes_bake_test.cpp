@@ -65,7 +65,7 @@ Mesh square(double half, double z, const Eigen::Vector2d& uv0, const Eigen::Vect
       n, uv0, uv1);
 }
 
-const Camera kFront = test::look_at({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 40, 96, 96);
+const Camera kFront = look_at({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 40, 96, 96);
 
 TEST(Bake, FlatSquareFacingTheCameraKeepsTheVector) {
   // T = +x, B = +y, N = +z are the image-vector axes of a camera on +z with +y up.
@@ -112,7 +112,7 @@ TangentFrame analytic_face_frame(const Eigen::Vector2d& uv) {
 }
 
 TEST(Bake, ConstantWorldVectorLandsInTheAnalyticTangentFrame) {
-  const Camera camera = test::look_at({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 30, 128, 128);
+  const Camera camera = look_at({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 30, 128, 128);
   const BakeScene scene(test::grid_mesh(test::face_point, 64), camera, 128, "face");
   const Eigen::Vector3d w = Eigen::Vector3d(0.3, -0.5, 0.8);
   const Image uv = bake(scene, constant_map(camera, camera.image_vector_from_world(w)));
@@ -133,7 +133,7 @@ TEST(Bake, ConstantWorldVectorLandsInTheAnalyticTangentFrame) {
 
 TEST(Bake, SeenExactlyWhereTheSphereFacesTheCamera) {
   const double radius = 1;
-  const Camera camera = test::look_at({0.5, 0.8, 4}, {0, 0, 0}, {0, 1, 0}, 40, 128, 128);
+  const Camera camera = look_at({0.5, 0.8, 4}, {0, 0, 0}, {0, 1, 0}, 40, 128, 128);
   const BakeScene scene(test::uv_sphere(radius, 32, 64), camera, 128, "sphere");
   const Image uv = bake(scene, constant_map(camera, {0, 0, 1}));
   int seen = 0, checked = 0;
@@ -206,7 +206,7 @@ TEST(DepthBuffer, SeesTheNearestSurfaceAtItsDepth) {
 
 TEST(Bake, RoundTripReproducesTheMapAwayFromSilhouettes) {
   // An oblique view of the face patch: the nose hides part of a cheek and the sides slope away.
-  const Camera camera = test::look_at({0.9, 0.3, 2.2}, {0, 0, 0.2}, {0, 1, 0}, 35, 160, 160);
+  const Camera camera = look_at({0.9, 0.3, 2.2}, {0, 0, 0.2}, {0, 1, 0}, 35, 160, 160);
   const BakeScene scene(test::grid_mesh(test::face_point, 96), camera, 320, "face");
   const Image map = camera_image(camera, [](double x, double y) {
     return Eigen::Vector4d(0.2 * std::sin(x / 13), 0.15 * std::cos(y / 11),
@@ -245,7 +245,7 @@ TEST(Bake, RoundTripReproducesTheMapAwayFromSilhouettes) {
 }
 
 TEST(Bake, SameBitsForAnyThreadCountAndTiling) {
-  const Camera camera = test::look_at({0.9, 0.3, 2.2}, {0, 0, 0.2}, {0, 1, 0}, 35, 90, 70);
+  const Camera camera = look_at({0.9, 0.3, 2.2}, {0, 0, 0.2}, {0, 1, 0}, 35, 90, 70);
   const BakeScene scene(test::grid_mesh(test::face_point, 40), camera, 100, "face");
   const Image map = camera_image(camera, [](double x, double y) {
     return Eigen::Vector4d(std::sin(x / 7), std::cos(y / 5), 0.3,
