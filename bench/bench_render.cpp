@@ -39,20 +39,27 @@ double peak_memory_mib() {
   return double(usage.ru_maxrss) / 1024.0;  // Linux reports KiB
 }
 
+constexpr int kRuns = 3;  // rates are the best of three runs: the machine is shared
+
 /// Casts `count` rays made by `make(i)` through the raw Embree scene in parallel; rays per second.
 template <class Make>
 double raw_rate(const EmbreeScene& embree, int count, Make&& make) {
-  std::atomic<long> hits = 0;
-  const auto start = std::chrono::steady_clock::now();
-  tbb::parallel_for(tbb::blocked_range<int>(0, count, 4096), [&](const tbb::blocked_range<int>& r) {
-    const DenormalsFlushed flushed;
-    long local = 0;
-    for (int i = r.begin(); i < r.end(); ++i) local += embree.intersect(make(i)).has_value();
-    hits += local;
-  });
-  const double seconds = seconds_since(start);
-  std::printf("    (%.1f%% of the rays hit)\n", 100.0 * double(hits) / count);
-  return count / seconds;
+  double best = 0;
+  for (int run = 0; run < kRuns; ++run) {
+    std::atomic<long> hits = 0;
+    const auto start = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<int>(0, count, 4096),
+                      [&](const tbb::blocked_range<int>& r) {
+                        const DenormalsFlushed flushed;
+                        long local = 0;
+                        for (int i = r.begin(); i < r.end(); ++i)
+                          local += embree.intersect(make(i)).has_value();
+                        hits += local;
+                      });
+    best = std::max(best, count / seconds_since(start));
+    if (run == 0) std::printf("    (%.1f%% of the rays hit)\n", 100.0 * double(hits) / count);
+  }
+  return best;
 }
 
 }  // namespace
@@ -125,9 +132,12 @@ int main() {
   Image image(Rect::from_size(w, h), layout.channels());
   RenderOptions preview;
   preview.preview = true;
-  start = std::chrono::steady_clock::now();
-  render::render(dark, layout, preview, image.bounds(), image);
-  const double primary = double(w) * h / seconds_since(start);
+  double primary = 0;
+  for (int run = 0; run < kRuns; ++run) {
+    start = std::chrono::steady_clock::now();
+    render::render(dark, layout, preview, image.bounds(), image);
+    primary = std::max(primary, double(w) * h / seconds_since(start));
+  }
   std::printf(
       "renderer primary visibility (shading + AOVs): %.2f Mrays/s = %.2f x raw coherent "
       "(goal >= 0.8)\n",

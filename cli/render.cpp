@@ -36,7 +36,9 @@ std::vector<std::string> split_names(const std::string& text) {
   return names;
 }
 
-/// The beauty's RGBA through the configuration's default display and view, as an 8-bit PNG.
+/// The beauty's RGB through the configuration's default display and view, as an 8-bit PNG. Its
+/// alpha is left out: where no mesh is (A = 0) the beauty holds the environment seen directly,
+/// which is part of the picture, not a premultiplied colour.
 void write_display_png(const std::string& path, const Image& pixels, const std::string& scene,
                        const std::string& command) {
   AtomicOutput out(path, {scene});
@@ -45,15 +47,15 @@ void write_display_png(const std::string& path, const Image& pixels, const std::
   if (displays.empty())
     throw_bad_input(fmt::format("{}: no display to show the render on", config.path().string()));
   ColourTransformOptions colour{config.working_space(), displays[0],
-                                config.views(displays[0]).at(0), 3};
-  Image display(pixels.bounds(), 4);
+                                config.views(displays[0]).at(0), -1};
+  Image display(pixels.bounds(), 3);
   for (int y = pixels.bounds().y0; y < pixels.bounds().y1; ++y)
     for (int x = pixels.bounds().x0; x < pixels.bounds().x1; ++x)
-      for (int c = 0; c < 4; ++c) display.at(x, y, c) = pixels.at(x, y, c);
+      for (int c = 0; c < 3; ++c) display.at(x, y, c) = pixels.at(x, y, c);
   convert_colour(config, display, display, display.bounds(), colour);
   ImageHeader header;
   header.data_window = header.display_window = display.bounds();
-  header.channel_names = {"R", "G", "B", "A"};
+  header.channel_names = {"R", "G", "B"};
   header.colorspace = config.display_colourspace(colour.to, colour.view);
   WriteOptions write;
   write.type = PixelType::UInt8;

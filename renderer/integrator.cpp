@@ -125,11 +125,12 @@ class Integrator {
       case LightSampling::BsdfOnly:
         return 1;
       default:
-        return power_heuristic(bsdf_pdf, light_pdf * lights_.pick_probability());
+        return power_heuristic(bsdf_pdf, light_pdf);
     }
   }
 
-  /// Next-event estimation at a vertex: one light, chosen uniformly, one direction toward it.
+  /// Next-event estimation at a vertex: one direction toward every light (a scene has a few;
+  /// choosing one of them at random would add its own noise, worst in one-sample previews).
   void direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
                     const Eigen::Vector3f& wo, bool first, SampleStream& random, Path& path) const;
 
@@ -145,28 +146,26 @@ class Integrator {
 void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
                               const Eigen::Vector3f& wo, bool first, SampleStream& random,
                               Path& path) const {
-  const float u_light = random.next();
-  const Eigen::Vector2f u = random.next2();
-  if (lights_.count() == 0) return;
-  const int i = std::min(int(u_light * float(lights_.count())), lights_.count() - 1);
-  const LightSample ls = lights_.sample(i, p, u);
-  if (!(ls.pdf > 0) || (ls.radiance <= 0).all()) return;
-  if (!ls.delta && options_.sampling == LightSampling::BsdfOnly) return;
-  if (ls.wi.dot(ng) <= 0) return;  // below the geometric surface: no light leaks through
-  const Bsdf::Value f = bsdf.eval(wo, ls.wi);
-  const float cosine = std::abs(ls.wi.dot(bsdf.frame().n));
-  if (((f.diffuse + f.specular) <= 0).all() || cosine <= 0) return;
-  const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
-  if (scene_.geometry().embree().occluded({p + epsilon_ * ng, ls.wi, 0.0f, t_max})) return;
-  const float light_pdf = ls.pdf * lights_.pick_probability();
-  const float w = ls.delta || options_.sampling == LightSampling::LightOnly
-                      ? 1.0f
-                      : power_heuristic(light_pdf, f.pdf);
-  const Rgb l = ls.radiance * (w * cosine / light_pdf);
-  if (first)
-    path.add_first(i, f.diffuse * l, f.specular * l);
-  else
-    path.add_later(i, (f.diffuse + f.specular) * l);
+  for (int i = 0; i < lights_.count(); ++i) {
+    const Eigen::Vector2f u = random.next2();  // drawn for every light, used or not
+    const LightSample ls = lights_.sample(i, p, u);
+    if (!(ls.pdf > 0) || (ls.radiance <= 0).all()) continue;
+    if (!ls.delta && options_.sampling == LightSampling::BsdfOnly) continue;
+    if (ls.wi.dot(ng) <= 0) continue;  // below the geometric surface: no light leaks through
+    const Bsdf::Value f = bsdf.eval(wo, ls.wi);
+    const float cosine = std::abs(ls.wi.dot(bsdf.frame().n));
+    if (((f.diffuse + f.specular) <= 0).all() || cosine <= 0) continue;
+    const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
+    if (scene_.geometry().embree().occluded({p + epsilon_ * ng, ls.wi, 0.0f, t_max})) continue;
+    const float w = ls.delta || options_.sampling == LightSampling::LightOnly
+                        ? 1.0f
+                        : power_heuristic(ls.pdf, f.pdf);
+    const Rgb l = ls.radiance * (w * cosine / ls.pdf);
+    if (first)
+      path.add_first(i, f.diffuse * l, f.specular * l);
+    else
+      path.add_later(i, (f.diffuse + f.specular) * l);
+  }
 }
 
 void Integrator::sample(int x, int y, int s, float* pixel) const {
@@ -276,36 +275,31 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
   const int samples =
       options.preview ? 1 : (options.samples > 0 ? options.samples : scene.samples());
   const Integrator integrator(scene, layout, options);
-  const int depth = layout.offset(AovKind::Depth);
-  parallel_rows(region, [&](int y0, int y1) {
-    for (int y = y0; y < y1; ++y)
-      for (int x = region.x0; x < region.x1; ++x) {
-        float* p = out.pixel(x, y);
-        std::fill(p, p + layout.channels(), 0.0f);
-        if (depth >= 0) p[depth] = kInfinity;
-      }
-  });
+  const int depth = layout.offset(AovKind::Depth), normal = layout.offset(AovKind::Normal);
+  const int channels = layout.channels();
   for (int s = 0; s < samples; ++s) {
     parallel_rows(region, [&](int y0, int y1) {
       const DenormalsFlushed flushed;
       for (int y = y0; y < y1; ++y)
-        for (int x = region.x0; x < region.x1; ++x) integrator.sample(x, y, s, out.pixel(x, y));
+        for (int x = region.x0; x < region.x1; ++x) {
+          float* p = out.pixel(x, y);
+          if (s == 0) {  // the sums start here: no separate pass over the image
+            std::fill(p, p + channels, 0.0f);
+            if (depth >= 0) p[depth] = kInfinity;
+          }
+          integrator.sample(x, y, s, p);
+          if (s + 1 < samples) continue;
+          // The last sample: sums become means (Z is a minimum; N is made unit again).
+          for (int c = 0; c < channels; ++c)
+            if (c != depth) p[c] /= float(samples);
+          if (normal >= 0) {
+            Eigen::Map<Eigen::Vector3f> n(p + normal);
+            if (n.norm() > 0) n.normalize();
+          }
+        }
     });
     if (on_pass) on_pass(s + 1, samples);
   }
-  const int normal = layout.offset(AovKind::Normal);
-  parallel_rows(region, [&](int y0, int y1) {
-    for (int y = y0; y < y1; ++y)
-      for (int x = region.x0; x < region.x1; ++x) {
-        float* p = out.pixel(x, y);
-        for (int c = 0; c < layout.channels(); ++c)
-          if (c != depth) p[c] /= float(samples);
-        if (normal >= 0) {
-          Eigen::Map<Eigen::Vector3f> n(p + normal);
-          if (n.norm() > 0) n.normalize();
-        }
-      }
-  });
 }
 
 }  // namespace crease::render

@@ -21,7 +21,7 @@ struct RenderOptions {
   int frame = 0;      ///< part of every sample's random-number key
   int samples = 0;    ///< per pixel; 0: the scene's
   int max_depth = 0;  ///< scattering events per path; 0: the scene's
-  /// Direct lighting only (next-event estimation alone: one shadow ray per pixel), one sample
+  /// Direct lighting only (next-event estimation alone: one shadow ray per light), one sample
   /// at each pixel's centre, no subsurface scattering; `sampling` is ignored.
   bool preview = false;
   LightSampling sampling = LightSampling::Mis;
@@ -29,7 +29,8 @@ struct RenderOptions {
 
 /// Renders `region` of the scene's camera image into `out` (which covers it and has
 /// layout.channels() channels, in the layout's order): unidirectional path tracing with
-/// next-event estimation and multiple importance sampling (power heuristic), Russian roulette
+/// next-event estimation toward every light at every vertex and multiple importance sampling
+/// (power heuristic), Russian roulette
 /// after three bounces (survival probability min(0.95, max throughput)), box-filtered pixels
 /// (each sample uniformly within its pixel).
 ///

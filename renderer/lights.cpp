@@ -35,8 +35,11 @@ const float* texel(const Image& map, const Eigen::Vector2f& xy) {
 }  // namespace
 
 SceneLights::SceneLights(const std::vector<Light>& lights) : lights_(lights) {
-  for (int i = 0; i < count(); ++i)
-    if (lights_[std::size_t(i)].type == LightType::Environment) environment_ = i;
+  for (int i = 0; i < count(); ++i) {
+    const LightType type = lights_[std::size_t(i)].type;
+    if (type == LightType::Environment) environment_ = i;
+    if (type == LightType::Sphere || type == LightType::Rect) area_lights_.push_back(i);
+  }
   if (environment_ < 0 || !lights_[std::size_t(environment_)].map) return;
   const Image& map = *lights_[std::size_t(environment_)].map;
   const int w = map.bounds().width(), h = map.bounds().height();
@@ -168,10 +171,9 @@ std::optional<LightHit> SceneLights::hit_rect(int i, const Ray& ray) const {
 std::optional<LightHit> SceneLights::hit_area_light(const Ray& ray) const {
   std::optional<LightHit> best;
   Ray r = ray;
-  for (int i = 0; i < count(); ++i) {
-    std::optional<LightHit> hit;
-    if (lights_[std::size_t(i)].type == LightType::Sphere) hit = hit_sphere(i, r);
-    if (lights_[std::size_t(i)].type == LightType::Rect) hit = hit_rect(i, r);
+  for (int i : area_lights_) {
+    const std::optional<LightHit> hit =
+        lights_[std::size_t(i)].type == LightType::Sphere ? hit_sphere(i, r) : hit_rect(i, r);
     if (hit) {
       best = hit;
       r.t_max = hit->t;

@@ -31,7 +31,7 @@ struct LightHit {
   float pdf = 0;  ///< of sample(light, origin, ...) giving this direction, per sr
 };
 
-/// The scene's lights, ready to sample: each is chosen with probability 1/N (N lights), then
+/// The scene's lights, ready to sample (the integrator samples each of them at every vertex):
 /// - directional: its direction (a delta distribution);
 /// - sphere: uniformly within the cone it subtends (pdf 1 / (2π(1 − cos θ_max)), exact for any
 ///   point outside it; a point inside sees no light);
@@ -54,7 +54,6 @@ class SceneLights {
 
   int count() const { return int(lights_.size()); }
   const Light& light(int i) const { return lights_[std::size_t(i)]; }
-  float pick_probability() const { return lights_.empty() ? 0.0f : 1.0f / float(lights_.size()); }
 
   /// A direction toward light `i` from point `p` (two uniform numbers `u`).
   LightSample sample(int i, const Eigen::Vector3f& p, const Eigen::Vector2f& u) const;
@@ -71,6 +70,7 @@ class SceneLights {
   std::optional<LightHit> hit_rect(int i, const Ray& ray) const;
 
   std::vector<Light> lights_;
+  std::vector<int> area_lights_;  ///< the sphere and rect lights, which rays can hit
   int environment_ = -1;
   std::optional<Distribution2D> environment_distribution_;
 };

@@ -120,7 +120,7 @@ TEST_F(CliRender, RoundTripHoldsWhatTheLibraryRenders) {
   }
   const ImageFile png = read_image(dir / "out.png");
   EXPECT_EQ(png.pixels.bounds(), Rect::from_size(16, 12));
-  EXPECT_EQ(png.header.channel_names.size(), 4u);
+  EXPECT_EQ(png.header.channel_names.size(), 3u);
 }
 
 TEST_F(CliRender, FramesExpandTokensAndChangeTheNoise) {

@@ -209,6 +209,7 @@ TEST(Integrator, DetailMapBendsTheNormalInTangentSpace) {
 struct Agreement {
   Stats difference;  ///< rendered − analytic, over the floor's pixels
   double mean_truth = 0;
+  std::vector<double> differences;  ///< per floor pixel
 };
 
 template <class Truth>
@@ -237,15 +238,21 @@ Agreement floor_agreement(const Light& light, LightSampling sampling, Truth&& tr
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 32; ++x) {
       if (image.at(x, y, 3) < 1) continue;
-      const Eigen::Vector3d d =
-          (camera.R.transpose() * camera.K.inverse() * Eigen::Vector3d(x + 0.5, y + 0.5, 1));
-      const Eigen::Vector3d p = camera.centre() - camera.centre().z() / d.z() * d;
-      const double expected = albedo / kPi * truth(p);
+      // The truth averaged over the pixel's footprint (4 × 4 points), as the box filter does.
+      double expected = 0;
+      for (int j = 0; j < 4; ++j)
+        for (int i = 0; i < 4; ++i) {
+          const Eigen::Vector3d d = camera.R.transpose() * camera.K.inverse() *
+                                    Eigen::Vector3d(x + (i + 0.5) / 4, y + (j + 0.5) / 4, 1);
+          const Eigen::Vector3d p = camera.centre() - camera.centre().z() / d.z() * d;
+          expected += albedo / kPi * truth(p) / 16;
+        }
       difference.push_back(image.at(x, y, 0) - expected);
       a.mean_truth += expected;
     }
   a.difference = stats(difference);
   a.mean_truth /= std::max(1, a.difference.n);
+  a.differences = difference;
   return a;
 }
 
@@ -254,9 +261,7 @@ void expect_agreement(const char* what, const Light& light,
   for (LightSampling s : {LightSampling::Mis, LightSampling::LightOnly, LightSampling::BsdfOnly}) {
     const Agreement a = floor_agreement(light, s, irradiance);
     ASSERT_GT(a.difference.n, 300);
-    // Pixel footprints average the smooth truth over a pixel: a bias far below the noise here.
-    EXPECT_NEAR(a.difference.mean, 0, 4 * a.difference.error() + 1e-3 * a.mean_truth)
-        << what << " strategy " << int(s);
+    EXPECT_NEAR(a.difference.mean, 0, 4 * a.difference.error()) << what << " strategy " << int(s);
     std::printf("%s, strategy %d: mean error %+.2e (standard error %.2e, mean radiance %.3e)\n",
                 what, int(s), a.difference.mean, a.difference.error(), a.mean_truth);
   }
@@ -299,6 +304,40 @@ TEST(Integrator, RectLightAgreesUnderEveryStrategy) {
     }
     return 3 / 2.0 * std::abs(sum);
   });
+}
+
+TEST(Integrator, EnvironmentMapAgreesUnderEveryStrategy) {
+  // A 2:1 lat-long sky, dim, with a bright warm patch high in the +z half and a cool band at
+  // the horizon: importance sampling (light-only) and BSDF sampling estimate the same integral,
+  // so the floor's mean radiance must agree between the strategies within their noise.
+  auto map = std::make_shared<Image>(Rect::from_size(32, 16), 4, 1.0f);
+  for (int y = 0; y < 16; ++y)
+    for (int x = 0; x < 32; ++x) {
+      float* p = map->pixel(x, y);
+      const bool sun = x >= 14 && x < 18 && y >= 3 && y < 5, band = y == 7 || y == 8;
+      p[0] = sun ? 40.0f : band ? 0.2f : 0.5f;
+      p[1] = sun ? 30.0f : band ? 0.4f : 0.5f;
+      p[2] = sun ? 20.0f : band ? 0.9f : 0.5f;
+    }
+  Light sky;
+  sky.type = LightType::Environment;
+  sky.map = map;
+  std::vector<double> radiance[3];
+  for (LightSampling s : {LightSampling::Mis, LightSampling::LightOnly, LightSampling::BsdfOnly})
+    radiance[int(s)] =
+        floor_agreement(sky, s, [](const Eigen::Vector3d&) { return 0.0; }).differences;
+  for (int k : {1, 2}) {
+    ASSERT_EQ(radiance[k].size(), radiance[0].size());
+    ASSERT_GT(radiance[0].size(), 300u);
+    std::vector<double> difference(radiance[0].size());
+    for (std::size_t i = 0; i < difference.size(); ++i)
+      difference[i] = radiance[k][i] - radiance[0][i];
+    // Per pixel the two estimates share the expectation: their differences average to 0.
+    const Stats d = stats(difference);
+    EXPECT_NEAR(d.mean, 0, 4 * d.error()) << "strategy " << k;
+    std::printf("environment map: strategy %d minus MIS %+.2e (standard error %.2e)\n", k, d.mean,
+                d.error());
+  }
 }
 
 TEST(Integrator, ImagesAreBitIdenticalForOneAndTwoThreads) {
