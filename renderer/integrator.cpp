@@ -201,9 +201,9 @@ void Integrator::sample(int x, int y, int s, float* pixel) const {
                              .mesh(hit->mesh)
                              .triangles()[std::size_t(hit->triangle)]
                              .face_normal.cast<float>();
-    Eigen::Vector3f wo = -ray.direction;
+    // After a walk, ray.direction is its last step, leaving the surface: ng turns to face it.
+    const Eigen::Vector3f wo = -ray.direction;
     const bool from_walk = exit.has_value();
-    if (from_walk) wo = -ray.direction;  // ray.direction: the walk's last step, leaving
     if ((from_walk ? -1.0f : 1.0f) * ng.dot(wo) < 0) ng = -ng;
     exit.reset();
     const Bsdf bsdf =

@@ -19,6 +19,7 @@ SceneGeometry::SceneGeometry(const std::vector<SceneMesh>& meshes) {
     }
     meshes_.emplace_back(refined, m.name);
     mesh_materials_.push_back(m.material);
+    names_.push_back(m.name);
   }
   std::vector<const MeshShading*> shading;
   for (const MeshShading& m : meshes_) shading.push_back(&m);
@@ -46,7 +47,7 @@ RenderScene::RenderScene(const Scene& scene, std::shared_ptr<const SceneGeometry
   validate_camera(camera_, "scene camera");
   for (int i = 0; i < geometry_->mesh_count(); ++i) {
     const int m = geometry_->material_of(i);
-    const std::string& name = scene.meshes.at(std::size_t(i)).name;
+    const std::string& name = geometry_->name(i);
     if (m < 0 || m >= int(materials_.size()))
       throw_bad_input(fmt::format("{}: material {} does not exist", name, m));
     const Material& material = materials_[std::size_t(m)];

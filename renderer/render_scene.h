@@ -2,6 +2,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <vector>
 
 #include "nodes/mesh_shading.h"
@@ -28,6 +29,7 @@ class SceneGeometry {
   int mesh_count() const { return int(meshes_.size()); }
   const MeshShading& mesh(int i) const { return meshes_[std::size_t(i)]; }
   int material_of(int mesh) const { return mesh_materials_[std::size_t(mesh)]; }
+  const std::string& name(int mesh) const { return names_[std::size_t(mesh)]; }
   bool has_uvs(int mesh) const { return mesh_uvs_[std::size_t(mesh)]; }
   /// Rays leave surfaces this far along the geometric normal (1e-5 of the scene's diagonal, so
   /// float rounding of positions never lets a surface shadow itself).
@@ -37,6 +39,7 @@ class SceneGeometry {
  private:
   std::vector<MeshShading> meshes_;
   std::vector<int> mesh_materials_;
+  std::vector<std::string> names_;
   std::vector<bool> mesh_uvs_;
   std::unique_ptr<EmbreeScene> embree_;
   float ray_epsilon_ = 0;
@@ -49,7 +52,8 @@ class RenderScene {
   /// Builds the geometry too. Throws BadInput as SceneGeometry does, and for a mesh without UVs
   /// whose material has maps.
   explicit RenderScene(const Scene& scene);
-  /// With geometry built before from scene.meshes (whose meshes are then not looked at again).
+  /// With geometry built before (from meshes whose material indices refer to
+  /// scene.materials); scene.meshes is not looked at.
   RenderScene(const Scene& scene, std::shared_ptr<const SceneGeometry> geometry);
 
   const Camera& camera() const { return camera_; }
