@@ -53,7 +53,6 @@ class SceneLights {
   explicit SceneLights(const std::vector<Light>& lights);
 
   int count() const { return int(lights_.size()); }
-  const Light& light(int i) const { return lights_[std::size_t(i)]; }
 
   /// A direction toward light `i` from point `p` (two uniform numbers `u`).
   LightSample sample(int i, const Eigen::Vector3f& p, const Eigen::Vector2f& u) const;

@@ -77,7 +77,6 @@ class Bsdf {
 
   const ShadingFrame& frame() const { return frame_; }
   const Rgb& albedo() const { return albedo_; }
-  bool has_subsurface() const { return subsurface_; }
 
  private:
   Bsdf() = default;

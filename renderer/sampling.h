@@ -55,8 +55,6 @@ class Distribution1D {
   /// Weights ≥ 0; all zero makes a uniform density.
   explicit Distribution1D(std::vector<float> weights);
   int size() const { return int(weights_.size()); }
-  /// The sum of the weights divided by their count (the density's normaliser).
-  double mean() const { return mean_; }
   /// A point x in [0, 1) with density pdf(x), and its step `index`.
   float sample(float u, float& pdf, int& index) const;
   /// The density of step `index` (constant over it).

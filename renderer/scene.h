@@ -50,7 +50,6 @@ struct SceneMesh {
 /// alpha). Colour maps hold ACEScg; data maps (normals, roughness, detail) hold their numbers.
 struct TextureMap {
   std::shared_ptr<const Image> image;  ///< null: no map
-  std::string file;                    ///< for messages
   explicit operator bool() const { return image != nullptr; }
 };
 

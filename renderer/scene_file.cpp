@@ -147,7 +147,7 @@ TextureMap read_texture(const fs::path& path, bool colour_map) {
     options.alpha_channel = 3;
     convert_colour(config, *image, *image, image->bounds(), options);
   }
-  return {std::move(image), path.string()};
+  return {std::move(image)};
 }
 
 Camera read_scene_camera(const JsonValue& value, const Reader& reader) {

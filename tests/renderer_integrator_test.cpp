@@ -50,7 +50,7 @@ TextureMap constant_map(const Eigen::Vector4f& value) {
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 4; ++x)
       for (int c = 0; c < 4; ++c) image->at(x, y, c) = value[c];
-  return {image, "constant map"};
+  return {image};
 }
 
 /// The mean and standard deviation of values, and the standard error of their mean.
