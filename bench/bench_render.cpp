@@ -13,6 +13,8 @@
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
+#include <optional>
+#include <vector>
 
 #include <sys/resource.h>
 #include <tbb/parallel_for.h>
@@ -41,19 +43,35 @@ double peak_memory_mib() {
 
 constexpr int kRuns = 3;  // rates are the best of three runs: the machine is shared
 
-/// Casts `count` rays made by `make(i)` through the raw Embree scene in parallel; rays per second.
+/// Casts `count` rays made by `make(i)` through the raw Embree scene in parallel, in blocks of
+/// 1920 (a camera row); rays per second. `coherent`: each block in one intersect_coherent() call
+/// (Embree's coherent stream, as the renderer traces camera rays), else one rtcIntersect1 each.
 template <class Make>
-double raw_rate(const EmbreeScene& embree, int count, Make&& make) {
+double raw_rate(const EmbreeScene& embree, int count, bool coherent, Make&& make) {
+  constexpr int kBlock = 1920;
   double best = 0;
   for (int run = 0; run < kRuns; ++run) {
     std::atomic<long> hits = 0;
     const auto start = std::chrono::steady_clock::now();
-    tbb::parallel_for(tbb::blocked_range<int>(0, count, 4096),
+    tbb::parallel_for(tbb::blocked_range<int>(0, (count + kBlock - 1) / kBlock, 1),
                       [&](const tbb::blocked_range<int>& r) {
                         const DenormalsFlushed flushed;
+                        std::vector<Ray> rays;
+                        std::vector<std::optional<Hit>> found(kBlock);
                         long local = 0;
-                        for (int i = r.begin(); i < r.end(); ++i)
-                          local += embree.intersect(make(i)).has_value();
+                        for (int block = r.begin(); block < r.end(); ++block) {
+                          rays.clear();
+                          for (int i = block * kBlock; i < std::min(count, (block + 1) * kBlock);
+                               ++i)
+                            rays.push_back(make(i));
+                          const int n = int(rays.size());
+                          if (coherent)
+                            embree.intersect_coherent(rays.data(), found.data(), n);
+                          else
+                            for (int i = 0; i < n; ++i)
+                              found[std::size_t(i)] = embree.intersect(rays[std::size_t(i)]);
+                          for (int i = 0; i < n; ++i) local += found[std::size_t(i)].has_value();
+                        }
                         hits += local;
                       });
     best = std::max(best, count / seconds_since(start));
@@ -111,14 +129,19 @@ int main() {
   const Eigen::Matrix3f world_from_pixel =
       (scene.camera.R.transpose() * scene.camera.K.inverse()).cast<float>();
   const Eigen::Vector3f origin = scene.camera.centre().cast<float>();
-  const double coherent = raw_rate(bvh, w * h, [&](int i) {
+  const auto camera_ray = [&](int i) {
     const Eigen::Vector3f d =
         world_from_pixel * Eigen::Vector3f(float(i % w) + 0.5f, float(i / w) + 0.5f, 1);
     return Ray{origin, d.normalized(), 0, std::numeric_limits<float>::infinity()};
-  });
-  std::printf("raw Embree, coherent primary rays: %.2f Mrays/s\n", coherent / 1e6);
+  };
+  const double single = raw_rate(bvh, w * h, false, camera_ray);
+  std::printf("raw Embree, primary rays one at a time (rtcIntersect1): %.2f Mrays/s\n",
+              single / 1e6);
+  const double coherent = raw_rate(bvh, w * h, true, camera_ray);
+  std::printf("raw Embree, primary rays as coherent streams (rtcIntersect1M): %.2f Mrays/s\n",
+              coherent / 1e6);
   const Eigen::AlignedBox3f box = bvh.bounds();
-  const double incoherent = raw_rate(bvh, w * h / 2, [&](int i) {
+  const double incoherent = raw_rate(bvh, w * h / 2, false, [&](int i) {
     SampleStream random(0, i, 0, 0);
     const Eigen::Vector2f a = random.next2(), b = random.next2();
     const Eigen::Vector3f o =
@@ -140,8 +163,8 @@ int main() {
   }
   std::printf(
       "renderer primary visibility (shading + AOVs): %.2f Mrays/s = %.2f x raw coherent "
-      "(goal >= 0.8)\n",
-      primary / 1e6, primary / coherent);
+      "streams (goal >= 0.8), %.2f x raw one at a time\n",
+      primary / 1e6, primary / coherent, primary / single);
 
   Light key;
   key.type = LightType::Directional;

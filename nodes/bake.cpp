@@ -28,9 +28,10 @@ std::vector<std::array<Eigen::Vector2d, 3>> texel_triangles(const MeshShading& s
                                                             int uv_size) {
   std::vector<std::array<Eigen::Vector2d, 3>> triangles;
   triangles.reserve(shading.triangles().size());
-  for (const MeshShading::Triangle& t : shading.triangles())
-    triangles.push_back({uv_to_texel(t.uvs[0], uv_size), uv_to_texel(t.uvs[1], uv_size),
-                         uv_to_texel(t.uvs[2], uv_size)});
+  for (int t = 0; t < int(shading.triangles().size()); ++t)
+    triangles.push_back({uv_to_texel(shading.corner(t, 0).uv, uv_size),
+                         uv_to_texel(shading.corner(t, 1).uv, uv_size),
+                         uv_to_texel(shading.corner(t, 2).uv, uv_size)});
   return triangles;
 }
 

@@ -71,55 +71,51 @@ MeshShading::MeshShading(const Mesh& mesh, const std::string& what) {
   triangles_.resize(fan.size());
   // Corners that share position, UV, normal and UV orientation accumulate into one group.
   std::map<std::array<int, 4>, int> group_of;
-  std::vector<std::array<int, 3>> groups(fan.size());
-  std::vector<Eigen::Vector3d> sum_du, sum_dv;
   for (std::size_t i = 0; i < fan.size(); ++i) {
     Triangle& t = triangles_[i];
-    for (int k = 0; k < 3; ++k) {
-      const std::size_t c = std::size_t(fan[i].corners[std::size_t(k)]);
-      t.positions[std::size_t(k)] = mesh.positions[std::size_t(mesh.position_indices[c])];
-      t.uvs[std::size_t(k)] = mesh.uvs[std::size_t(mesh.uv_indices[c])];
-      t.normals[std::size_t(k)] = normals[c];
+    std::array<Eigen::Vector3d, 3> p;
+    std::array<Eigen::Vector2d, 3> uv;
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t c = std::size_t(fan[i].corners[k]);
+      p[k] = mesh.positions[std::size_t(mesh.position_indices[c])];
+      uv[k] = mesh.uvs[std::size_t(mesh.uv_indices[c])];
     }
     t.face_normal = unit_or_zero(area_normal(mesh, fan[i]));
-    const std::optional<UvDerivatives> d = triangle_uv_derivatives(t.positions, t.uvs);
-    const Eigen::Vector2d d1 = t.uvs[1] - t.uvs[0], d2 = t.uvs[2] - t.uvs[0];
+    const std::optional<UvDerivatives> d = triangle_uv_derivatives(p, uv);
+    const Eigen::Vector2d d1 = uv[1] - uv[0], d2 = uv[2] - uv[0];
     const int mirrored = d1.x() * d2.y() - d2.x() * d1.y() < 0 ? 1 : 0;
-    for (int k = 0; k < 3; ++k) {
-      const std::size_t c = std::size_t(fan[i].corners[std::size_t(k)]);
+    for (std::size_t k = 0; k < 3; ++k) {
+      const std::size_t c = std::size_t(fan[i].corners[k]);
       const std::array<int, 4> key{mesh.position_indices[c], mesh.uv_indices[c],
                                    mesh.has_normals() ? mesh.normal_indices[c] : -1, mirrored};
-      auto [it, inserted] = group_of.emplace(key, int(sum_du.size()));
-      if (inserted) {
-        sum_du.push_back(Eigen::Vector3d::Zero());
-        sum_dv.push_back(Eigen::Vector3d::Zero());
-      }
-      groups[i][std::size_t(k)] = it->second;
+      auto [it, inserted] = group_of.emplace(key, int(corners_.size()));
+      // The key's normal index (or position, without normals) fixes normals[c] for the group.
+      if (inserted)
+        corners_.push_back(
+            {p[k], uv[k], normals[c], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+      t.corners[k] = it->second;
       if (!d) continue;
-      const Eigen::Vector3d& n = t.normals[std::size_t(k)];
-      const double angle =
-          corner_angle(t.positions[std::size_t(k)], t.positions[std::size_t((k + 1) % 3)],
-                       t.positions[std::size_t((k + 2) % 3)]);
-      sum_du[std::size_t(it->second)] += angle * tangent_part(d->dp_du, n);
-      sum_dv[std::size_t(it->second)] += angle * tangent_part(d->dp_dv, n);
+      Corner& corner = corners_[std::size_t(it->second)];
+      const double angle = corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
+      corner.dp_du += angle * tangent_part(d->dp_du, corner.normal);
+      corner.dp_dv += angle * tangent_part(d->dp_dv, corner.normal);
     }
   }
-  for (std::size_t i = 0; i < fan.size(); ++i)
-    for (std::size_t k = 0; k < 3; ++k) {
-      triangles_[i].dp_du[k] = unit_or_zero(sum_du[std::size_t(groups[i][k])]);
-      triangles_[i].dp_dv[k] = unit_or_zero(sum_dv[std::size_t(groups[i][k])]);
-    }
+  for (Corner& corner : corners_) {
+    corner.dp_du = unit_or_zero(corner.dp_du);
+    corner.dp_dv = unit_or_zero(corner.dp_dv);
+  }
 }
 
 MeshShading::Point MeshShading::evaluate(int t, const Eigen::Vector3d& b) const {
-  const Triangle& tri = triangles_[std::size_t(t)];
+  const Corner &c0 = corner(t, 0), &c1 = corner(t, 1), &c2 = corner(t, 2);
   Point point;
-  point.position = b[0] * tri.positions[0] + b[1] * tri.positions[1] + b[2] * tri.positions[2];
-  point.uv = b[0] * tri.uvs[0] + b[1] * tri.uvs[1] + b[2] * tri.uvs[2];
-  Eigen::Vector3d n = b[0] * tri.normals[0] + b[1] * tri.normals[1] + b[2] * tri.normals[2];
-  if (!(n.norm() > 1e-9)) n = tri.face_normal;
-  point.frame = tangent_frame(n, b[0] * tri.dp_du[0] + b[1] * tri.dp_du[1] + b[2] * tri.dp_du[2],
-                              b[0] * tri.dp_dv[0] + b[1] * tri.dp_dv[1] + b[2] * tri.dp_dv[2]);
+  point.position = b[0] * c0.position + b[1] * c1.position + b[2] * c2.position;
+  point.uv = b[0] * c0.uv + b[1] * c1.uv + b[2] * c2.uv;
+  Eigen::Vector3d n = b[0] * c0.normal + b[1] * c1.normal + b[2] * c2.normal;
+  if (!(n.norm() > 1e-9)) n = triangles_[std::size_t(t)].face_normal;
+  point.frame = tangent_frame(n, b[0] * c0.dp_du + b[1] * c1.dp_du + b[2] * c2.dp_du,
+                              b[0] * c0.dp_dv + b[1] * c1.dp_dv + b[2] * c2.dp_dv);
   return point;
 }
 

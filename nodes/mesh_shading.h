@@ -22,27 +22,33 @@ namespace crease {
 std::vector<Eigen::Vector3d> corner_normals(const Mesh& mesh,
                                             const std::vector<MeshTriangle>& triangles);
 
-/// A mesh's smooth shading fields: for every fan triangle, its corners' positions, UVs, unit
-/// normals and accumulated unit derivatives, which evaluate() interpolates at any point.
+/// A mesh's smooth shading fields: shading corners (a position with its UV, unit normal and
+/// accumulated unit derivatives) and fan triangles that index them; evaluate() interpolates the
+/// fields at any point of a triangle. Triangle corners that share the position, the UV, the normal
+/// and the UV orientation share one shading corner, so neighbouring triangles read the same
+/// records (a refined face of a million triangles keeps about 90 bytes per triangle).
 ///
 /// Accumulated derivatives follow Mikkelsen's tangent space (2008): each triangle's dP/du and
 /// dP/dv (triangle_uv_derivatives) is made perpendicular to the corner's normal and normalised,
 /// weighted by the triangle's angle at the corner, and summed over the triangle corners that
-/// share the position, the UV, the normal and the UV orientation (mirrored triangles never mix);
-/// the sums are normalised. tangent_frame() then applies Gram-Schmidt at the point itself.
+/// share a shading corner (mirrored triangles never mix); the sums are normalised.
+/// tangent_frame() then applies Gram-Schmidt at the point itself.
 class MeshShading {
  public:
   /// Throws BadInput, prefixed by `what` (the mesh's file), when mesh_problem() finds a fault or
   /// the mesh has no UVs (tangent space is defined by them).
   MeshShading(const Mesh& mesh, const std::string& what);
 
+  struct Corner {
+    Eigen::Vector3d position;
+    Eigen::Vector2d uv;
+    Eigen::Vector3d normal;  ///< unit (or zero, see corner_normals)
+    Eigen::Vector3d dp_du;   ///< unit accumulated dP/du direction (or zero)
+    Eigen::Vector3d dp_dv;   ///< unit accumulated dP/dv direction (or zero)
+  };
   struct Triangle {
-    std::array<Eigen::Vector3d, 3> positions;
-    std::array<Eigen::Vector2d, 3> uvs;
-    std::array<Eigen::Vector3d, 3> normals;  ///< unit (or zero, see corner_normals)
-    std::array<Eigen::Vector3d, 3> dp_du;    ///< unit accumulated dP/du direction (or zero)
-    std::array<Eigen::Vector3d, 3> dp_dv;    ///< unit accumulated dP/dv direction (or zero)
-    Eigen::Vector3d face_normal;             ///< unit geometric normal (zero: no area)
+    std::array<int, 3> corners;   ///< indices into corners(), in the fan triangle's order
+    Eigen::Vector3d face_normal;  ///< unit geometric normal (zero: no area)
   };
 
   /// A point of the surface with its UV and tangent frame.
@@ -53,6 +59,20 @@ class MeshShading {
   };
 
   const std::vector<Triangle>& triangles() const { return triangles_; }
+  const std::vector<Corner>& corners() const { return corners_; }
+  /// Corner k (0, 1, 2) of triangle t.
+  const Corner& corner(int t, int k) const {
+    return corners_[std::size_t(triangles_[std::size_t(t)].corners[std::size_t(k)])];
+  }
+
+  /// Asks the processor to bring triangle `t`'s record toward the cache (a hint, no effect on
+  /// results). A renderer that has found the hits of a row of rays calls it for each before
+  /// evaluating any, so the misses overlap instead of stalling one at a time.
+  void prefetch_triangle(int t) const { __builtin_prefetch(&triangles_[std::size_t(t)]); }
+  /// The same for the corners of triangle `t` (reads the triangle's record).
+  void prefetch_corners(int t) const {
+    for (int k = 0; k < 3; ++k) __builtin_prefetch(&corner(t, k));
+  }
 
   /// The point of triangle `t` with barycentric coordinates `b` (weights of corners 0, 1, 2,
   /// summing to 1): position and UV interpolated linearly, the frame from tangent_frame() on the
@@ -62,6 +82,7 @@ class MeshShading {
 
  private:
   std::vector<Triangle> triangles_;
+  std::vector<Corner> corners_;
 };
 
 }  // namespace crease

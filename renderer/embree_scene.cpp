@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "renderer/embree_scene.h"
 
+#include <algorithm>
 #include <string>
 
 #include <embree3/rtcore.h>
@@ -36,6 +37,21 @@ RTCRay embree_ray(const Ray& ray) {
   return r;
 }
 
+RTCRayHit embree_ray_hit(const Ray& ray) {
+  RTCRayHit rayhit;
+  rayhit.ray = embree_ray(ray);
+  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
+  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  return rayhit;
+}
+
+std::optional<Hit> hit_of(const RTCRayHit& rayhit) {
+  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return Hit{rayhit.ray.tfar, int(rayhit.hit.geomID), int(rayhit.hit.primID), rayhit.hit.u,
+             rayhit.hit.v};
+}
+
 }  // namespace
 
 EmbreeScene::EmbreeScene(const std::vector<const MeshShading*>& meshes) {
@@ -46,21 +62,21 @@ EmbreeScene::EmbreeScene(const std::vector<const MeshShading*>& meshes) {
   check(device_, "rtcNewScene");
   for (std::size_t m = 0; m < meshes.size(); ++m) {
     const std::vector<MeshShading::Triangle>& triangles = meshes[m]->triangles();
+    const std::vector<MeshShading::Corner>& corners = meshes[m]->corners();
     RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
-    auto* vertices = static_cast<float*>(
-        rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3,
-                                3 * sizeof(float), 3 * triangles.size()));
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), corners.size()));
     auto* indices = static_cast<unsigned*>(
         rtcSetNewGeometryBuffer(geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3,
                                 3 * sizeof(unsigned), triangles.size()));
     check(device_, "allocating the triangle buffers");
+    for (std::size_t c = 0; c < corners.size(); ++c) {
+      const Eigen::Vector3f p = corners[c].position.cast<float>();
+      for (int k = 0; k < 3; ++k) vertices[3 * c + std::size_t(k)] = p[k];
+      bounds_.extend(p);
+    }
     for (std::size_t t = 0; t < triangles.size(); ++t)
-      for (int c = 0; c < 3; ++c) {
-        const Eigen::Vector3f p = triangles[t].positions[std::size_t(c)].cast<float>();
-        for (int k = 0; k < 3; ++k) vertices[9 * t + 3 * std::size_t(c) + std::size_t(k)] = p[k];
-        indices[3 * t + std::size_t(c)] = unsigned(3 * t + std::size_t(c));
-        bounds_.extend(p);
-      }
+      for (std::size_t k = 0; k < 3; ++k) indices[3 * t + k] = unsigned(triangles[t].corners[k]);
     rtcCommitGeometry(geometry);
     rtcAttachGeometryByID(scene_, geometry, unsigned(m));
     rtcReleaseGeometry(geometry);
@@ -78,15 +94,23 @@ EmbreeScene::~EmbreeScene() {
 std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
-  RTCRayHit rayhit;
-  rayhit.ray = embree_ray(ray);
-  rayhit.hit.geomID = RTC_INVALID_GEOMETRY_ID;
-  rayhit.hit.primID = RTC_INVALID_GEOMETRY_ID;
-  rayhit.hit.instID[0] = RTC_INVALID_GEOMETRY_ID;
+  RTCRayHit rayhit = embree_ray_hit(ray);
   rtcIntersect1(scene_, &context, &rayhit);
-  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return Hit{rayhit.ray.tfar, int(rayhit.hit.geomID), int(rayhit.hit.primID), rayhit.hit.u,
-             rayhit.hit.v};
+  return hit_of(rayhit);
+}
+
+void EmbreeScene::intersect_coherent(const Ray* rays, std::optional<Hit>* hits, int count) const {
+  constexpr int kBatch = 64;  // a few packets; small enough to stay on the stack
+  RTCIntersectContext context;
+  rtcInitIntersectContext(&context);
+  context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
+  RTCRayHit batch[kBatch];
+  for (int start = 0; start < count; start += kBatch) {
+    const int n = std::min(kBatch, count - start);
+    for (int i = 0; i < n; ++i) batch[i] = embree_ray_hit(rays[start + i]);
+    rtcIntersect1M(scene_, &context, batch, unsigned(n), sizeof(RTCRayHit));
+    for (int i = 0; i < n; ++i) hits[start + i] = hit_of(batch[i]);
+  }
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {

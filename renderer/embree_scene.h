@@ -50,6 +50,10 @@ class EmbreeScene {
   EmbreeScene& operator=(const EmbreeScene&) = delete;
 
   std::optional<Hit> intersect(const Ray& ray) const;
+  /// intersect() for `count` rays that start near each other and point alike (camera rays of
+  /// neighbouring pixels): one call, Embree's coherent stream mode (rtcIntersect1M), which
+  /// traverses them in packets. hits[i] is exactly what intersect(rays[i]) gives.
+  void intersect_coherent(const Ray* rays, std::optional<Hit>* hits, int count) const;
   /// True when anything lies on the ray between t_min and t_max.
   bool occluded(const Ray& ray) const;
 

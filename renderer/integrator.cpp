@@ -114,7 +114,17 @@ class Integrator {
             options.preview ? 1 : (options.max_depth > 0 ? options.max_depth : scene.max_depth())),
         epsilon_(scene.geometry().ray_epsilon()) {}
 
-  void sample(int x, int y, int s, float* pixel) const;
+  /// A sample's camera ray and what it hits, found ahead of its shading (see render()).
+  struct Primary {
+    SampleStream random;
+    Ray ray;
+    std::optional<Hit> hit;
+  };
+  /// The camera rays of sample `s` at pixels x0 ≤ x < x1 of row y and their hits, traced
+  /// together (Embree's coherent stream); their shading records are prefetched (the triangles,
+  /// then the corners they index).
+  void trace_primary(int y, int s, int x0, int x1, std::vector<Primary>& row) const;
+  void sample(Primary primary, float* pixel) const;
 
  private:
   /// The MIS weight of a BSDF-sampled ray that reached a light whose sampler has `light_pdf`.
@@ -168,15 +178,35 @@ void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const 
   }
 }
 
-void Integrator::sample(int x, int y, int s, float* pixel) const {
-  SampleStream random(options_.frame, x, y, s);
-  const Eigen::Vector2f jitter = options_.preview ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
-  Ray ray = camera_.ray(float(x) + jitter.x(), float(y) + jitter.y());
+void Integrator::trace_primary(int y, int s, int x0, int x1, std::vector<Primary>& row) const {
+  row.clear();
+  std::vector<Ray> rays;
+  rays.reserve(std::size_t(x1 - x0));
+  for (int x = x0; x < x1; ++x) {
+    SampleStream random(options_.frame, x, y, s);
+    const Eigen::Vector2f jitter = options_.preview ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
+    rays.push_back(camera_.ray(float(x) + jitter.x(), float(y) + jitter.y()));
+    row.push_back({random, rays.back(), std::nullopt});
+  }
+  std::vector<std::optional<Hit>> hits(rays.size());
+  scene_.geometry().embree().intersect_coherent(rays.data(), hits.data(), int(rays.size()));
+  for (std::size_t i = 0; i < row.size(); ++i) row[i].hit = hits[i];
+  for (const Primary& p : row)
+    if (p.hit) scene_.geometry().mesh(p.hit->mesh).prefetch_triangle(p.hit->triangle);
+  for (const Primary& p : row)
+    if (p.hit) scene_.geometry().mesh(p.hit->mesh).prefetch_corners(p.hit->triangle);
+}
+
+void Integrator::sample(Primary primary, float* pixel) const {
+  SampleStream& random = primary.random;
+  Ray ray = primary.ray;
   Path path(pixel, offsets_);
-  float bsdf_pdf = 0;       // of the last BSDF sample, for MIS at the light it reaches
-  std::optional<Hit> exit;  // a subsurface walk's exit: the next vertex, already found
+  float bsdf_pdf = 0;  // of the last BSDF sample, for MIS at the light it reaches
+  // A subsurface walk's exit, or the camera ray's hit: the next vertex, already found.
+  std::optional<Hit> exit;
   for (int depth = 0;; ++depth) {
-    std::optional<Hit> hit = exit ? exit : scene_.geometry().embree().intersect(ray);
+    std::optional<Hit> hit =
+        depth == 0 ? primary.hit : (exit ? exit : scene_.geometry().embree().intersect(ray));
     if (!exit) {
       Ray to_light = ray;
       to_light.t_max = hit ? hit->t : kInfinity;
@@ -280,23 +310,31 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
   for (int s = 0; s < samples; ++s) {
     parallel_rows(region, [&](int y0, int y1) {
       const DenormalsFlushed flushed;
-      for (int y = y0; y < y1; ++y)
+      // A row's camera rays are traced before any is shaded: their hits' shading records are
+      // then fetched from memory together (a shading point is otherwise one cache miss after
+      // another, which cost as much as the ray casts themselves).
+      std::vector<Integrator::Primary> row;
+      row.reserve(std::size_t(region.width()));
+      for (int y = y0; y < y1; ++y) {
+        integrator.trace_primary(y, s, region.x0, region.x1, row);
         for (int x = region.x0; x < region.x1; ++x) {
           float* p = out.pixel(x, y);
           if (s == 0) {  // the sums start here: no separate pass over the image
-            std::fill(p, p + channels, 0.0f);
+            for (int c = 0; c < channels; ++c) p[c] = 0;
             if (depth >= 0) p[depth] = kInfinity;
           }
-          integrator.sample(x, y, s, p);
+          integrator.sample(row[std::size_t(x - region.x0)], p);
           if (s + 1 < samples) continue;
           // The last sample: sums become means (Z is a minimum; N is made unit again).
-          for (int c = 0; c < channels; ++c)
-            if (c != depth) p[c] /= float(samples);
+          if (samples > 1)
+            for (int c = 0; c < channels; ++c)
+              if (c != depth) p[c] /= float(samples);
           if (normal >= 0) {
             Eigen::Map<Eigen::Vector3f> n(p + normal);
             if (n.norm() > 0) n.normalize();
           }
         }
+      }
     });
     if (on_pass) on_pass(s + 1, samples);
   }

@@ -168,7 +168,7 @@ std::optional<LightHit> SceneLights::hit_rect(int i, const Ray& ray) const {
   return LightHit{i, t, l.radiance, distance * distance / (area * cos_light)};
 }
 
-std::optional<LightHit> SceneLights::hit_area_light(const Ray& ray) const {
+std::optional<LightHit> SceneLights::closest_area_light(const Ray& ray) const {
   std::optional<LightHit> best;
   Ray r = ray;
   for (int i : area_lights_) {

@@ -58,11 +58,15 @@ class SceneLights {
   LightSample sample(int i, const Eigen::Vector3f& p, const Eigen::Vector2f& u) const;
 
   /// The closest sphere or rect light on `ray` before ray.t_max, if any.
-  std::optional<LightHit> hit_area_light(const Ray& ray) const;
+  std::optional<LightHit> hit_area_light(const Ray& ray) const {
+    if (area_lights_.empty()) return std::nullopt;  // inline: the common case costs nothing
+    return closest_area_light(ray);
+  }
   /// The environment seen along unit `direction` (index -1: there is none).
   std::optional<LightHit> environment(const Eigen::Vector3f& direction) const;
 
  private:
+  std::optional<LightHit> closest_area_light(const Ray& ray) const;
   Rgb environment_radiance(const Eigen::Vector3f& direction) const;
   float environment_pdf(const Eigen::Vector3f& direction) const;
   std::optional<LightHit> hit_sphere(int i, const Ray& ray) const;

@@ -406,6 +406,42 @@ TEST(Integrator, AovsSplitTheBeauty) {
     }
 }
 
+TEST(EmbreeScene, CoherentStreamsFindExactlyTheSingleRayHits) {
+  // Camera rays over a sphere of 8k triangles, about half hitting: the stream mode (packets)
+  // must give the bits rtcIntersect1 gives, whatever batch a ray falls in, or a tiled render
+  // would differ from a whole one.
+  const MeshShading shading(test::uv_sphere(1, 64, 64), "sphere");
+  const EmbreeScene embree({&shading});
+  const Camera camera = look_at({0.3, 0.2, 3}, {0, 0, 0}, {0, 1, 0}, 50, 97, 61);
+  const Eigen::Matrix3f world_from_pixel =
+      (camera.R.transpose() * camera.K.inverse()).cast<float>();
+  std::vector<Ray> rays;
+  for (int y = 0; y < camera.height; ++y)
+    for (int x = 0; x < camera.width; ++x)
+      rays.push_back({camera.centre().cast<float>(),
+                      (world_from_pixel * Eigen::Vector3f(x + 0.5f, y + 0.5f, 1)).normalized(), 0,
+                      std::numeric_limits<float>::infinity()});
+  int hits = 0;
+  for (int offset : {0, 1, 37}) {
+    const int n = int(rays.size()) - offset;
+    std::vector<std::optional<Hit>> streamed(static_cast<std::size_t>(n));
+    embree.intersect_coherent(rays.data() + offset, streamed.data(), n);
+    for (int i = 0; i < n; ++i) {
+      const std::optional<Hit> single = embree.intersect(rays[std::size_t(offset + i)]);
+      ASSERT_EQ(single.has_value(), streamed[std::size_t(i)].has_value()) << i;
+      if (!single) continue;
+      const Hit& h = *streamed[std::size_t(i)];
+      EXPECT_EQ(single->triangle, h.triangle);
+      EXPECT_EQ(std::memcmp(&single->t, &h.t, sizeof(float)), 0);
+      EXPECT_EQ(std::memcmp(&single->u, &h.u, sizeof(float)), 0);
+      EXPECT_EQ(std::memcmp(&single->v, &h.v, sizeof(float)), 0);
+      hits += offset == 0;
+    }
+  }
+  EXPECT_GT(hits, int(rays.size()) / 4);
+  EXPECT_LT(hits, int(rays.size()));
+}
+
 TEST(Subsurface, AlbedoInversionAndLosslessWalk) {
   // α(0) = 0, α(1) = 1, increasing in between.
   const Rgb a = single_scattering_albedo({0.0f, 0.5f, 1.0f});
