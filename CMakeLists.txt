@@ -28,6 +28,7 @@ include(CreaseDependencies)
 add_subdirectory(nodes)
 add_subdirectory(io)
 add_subdirectory(renderer)
+add_subdirectory(pipeline)
 add_subdirectory(cli)
 
 install(DIRECTORY ocio_config/ DESTINATION share/crease/ocio_config)

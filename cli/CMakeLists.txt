@@ -25,5 +25,14 @@ target_sources(crease PRIVATE
 # The renderer (issue #6).
 target_sources(crease PRIVATE render.cpp)
 target_link_libraries(crease PRIVATE crease_renderer)
+# Pipelines and the farm (issue #8).
+target_sources(crease PRIVATE
+  commands.cpp
+  farm.cpp
+  program.cpp
+  run.cpp
+  step_command.cpp
+  termination.cpp)
+target_link_libraries(crease PRIVATE crease_pipeline)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <string>
+#include <vector>
 
 #include <CLI/App.hpp>
 
@@ -30,5 +31,16 @@ void add_fit_command(CLI::App& app, CommandContext& context);
 void add_bake_command(CLI::App& app, CommandContext& context);
 // The renderer (issue #6).
 void add_render_command(CLI::App& app, CommandContext& context);
+// Pipelines and the farm (issue #8).
+void add_run_command(CLI::App& app, CommandContext& context);
+void add_farm_command(CLI::App& app, CommandContext& context);
+
+/// Every subcommand that works on files, info to render, in `crease --help`'s order: what `crease`
+/// offers and what a pipeline step may name (run and farm are added after them by main).
+void add_operation_commands(CLI::App& app, CommandContext& context);
+
+/// `args` as one command line a shell would split back into them (words with spaces or shell
+/// characters in single quotes), for the `crease:command` stamp and for logs.
+std::string command_line_text(const std::vector<std::string>& args);
 
 }  // namespace crease

@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 
 #include "cli/command.h"
+#include "cli/termination.h"
 #include "nodes/error.h"
 
 namespace {
@@ -29,19 +30,12 @@ int exit_code(crease::ErrorKind kind) {
   }
 }
 
-std::string quoted_command_line(int argc, char** argv) {
-  std::string line;
-  for (int i = 0; i < argc; ++i) {
-    std::string arg = argv[i];
-    bool plain = !arg.empty() && arg.find_first_of(" \t\"'\\$") == std::string::npos;
-    line += (i ? " " : "") + (plain ? arg : "'" + arg + "'");
-  }
-  return line;
-}
-
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Before anything starts a thread, so that every thread inherits the blocked signals.
+  crease::stop_cleanly_on_termination_signals();
+
   CLI::App app{
       "Crease: fine facial detail from photos (shape from shading, difference maps, "
       "expression space) and relighting.\nExit codes: 0 done, 1 processing error, "
@@ -52,7 +46,7 @@ int main(int argc, char** argv) {
   app.fallthrough();
 
   crease::CommandContext context;
-  context.command_line = quoted_command_line(argc, argv);
+  context.command_line = crease::command_line_text({argv, argv + argc});
   int threads = 0;
   app.add_option("--threads", threads,
                  "Worker threads (default: every core); results are the same "
@@ -65,18 +59,9 @@ int main(int argc, char** argv) {
     if (threads > 0) thread_limit.emplace(tbb::global_control::max_allowed_parallelism, threads);
   });
 
-  crease::add_info_command(app, context);
-  crease::add_convert_command(app, context);
-  crease::add_sfs_command(app, context);
-  crease::add_diff_command(app, context);
-  crease::add_apply_command(app, context);
-  crease::add_blend_command(app, context);
-  crease::add_solve_command(app, context);
-  crease::add_markers_command(app, context);
-  crease::add_triangulate_command(app, context);
-  crease::add_fit_command(app, context);
-  crease::add_bake_command(app, context);
-  crease::add_render_command(app, context);
+  crease::add_operation_commands(app, context);
+  crease::add_run_command(app, context);
+  crease::add_farm_command(app, context);
 
   try {
     app.parse(argc, argv);

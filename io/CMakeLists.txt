@@ -31,3 +31,6 @@ target_sources(crease_io PRIVATE
   number_text.cpp
   obj_scan.cpp)
 target_link_libraries(crease_io PRIVATE tinyobjloader::tinyobjloader_double)
+
+# Pipeline graphs (issue #8): GRAPH.json.
+target_sources(crease_io PRIVATE pipeline_graph.cpp)

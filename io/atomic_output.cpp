@@ -3,6 +3,8 @@
 
 #include <atomic>
 #include <fstream>
+#include <mutex>
+#include <set>
 #include <system_error>
 
 #include <fcntl.h>
@@ -31,7 +33,30 @@ fs::path temporary_name(const fs::path& target) {
                                             ::getpid(), counter++, target.extension().string());
 }
 
+/// The temporaries of the outputs alive now. The mutex is held by remove_unfinished_temporaries
+/// until the process ends, so no output registers, commits or removes its file past that point.
+struct LiveTemporaries {
+  std::mutex mutex;
+  std::set<fs::path> paths;
+};
+
+LiveTemporaries& live_temporaries() {
+  static LiveTemporaries* live = new LiveTemporaries;  // never destroyed: used until exit
+  return *live;
+}
+
 }  // namespace
+
+std::size_t remove_unfinished_temporaries() {
+  LiveTemporaries& live = live_temporaries();
+  live.mutex.lock();  // kept: see LiveTemporaries
+  std::size_t removed = 0;
+  for (const fs::path& path : live.paths) {
+    std::error_code ec;
+    removed += fs::remove(path, ec) ? 1 : 0;
+  }
+  return removed;
+}
 
 AtomicOutput::AtomicOutput(fs::path target, const std::vector<fs::path>& inputs)
     : target_(std::move(target)) {
@@ -55,13 +80,19 @@ AtomicOutput::AtomicOutput(fs::path target, const std::vector<fs::path>& inputs)
   if (fs::is_directory(target_, ec))
     throw_bad_input(fmt::format("{}: cannot write: it is a folder", target_.string()));
   temporary_ = temporary_name(target_);
+  LiveTemporaries& live = live_temporaries();
+  std::lock_guard lock(live.mutex);
+  live.paths.insert(temporary_);
 }
 
 AtomicOutput::~AtomicOutput() {
+  LiveTemporaries& live = live_temporaries();
+  std::lock_guard lock(live.mutex);
   if (!committed_) {
     std::error_code ec;
     fs::remove(temporary_, ec);
   }
+  live.paths.erase(temporary_);
 }
 
 void AtomicOutput::commit() {
@@ -71,12 +102,15 @@ void AtomicOutput::commit() {
     ::fsync(fd);
     ::close(fd);
   }
+  LiveTemporaries& live = live_temporaries();
+  std::lock_guard lock(live.mutex);
   std::error_code ec;
   fs::rename(temporary_, target_, ec);
   if (ec)
     throw_processing(fmt::format("{}: could not move the finished file into place: {}",
                                  target_.string(), ec.message()));
   committed_ = true;
+  live.paths.erase(temporary_);
 }
 
 void AtomicOutput::commit_text(std::string_view text) {
