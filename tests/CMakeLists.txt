@@ -77,3 +77,18 @@ crease_test(renderer_integrator_test SOURCES renderer_integrator_test.cpp synthe
 crease_test(cli_render_test SOURCES cli_render_test.cpp synthetic_meshes.cpp LIBS crease_renderer)
 add_dependencies(cli_render_test crease)
 crease_test(renderer_lights_test SOURCES renderer_lights_test.cpp LIBS crease_renderer)
+
+# Pipelines and the farm (issue #8).
+crease_test(pipeline_test SOURCES pipeline_test.cpp LIBS crease_pipeline)
+crease_test(cli_run_test SOURCES cli_run_test.cpp ${PROJECT_SOURCE_DIR}/cli/termination.cpp
+            LIBS crease_pipeline)
+add_dependencies(cli_run_test crease)
+# A one-node Slurm cluster runs a job array (tests/farm/slurm_test; it installs Slurm and munge
+# from Debian when missing and it may). Not under the sanitizers: it tests Slurm's handling of
+# the job, and the sanitized build's run and farm code is covered by the tests above. Alone,
+# so that the cluster's two cores are its own.
+if(NOT CREASE_SANITIZE)
+  add_test(NAME farm_slurm_test
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/farm/slurm_test $<TARGET_FILE:crease>)
+  set_tests_properties(farm_slurm_test PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
