@@ -47,7 +47,6 @@ std::string opencue_job_spec(const FarmJob& job, const OpenCueOwner& owner) {
   return fmt::format(
       R"(<?xml version="1.0"?>
 <!DOCTYPE spec PUBLIC "SPI Cue Specification Language" "http://localhost:8080/spcue/dtd/cjsl-1.12.dtd">
-<!-- Crease farm job {name}: {graph} over frames {frames}, chunks of {chunk}. -->
 <spec>
   <facility>local</facility>
   <show>{show}</show>
@@ -66,11 +65,11 @@ std::string opencue_job_spec(const FarmJob& job, const OpenCueOwner& owner) {
   </job>
 </spec>
 )",
-      fmt::arg("name", xml_escape(job.name)), fmt::arg("graph", xml_escape(job.graph.string())),
-      fmt::arg("frames", frame_set_text(job.frames)), fmt::arg("chunk", job.chunk),
-      fmt::arg("show", xml_escape(owner.show)), fmt::arg("shot", xml_escape(owner.shot)),
-      fmt::arg("user", xml_escape(owner.user)), fmt::arg("retries", job.max_retries),
-      fmt::arg("cmd", xml_escape(command)), fmt::arg("cores", cores));
+      fmt::arg("name", xml_escape(job.name)), fmt::arg("frames", frame_set_text(job.frames)),
+      fmt::arg("chunk", job.chunk), fmt::arg("show", xml_escape(owner.show)),
+      fmt::arg("shot", xml_escape(owner.shot)), fmt::arg("user", xml_escape(owner.user)),
+      fmt::arg("retries", job.max_retries), fmt::arg("cmd", xml_escape(command)),
+      fmt::arg("cores", cores));
 }
 
 }  // namespace crease
