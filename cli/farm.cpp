@@ -67,12 +67,17 @@ long max_array_size() {
   return eq == std::string::npos ? 0 : std::strtol(config.out.c_str() + eq + 1, nullptr, 10);
 }
 
-void submit_to_slurm(const FarmJob& job, const fs::path& script) {
+/// Sites cap a job array's indices below MaxArraySize: a job with more tasks is refused here,
+/// with the chunk that would fit, rather than by sbatch.
+void require_array_fits(const FarmJob& job) {
   if (long cap = max_array_size(); cap > 0 && long(job.task_count()) > cap)
     throw_bad_input(fmt::format(
         "{} tasks, but this cluster's MaxArraySize is {} (array indices 0 to {}): give --chunk {} "
         "or more",
         job.task_count(), cap, cap - 1, (job.frames.size() + std::size_t(cap) - 1) / cap));
+}
+
+void submit_to_slurm(const FarmJob& job, const fs::path& script) {
   const ProgramResult sbatch = run_program({"sbatch", "--parsable", script.string()});
   if (!sbatch.started)
     throw_processing(
@@ -111,6 +116,7 @@ void submit(const SubmitOptions& o) {
         o.engine,
         o.engine == "deadline" ? "deadlinecommand JOB_INFO PLUGIN_INFO"
                                : "OpenCue's API, opencue.api.launchSpec"));
+  if (o.engine == "slurm" && !o.dry_run) require_array_fits(job);
 
   const fs::path graph_path = fs::absolute(o.graph).lexically_normal();
   const std::string stem = graph_path.stem().string();
