@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <optional>
+#include <string>
 
 #include <fmt/format.h>
 #include <tbb/global_control.h>
@@ -71,6 +72,25 @@ std::vector<int> requested_frames(const RunOptions& o, const PipelineGraph& grap
 
 enum class Outcome { Done, Skipped, Failed, Blocked };
 
+struct Failure {
+  ErrorKind kind;
+  std::string message;
+};
+
+/// Runs one step; on failure, what kind it was and why.
+std::optional<Failure> try_step(const StepCommands& commands, const PlannedStep& planned) {
+  try {
+    commands.run(planned.step, planned.files);
+    return std::nullopt;
+  } catch (const Error& e) {
+    return Failure{e.kind(), e.what()};
+  } catch (const std::bad_alloc&) {
+    return Failure{ErrorKind::Transient, "out of memory"};
+  } catch (const std::exception& e) {  // a library's own error: the computation failed
+    return Failure{ErrorKind::Processing, e.what()};
+  }
+}
+
 /// The exit status a set of failures deserves: the most retryable kind among them, so a farm
 /// retries a task whose failures include a transient one (the retry skips finished frames).
 ErrorKind worst(const std::vector<ErrorKind>& kinds) {
@@ -119,24 +139,15 @@ void run_graph(const RunOptions& o, const CommandContext& context) {
       } else if (blocker != planned.after.end()) {
         outcome = Outcome::Blocked;
         what = fmt::format("not run: {} failed", graph.steps[plan.steps[*blocker].step].name);
+      } else if (auto failure = try_step(commands, planned)) {
+        outcome = Outcome::Failed;
+        failures.push_back(failure->kind);
+        what = "FAILED";
+        fmt::print(stderr, "crease run: {}, step {}: {}\n", frame_name(plan.frame), step.label(),
+                   failure->message);
       } else {
-        try {
-          commands.run(planned.step, planned.files);
-          what = "done";
-          ++ran;
-        } catch (const Error& e) {
-          outcome = Outcome::Failed;
-          failures.push_back(e.kind());
-          what = "FAILED";
-          fmt::print(stderr, "crease run: {}, step {}: {}\n", frame_name(plan.frame), step.label(),
-                     e.what());
-        } catch (const std::bad_alloc&) {
-          outcome = Outcome::Failed;
-          failures.push_back(ErrorKind::Transient);
-          what = "FAILED";
-          fmt::print(stderr, "crease run: {}, step {}: out of memory\n", frame_name(plan.frame),
-                     step.label());
-        }
+        what = "done";
+        ++ran;
       }
       outcomes.push_back(outcome);
       progress.step(fmt::format("{} {} {}", frame_name(plan.frame), step.label(), what));

@@ -23,6 +23,7 @@
 #include "pipeline/frame_plan.h"
 #include "pipeline/opencue_job.h"
 #include "pipeline/slurm_job.h"
+#include "tests/cli_run.h"
 #include "tests/expect_error.h"
 #include "tests/test_support.h"
 
@@ -31,11 +32,11 @@ namespace {
 namespace fs = std::filesystem;
 using test::expect_bad_input;
 using test::TempDir;
+using test::write_text;
 
-fs::path write_file(const fs::path& path, const std::string& text = "") {
-  fs::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
+/// An empty file: the plan only asks whether files exist.
+fs::path touch(const fs::path& path) {
+  return write_text(path, "");
 }
 
 std::string read_file(const fs::path& path) {
@@ -54,7 +55,7 @@ std::string convert_step(const std::string& name, const std::string& input,
 PipelineGraph graph_of(const TempDir& dir, const std::vector<std::string>& steps) {
   std::string json = "{\"steps\": [";
   for (std::size_t i = 0; i < steps.size(); ++i) json += (i ? ", " : "") + steps[i];
-  return read_pipeline_graph(write_file(dir / "graph.json", json + "]}"));
+  return read_pipeline_graph(write_text(dir / "graph.json", json + "]}"));
 }
 
 /// The step names of a frame's plan, in its order.
@@ -75,7 +76,7 @@ std::vector<bool> runs_of(const FramePlan& plan) {
 
 TEST(PipelineGraph, ReadsStepsArgumentsAndParameters) {
   TempDir dir;
-  const PipelineGraph graph = read_pipeline_graph(write_file(dir / "g.json", R"({"steps": [
+  const PipelineGraph graph = read_pipeline_graph(write_text(dir / "g.json", R"({"steps": [
     {"name": "dots", "op": "markers  detect", "inputs": {"image": "plate.####.exr",
      "layout": "/abs/layout.csv"}, "outputs": {"-o": "m.####.csv"},
      "params": {"threshold": 0.25, "min-area": 12, "gate": 1e-7, "color": "0,1,0",
@@ -111,7 +112,7 @@ TEST(PipelineGraph, ReadsStepsArgumentsAndParameters) {
 TEST(PipelineGraph, BadStructureIsBadInputNamingTheFileAndPlace) {
   TempDir dir;
   auto expect_bad = [&](const std::string& json, std::initializer_list<std::string> needles) {
-    const fs::path file = write_file(dir / "g.json", json);
+    const fs::path file = write_text(dir / "g.json", json);
     expect_bad_input([&] { read_pipeline_graph(file); }, needles);
   };
   const std::string ok = convert_step("a", "in.exr", "out.exr");
@@ -140,7 +141,7 @@ TEST(PipelineGraph, BadStructureIsBadInputNamingTheFileAndPlace) {
 
 TEST(FramePlan, StepsComeAfterTheStepsTheyReadFrom) {
   TempDir dir;
-  write_file(dir / "plate.0007.exr");
+  touch(dir / "plate.0007.exr");
   // Listed readers first; b reads a's output through another spelling of the same token.
   const PipelineGraph graph = graph_of(dir, {convert_step("c", "b.####.exr", "c.####.exr"),
                                              convert_step("b", "work/../a.%04d.exr", "b.####.exr"),
@@ -160,7 +161,7 @@ TEST(FramePlan, StepsComeAfterTheStepsTheyReadFrom) {
 
 TEST(FramePlan, CycleIsBadInputListingItsSteps) {
   TempDir dir;
-  write_file(dir / "plate.0001.exr");
+  touch(dir / "plate.0001.exr");
   const PipelineGraph graph = graph_of(dir, {convert_step("head", "plate.####.exr", "h.####.exr"),
                                              convert_step("x", "y.####.exr", "x.####.exr"),
                                              convert_step("y", "x.####.exr", "y.####.exr")});
@@ -177,7 +178,7 @@ TEST(FramePlan, StepReadingItsOwnOutputIsBadInput) {
 
 TEST(FramePlan, TwoWritersOfOneFileAreBadInput) {
   TempDir dir;
-  write_file(dir / "p.0001.exr");
+  touch(dir / "p.0001.exr");
   const PipelineGraph graph = graph_of(dir, {convert_step("a", "p.####.exr", "o.####.exr"),
                                              convert_step("b", "p.####.exr", "o.@@@@.exr")});
   expect_bad_input(
@@ -189,19 +190,19 @@ TEST(FramePlan, InputNoStepWritesMustExist) {
   TempDir dir;
   const PipelineGraph graph = graph_of(dir, {convert_step("a", "plate.####.exr", "a.####.exr"),
                                              convert_step("b", "a.####.exr", "b.####.exr")});
-  write_file(dir / "plate.0001.exr");
+  touch(dir / "plate.0001.exr");
   expect_bad_input(
       [&] {
         plan_frames(graph, {1, 2}, false);
       },
       {"graph.json", "steps[0].inputs.input", "plate.####.exr", "frame 2", "plate.0002.exr"});
-  write_file(dir / "plate.0002.exr");
+  touch(dir / "plate.0002.exr");
   EXPECT_EQ(plan_frames(graph, {1, 2}, false).size(), 2u);  // a.####.exr is a's output
 }
 
 TEST(FramePlan, MultiFrameOutputsNeedAFrameToken) {
   TempDir dir;
-  write_file(dir / "still.exr");
+  touch(dir / "still.exr");
   const PipelineGraph graph = graph_of(dir, {convert_step("a", "still.exr", "out.exr")});
   expect_bad_input(
       [&] {
@@ -213,14 +214,14 @@ TEST(FramePlan, MultiFrameOutputsNeedAFrameToken) {
 
 TEST(FramePlan, StepsRunWhenAnOutputIsMissingOrWhatTheyReadIsRemade) {
   TempDir dir;
-  write_file(dir / "plate.0001.exr");
+  touch(dir / "plate.0001.exr");
   const PipelineGraph graph = graph_of(dir, {convert_step("a", "plate.####.exr", "a.####.exr"),
                                              convert_step("b", "a.####.exr", "b.####.exr")});
   auto runs = [&](bool force) { return runs_of(plan_frames(graph, {1}, force)[0]); };
   EXPECT_EQ(runs(false), (std::vector<bool>{true, true}));  // nothing exists
-  write_file(dir / "a.0001.exr");
+  touch(dir / "a.0001.exr");
   EXPECT_EQ(runs(false), (std::vector<bool>{false, true}));  // b's output is missing
-  write_file(dir / "b.0001.exr");
+  touch(dir / "b.0001.exr");
   EXPECT_EQ(runs(false), (std::vector<bool>{false, false}));  // all there: nothing to do
   EXPECT_TRUE(frame_complete(graph, 1));
   EXPECT_EQ(runs(true), (std::vector<bool>{true, true}));  // --force
@@ -232,7 +233,7 @@ TEST(FramePlan, StepsRunWhenAnOutputIsMissingOrWhatTheyReadIsRemade) {
 TEST(FramePlan, SkippedStepsNeedNoInputs) {
   TempDir dir;
   const PipelineGraph graph = graph_of(dir, {convert_step("a", "plate.####.exr", "a.####.exr")});
-  write_file(dir / "a.0003.exr");  // done before the plate was archived
+  touch(dir / "a.0003.exr");  // done before the plate was archived
   EXPECT_EQ(runs_of(plan_frames(graph, {3}, false)[0]), std::vector<bool>{false});
   expect_bad_input([&] { plan_frames(graph, {3}, true); }, {"plate.####.exr", "frame 3"});
 }
@@ -332,14 +333,14 @@ int run_slurm_task(const TempDir& dir, const std::string& script, int exit_code,
   fs::create_directories(bin);
   fs::remove(dir / "scontrol.args");
   fs::remove(dir / "crease.args");
-  write_file(bin / "scontrol",
+  write_text(bin / "scontrol",
              fmt::format("#!/bin/sh\necho \"$@\" > '{}'\n", (dir / "scontrol.args").string()));
-  write_file(bin / "fake-crease",
+  write_text(bin / "fake-crease",
              fmt::format("#!/bin/sh\necho \"$@\" > '{}'\n{}\n", (dir / "crease.args").string(),
                          exit_code == 137 ? "kill -9 $$" : fmt::format("exit {}", exit_code)));
   fs::permissions(bin / "scontrol", fs::perms::owner_all);
   fs::permissions(bin / "fake-crease", fs::perms::owner_all);
-  const fs::path file = write_file(dir / "task.sbatch", script);
+  const fs::path file = write_text(dir / "task.sbatch", script);
   std::string env = fmt::format(
       "env -i PATH='{}':/usr/bin:/bin SLURM_ARRAY_JOB_ID=77 "
       "SLURM_ARRAY_TASK_ID=3",
