@@ -1,5 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 # The `crease` command: one file per subcommand, each a short translation to io/ and nodes/ calls.
+add_subdirectory(pipeline)
+# Running another program with its output captured: `crease farm` and the CLI tests share it.
+add_library(crease_program STATIC program.cpp)
+target_link_libraries(crease_program PUBLIC crease_options)
 add_executable(crease
   convert.cpp
   info.cpp
@@ -25,5 +29,13 @@ target_sources(crease PRIVATE
 # The renderer (issue #6).
 target_sources(crease PRIVATE render.cpp)
 target_link_libraries(crease PRIVATE crease_renderer)
+# Pipelines and the farm (issue #8).
+target_sources(crease PRIVATE
+  commands.cpp
+  farm.cpp
+  run.cpp
+  step_command.cpp
+  termination.cpp)
+target_link_libraries(crease PRIVATE crease_pipeline crease_program)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

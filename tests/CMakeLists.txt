@@ -29,13 +29,13 @@ add_test(NAME ocio_config_valid
   COMMAND ${CREASE_OCIOCHECK} --iconfig ${PROJECT_SOURCE_DIR}/ocio_config/config.ocio)
 
 # The `crease` program as users and scripts see it (runs the built binary).
-crease_test(cli_test SOURCES cli_test.cpp LIBS crease_io nlohmann_json::nlohmann_json)
+crease_test(cli_test SOURCES cli_test.cpp LIBS crease_program crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_test crease)
 
 crease_test(nodes_photometric_stereo_test SOURCES nodes_photometric_stereo_test.cpp LIBS crease_nodes)
 crease_test(io_light_file_test SOURCES io_light_file_test.cpp LIBS crease_io)
 crease_test(nodes_shape_from_shading_test SOURCES nodes_shape_from_shading_test.cpp LIBS crease_nodes)
-crease_test(cli_sfs_test SOURCES cli_sfs_test.cpp LIBS crease_io)
+crease_test(cli_sfs_test SOURCES cli_sfs_test.cpp LIBS crease_program crease_io)
 add_dependencies(cli_sfs_test crease)
 # The expression space's maths (nodes only).
 crease_test(nodes_expression_space_test
@@ -46,7 +46,7 @@ crease_test(nodes_expression_space_test
 # Detail maps and the expression space's files (issue #4).
 crease_test(nodes_detail_test SOURCES nodes_detail_test.cpp LIBS crease_nodes)
 crease_test(io_detail_files_test SOURCES io_detail_files_test.cpp LIBS crease_io)
-crease_test(cli_detail_test SOURCES cli_detail_test.cpp LIBS crease_io nlohmann_json::nlohmann_json)
+crease_test(cli_detail_test SOURCES cli_detail_test.cpp LIBS crease_program crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_detail_test crease)
 
 # Normal integration and shape-from-shading refinement (issue 3, item 5).
@@ -59,14 +59,14 @@ crease_test(nodes_triangulation_test
   SOURCES nodes_triangulation_test.cpp synthetic_markers.cpp LIBS crease_nodes)
 crease_test(io_camera_file_test SOURCES io_camera_file_test.cpp LIBS crease_io)
 crease_test(cli_markers_test SOURCES cli_markers_test.cpp synthetic_markers.cpp
-  LIBS crease_io nlohmann_json::nlohmann_json)
+  LIBS crease_program crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_markers_test crease)
 # Meshes, fitting and baking (issue #5).
 crease_test(nodes_mesh_test SOURCES nodes_mesh_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
 crease_test(nodes_face_fit_test SOURCES nodes_face_fit_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
 crease_test(nodes_bake_test SOURCES nodes_bake_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
 crease_test(io_mesh_file_test SOURCES io_mesh_file_test.cpp synthetic_meshes.cpp LIBS crease_io)
-crease_test(cli_mesh_test SOURCES cli_mesh_test.cpp synthetic_meshes.cpp LIBS crease_io)
+crease_test(cli_mesh_test SOURCES cli_mesh_test.cpp synthetic_meshes.cpp LIBS crease_program crease_io)
 add_dependencies(cli_mesh_test crease)
 
 # The renderer (issue #6).
@@ -74,6 +74,21 @@ crease_test(renderer_subdivision_test SOURCES renderer_subdivision_test.cpp synt
             LIBS crease_renderer)
 crease_test(renderer_integrator_test SOURCES renderer_integrator_test.cpp synthetic_meshes.cpp
             LIBS crease_renderer)
-crease_test(cli_render_test SOURCES cli_render_test.cpp synthetic_meshes.cpp LIBS crease_renderer)
+crease_test(cli_render_test SOURCES cli_render_test.cpp synthetic_meshes.cpp LIBS crease_program crease_renderer)
 add_dependencies(cli_render_test crease)
 crease_test(renderer_lights_test SOURCES renderer_lights_test.cpp LIBS crease_renderer)
+
+# Pipelines and the farm (issue #8).
+crease_test(pipeline_test SOURCES pipeline_test.cpp LIBS crease_program crease_pipeline)
+crease_test(cli_run_test SOURCES cli_run_test.cpp ${PROJECT_SOURCE_DIR}/cli/termination.cpp
+            LIBS crease_program crease_pipeline)
+add_dependencies(cli_run_test crease)
+# A one-node Slurm cluster runs a job array (tests/farm/slurm_test; it installs Slurm and munge
+# from Debian when missing and it may). Not under the sanitizers: it tests Slurm's handling of
+# the job, and the sanitized build's run and farm code is covered by the tests above. Alone,
+# so that the cluster's two cores are its own.
+if(NOT CREASE_SANITIZE)
+  add_test(NAME farm_slurm_test
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/farm/slurm_test $<TARGET_FILE:crease>)
+  set_tests_properties(farm_slurm_test PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
+endif()
