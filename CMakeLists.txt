@@ -29,6 +29,7 @@ add_subdirectory(nodes)
 add_subdirectory(io)
 add_subdirectory(renderer)
 add_subdirectory(cli)
+add_subdirectory(plugin)
 
 install(DIRECTORY ocio_config/ DESTINATION share/crease/ocio_config)
 

@@ -77,3 +77,23 @@ crease_test(renderer_integrator_test SOURCES renderer_integrator_test.cpp synthe
 crease_test(cli_render_test SOURCES cli_render_test.cpp synthetic_meshes.cpp LIBS crease_renderer)
 add_dependencies(cli_render_test crease)
 crease_test(renderer_lights_test SOURCES renderer_lights_test.cpp LIBS crease_renderer)
+
+# The OpenFX bundle (issue #7): a test host written here dlopens the built Crease.ofx and renders
+# its nodes in every mode; the outputs are compared with the `crease` program's.
+add_library(crease_ofx_test_host STATIC
+  ofx_host/effect_suite.cpp
+  ofx_host/host_image.cpp
+  ofx_host/host_state.cpp
+  ofx_host/message_suite.cpp
+  ofx_host/param_store.cpp
+  ofx_host/property_store.cpp
+  ofx_host/test_host.cpp
+  ofx_host/thread_suite.cpp)
+target_link_libraries(crease_ofx_test_host PUBLIC crease_nodes crease::options Imath::Imath
+                      Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(crease_ofx_test_host PRIVATE
+  CREASE_OFX_BINARY="$<TARGET_FILE:crease_ofx>")
+add_dependencies(crease_ofx_test_host crease_ofx)
+crease_test(plugin_host_test SOURCES plugin_host_test.cpp plugin_test_support.cpp
+            LIBS crease_ofx_test_host crease_io)
+add_dependencies(plugin_host_test crease)

@@ -1,0 +1,51 @@
+# SPDX-License-Identifier: Apache-2.0
+# The OpenFX bundle (issue #7): Crease.ofx.bundle/Contents/Linux-x86-64/Crease.ofx, a shared object
+# holding the ABI support layer and one small file per node over the same libraries as the CLI.
+add_library(crease_ofx MODULE
+  clip.cpp
+  effect.cpp
+  entry.cpp
+  host.cpp
+  host_threads.cpp
+  node.cpp
+  node_support.cpp
+  params.cpp
+  pixel_views.cpp
+  properties.cpp)
+# The nodes.
+target_sources(crease_ofx PRIVATE
+  normal_difference_node.cpp)
+set(CREASE_OFX_BUNDLE_DIR ${CMAKE_BINARY_DIR}/Crease.ofx.bundle CACHE INTERNAL "")
+set_target_properties(crease_ofx PROPERTIES
+  OUTPUT_NAME Crease PREFIX "" SUFFIX ".ofx"
+  LIBRARY_OUTPUT_DIRECTORY ${CREASE_OFX_BUNDLE_DIR}/Contents/Linux-x86-64
+  CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+target_link_libraries(crease_ofx PRIVATE crease_renderer crease_io crease_nodes Imath::Imath fmt::fmt)
+target_link_options(crease_ofx PRIVATE
+  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map -Wl,--no-undefined)
+set_property(TARGET crease_ofx APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+
+# Install: NAME.ofx.bundle/Contents/Linux-x86-64/NAME.ofx, the OCIO config in Contents/Resources
+# (io/colour.cpp finds it there). Hosts search OFX_PLUGIN_PATH, then /usr/OFX/Plugins: the bundle
+# goes to CREASE_OFX_PLUGINS_DIR when set; else /usr/OFX/Plugins when the install prefix is
+# CMake's default, or <prefix>/OFX/Plugins for `cmake --install build --prefix P`.
+set(CREASE_OFX_PLUGINS_DIR "" CACHE PATH
+    "Where `cmake --install` puts Crease.ofx.bundle (empty: see plugin/CMakeLists.txt)")
+set(_default_prefix "")
+if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(_default_prefix "${CMAKE_INSTALL_PREFIX}")
+endif()
+install(CODE "
+  set(_plugins \"${CREASE_OFX_PLUGINS_DIR}\")
+  if(NOT _plugins)
+    if(CMAKE_INSTALL_PREFIX STREQUAL \"${_default_prefix}\")
+      set(_plugins /usr/OFX/Plugins)
+    else()
+      set(_plugins \"\${CMAKE_INSTALL_PREFIX}/OFX/Plugins\")
+    endif()
+  endif()
+  file(INSTALL \"$<TARGET_FILE:crease_ofx>\"
+       DESTINATION \"\${_plugins}/Crease.ofx.bundle/Contents/Linux-x86-64\")
+  file(INSTALL \"${PROJECT_SOURCE_DIR}/ocio_config/\"
+       DESTINATION \"\${_plugins}/Crease.ofx.bundle/Contents/Resources/ocio_config\")
+")

@@ -1,0 +1,109 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "plugin/host.h"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "plugin/properties.h"
+#include "plugin/status.h"
+
+namespace crease::ofx {
+namespace {
+
+OfxHost* g_host = nullptr;
+Suites g_suites;
+HostCapabilities g_capabilities;
+bool g_loaded = false;
+
+const void* fetch(const char* name, int version) {
+  return g_host->fetchSuite ? g_host->fetchSuite(g_host->host, name, version) : nullptr;
+}
+
+template <class Suite>
+const Suite* required(const char* name, int version) {
+  const void* suite = fetch(name, version);
+  if (!suite)
+    throw HostError(kOfxStatErrMissingHostFeature,
+                    std::string("the host does not provide the ") + name + " (version " +
+                        std::to_string(version) + "), which every Crease node needs");
+  return static_cast<const Suite*>(suite);
+}
+
+HostCapabilities read_capabilities(OfxPropertySetHandle handle) {
+  HostCapabilities c;
+  if (!handle) return c;
+  const PropertySet host(handle);
+  c.name = host.get_string_or(kOfxPropName, "");
+  c.tiles = host.get_int_or(kOfxImageEffectPropSupportsTiles, 1) != 0;
+  c.multi_resolution = host.get_int_or(kOfxImageEffectPropSupportsMultiResolution, 1) != 0;
+  c.multiple_clip_depths = host.get_int_or(kOfxImageEffectPropSupportsMultipleClipDepths, 0) != 0;
+  c.background = host.get_int_or(kOfxImageEffectHostPropIsBackground, 0) != 0;
+  c.contexts = host.get_strings_or_empty(kOfxImageEffectPropSupportedContexts);
+  c.components = host.get_strings_or_empty(kOfxImageEffectPropSupportedComponents);
+  return c;
+}
+
+bool listed(const std::vector<std::string>& list, const char* value) {
+  // A host that does not say is taken to support the value: the specification's behaviour.
+  return list.empty() || std::find(list.begin(), list.end(), value) != list.end();
+}
+
+}  // namespace
+
+bool HostCapabilities::has_context(const char* context) const {
+  return listed(contexts, context);
+}
+bool HostCapabilities::has_component(const char* component) const {
+  return listed(components, component);
+}
+
+void set_host(OfxHost* host) {
+  g_host = host;
+}
+
+void load_host() {
+  g_loaded = false;
+  if (!g_host)
+    throw HostError(kOfxStatErrMissingHostFeature, "the host called Load before setHost");
+  Suites s;
+  // The message suite first, so the missing-suite errors below can be shown.
+  s.message = static_cast<const OfxMessageSuiteV1*>(fetch(kOfxMessageSuite, 1));
+  g_suites.message = s.message;
+  s.property = required<OfxPropertySuiteV1>(kOfxPropertySuite, 1);
+  s.effect = required<OfxImageEffectSuiteV1>(kOfxImageEffectSuite, 1);
+  s.param = required<OfxParameterSuiteV1>(kOfxParameterSuite, 1);
+  s.thread = static_cast<const OfxMultiThreadSuiteV1*>(fetch(kOfxMultiThreadSuite, 1));
+  g_suites = s;
+  g_loaded = true;  // the capabilities are read through the property suite
+  try {
+    g_capabilities = read_capabilities(g_host->host);
+  } catch (...) {
+    g_loaded = false;
+    throw;
+  }
+}
+
+void unload_host() {
+  g_loaded = false;
+  g_suites = {};
+}
+
+const Suites& suites() {
+  if (!g_loaded)
+    throw HostError(kOfxStatErrMissingHostFeature,
+                    "the host sent an action before a successful Load");
+  return g_suites;
+}
+
+const HostCapabilities& host_capabilities() {
+  return g_capabilities;
+}
+
+void post_message(void* handle, const char* type, const std::string& text) noexcept {
+  const OfxMessageSuiteV1* m = g_suites.message;
+  if (m && m->message && m->message(handle, type, nullptr, "%s", text.c_str()) == kOfxStatOK)
+    return;
+  std::fprintf(stderr, "Crease: %s\n", text.c_str());
+}
+
+}  // namespace crease::ofx

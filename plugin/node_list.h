@@ -1,0 +1,11 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include "plugin/node.h"
+
+namespace crease::ofx {
+
+// One definition per node, each in its own file (plugin/*_node.cpp).
+extern const NodeDefinition kNormalDifferenceNode;
+
+}  // namespace crease::ofx

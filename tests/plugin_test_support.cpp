@@ -1,0 +1,69 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "tests/plugin_test_support.h"
+
+#include <cmath>
+#include <limits>
+
+#include "io/atomic_output.h"
+#include "io/image_file.h"
+
+namespace crease::test {
+namespace fs = std::filesystem;
+
+fs::path write_exr(const fs::path& path, const ConstImageView& pixels,
+                   std::vector<std::string> channels, const std::string& colorspace) {
+  ImageHeader header;
+  header.format = "openexr";
+  header.display_window = pixels.bounds();
+  header.channel_names = std::move(channels);
+  header.colorspace = colorspace;
+  fs::create_directories(path.parent_path());
+  AtomicOutput out(path, {});
+  write_image(out, pixels, header, {});
+  return path;
+}
+
+Image half_resolution(const ConstImageView& image) {
+  const Rect b = image.bounds();
+  const Rect h{b.x0 / 2, b.y0 / 2, b.x1 / 2, b.y1 / 2};
+  Image half(h, image.channels());
+  for (int y = h.y0; y < h.y1; ++y)
+    for (int x = h.x0; x < h.x1; ++x)
+      for (int c = 0; c < image.channels(); ++c)
+        half.at(x, y, c) =
+            0.25f * (image.pixel(2 * x, 2 * y)[c] + image.pixel(2 * x + 1, 2 * y)[c] +
+                     image.pixel(2 * x, 2 * y + 1)[c] + image.pixel(2 * x + 1, 2 * y + 1)[c]);
+  return half;
+}
+
+Difference compare(const ConstImageView& a, const ConstImageView& b, const Rect& r) {
+  Difference d;
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x)
+      for (int c = 0; c < 4; ++c) {
+        const float u = a.pixel(x, y)[c], v = b.pixel(x, y)[c];
+        if (u == v || (std::isnan(u) && std::isnan(v))) continue;
+        ++d.differing;
+        const double e = std::isnan(u) || std::isnan(v) ? std::numeric_limits<double>::infinity()
+                                                        : std::abs(double(u) - double(v));
+        d.max = std::max(d.max, e);
+      }
+  return d;
+}
+
+double mode_tolerance(const ofx_host::RenderMode& mode, double float_tolerance, double magnitude) {
+  const bool half = mode.sloppy && mode.sloppy_depth == ofx::kOfxBitDepthHalf;
+  return float_tolerance + (half ? std::ldexp(1.0, -10) * magnitude : 0.0);
+}
+
+Image read_rgba(const fs::path& path) {
+  ImageFile f = read_image(path);
+  Image rgba(f.pixels.bounds(), 4);
+  const Rect b = f.pixels.bounds();
+  for (int y = b.y0; y < b.y1; ++y)
+    for (int x = b.x0; x < b.x1; ++x)
+      for (int c = 0; c < 4; ++c) rgba.at(x, y, c) = f.pixels.at(x, y, c);
+  return rgba;
+}
+
+}  // namespace crease::test

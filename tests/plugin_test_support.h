@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+// What the OpenFX node tests share: inputs written for the `crease` program, half-resolution
+// copies for render scale 0.5, and comparisons of the bundle's output with the program's.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "nodes/image.h"
+#include "tests/ofx_host/test_host.h"
+
+namespace crease::test {
+
+/// Writes `pixels` as a float EXR (data window = its bounds) with these channel names.
+std::filesystem::path write_exr(const std::filesystem::path& path, const ConstImageView& pixels,
+                                std::vector<std::string> channels = {"R", "G", "B", "A"},
+                                const std::string& colorspace = "");
+
+/// The 2 × 2 box mean (bounds halved; they must be even): the host's proxy image.
+Image half_resolution(const ConstImageView& image);
+
+/// The largest absolute difference over the four channels of `region` (NaN against a number,
+/// or a number against NaN, counts as infinite), and how many samples differ at all.
+struct Difference {
+  double max = 0;
+  long differing = 0;
+};
+Difference compare(const ConstImageView& a, const ConstImageView& b, const Rect& region);
+
+/// The absolute tolerance for a mode: float modes compare the nodes' own arithmetic, so 0
+/// unless `float_tolerance` says the computation is not bit-reproducible; a half-depth mode
+/// adds half's rounding of inputs and output (2^-11 relative) times `magnitude`.
+double mode_tolerance(const ofx_host::RenderMode& mode, double float_tolerance, double magnitude);
+
+/// Reads the program's output EXR's first four channels (R, G, B, A).
+Image read_rgba(const std::filesystem::path& path);
+
+}  // namespace crease::test
