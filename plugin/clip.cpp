@@ -63,7 +63,17 @@ ClipImage::ClipImage(const Clip& clip, OfxTime time, const OfxRectD* region)
   if (status == kOfxStatFailed || (status == kOfxStatOK && !image)) return;  // no image there
   check(status, "clipGetImage", clip_name_);
   handle_ = image;
-  const PropertySet p(image);
+  try {
+    read_properties();
+  } catch (...) {
+    suite_->clipReleaseImage(handle_);  // a constructor that throws runs no destructor
+    handle_ = nullptr;
+    throw;
+  }
+}
+
+void ClipImage::read_properties() {
+  const PropertySet p(handle_);
   depth_ = depth_of(clip_name_, p.get_string(kOfxImageEffectPropPixelDepth));
   components_ = components_of(clip_name_, p.get_string(kOfxImageEffectPropComponents));
   premultiplication_ =

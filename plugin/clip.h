@@ -62,6 +62,7 @@ class ClipImage {
   std::byte* pixel(int x, int y) const;
 
  private:
+  void read_properties();
   std::string clip_name_;
   const OfxImageEffectSuiteV1* suite_ = nullptr;
   OfxPropertySetHandle handle_ = nullptr;

@@ -97,3 +97,6 @@ add_dependencies(crease_ofx_test_host crease_ofx)
 crease_test(plugin_host_test SOURCES plugin_host_test.cpp plugin_test_support.cpp
             LIBS crease_ofx_test_host crease_io)
 add_dependencies(plugin_host_test crease)
+crease_test(plugin_detail_test SOURCES plugin_detail_test.cpp plugin_test_support.cpp
+            LIBS crease_ofx_test_host crease_io)
+add_dependencies(plugin_detail_test crease)

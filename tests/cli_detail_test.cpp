@@ -17,6 +17,7 @@
 #include "io/image_file.h"
 #include "nodes/normal_difference.h"
 #include "tests/cli_run.h"
+#include "tests/synthetic_normals.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -33,18 +34,7 @@ constexpr Rect kData{6, 4, 46, 32};
 
 /// Unit normals that differ per `seed`, with A = 0 on a few pixels.
 Image normals(double seed, const Rect& window = kData) {
-  Image n(window, 4);
-  for (int y = window.y0; y < window.y1; ++y)
-    for (int x = window.x0; x < window.x1; ++x) {
-      const double a = 0.9 * std::sin(0.13 * x + seed) * std::cos(0.07 * y - seed);
-      const double b = 3 * std::sin(0.05 * (x - y) + seed);
-      float* p = n.pixel(x, y);
-      p[0] = float(std::sin(a) * std::cos(b));
-      p[1] = float(std::sin(a) * std::sin(b));
-      p[2] = float(std::cos(a));
-      p[3] = (x * 7 + y * 3) % 29 == 0 ? 0.0f : 1.0f;
-    }
-  return n;
+  return test::wavy_normals(seed, window);
 }
 
 fs::path write_exr(const fs::path& path, const ConstImageView& pixels,

@@ -3,53 +3,39 @@
 // (a host lacking a suite, unsupported components or depths, a missing input) that must come
 // back as an error status and a message, never a crash.
 #include <algorithm>
-#include <cmath>
 #include <string>
 
 #include <gtest/gtest.h>
 
-#include "tests/cli_run.h"
 #include "tests/plugin_test_support.h"
-#include "tests/test_support.h"
+#include "tests/synthetic_normals.h"
 
 namespace crease {
 namespace {
 using namespace test::ofx_host;
-using test::TempDir;
 
-constexpr Rect kData{-6, 4, 58, 44};  // rows (y down); even, so half resolution is exact
-constexpr int kTop = 50;              // OpenFX pixel row y is row kTop - 1 - y
+constexpr Rect kData{-6, 4, 58, 44};
+constexpr int kTop = 50;
 
-Image normals(double seed, const Rect& window) {
-  Image n(window, 4);
-  for (int y = window.y0; y < window.y1; ++y)
-    for (int x = window.x0; x < window.x1; ++x) {
-      const double a = 0.9 * std::sin(0.13 * x + seed) * std::cos(0.07 * y - seed);
-      const double b = 3 * std::sin(0.05 * (x - y) + seed);
-      float* p = n.pixel(x, y);
-      p[0] = float(std::sin(a) * std::cos(b));
-      p[1] = float(std::sin(a) * std::sin(b));
-      p[2] = float(std::cos(a));
-      p[3] = (x * 7 + y * 3) % 29 == 0 ? 0.0f : 1.0f;
-    }
-  return n;
-}
-
-NodeRun difference_run(const RenderMode& mode) {
+NodeRun difference_run(const RenderMode& mode, ImageLayout layout = {}) {
   NodeRun run;
   run.plugin = "org.crease.NormalDifference";
-  Image e = normals(0.4, kData), n = normals(2.1, kData);
-  const bool half = mode.scale < 1;
-  run.inputs["Expression"] = {half ? test::half_resolution(e) : e, half ? kTop / 2 : kTop, {}, 1};
-  run.inputs["Neutral"] = {half ? test::half_resolution(n) : n, half ? kTop / 2 : kTop, {}, 1};
-  run.output_top = half ? kTop / 2 : kTop;
+  run.inputs["Expression"] = test::at_scale(test::wavy_normals(0.4, kData), kTop, mode, layout);
+  run.inputs["Neutral"] = test::at_scale(test::wavy_normals(2.1, kData), kTop, mode, layout);
+  run.output_top = test::top_at_scale(kTop, mode);
   return run;
+}
+
+bool has_message(const RunResult& r, const std::string& needle) {
+  return std::any_of(r.messages.begin(), r.messages.end(),
+                     [&](const std::string& m) { return m.find(needle) != std::string::npos; });
 }
 
 TEST(PluginBundle, ExportsEveryNodeUnderOrgCrease) {
   const std::vector<std::string> ids = bundle_plugins();
-  for (const char* id : {"org.crease.NormalDifference"})
+  for (const char* id : {"org.crease.NormalDifference", "org.crease.ApplyDetail"})
     EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
+  for (const std::string& id : ids) EXPECT_EQ(id.rfind("org.crease.", 0), 0u) << id;
 }
 
 TEST(PluginBundle, SendsTheActionsInTheSpecificationsOrder) {
@@ -58,40 +44,80 @@ TEST(PluginBundle, SendsTheActionsInTheSpecificationsOrder) {
   ASSERT_EQ(r.status, 0) << describe(r);
   std::vector<std::string> names;
   for (const std::string& a : r.actions) names.push_back(a.substr(0, a.find('=')));
-  ASSERT_GE(names.size(), 8u);
-  EXPECT_EQ(names[0], "OfxActionLoad");
-  EXPECT_EQ(names[1], "OfxActionDescribe");
-  EXPECT_EQ(names[2], "OfxImageEffectActionDescribeInContext");
-  EXPECT_EQ(names[3], "OfxActionCreateInstance");
-  EXPECT_EQ(names[4], "OfxImageEffectActionGetClipPreferences");
-  EXPECT_EQ(names[5], "OfxImageEffectActionGetRegionOfDefinition");
-  EXPECT_EQ(names[names.size() - 2], "OfxActionDestroyInstance");
-  EXPECT_EQ(names.back(), "OfxActionUnload");
+  const std::vector<std::string> start{"OfxActionLoad",
+                                       "OfxActionDescribe",
+                                       "OfxImageEffectActionDescribeInContext",
+                                       "OfxActionCreateInstance",
+                                       "OfxImageEffectActionGetClipPreferences",
+                                       "OfxImageEffectActionGetRegionOfDefinition",
+                                       "OfxImageEffectActionGetRegionsOfInterest",
+                                       "OfxImageEffectActionIsIdentity"};
+  ASSERT_GE(names.size(), start.size() + 4);
+  EXPECT_TRUE(std::equal(start.begin(), start.end(), names.begin())) << describe(r);
+  const std::vector<std::string> end{"OfxImageEffectActionEndSequenceRender",
+                                     "OfxActionDestroyInstance", "OfxActionUnload"};
+  EXPECT_TRUE(std::equal(end.begin(), end.end(), names.end() - 3)) << describe(r);
   EXPECT_EQ(std::count(names.begin(), names.end(), "OfxImageEffectActionRender"), 6);
   EXPECT_EQ(r.unreleased_images, 0u);
   EXPECT_EQ(r.thread_safety, "OfxImageEffectRenderFullySafe");
 }
 
-TEST(PluginNormalDifference, EqualsTheCliInEveryMode) {
-  TempDir dir;
+TEST(PluginBundle, AHostWithoutARequiredSuiteGetsAnErrorAndAMessage) {
+  const RenderMode mode = standard_modes()[0];
+  for (const char* suite : {"OfxParameterSuite", "OfxImageEffectSuite"}) {
+    NodeRun run = difference_run(mode);
+    run.missing_suites = {suite};
+    const RunResult r = run_node(run, mode);
+    EXPECT_EQ(r.status, 4) << describe(r);  // kOfxStatErrMissingHostFeature
+    EXPECT_EQ(r.failed_action, "OfxActionLoad");
+    EXPECT_TRUE(has_message(r, suite)) << describe(r);
+  }
+  // Without a message suite the error still comes back as a status (the text goes to stderr).
+  NodeRun run = difference_run(mode);
+  run.missing_suites = {"OfxPropertySuite", "OfxMessageSuite"};
+  EXPECT_EQ(run_node(run, mode).status, 4);
+}
+
+TEST(PluginBundle, OptionalSuitesMayBeMissing) {
+  // No multithread suite: the nodes thread themselves; no message suite: nothing to say.
+  const RenderMode mode = standard_modes()[0];
+  NodeRun run = difference_run(mode);
+  run.missing_suites = {"OfxMultiThreadSuite", "OfxMessageSuite", "OfxMemorySuite"};
+  const RunResult r = run_node(run, mode);
+  EXPECT_EQ(r.status, 0) << describe(r);
+}
+
+TEST(PluginBundle, UnsupportedComponentsAreAnErrorWithAMessage) {
+  for (const RenderMode& mode : standard_modes()) {
+    SCOPED_TRACE(mode.name);
+    ImageLayout alpha;
+    alpha.components = "OfxImageComponentAlpha";
+    NodeRun run = difference_run(mode, alpha);
+    const RunResult r = run_node(run, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);  // kOfxStatFailed
+    EXPECT_EQ(r.failed_action, "OfxImageEffectActionRender");
+    EXPECT_TRUE(has_message(r, "Expression input holds one channel")) << describe(r);
+    EXPECT_EQ(r.unreleased_images, 0u);
+  }
+}
+
+TEST(PluginBundle, UnsupportedDepthIsAnErrorWithAMessage) {
+  RenderMode mode = standard_modes()[2];
+  mode.sloppy_depth = "OfxBitDepthNone";  // a host delivering what nobody declared
+  const RunResult r = run_node(difference_run(mode), mode);
+  EXPECT_EQ(r.status, 1) << describe(r);
+  EXPECT_TRUE(has_message(r, "pixel depth 'OfxBitDepthNone' is not supported")) << describe(r);
+  EXPECT_EQ(r.unreleased_images, 0u);
+}
+
+TEST(PluginBundle, AMissingRequiredInputIsAnErrorWithAMessage) {
   for (const RenderMode& mode : standard_modes()) {
     SCOPED_TRACE(mode.name);
     NodeRun run = difference_run(mode);
-    const int radius = mode.scale < 1 ? 2 : 4;
-    run.values["highpass"] = {4};
-    const auto e = test::write_exr(dir / (mode.name + "_e.exr"), run.inputs["Expression"].pixels);
-    const auto n = test::write_exr(dir / (mode.name + "_n.exr"), run.inputs["Neutral"].pixels);
-    const auto out = dir / (mode.name + "_d.exr");
-    const test::RunResult cli = test::run_crease(
-        {"diff", e.string(), n.string(), "-o", out.string(), "--highpass", std::to_string(radius)});
-    ASSERT_EQ(cli.code, 0) << cli;
+    run.inputs.erase("Neutral");
     const RunResult r = run_node(run, mode);
-    ASSERT_EQ(r.status, 0) << describe(r);
-    const Image expected = test::read_rgba(out);
-    ASSERT_EQ(r.output.bounds(), expected.bounds());
-    const test::Difference d = test::compare(r.output, expected, expected.bounds());
-    EXPECT_LE(d.max, test::mode_tolerance(mode, 0, 4)) << d.differing << " samples differ";
-    EXPECT_EQ(r.unreleased_images, 0u);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "the Neutral input is not connected")) << describe(r);
   }
 }
 

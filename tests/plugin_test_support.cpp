@@ -4,6 +4,8 @@
 #include <cmath>
 #include <limits>
 
+#include <gtest/gtest.h>
+
 #include "io/atomic_output.h"
 #include "io/image_file.h"
 
@@ -64,6 +66,41 @@ Image read_rgba(const fs::path& path) {
     for (int x = b.x0; x < b.x1; ++x)
       for (int c = 0; c < 4; ++c) rgba.at(x, y, c) = f.pixels.at(x, y, c);
   return rgba;
+}
+
+ofx_host::InputImage at_scale(const Image& full, int top, const ofx_host::RenderMode& mode,
+                              ofx_host::ImageLayout layout) {
+  if (mode.scale == 1) return {full, top, layout, 1};
+  return {half_resolution(full), top / 2, layout, 1};
+}
+
+int top_at_scale(int top, const ofx_host::RenderMode& mode) {
+  return mode.scale == 1 ? top : top / 2;
+}
+
+std::vector<double> expect_matches_cli(
+    const std::function<ofx_host::NodeRun(const ofx_host::RenderMode&)>& make_run,
+    const std::function<fs::path(const ofx_host::RenderMode&, const ofx_host::NodeRun&)>& cli,
+    double float_tolerance, double magnitude) {
+  std::vector<double> worst;
+  for (const ofx_host::RenderMode& mode : ofx_host::standard_modes()) {
+    SCOPED_TRACE(mode.name);
+    const ofx_host::NodeRun run = make_run(mode);
+    const fs::path expected_path = cli(mode, run);
+    if (expected_path.empty()) return worst;  // the program failed: cli() reported it
+    const ofx_host::RunResult r = ofx_host::run_node(run, mode);
+    EXPECT_EQ(r.status, 0) << ofx_host::describe(r);
+    EXPECT_EQ(r.unreleased_images, 0u);
+    if (r.status != 0) return worst;
+    const Image expected = read_rgba(expected_path);
+    EXPECT_EQ(r.output.bounds(), expected.bounds());
+    if (r.output.bounds() != expected.bounds()) return worst;
+    const Difference d = compare(r.output, expected, expected.bounds());
+    EXPECT_LE(d.max, mode_tolerance(mode, float_tolerance, magnitude))
+        << d.differing << " samples differ";
+    worst.push_back(d.max);
+  }
+  return worst;
 }
 
 }  // namespace crease::test

@@ -5,6 +5,7 @@
 // copies for render scale 0.5, and comparisons of the bundle's output with the program's.
 
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -36,5 +37,21 @@ double mode_tolerance(const ofx_host::RenderMode& mode, double float_tolerance, 
 
 /// Reads the program's output EXR's first four channels (R, G, B, A).
 Image read_rgba(const std::filesystem::path& path);
+
+/// A full-resolution test image as the host holds it in `mode`: halved for render scale 0.5,
+/// with its `top` halved too (rows and tops are even in these tests).
+ofx_host::InputImage at_scale(const Image& full, int top, const ofx_host::RenderMode& mode,
+                              ofx_host::ImageLayout layout = {});
+int top_at_scale(int top, const ofx_host::RenderMode& mode);
+
+/// For every standard mode: renders `make_run(mode)` through the test host, runs the program
+/// on the same inputs (`cli(mode, run)` returns its output EXR) and expects the two outputs to
+/// cover the same pixels and agree within mode_tolerance(mode, float_tolerance, magnitude).
+/// Returns the largest difference seen per mode, for the test's own expectations.
+std::vector<double> expect_matches_cli(
+    const std::function<ofx_host::NodeRun(const ofx_host::RenderMode&)>& make_run,
+    const std::function<std::filesystem::path(const ofx_host::RenderMode&,
+                                              const ofx_host::NodeRun&)>& cli,
+    double float_tolerance, double magnitude);
 
 }  // namespace crease::test
