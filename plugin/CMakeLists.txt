@@ -15,7 +15,8 @@ add_library(crease_ofx MODULE
 # The nodes.
 target_sources(crease_ofx PRIVATE
   apply_detail_node.cpp
-  normal_difference_node.cpp)
+  normal_difference_node.cpp
+  shape_from_shading_node.cpp)
 set(CREASE_OFX_BUNDLE_DIR ${CMAKE_BINARY_DIR}/Crease.ofx.bundle CACHE INTERNAL "")
 set_target_properties(crease_ofx PROPERTIES
   OUTPUT_NAME Crease PREFIX "" SUFFIX ".ofx"

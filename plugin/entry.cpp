@@ -15,7 +15,7 @@
 namespace crease::ofx {
 namespace {
 
-constexpr std::array kNodes{&kNormalDifferenceNode, &kApplyDetailNode};
+constexpr std::array kNodes{&kNormalDifferenceNode, &kApplyDetailNode, &kShapeFromShadingNode};
 
 int g_loads = 0;  // Load and Unload come once per plug-in of the binary
 

@@ -8,5 +8,6 @@ namespace crease::ofx {
 // One definition per node, each in its own file (plugin/*_node.cpp).
 extern const NodeDefinition kNormalDifferenceNode;
 extern const NodeDefinition kApplyDetailNode;
+extern const NodeDefinition kShapeFromShadingNode;
 
 }  // namespace crease::ofx

@@ -11,14 +11,14 @@
 namespace crease::ofx {
 
 ClipImage fetch_image(const Effect& effect, const char* name, const RenderArgs& args,
-                      const OfxRectI& pixels, bool required) {
+                      const std::optional<OfxRectI>& pixels, bool required) {
   const Clip clip = effect.clip(name);
   if (!clip.connected()) {
     if (required) throw_bad_input(fmt::format("the {} input is not connected", name));
     return ClipImage(clip, args.time, nullptr);  // the host's answer for an unconnected clip
   }
-  const OfxRectD region = to_canonical(pixels, args.scale, 1.0);
-  ClipImage image(clip, args.time, &region);
+  const OfxRectD region = pixels ? to_canonical(*pixels, args.scale, 1.0) : OfxRectD{};
+  ClipImage image(clip, args.time, pixels ? &region : nullptr);
   if (image.empty() && required)
     throw_bad_input(fmt::format("the {} input has no image at time {}", name, args.time));
   return image;

@@ -14,11 +14,12 @@ namespace crease::ofx {
 
 // What several nodes do the same way with their clips.
 
-/// The image of `clip` covering `pixels` (at `scale`, square pixels assumed for the request:
-/// the image's own ratio is checked by the node), or an empty one when an optional clip is not
-/// connected. Throws BadInput naming a required clip that is not connected.
+/// The image of `clip` covering `pixels` (at the render scale; square pixels assumed for the
+/// request: the image's own ratio is checked by the node; nullopt: the whole image), or an
+/// empty one when an optional clip is not connected. Throws BadInput naming a required clip
+/// that is not connected.
 ClipImage fetch_image(const Effect& effect, const char* clip, const RenderArgs& args,
-                      const OfxRectI& pixels, bool required);
+                      const std::optional<OfxRectI>& pixels, bool required);
 
 /// Throws BadInput naming the clip unless it holds vectors (RGB or RGBA).
 void require_vectors(const InputPixels& pixels, const char* clip);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include <Imath/half.h>
 #include <gtest/gtest.h>
 
 #include "io/atomic_output.h"
@@ -55,7 +56,7 @@ Difference compare(const ConstImageView& a, const ConstImageView& b, const Rect&
 
 double mode_tolerance(const ofx_host::RenderMode& mode, double float_tolerance, double magnitude) {
   const bool half = mode.sloppy && mode.sloppy_depth == ofx::kOfxBitDepthHalf;
-  return float_tolerance + (half ? std::ldexp(1.0, -10) * magnitude : 0.0);
+  return float_tolerance + (half ? std::ldexp(1.0, -11) * magnitude : 0.0);
 }
 
 Image read_rgba(const fs::path& path) {
@@ -70,8 +71,13 @@ Image read_rgba(const fs::path& path) {
 
 ofx_host::InputImage at_scale(const Image& full, int top, const ofx_host::RenderMode& mode,
                               ofx_host::ImageLayout layout) {
-  if (mode.scale == 1) return {full, top, layout, 1};
-  return {half_resolution(full), top / 2, layout, 1};
+  ofx_host::InputImage in{mode.scale == 1 ? full : half_resolution(full),
+                          mode.scale == 1 ? top : top / 2, layout, 1};
+  if (mode.sloppy && mode.sloppy_depth == ofx::kOfxBitDepthHalf) {
+    float* p = in.pixels.data();
+    for (std::size_t i = 0; i < in.pixels.size(); ++i) p[i] = float(Imath::half(p[i]));
+  }
+  return in;
 }
 
 int top_at_scale(int top, const ofx_host::RenderMode& mode) {
@@ -93,8 +99,21 @@ std::vector<double> expect_matches_cli(
     EXPECT_EQ(r.unreleased_images, 0u);
     if (r.status != 0) return worst;
     const Image expected = read_rgba(expected_path);
-    EXPECT_EQ(r.output.bounds(), expected.bounds());
-    if (r.output.bounds() != expected.bounds()) return worst;
+    // A strict host renders the node's region of definition; a sloppy one the union of the
+    // inputs', where the node has nothing to say outside its own: RGBA = 0 there.
+    if (mode.sloppy) {
+      EXPECT_TRUE(r.output.bounds().contains(expected.bounds()));
+      const Rect b = r.output.bounds();
+      long nonzero = 0;
+      for (int y = b.y0; y < b.y1; ++y)
+        for (int x = b.x0; x < b.x1; ++x)
+          if (!expected.bounds().contains(x, y))
+            for (int c = 0; c < 4; ++c) nonzero += r.output.at(x, y, c) != 0;
+      EXPECT_EQ(nonzero, 0) << "samples outside the node's region of definition are not 0";
+    } else {
+      EXPECT_EQ(r.output.bounds(), expected.bounds());
+    }
+    if (!r.output.bounds().contains(expected.bounds())) return worst;
     const Difference d = compare(r.output, expected, expected.bounds());
     EXPECT_LE(d.max, mode_tolerance(mode, float_tolerance, magnitude))
         << d.differing << " samples differ";

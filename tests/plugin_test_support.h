@@ -32,21 +32,24 @@ Difference compare(const ConstImageView& a, const ConstImageView& b, const Rect&
 
 /// The absolute tolerance for a mode: float modes compare the nodes' own arithmetic, so 0
 /// unless `float_tolerance` says the computation is not bit-reproducible; a half-depth mode
-/// adds half's rounding of inputs and output (2^-11 relative) times `magnitude`.
+/// adds half's rounding of the output (2^-11 relative) times `magnitude` (its inputs are
+/// rounded for the program too: at_scale()).
 double mode_tolerance(const ofx_host::RenderMode& mode, double float_tolerance, double magnitude);
 
 /// Reads the program's output EXR's first four channels (R, G, B, A).
 Image read_rgba(const std::filesystem::path& path);
 
 /// A full-resolution test image as the host holds it in `mode`: halved for render scale 0.5,
-/// with its `top` halved too (rows and tops are even in these tests).
+/// with its `top` halved too (rows and tops are even in these tests), and rounded to half
+/// floats when the mode's host works in half, so that the program reads what the node reads.
 ofx_host::InputImage at_scale(const Image& full, int top, const ofx_host::RenderMode& mode,
                               ofx_host::ImageLayout layout = {});
 int top_at_scale(int top, const ofx_host::RenderMode& mode);
 
 /// For every standard mode: renders `make_run(mode)` through the test host, runs the program
 /// on the same inputs (`cli(mode, run)` returns its output EXR) and expects the two outputs to
-/// cover the same pixels and agree within mode_tolerance(mode, float_tolerance, magnitude).
+/// cover the same pixels (a sloppy host's larger output is 0 beyond them) and agree within
+/// mode_tolerance(mode, float_tolerance, magnitude).
 /// Returns the largest difference seen per mode, for the test's own expectations.
 std::vector<double> expect_matches_cli(
     const std::function<ofx_host::NodeRun(const ofx_host::RenderMode&)>& make_run,

@@ -1,0 +1,205 @@
+// SPDX-License-Identifier: Apache-2.0
+// The normals-from-photos nodes rendered through the test host in every mode equal `crease sfs`
+// on the same photos; bad parameters and inputs come back as an error status and a message.
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include <Eigen/Core>
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "tests/cli_run.h"
+#include "tests/plugin_test_support.h"
+#include "tests/test_support.h"
+
+namespace crease {
+namespace {
+namespace fs = std::filesystem;
+using namespace test::ofx_host;
+using test::TempDir;
+
+constexpr Rect kData{-8, 6, 64, 58};  // rows (y down), even
+constexpr int kTop = 60;
+const Eigen::Vector3f kLight = Eigen::Vector3f(0.35f, 0.25f, 0.9f).normalized();
+
+// A bumpy ellipsoid under `light` (Lambert, ambient 0.05), RGB in the working space, and its
+// silhouette: a photo with shading detail at several scales, and a dark backdrop.
+struct Photo {
+  Image rgb, mask;
+};
+Photo bumpy_photo(const Rect& w, const Eigen::Vector3f& light, double albedo = 0.9) {
+  Photo p{Image(w, 3), Image(w, 1)};
+  const double cx = 0.5 * (w.x0 + w.x1), cy = 0.5 * (w.y0 + w.y1);
+  const double rx = 0.42 * w.width(), ry = 0.44 * w.height();
+  for (int y = w.y0; y < w.y1; ++y)
+    for (int x = w.x0; x < w.x1; ++x) {
+      const double u = (x + 0.5 - cx) / rx, v = -(y + 0.5 - cy) / ry;
+      const double r2 = u * u + v * v;
+      double intensity = 0.02;
+      if (r2 < 1) {
+        Eigen::Vector3d n(u + 0.12 * std::sin(0.7 * x), v + 0.1 * std::cos(0.5 * y),
+                          std::sqrt(1 - r2));
+        n.normalize();
+        intensity = 0.05 + albedo * std::max(0.0, n.dot(light.cast<double>()));
+      }
+      const float rgb[3] = {0.9f, 0.75f, 0.6f};
+      for (int c = 0; c < 3; ++c) p.rgb.at(x, y, c) = float(intensity) * rgb[c];
+      p.mask.at(x, y, 0) = r2 < 1 ? 1.0f : 0.0f;
+    }
+  return p;
+}
+
+std::string light_text(const Eigen::Vector3f& s) {
+  return fmt::format("{},{},{}", s.x(), s.y(), s.z());
+}
+
+fs::path run_cli(const std::vector<std::string>& args, const fs::path& output) {
+  const test::RunResult r = test::run_crease(args);
+  EXPECT_EQ(r.code, 0) << r;
+  return r.code == 0 ? output : fs::path();
+}
+
+ImageLayout components(const char* c) {
+  ImageLayout l;
+  l.components = c;
+  return l;
+}
+
+NodeRun sfs_run(const Photo& photo, const RenderMode& mode) {
+  NodeRun run;
+  run.plugin = "org.crease.ShapeFromShading";
+  run.inputs["Source"] = test::at_scale(photo.rgb, kTop, mode, components("OfxImageComponentRGB"));
+  run.inputs["Mask"] = test::at_scale(photo.mask, kTop, mode, components("OfxImageComponentAlpha"));
+  run.values["light"] = {kLight.x(), kLight.y(), kLight.z()};
+  run.output_top = test::top_at_scale(kTop, mode);
+  return run;
+}
+
+bool has_message(const RunResult& r, const std::string& needle) {
+  return std::any_of(r.messages.begin(), r.messages.end(),
+                     [&](const std::string& m) { return m.find(needle) != std::string::npos; });
+}
+
+TEST(PluginShapeFromShading, EqualsCreaseSfsInEveryModeWithAutoRangeAndDenoise) {
+  TempDir dir;
+  const Photo photo = bumpy_photo(kData, kLight);
+  const auto worst = test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = sfs_run(photo, mode);
+        run.values["denoise"] = {1};
+        run.values["denoise_spatial"] = {2};
+        run.values["gradient_sigma"] = {1.5};
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        const std::string p = (dir / mode.name).string();
+        test::write_exr(p + "_photo.exr", run.inputs.at("Source").pixels, {"R", "G", "B"},
+                        "ACEScg");
+        test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
+        const double k = mode.scale;
+        return run_cli({"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--light", light_text(kLight),
+                        "--mask", p + "_mask.exr", "--gradient-sigma", fmt::format("{}", 1.5 * k),
+                        "--denoise", fmt::format("{},30", 2 * k)},
+                       p + "_n.exr");
+      },
+      0, 2);
+  ASSERT_EQ(worst.size(), 4u);
+  EXPECT_EQ(worst[0], 0);
+}
+
+TEST(PluginShapeFromShading, ManualRangeAndAPremultipliedSourceEqualTheCli) {
+  // A premultiplied Source (A = 0.5 everywhere) is unpremultiplied before the luminance, so the
+  // result is the straight photo's; the division rounds, hence the tolerance.
+  TempDir dir;
+  const Photo photo = bumpy_photo(kData, kLight);
+  Image rgba(kData, 4);
+  for (int y = kData.y0; y < kData.y1; ++y)
+    for (int x = kData.x0; x < kData.x1; ++x) {
+      for (int c = 0; c < 3; ++c) rgba.at(x, y, c) = photo.rgb.at(x, y, c);
+      rgba.at(x, y, 3) = 0.5f;
+    }
+  ImageLayout premultiplied;
+  premultiplied.premultiplied = true;
+  test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = sfs_run(photo, mode);
+        run.inputs["Source"] = test::at_scale(rgba, kTop, mode, premultiplied);
+        run.values["range"] = {1};
+        run.values["imin"] = {0.04};
+        run.values["imax"] = {0.85};
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        const std::string p = (dir / mode.name).string();
+        test::write_exr(p + "_photo.exr", run.inputs.at("Source").pixels, {"R", "G", "B", "A"},
+                        "ACEScg");
+        test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
+        return run_cli({"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--light", light_text(kLight),
+                        "--mask", p + "_mask.exr", "--range", "0.04,0.85", "--gradient-sigma",
+                        fmt::format("{}", mode.scale)},
+                       p + "_n.exr");
+      },
+      0, 2);
+}
+
+TEST(PluginShapeFromShading, CalibrationSphereEqualsTheCli) {
+  TempDir dir;
+  const Photo photo = bumpy_photo(kData, kLight);
+  const Photo sphere = bumpy_photo(Rect{0, 0, 48, 48}, kLight, 0.7);
+  test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = sfs_run(photo, mode);
+        run.inputs["Calibration"] =
+            test::at_scale(sphere.rgb, 48, mode, components("OfxImageComponentRGB"));
+        run.inputs["CalibrationMask"] =
+            test::at_scale(sphere.mask, 48, mode, components("OfxImageComponentAlpha"));
+        run.values["calibration"] = {1};
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        const std::string p = (dir / mode.name).string();
+        test::write_exr(p + "_photo.exr", run.inputs.at("Source").pixels, {"R", "G", "B"},
+                        "ACEScg");
+        test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
+        test::write_exr(p + "_sphere.exr", run.inputs.at("Calibration").pixels, {"R", "G", "B"},
+                        "ACEScg");
+        test::write_exr(p + "_sphere_mask.exr", run.inputs.at("CalibrationMask").pixels, {"Y"});
+        return run_cli(
+            {"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--light", light_text(kLight), "--mask",
+             p + "_mask.exr", "--calibration", p + "_sphere.exr", "--calibration-mask",
+             p + "_sphere_mask.exr", "--gradient-sigma", fmt::format("{}", mode.scale)},
+            p + "_n.exr");
+      },
+      0, 2);
+}
+
+TEST(PluginShapeFromShading, BadParametersAndMissingInputsAreErrorsWithMessages) {
+  const Photo photo = bumpy_photo(kData, kLight);
+  for (const RenderMode& mode : standard_modes()) {
+    SCOPED_TRACE(mode.name);
+    NodeRun behind = sfs_run(photo, mode);
+    behind.values["light"] = {0.2, 0.1, -0.9};
+    RunResult r = run_node(behind, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "light")) << describe(r);
+
+    NodeRun no_target = sfs_run(photo, mode);
+    no_target.values["calibration"] = {2};
+    r = run_node(no_target, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "Calibration input is not connected")) << describe(r);
+
+    NodeRun flat = sfs_run(photo, mode);  // Imax below Imin
+    flat.values["range"] = {1};
+    flat.values["imin"] = {0.5};
+    flat.values["imax"] = {0.2};
+    r = run_node(flat, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "must exceed Imin")) << describe(r);
+    EXPECT_EQ(r.unreleased_images, 0u);
+  }
+}
+
+}  // namespace
+}  // namespace crease
