@@ -15,7 +15,8 @@
 namespace crease::ofx {
 namespace {
 
-constexpr std::array kNodes{&kNormalDifferenceNode, &kApplyDetailNode, &kShapeFromShadingNode};
+constexpr std::array kNodes{&kNormalDifferenceNode, &kApplyDetailNode, &kShapeFromShadingNode,
+                            &kPhotometricStereoNode};
 
 int g_loads = 0;  // Load and Unload come once per plug-in of the binary
 

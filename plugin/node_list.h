@@ -9,5 +9,6 @@ namespace crease::ofx {
 extern const NodeDefinition kNormalDifferenceNode;
 extern const NodeDefinition kApplyDetailNode;
 extern const NodeDefinition kShapeFromShadingNode;
+extern const NodeDefinition kPhotometricStereoNode;
 
 }  // namespace crease::ofx

@@ -201,5 +201,124 @@ TEST(PluginShapeFromShading, BadParametersAndMissingInputsAreErrorsWithMessages)
   }
 }
 
+// Four lights with their RGB intensities, and the photos they give.
+struct LightSet {
+  std::vector<Eigen::Vector3f> directions{
+      {0.5f, 0.3f, 0.81f}, {-0.45f, 0.35f, 0.82f}, {0.05f, -0.55f, 0.83f}, {0.3f, -0.1f, 0.95f}};
+  std::vector<Eigen::Vector3f> intensities{
+      {1.0f, 1.0f, 1.0f}, {0.8f, 0.9f, 1.1f}, {1.2f, 1.1f, 0.9f}, {0.6f, 0.6f, 0.7f}};
+  std::vector<Image> photos;
+  Image mask;
+  LightSet() {
+    for (std::size_t i = 0; i < directions.size(); ++i) {
+      Photo p = bumpy_photo(kData, directions[i].normalized());
+      for (int y = kData.y0; y < kData.y1; ++y)
+        for (int x = kData.x0; x < kData.x1; ++x)
+          for (int c = 0; c < 3; ++c) p.rgb.at(x, y, c) *= intensities[i][c];
+      photos.push_back(std::move(p.rgb));
+      mask = std::move(p.mask);
+    }
+  }
+  std::string file_text() const {
+    std::string text;
+    for (std::size_t i = 0; i < directions.size(); ++i)
+      text += fmt::format("{} {} {} {} {} {}\n", directions[i].x(), directions[i].y(),
+                          directions[i].z(), intensities[i].x(), intensities[i].y(),
+                          intensities[i].z());
+    return text;
+  }
+};
+
+NodeRun stereo_run(const LightSet& set, const RenderMode& mode) {
+  NodeRun run;
+  run.plugin = "org.crease.PhotometricStereo";
+  for (std::size_t i = 0; i < set.photos.size(); ++i) {
+    const std::string n = std::to_string(i + 1);
+    run.inputs["Light" + n] =
+        test::at_scale(set.photos[i], kTop, mode, components("OfxImageComponentRGB"));
+    const Eigen::Vector3f& d = set.directions[i];
+    const Eigen::Vector3f& e = set.intensities[i];
+    run.values["light" + n + "_direction"] = {d.x(), d.y(), d.z()};
+    run.values["light" + n + "_intensity"] = {e.x(), e.y(), e.z()};
+  }
+  run.inputs["Mask"] = test::at_scale(set.mask, kTop, mode, components("OfxImageComponentAlpha"));
+  run.output_top = test::top_at_scale(kTop, mode);
+  return run;
+}
+
+std::vector<std::string> stereo_cli_args(const LightSet& set, const NodeRun& run,
+                                         const std::string& p) {
+  std::vector<std::string> args{"sfs"};
+  for (std::size_t i = 0; i < set.photos.size(); ++i) {
+    const std::string file = fmt::format("{}_photo{}.exr", p, i + 1);
+    test::write_exr(file, run.inputs.at("Light" + std::to_string(i + 1)).pixels, {"R", "G", "B"},
+                    "ACEScg");
+    args.push_back(file);
+  }
+  test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
+  test::write_text(p + "_lights.txt", set.file_text());
+  for (const std::string& a :
+       {std::string("--lights"), p + "_lights.txt", std::string("--mask"), p + "_mask.exr"})
+    args.push_back(a);
+  return args;
+}
+
+TEST(PluginPhotometricStereo, NormalsWithDenoiseEqualCreaseSfsInEveryMode) {
+  TempDir dir;
+  const LightSet set;
+  const auto worst = test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = stereo_run(set, mode);
+        run.values["denoise"] = {1};
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        const std::string p = (dir / mode.name).string();
+        std::vector<std::string> args = stereo_cli_args(set, run, p);
+        for (const std::string& a : {std::string("-o"), p + "_n.exr", std::string("--denoise"),
+                                     fmt::format("{},30", 2 * mode.scale)})
+          args.push_back(a);
+        return run_cli(args, p + "_n.exr");
+      },
+      0, 2);
+  ASSERT_EQ(worst.size(), 4u);
+  EXPECT_EQ(worst[0], 0);
+}
+
+TEST(PluginPhotometricStereo, AlbedoEqualsCreaseSfsAlbedoOutputInEveryMode) {
+  TempDir dir;
+  const LightSet set;
+  test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = stereo_run(set, mode);
+        run.values["output"] = {1};
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        const std::string p = (dir / mode.name).string();
+        std::vector<std::string> args = stereo_cli_args(set, run, p);
+        for (const std::string& a :
+             {std::string("-o"), p + "_n.exr", std::string("--albedo-output"), p + "_a.exr"})
+          args.push_back(a);
+        return run_cli(args, p + "_a.exr");
+      },
+      0, 1);
+}
+
+TEST(PluginPhotometricStereo, TooFewPhotosOrAMissingLightAreErrorsWithMessages) {
+  const LightSet set;
+  const RenderMode mode = standard_modes()[0];
+  NodeRun run = stereo_run(set, mode);
+  run.inputs.erase("Light3");
+  RunResult r = run_node(run, mode);
+  EXPECT_EQ(r.status, 1) << describe(r);
+  EXPECT_TRUE(has_message(r, "the Light3 input is not connected")) << describe(r);
+  run = stereo_run(set, mode);
+  run.values["light2_direction"] = {0, 0, 0};
+  r = run_node(run, mode);
+  EXPECT_EQ(r.status, 1) << describe(r);
+  EXPECT_TRUE(has_message(r, "light 2")) << describe(r);
+}
+
 }  // namespace
 }  // namespace crease

@@ -65,7 +65,8 @@ Image read_rgba(const fs::path& path) {
   const Rect b = f.pixels.bounds();
   for (int y = b.y0; y < b.y1; ++y)
     for (int x = b.x0; x < b.x1; ++x)
-      for (int c = 0; c < 4; ++c) rgba.at(x, y, c) = f.pixels.at(x, y, c);
+      for (int c = 0; c < 4; ++c)
+        rgba.at(x, y, c) = c < f.pixels.channels() ? f.pixels.at(x, y, c) : 1.0f;
   return rgba;
 }
 

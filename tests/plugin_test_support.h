@@ -36,7 +36,7 @@ Difference compare(const ConstImageView& a, const ConstImageView& b, const Rect&
 /// rounded for the program too: at_scale()).
 double mode_tolerance(const ofx_host::RenderMode& mode, double float_tolerance, double magnitude);
 
-/// Reads the program's output EXR's first four channels (R, G, B, A).
+/// Reads the program's output EXR's first four channels (R, G, B, A; A = 1 for an RGB file).
 Image read_rgba(const std::filesystem::path& path);
 
 /// A full-resolution test image as the host holds it in `mode`: halved for render scale 0.5,
