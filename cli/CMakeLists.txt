@@ -12,7 +12,6 @@ target_sources(crease PRIVATE
   apply.cpp
   blend.cpp
   diff.cpp
-  example_solver.cpp
   solve.cpp)
 # Markers to 3D (issue #5).
 target_sources(crease PRIVATE

@@ -14,6 +14,8 @@ target_compile_definitions(crease_io PRIVATE CREASE_SOURCE_DIR="${PROJECT_SOURCE
 # Detail maps and the expression space (issue #4): markers, EXAMPLES.json, WEIGHTS.json, frames.
 target_sources(crease_io PRIVATE
   data_image_file.cpp
+  example_blend.cpp
+  example_solver.cpp
   examples_file.cpp
   frame_set.cpp
   json_file.cpp

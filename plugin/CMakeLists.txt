@@ -2,6 +2,7 @@
 # The OpenFX bundle (issue #7): Crease.ofx.bundle/Contents/Linux-x86-64/Crease.ofx, a shared object
 # holding the ABI support layer and one small file per node over the same libraries as the CLI.
 add_library(crease_ofx MODULE
+  box_reduce.cpp
   clip.cpp
   effect.cpp
   entry.cpp
@@ -15,6 +16,7 @@ add_library(crease_ofx MODULE
 # The nodes.
 target_sources(crease_ofx PRIVATE
   apply_detail_node.cpp
+  detail_blend_node.cpp
   normal_difference_node.cpp
   photometric_stereo_node.cpp
   shape_from_shading_node.cpp)

@@ -16,7 +16,7 @@ namespace crease::ofx {
 namespace {
 
 constexpr std::array kNodes{&kNormalDifferenceNode, &kApplyDetailNode, &kShapeFromShadingNode,
-                            &kPhotometricStereoNode};
+                            &kPhotometricStereoNode, &kDetailBlendNode};
 
 int g_loads = 0;  // Load and Unload come once per plug-in of the binary
 

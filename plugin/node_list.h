@@ -10,5 +10,6 @@ extern const NodeDefinition kNormalDifferenceNode;
 extern const NodeDefinition kApplyDetailNode;
 extern const NodeDefinition kShapeFromShadingNode;
 extern const NodeDefinition kPhotometricStereoNode;
+extern const NodeDefinition kDetailBlendNode;
 
 }  // namespace crease::ofx

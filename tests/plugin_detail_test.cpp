@@ -1,11 +1,16 @@
 // SPDX-License-Identifier: Apache-2.0
-// The detail-map nodes (NormalDifference, ApplyDetail) rendered through the test host in every
-// mode equal `crease diff` and `crease apply` on the same inputs: bit for bit in float, within
-// half's rounding when the host works in half.
+// The detail-map nodes (NormalDifference, ApplyDetail, DetailBlend) rendered through the test host
+// in every mode equal `crease diff`, `crease apply` and `crease blend` on the same inputs: bit for
+// bit in float, within half's rounding when the host works in half.
+#include <algorithm>
+#include <array>
 #include <string>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "io/atomic_output.h"
+#include "io/image_file.h"
 #include "nodes/apply_detail.h"
 #include "tests/cli_run.h"
 #include "tests/plugin_test_support.h"
@@ -20,6 +25,11 @@ using test::TempDir;
 
 constexpr Rect kData{-6, 4, 58, 44};  // rows (y down); even, so half resolution is exact
 constexpr int kTop = 50;              // OpenFX pixel row y is row kTop - 1 - y
+
+bool has_message(const RunResult& r, const std::string& needle) {
+  return std::any_of(r.messages.begin(), r.messages.end(),
+                     [&](const std::string& m) { return m.find(needle) != std::string::npos; });
+}
 
 fs::path run_cli(const std::vector<std::string>& args, const fs::path& output) {
   const test::RunResult r = test::run_crease(args);
@@ -149,6 +159,160 @@ TEST(PluginApplyDetail, StrengthZeroIsAnIdentityOfTheBase) {
     else
       expected = b;
     EXPECT_LE(test::compare(r.output, expected, b.bounds()).max, test::mode_tolerance(mode, 0, 1));
+  }
+}
+
+// An expression space of three examples over 2D markers (pixels), its difference maps written
+// beside EXAMPLES.json with the data window kData in a display window of height kTop (so the
+// maps' rows are OpenFX rows flipped about it, as the node reads them).
+struct ExpressionSpace {
+  fs::path examples, frame;
+  std::vector<Image> maps;
+  const std::vector<std::string> names{"brow", "mouth", "chin", "nose"};
+  std::string csv(const std::vector<std::array<double, 2>>& p) const {
+    std::string text = "name,x,y\n";
+    for (std::size_t i = 0; i < names.size(); ++i)
+      text += fmt::format("{},{},{}\n", names[i], p[i][0], p[i][1]);
+    return text;
+  }
+  explicit ExpressionSpace(const fs::path& root) {
+    const std::vector<std::array<double, 2>> neutral{{20, 10}, {26, 30}, {26, 38}, {27, 20}};
+    auto moved = [&](int marker, double dx, double dy) {
+      auto p = neutral;
+      p[std::size_t(marker)][0] += dx;
+      p[std::size_t(marker)][1] += dy;
+      return p;
+    };
+    test::write_text(root / "neutral.csv", csv(neutral));
+    test::write_text(root / "a.csv", csv(moved(0, 0, -4)));
+    test::write_text(root / "b.csv", csv(moved(1, 5, 0)));
+    test::write_text(root / "c.csv", csv(moved(2, 0, 4)));
+    const Image base = test::wavy_normals(0.2, kData);
+    for (int i = 0; i < 3; ++i) {
+      Image d = test::wavy_normals(1.1 + i, kData);
+      for (int y = kData.y0; y < kData.y1; ++y)
+        for (int x = kData.x0; x < kData.x1; ++x)
+          for (int c = 0; c < 3; ++c) d.at(x, y, c) -= base.at(x, y, c);
+      ImageHeader header;
+      header.format = "openexr";
+      header.display_window = Rect{0, 0, 64, kTop};
+      header.channel_names = {"R", "G", "B", "A"};
+      AtomicOutput out(root / fmt::format("{}_diff.exr", char('a' + i)), {});
+      write_image(out, d, header, {});
+      maps.push_back(std::move(d));
+    }
+    examples = test::write_text(root / "EXAMPLES.json", R"({
+  "neutral": {"markers": "neutral.csv"},
+  "examples": [
+    {"name": "a", "markers": "a.csv", "detail": "a_diff.exr"},
+    {"name": "b", "markers": "b.csv", "detail": "b_diff.exr"},
+    {"name": "c", "markers": "c.csv", "detail": "c_diff.exr"}
+  ]
+})");
+    // Half of a, a third of c, a little noise.
+    frame = test::write_text(root / "frame.csv",
+                             csv({{20.1, 8.0}, {26.2, 29.9}, {25.9, 39.3}, {27.0, 20.1}}));
+  }
+};
+
+TEST(PluginDetailBlend, ExampleInputsWithWeightsEqualCreaseBlendWeights) {
+  TempDir dir;
+  const ExpressionSpace space(dir.path());
+  const fs::path weights = test::write_text(
+      dir / "w.json", R"({"weights": {"neutral": 0.2, "a": 0.5, "b": 0.0, "c": 0.3}})");
+  const test::RunResult cli =
+      test::run_crease({"blend", space.examples.string(), "--weights", weights.string(), "-o",
+                        (dir / "full.exr").string()});
+  ASSERT_EQ(cli.code, 0) << cli;
+  test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run;
+        run.plugin = "org.crease.DetailBlend";
+        for (int i = 0; i < 3; ++i)
+          run.inputs["Example" + std::to_string(i + 1)] =
+              test::at_scale(space.maps[std::size_t(i)], kTop, mode);
+        run.values["weight1"] = {0.5};
+        run.values["weight2"] = {0.0};
+        run.values["weight3"] = {0.3};
+        run.output_top = test::top_at_scale(kTop, mode);
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        // The program blends the files; at half scale and in half the node blends the host's
+        // proxies, so the program blends those too.
+        if (mode.scale == 1 && !mode.sloppy) return dir / "full.exr";
+        const std::string p = (dir / mode.name).string();
+        std::string json = R"({"neutral": {"markers": "neutral.csv"}, "examples": [)";
+        for (int i = 0; i < 3; ++i) {
+          const std::string map = fmt::format("{}_{}.exr", p, i);
+          test::write_exr(map, run.inputs.at("Example" + std::to_string(i + 1)).pixels);
+          json += fmt::format(R"({}{{"name": "{}", "markers": "{}.csv", "detail": "{}"}})",
+                              i ? ", " : "", char('a' + i), char('a' + i), map);
+        }
+        const fs::path set = test::write_text(dir / (mode.name + "_EXAMPLES.json"), json + "]}");
+        return run_cli({"blend", set.string(), "--weights", weights.string(), "-o", p + "_o.exr"},
+                       p + "_o.exr");
+      },
+      0, 2);
+}
+
+TEST(PluginDetailBlend, MarkersModeEqualsCreaseBlendMarkersWithOffsets) {
+  TempDir dir;
+  const ExpressionSpace space(dir.path());
+  // The node moves "mouth" by (1.5, 2) canonical (x right, y up): 1.5 px right, 2 px up, which
+  // in the file's rows (y down) is y − 2.
+  const fs::path offset_frame = test::write_text(
+      dir / "moved.csv", space.csv({{20.1, 8.0}, {27.7, 27.9}, {25.9, 39.3}, {27.0, 20.1}}));
+  const fs::path full = dir / "full.exr";
+  const test::RunResult cli = test::run_crease(
+      {"blend", space.examples.string(), "--markers", offset_frame.string(), "-o", full.string()});
+  ASSERT_EQ(cli.code, 0) << cli;
+  const auto worst = test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run;
+        run.plugin = "org.crease.DetailBlend";
+        run.values["source"] = {1};
+        run.strings["examples_file"] = space.examples.string();
+        run.strings["markers_file"] = space.frame.string();
+        run.strings["marker1_name"] = "mouth";
+        run.values["marker1_offset"] = {1.5, 2.0};
+        run.output_top = test::top_at_scale(kTop, mode);
+        run.project = {0, 0, 64, kTop};
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun&) {
+        if (mode.scale == 1) return full;
+        // The node blends at full resolution and reduces by 2, as the host's proxy would.
+        const fs::path half = dir / (mode.name + "_half.exr");
+        test::write_exr(half, test::half_resolution(test::read_rgba(full)));
+        return half;
+      },
+      0, 2);
+  ASSERT_EQ(worst.size(), 4u);
+  EXPECT_EQ(worst[0], 0);
+}
+
+TEST(PluginDetailBlend, BadFilesAndMarkersAreErrorsWithMessages) {
+  TempDir dir;
+  const ExpressionSpace space(dir.path());
+  for (const RenderMode& mode : standard_modes()) {
+    SCOPED_TRACE(mode.name);
+    NodeRun run;
+    run.plugin = "org.crease.DetailBlend";
+    run.values["source"] = {1};
+    run.strings["examples_file"] = (dir / "missing.json").string();
+    run.strings["markers_file"] = space.frame.string();
+    run.project = {0, 0, 64, kTop};
+    RunResult r = run_node(run, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "missing.json")) << describe(r);
+
+    run.strings["examples_file"] = space.examples.string();
+    run.strings["marker2_name"] = "ear";
+    run.values["marker2_offset"] = {1, 0};
+    r = run_node(run, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "no marker named 'ear'")) << describe(r);
   }
 }
 

@@ -33,8 +33,9 @@ bool has_message(const RunResult& r, const std::string& needle) {
 
 TEST(PluginBundle, ExportsEveryNodeUnderOrgCrease) {
   const std::vector<std::string> ids = bundle_plugins();
-  for (const char* id : {"org.crease.NormalDifference", "org.crease.ApplyDetail",
-                         "org.crease.ShapeFromShading", "org.crease.PhotometricStereo"})
+  for (const char* id :
+       {"org.crease.NormalDifference", "org.crease.ApplyDetail", "org.crease.ShapeFromShading",
+        "org.crease.PhotometricStereo", "org.crease.DetailBlend"})
     EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
   for (const std::string& id : ids) EXPECT_EQ(id.rfind("org.crease.", 0), 0u) << id;
 }

@@ -100,10 +100,12 @@ std::vector<double> expect_matches_cli(
     EXPECT_EQ(r.unreleased_images, 0u);
     if (r.status != 0) return worst;
     const Image expected = read_rgba(expected_path);
-    // A strict host renders the node's region of definition; a sloppy one the union of the
-    // inputs', where the node has nothing to say outside its own: RGBA = 0 there.
+    // A strict host renders the node's region of definition; a sloppy one its own frame (the
+    // union of the inputs', or the project's), where the node has nothing to say outside its
+    // region of definition: RGBA = 0 there.
+    const Rect common = intersect(r.output.bounds(), expected.bounds());
     if (mode.sloppy) {
-      EXPECT_TRUE(r.output.bounds().contains(expected.bounds()));
+      EXPECT_FALSE(common.empty());
       const Rect b = r.output.bounds();
       long nonzero = 0;
       for (int y = b.y0; y < b.y1; ++y)
@@ -114,8 +116,8 @@ std::vector<double> expect_matches_cli(
     } else {
       EXPECT_EQ(r.output.bounds(), expected.bounds());
     }
-    if (!r.output.bounds().contains(expected.bounds())) return worst;
-    const Difference d = compare(r.output, expected, expected.bounds());
+    if (common.empty()) return worst;
+    const Difference d = compare(r.output, expected, common);
     EXPECT_LE(d.max, mode_tolerance(mode, float_tolerance, magnitude))
         << d.differing << " samples differ";
     worst.push_back(d.max);

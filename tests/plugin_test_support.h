@@ -48,7 +48,8 @@ int top_at_scale(int top, const ofx_host::RenderMode& mode);
 
 /// For every standard mode: renders `make_run(mode)` through the test host, runs the program
 /// on the same inputs (`cli(mode, run)` returns its output EXR) and expects the two outputs to
-/// cover the same pixels (a sloppy host's larger output is 0 beyond them) and agree within
+/// cover the same pixels (a sloppy host's frame may differ: its output is 0 beyond the
+/// program's, and they are compared where both are) and agree within
 /// mode_tolerance(mode, float_tolerance, magnitude).
 /// Returns the largest difference seen per mode, for the test's own expectations.
 std::vector<double> expect_matches_cli(

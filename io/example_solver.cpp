@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "cli/example_solver.h"
+#include "io/example_solver.h"
 
 namespace crease {
 namespace {

@@ -13,7 +13,8 @@ namespace crease {
 /// An EXAMPLES.json's expression space, ready to turn marker frames into WEIGHTS.json contents:
 /// the whole-face weights, and one weight vector per region when the file has regions. The
 /// neutral (zero detail) is one of the examples, as WEIGHTS.json names it. Shared by
-/// `crease solve` and `crease blend --markers`, so both give the same weights.
+/// `crease solve`, `crease blend --markers` and the DetailBlend node, so all give the same
+/// weights.
 class ExampleSolver {
  public:
   /// `similarity`: stabilize with rigid + uniform scale instead of rigid motion alone.
