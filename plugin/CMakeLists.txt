@@ -19,6 +19,7 @@ target_sources(crease_ofx PRIVATE
   detail_blend_node.cpp
   normal_difference_node.cpp
   photometric_stereo_node.cpp
+  relight_node.cpp
   shape_from_shading_node.cpp)
 set(CREASE_OFX_BUNDLE_DIR ${CMAKE_BINARY_DIR}/Crease.ofx.bundle CACHE INTERNAL "")
 set_target_properties(crease_ofx PROPERTIES

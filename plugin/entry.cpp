@@ -15,8 +15,8 @@
 namespace crease::ofx {
 namespace {
 
-constexpr std::array kNodes{&kNormalDifferenceNode, &kApplyDetailNode, &kShapeFromShadingNode,
-                            &kPhotometricStereoNode, &kDetailBlendNode};
+constexpr std::array kNodes{&kNormalDifferenceNode,  &kApplyDetailNode, &kShapeFromShadingNode,
+                            &kPhotometricStereoNode, &kDetailBlendNode, &kRelightNode};
 
 int g_loads = 0;  // Load and Unload come once per plug-in of the binary
 

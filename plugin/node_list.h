@@ -11,5 +11,6 @@ extern const NodeDefinition kApplyDetailNode;
 extern const NodeDefinition kShapeFromShadingNode;
 extern const NodeDefinition kPhotometricStereoNode;
 extern const NodeDefinition kDetailBlendNode;
+extern const NodeDefinition kRelightNode;
 
 }  // namespace crease::ofx

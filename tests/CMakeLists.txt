@@ -103,3 +103,6 @@ add_dependencies(plugin_detail_test crease)
 crease_test(plugin_sfs_test SOURCES plugin_sfs_test.cpp plugin_test_support.cpp
             LIBS crease_ofx_test_host crease_io)
 add_dependencies(plugin_sfs_test crease)
+crease_test(plugin_relight_test SOURCES plugin_relight_test.cpp plugin_test_support.cpp
+            synthetic_meshes.cpp LIBS crease_ofx_test_host crease_io)
+add_dependencies(plugin_relight_test crease)
