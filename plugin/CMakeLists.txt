@@ -34,17 +34,13 @@ set_property(TARGET crease_ofx APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOUR
 # Install: NAME.ofx.bundle/Contents/Linux-x86-64/NAME.ofx, the OCIO config in Contents/Resources
 # (io/colour.cpp finds it there). Hosts search OFX_PLUGIN_PATH, then /usr/OFX/Plugins: the bundle
 # goes to CREASE_OFX_PLUGINS_DIR when set; else /usr/OFX/Plugins when the install prefix is
-# CMake's default, or <prefix>/OFX/Plugins for `cmake --install build --prefix P`.
+# CMake's default (/usr/local), or <prefix>/OFX/Plugins for `cmake --install build --prefix P`.
 set(CREASE_OFX_PLUGINS_DIR "" CACHE PATH
     "Where `cmake --install` puts Crease.ofx.bundle (empty: see plugin/CMakeLists.txt)")
-set(_default_prefix "")
-if(CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
-  set(_default_prefix "${CMAKE_INSTALL_PREFIX}")
-endif()
 install(CODE "
   set(_plugins \"${CREASE_OFX_PLUGINS_DIR}\")
   if(NOT _plugins)
-    if(CMAKE_INSTALL_PREFIX STREQUAL \"${_default_prefix}\")
+    if(CMAKE_INSTALL_PREFIX STREQUAL /usr/local)
       set(_plugins /usr/OFX/Plugins)
     else()
       set(_plugins \"\${CMAKE_INSTALL_PREFIX}/OFX/Plugins\")

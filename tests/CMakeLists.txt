@@ -106,3 +106,9 @@ add_dependencies(plugin_sfs_test crease)
 crease_test(plugin_relight_test SOURCES plugin_relight_test.cpp plugin_test_support.cpp
             synthetic_meshes.cpp LIBS crease_ofx_test_host crease_io)
 add_dependencies(plugin_relight_test crease)
+add_test(NAME plugin_install
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/plugin_install_prefix
+          -DHOST_TEST=$<TARGET_FILE:plugin_host_test>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_bundle_test.cmake)
+set_tests_properties(plugin_install PROPERTIES TIMEOUT 600)

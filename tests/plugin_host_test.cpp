@@ -3,6 +3,7 @@
 // (a host lacking a suite, unsupported components or depths, a missing input) that must come
 // back as an error status and a message, never a crash.
 #include <algorithm>
+#include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -38,6 +39,17 @@ TEST(PluginBundle, ExportsEveryNodeUnderOrgCrease) {
         "org.crease.PhotometricStereo", "org.crease.DetailBlend"})
     EXPECT_NE(std::find(ids.begin(), ids.end(), id), ids.end()) << id;
   for (const std::string& id : ids) EXPECT_EQ(id.rfind("org.crease.", 0), 0u) << id;
+}
+
+TEST(PluginBundle, IsFoundOnOfxPluginPathLikeAHostFindsIt) {
+  const char* path = std::getenv("OFX_PLUGIN_PATH");
+  if (!path || !*path) GTEST_SKIP() << "OFX_PLUGIN_PATH is not set: the build's bundle is used";
+  // tests/install_bundle_test.cmake installs the bundle and runs these tests from there.
+  // (the first folder there does not exist, as a host's search path may hold such)
+  EXPECT_NE(bundle_binary().find("/OFX/Plugins/Crease.ofx.bundle/Contents/Linux-x86-64/Crease.ofx"),
+            std::string::npos)
+      << bundle_binary();
+  EXPECT_EQ(bundle_plugins().size(), 6u);
 }
 
 TEST(PluginBundle, SendsTheActionsInTheSpecificationsOrder) {

@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <mutex>
 #include <stdexcept>
@@ -318,6 +320,21 @@ std::string describe(const RunResult& r) {
   text += "\nmessages:";
   for (const std::string& m : r.messages) text += "\n  " + m;
   return text;
+}
+
+std::string bundle_binary() {
+  if (const char* env = std::getenv("OFX_PLUGIN_PATH"); env && *env) {
+    const std::string folders = env;
+    for (std::size_t start = 0; start <= folders.size();) {
+      const std::size_t end = std::min(folders.find(':', start), folders.size());
+      const std::filesystem::path binary =
+          std::filesystem::path(folders.substr(start, end - start)) /
+          "Crease.ofx.bundle/Contents/Linux-x86-64/Crease.ofx";
+      if (end > start && std::filesystem::exists(binary)) return binary.string();
+      start = end + 1;
+    }
+  }
+  return CREASE_OFX_BINARY;
 }
 
 std::vector<std::string> bundle_plugins() {

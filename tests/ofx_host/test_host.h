@@ -75,6 +75,10 @@ std::string describe(const RunResult& result);
 /// Runs `run` in `mode`. Never throws for the plug-in's failures: they are in the result.
 RunResult run_node(const NodeRun& run, const RenderMode& mode);
 
+/// The bundle's binary, found as hosts find it: in a Crease.ofx.bundle in a folder of
+/// $OFX_PLUGIN_PATH, else the one the build made.
+std::string bundle_binary();
+
 /// The identifiers of every plug-in the bundle exports.
 std::vector<std::string> bundle_plugins();
 
