@@ -33,10 +33,6 @@ HostCapabilities read_capabilities(OfxPropertySetHandle handle) {
   HostCapabilities c;
   if (!handle) return c;
   const PropertySet host(handle);
-  c.name = host.get_string_or(kOfxPropName, "");
-  c.tiles = host.get_int_or(kOfxImageEffectPropSupportsTiles, 1) != 0;
-  c.multi_resolution = host.get_int_or(kOfxImageEffectPropSupportsMultiResolution, 1) != 0;
-  c.multiple_clip_depths = host.get_int_or(kOfxImageEffectPropSupportsMultipleClipDepths, 0) != 0;
   c.background = host.get_int_or(kOfxImageEffectHostPropIsBackground, 0) != 0;
   c.contexts = host.get_strings_or_empty(kOfxImageEffectPropSupportedContexts);
   c.components = host.get_strings_or_empty(kOfxImageEffectPropSupportedComponents);

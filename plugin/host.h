@@ -20,15 +20,11 @@ struct Suites {
   const OfxMessageSuiteV1* message = nullptr;     ///< absent: messages go to stderr
 };
 
-/// What the host says it can do (its property set, read at Load). Missing properties read as
-/// the specification's defaults.
+/// What the host says it can do that changes what the nodes declare or do (its property set,
+/// read at Load). Missing properties read as the specification's defaults.
 struct HostCapabilities {
-  std::string name;
-  bool tiles = true;
-  bool multi_resolution = true;
-  bool multiple_clip_depths = false;
-  bool background = false;  ///< a render farm host, with no user to interact with
-  std::vector<std::string> contexts, components;
+  bool background = false;  ///< a render farm host, with no user to interact with: no previews
+  std::vector<std::string> contexts, components;  ///< empty: the host does not say
 
   bool has_context(const char* context) const;
   bool has_component(const char* component) const;

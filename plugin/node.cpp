@@ -26,8 +26,11 @@ PropertySet EffectDescriptor::add_clip(const char* name,
 }
 
 PropertySet EffectDescriptor::add_mask_clip(const char* name) const {
+  // Masks are Alpha where the host has it; its alpha channel of RGBA otherwise.
   PropertySet clip =
-      add_clip(name, {kOfxImageComponentAlpha, kOfxImageComponentRGBA}, /*optional=*/true);
+      host_capabilities().has_component(kOfxImageComponentAlpha)
+          ? add_clip(name, {kOfxImageComponentAlpha, kOfxImageComponentRGBA}, /*optional=*/true)
+          : add_clip(name, {kOfxImageComponentRGBA}, /*optional=*/true);
   clip.set_int(kOfxImageClipPropIsMask, 1);
   return clip;
 }
@@ -43,6 +46,9 @@ ParamDefiner EffectDescriptor::params() const {
 }
 
 void describe_node(const EffectDescriptor& d, const NodeDefinition& node) {
+  if (!host_capabilities().has_context(kOfxImageEffectContextGeneral))
+    throw HostError(kOfxStatErrMissingHostFeature,
+                    "the host offers no General context, in which every Crease node runs");
   const PropertySet& p = d.properties();
   p.set_string(kOfxPropLabel, node.name);
   p.set_string(kOfxPropShortLabel, node.name);

@@ -14,8 +14,8 @@ namespace crease::ofx {
 
 // What several nodes do the same way with their clips.
 
-/// The image of `clip` covering `pixels` (at the render scale; square pixels assumed for the
-/// request: the image's own ratio is checked by the node; nullopt: the whole image), or an
+/// The image of `clip` covering `pixels` (at the render scale, in the clip's pixel aspect
+/// ratio; nullopt: the whole image), or an
 /// empty one when an optional clip is not connected. Throws BadInput naming a required clip
 /// that is not connected.
 ClipImage fetch_image(const Effect& effect, const char* clip, const RenderArgs& args,

@@ -112,6 +112,25 @@ TEST(PluginApplyDetail, EqualsCreaseApplyInEveryModeForBothModes) {
   }
 }
 
+TEST(PluginApplyDetail, NonSquarePixelsAreFetchedWhereTheyAre) {
+  // Pixels twice as wide as tall: canonical x is twice the pixel x, so a plug-in that forgot
+  // the ratio would ask a strict host for the wrong pixels of each tile.
+  TempDir dir;
+  const Image base = test::wavy_normals(0.3, kData), detail = test::wavy_normals(-0.8, kData);
+  const RenderMode mode = standard_modes()[0];
+  NodeRun run;
+  run.plugin = "org.crease.ApplyDetail";
+  run.inputs["Base"] = {base, kTop, {}, 2.0};
+  run.inputs["Detail"] = {detail, kTop, {}, 2.0};
+  run.output_top = kTop;
+  const RunResult r = run_node(run, mode);
+  ASSERT_EQ(r.status, 0) << describe(r);
+  Image expected(kData, 4);
+  apply_detail(expected, base, detail, {}, kData);
+  ASSERT_EQ(r.output.bounds(), kData);
+  EXPECT_EQ(test::compare(r.output, expected, kData).max, 0);
+}
+
 TEST(PluginApplyDetail, MaskAndMixScaleTheDetailsWeight) {
   // Mask × mix m multiplies the weight: the node's output equals apply_detail with the
   // detail's validity multiplied by m, which at m = 0 is the base and at m = 1 the full detail.

@@ -190,6 +190,12 @@ TEST(PluginShapeFromShading, BadParametersAndMissingInputsAreErrorsWithMessages)
     EXPECT_EQ(r.status, 1) << describe(r);
     EXPECT_TRUE(has_message(r, "Calibration input is not connected")) << describe(r);
 
+    NodeRun wide = sfs_run(photo, mode);  // the gradient's sigma is in square pixels
+    wide.inputs["Source"].par = wide.inputs["Mask"].par = 2.0;
+    r = run_node(wide, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "pixel aspect ratio of 2")) << describe(r);
+
     NodeRun flat = sfs_run(photo, mode);  // Imax below Imin
     flat.values["range"] = {1};
     flat.values["imin"] = {0.5};

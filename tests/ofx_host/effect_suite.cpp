@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The test host's image effect suite: clips, images (converted into the layout the test asks
 // for, over the region the host decided), regions of definition and abort.
+#include <cmath>
 #include <cstdlib>
 
 #include "tests/ofx_host/host_state.h"
@@ -67,7 +68,7 @@ OfxStatus clip_get_property_set(OfxImageClipHandle clip, OfxPropertySetHandle* p
   return kOfxStatOK;
 }
 
-OfxStatus clip_get_image(OfxImageClipHandle handle, OfxTime, const OfxRectD*,
+OfxStatus clip_get_image(OfxImageClipHandle handle, OfxTime, const OfxRectD* region,
                          OfxPropertySetHandle* image) {
   if (!handle || !image) return kOfxStatErrBadHandle;
   RenderContext* r = current_render();
@@ -79,11 +80,17 @@ OfxStatus clip_get_image(OfxImageClipHandle handle, OfxTime, const OfxRectD*,
   } else {
     if (!c.connected) return kOfxStatFailed;
     OfxRectI bounds = source_pixels(c);
-    // A strict host gives what the plug-in asked for in GetRegionsOfInterest (and nothing
-    // beyond the input's data); a sloppy one gives the whole input.
+    // A strict host gives what the plug-in asked for in GetRegionsOfInterest and in this
+    // call (and nothing beyond the input's data); a sloppy one gives the whole input.
     if (!r->sloppy) {
       auto it = r->roi.find(c.name);
       if (it != r->roi.end()) bounds = clipped(bounds, it->second);
+      if (region) {
+        const double s = r->scale;
+        bounds = clipped(bounds,
+                         {int(std::floor(region->x1 * s / c.par)), int(std::floor(region->y1 * s)),
+                          int(std::ceil(region->x2 * s / c.par)), int(std::ceil(region->y2 * s))});
+      }
     }
     ImageLayout layout = c.layout;
     if (r->sloppy) {

@@ -48,6 +48,7 @@ struct RenderContext {
   std::string sloppy_depth = kOfxBitDepthFloat;  ///< what a sloppy host delivers
   HostImage* output = nullptr;
   OfxRectD output_rod{};
+  double output_par = 1;
 };
 
 RenderContext*& current_render();

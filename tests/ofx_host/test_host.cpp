@@ -67,8 +67,8 @@ OfxRectI pixels_of(const OfxRectD& r, double s, double par = 1) {
   return {int(std::floor(r.x1 * s / par)), int(std::floor(r.y1 * s)),
           int(std::ceil(r.x2 * s / par)), int(std::ceil(r.y2 * s))};
 }
-OfxRectD canonical_of(const OfxRectI& r, double s) {
-  return {r.x1 / s, r.y1 / s, r.x2 / s, r.y2 / s};
+OfxRectD canonical_of(const OfxRectI& r, double s, double par) {
+  return {r.x1 * par / s, r.y1 / s, r.x2 * par / s, r.y2 / s};
 }
 OfxRectI source_pixels(const HostClip& c) {
   const Rect b = c.source.bounds();
@@ -235,7 +235,7 @@ void clip_preferences(Runner& runner, HostEffect& instance, RenderContext& base)
 
 void regions_of_interest(Runner& runner, HostEffect& instance, Tile& tile, double scale) {
   PropertyStore in, out;
-  const OfxRectD roi = canonical_of(tile.window, scale);
+  const OfxRectD roi = canonical_of(tile.window, scale, tile.context.output_par);
   in.set_doubles(kOfxPropTime, {0.0});
   in.set_doubles(kOfxImageEffectPropRenderScale, {scale, scale});
   in.set_doubles(kOfxImageEffectPropRegionOfInterest, rect_values(roi));
@@ -274,7 +274,7 @@ void render_tile(Runner& runner, HostEffect& instance, Tile& tile, const NodeRun
   if (layout.depth.empty()) layout.depth = kOfxBitDepthFloat;
   layout.top_down = mode.top_down;
   layout.row_padding = mode.row_padding;
-  HostImage output(tile.window, layout, 1.0, mode.scale);
+  HostImage output(tile.window, layout, tile.context.output_par, mode.scale);
   output.poison();
   if (tile.identity) {
     // The host answers the tile itself: the identity clip's image as it would deliver it.
@@ -408,7 +408,17 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
           rod = read_rect(out, kOfxImageEffectPropRegionOfDefinition);
       }
       base.output_rod = rod;
-      const OfxRectI pixels = pixels_of(rod, mode.scale);
+      // The output's pixels are its inputs' (a general context's default).
+      double par = 1;
+      for (const auto& [name, c] : instance.clips)
+        if (name != kOfxImageEffectOutputClipName && c->connected) {
+          par = c->par;
+          break;
+        }
+      instance.clips[kOfxImageEffectOutputClipName]->props.set_doubles(
+          kOfxImagePropPixelAspectRatio, {par});
+      base.output_par = par;
+      const OfxRectI pixels = pixels_of(rod, mode.scale, par);
       const Rect rows{pixels.x1, run.output_top - pixels.y2, pixels.x2, run.output_top - pixels.y1};
       result.output =
           Image(rows.empty() ? Rect{} : rows, 4, std::numeric_limits<float>::quiet_NaN());
