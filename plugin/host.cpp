@@ -39,6 +39,17 @@ HostCapabilities read_capabilities(OfxPropertySetHandle handle) {
   return c;
 }
 
+// A suite whose members the nodes call must have them all: a host that fills a table partly
+// would otherwise crash the first call.
+template <class Suite>
+void require_members(const Suite* suite, const char* name) {
+  const auto* members = reinterpret_cast<void* const*>(suite);
+  for (std::size_t i = 0; i < sizeof(Suite) / sizeof(void*); ++i)
+    if (!members[i])
+      throw HostError(kOfxStatErrMissingHostFeature,
+                      std::string("the host's ") + name + " lacks function " + std::to_string(i + 1));
+}
+
 bool listed(const std::vector<std::string>& list, const char* value) {
   // A host that does not say is taken to support the value: the specification's behaviour.
   return list.empty() || std::find(list.begin(), list.end(), value) != list.end();
@@ -69,6 +80,13 @@ void load_host() {
   s.effect = required<OfxImageEffectSuiteV1>(kOfxImageEffectSuite, 1);
   s.param = required<OfxParameterSuiteV1>(kOfxParameterSuite, 1);
   s.thread = static_cast<const OfxMultiThreadSuiteV1*>(fetch(kOfxMultiThreadSuite, 1));
+  require_members(s.property, kOfxPropertySuite);
+  require_members(s.effect, kOfxImageEffectSuite);
+  // Of the parameter suite the nodes call the definition and the value getters.
+  if (!s.param->paramDefine || !s.param->paramGetHandle || !s.param->paramGetValueAtTime)
+    throw HostError(kOfxStatErrMissingHostFeature,
+                    "the host's OfxParameterSuite lacks paramDefine, paramGetHandle or "
+                    "paramGetValueAtTime");
   g_suites = s;
   g_loaded = true;  // the capabilities are read through the property suite
   try {
