@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
-#include "io/example_solver.h"
 #include "cli/progress.h"
+#include "io/example_solver.h"
 #include "io/frame_set.h"
 #include "io/marker_file.h"
 

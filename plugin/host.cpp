@@ -46,8 +46,9 @@ void require_members(const Suite* suite, const char* name) {
   const auto* members = reinterpret_cast<void* const*>(suite);
   for (std::size_t i = 0; i < sizeof(Suite) / sizeof(void*); ++i)
     if (!members[i])
-      throw HostError(kOfxStatErrMissingHostFeature,
-                      std::string("the host's ") + name + " lacks function " + std::to_string(i + 1));
+      throw HostError(
+          kOfxStatErrMissingHostFeature,
+          std::string("the host's ") + name + " lacks function " + std::to_string(i + 1));
 }
 
 bool listed(const std::vector<std::string>& list, const char* value) {
