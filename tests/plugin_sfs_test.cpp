@@ -143,6 +143,44 @@ TEST(PluginShapeFromShading, ManualRangeAndAPremultipliedSourceEqualTheCli) {
       0, 2);
 }
 
+TEST(PluginShapeFromShading, ByteAndShortPhotosClipAtTheTopCodeAsTheCliDoes) {
+  // An integer image's top code is a clipped intensity: the node drops those pixels, as the
+  // program drops the pixels of a float file at --saturation 1 (here the same values).
+  TempDir dir;
+  Photo photo = bumpy_photo(kData, kLight, 1.3);  // bright enough to clip near the highlight
+  for (const char* depth : {"OfxBitDepthByte", "OfxBitDepthShort"}) {
+    SCOPED_TRACE(depth);
+    const double levels = std::string(depth) == "OfxBitDepthByte" ? 255 : 65535;
+    Image quantised = photo.rgb;
+    long clipped = 0;
+    for (std::size_t i = 0; i < quantised.size(); ++i) {
+      float& v = quantised.data()[i];
+      v = float(std::lround(std::clamp(double(v), 0.0, 1.0) * levels)) / float(levels);
+      clipped += v >= 1.0f;
+    }
+    ASSERT_GT(clipped, 10);
+    const RenderMode mode = standard_modes()[0];
+    ImageLayout layout = components("OfxImageComponentRGB");
+    layout.depth = depth;
+    layout.fixed_depth = true;
+    NodeRun run = sfs_run(photo, mode);
+    run.inputs["Source"] = {photo.rgb, kTop, layout, 1};
+    const RunResult r = run_node(run, mode);
+    ASSERT_EQ(r.status, 0) << describe(r);
+    const std::string p = (dir / depth).string();
+    test::write_exr(p + "_photo.exr", quantised, {"R", "G", "B"}, "ACEScg");
+    test::write_exr(p + "_mask.exr", photo.mask, {"Y"});
+    const fs::path out =
+        run_cli({"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--light", light_text(kLight),
+                 "--mask", p + "_mask.exr", "--saturation", "1"},
+                p + "_n.exr");
+    ASSERT_FALSE(out.empty());
+    const Image expected = test::read_rgba(out);
+    // The host's conversion (v / 255) and the file's may round the last bit differently.
+    EXPECT_LE(test::compare(r.output, expected, kData).max, 1e-4);
+  }
+}
+
 TEST(PluginShapeFromShading, CalibrationSphereEqualsTheCli) {
   TempDir dir;
   const Photo photo = bumpy_photo(kData, kLight);

@@ -95,7 +95,7 @@ OfxStatus clip_get_image(OfxImageClipHandle handle, OfxTime, const OfxRectD* reg
     ImageLayout layout = c.layout;
     if (r->sloppy) {
       layout.depth = r->sloppy_depth;
-    } else if (auto it = r->depths.find(c.name); it != r->depths.end()) {
+    } else if (auto it = r->depths.find(c.name); it != r->depths.end() && !layout.fixed_depth) {
       layout.depth = it->second;
     }
     made = std::make_unique<HostImage>(bounds, layout, c.par, r->scale);

@@ -19,6 +19,9 @@ struct ImageLayout {
   bool top_down = false;       ///< rows stored top row first: negative row bytes
   int row_padding = 0;         ///< bytes after each row's pixels
   bool premultiplied = false;  ///< RGB stored multiplied by A (colour clips)
+  /// The host delivers this clip at `depth` whatever GetClipPreferences asked (a source it
+  /// cannot convert), in strict mode too.
+  bool fixed_depth = false;
 };
 
 int channel_count(const std::string& components);
