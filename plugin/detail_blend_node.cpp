@@ -241,6 +241,11 @@ class DetailBlendEffect final : public Effect {
     return blend;
   }
 
+  void purge_caches() override {
+    const std::lock_guard lock(mutex_);
+    cache_.reset();
+  }
+
   std::vector<const char*> clip_names() const override {
     std::vector<const char*> clips;
     for (const std::string& c : names().clips) clips.push_back(c.c_str());

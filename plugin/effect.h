@@ -63,6 +63,8 @@ class Effect {
   /// RGBA, unpremultiplied: the nodes write vectors and validity, not colour over alpha.
   virtual void clip_preferences(const PropertySet& out);
   virtual std::optional<Identity> is_identity(const RenderArgs&) { return std::nullopt; }
+  /// The host wants memory back (PurgeCaches): drop what can be read or built again.
+  virtual void purge_caches() {}
   virtual void render(const RenderArgs& args) = 0;
 
   OfxImageEffectHandle handle() const { return handle_; }

@@ -121,6 +121,10 @@ OfxStatus act(const NodeDefinition& node, const std::string& action, const void*
     instance(handle).render(render_args(PropertySet(in_args)));
     return kOfxStatOK;
   }
+  if (action == kOfxActionPurgeCaches) {
+    instance(handle).purge_caches();
+    return kOfxStatOK;
+  }
   if (action == kOfxImageEffectActionBeginSequenceRender ||
       action == kOfxImageEffectActionEndSequenceRender)
     return kOfxStatOK;

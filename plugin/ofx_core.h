@@ -33,9 +33,6 @@ struct OfxRectD {
 struct OfxPointD {
   double x, y;
 };
-struct OfxPointI {
-  int x, y;
-};
 struct OfxRangeD {
   double min, max;
 };
@@ -162,7 +159,6 @@ inline constexpr const char* kOfxActionDescribe = "OfxActionDescribe";
 inline constexpr const char* kOfxActionCreateInstance = "OfxActionCreateInstance";
 inline constexpr const char* kOfxActionDestroyInstance = "OfxActionDestroyInstance";
 inline constexpr const char* kOfxActionPurgeCaches = "OfxActionPurgeCaches";
-inline constexpr const char* kOfxActionInstanceChanged = "OfxActionInstanceChanged";
 
 // Generic properties.
 inline constexpr const char* kOfxPropType = "OfxPropType";

@@ -182,6 +182,11 @@ class RelightEffect final : public Effect {
           fmt::format("detail material: the scene has no material named '{}'", material));
   }
 
+  void purge_caches() override {
+    const std::lock_guard lock(mutex_);
+    scene_.reset();
+  }
+
   std::vector<const char*> clip_names() const override { return {kDetail, kOutput}; }
 
   void clip_preferences(const PropertySet& out) override {

@@ -433,6 +433,8 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
           is_identity(runner, instance, t, mode.scale);
           result.identity = result.identity || t.identity;
         }
+      // A strict host may ask for memory back at any time: the render must rebuild what it drops.
+      if (!mode.sloppy) runner.send(kOfxActionPurgeCaches, &instance, nullptr, nullptr);
       if (!runner.failed()) {
         PropertyStore begin;
         begin.set_doubles(kOfxImageEffectPropFrameRange, {0.0, 0.0});
