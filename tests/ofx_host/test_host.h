@@ -6,8 +6,7 @@
 // runs one node through the specification's sequence of actions:
 //   Load, Describe, DescribeInContext, CreateInstance, GetClipPreferences,
 //   GetRegionOfDefinition, GetRegionsOfInterest and IsIdentity (per tile), PurgeCaches,
-//   BeginSequenceRender,
-//   Render (per tile), EndSequenceRender, DestroyInstance, Unload
+//   BeginSequenceRender, Render (per tile), EndSequenceRender, DestroyInstance, Unload
 // with images whose bounds are not at 0, whose rows may run either way in memory (negative row
 // bytes), padded rows, several tiles rendered from two threads, and render scale. A sloppy mode
 // sends no GetClipPreferences, GetRegionOfDefinition, GetRegionsOfInterest or IsIdentity, renders
