@@ -92,3 +92,37 @@ if(NOT CREASE_SANITIZE)
            COMMAND ${PROJECT_SOURCE_DIR}/tests/farm/slurm_test $<TARGET_FILE:crease>)
   set_tests_properties(farm_slurm_test PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
+# The OpenFX bundle (issue #7): a test host written here dlopens the built Crease.ofx and renders
+# its nodes in every mode; the outputs are compared with the `crease` program's.
+add_library(crease_ofx_test_host STATIC
+  ofx_host/effect_suite.cpp
+  ofx_host/host_image.cpp
+  ofx_host/host_state.cpp
+  ofx_host/message_suite.cpp
+  ofx_host/param_store.cpp
+  ofx_host/property_store.cpp
+  ofx_host/test_host.cpp
+  ofx_host/thread_suite.cpp)
+target_link_libraries(crease_ofx_test_host PUBLIC crease_nodes crease::options Imath::Imath
+                      Threads::Threads ${CMAKE_DL_LIBS})
+target_compile_definitions(crease_ofx_test_host PRIVATE
+  CREASE_OFX_BINARY="$<TARGET_FILE:crease_ofx>")
+add_dependencies(crease_ofx_test_host crease_ofx)
+crease_test(plugin_host_test SOURCES plugin_host_test.cpp plugin_test_support.cpp
+            LIBS crease_ofx_test_host crease_program crease_io)
+add_dependencies(plugin_host_test crease)
+crease_test(plugin_detail_test SOURCES plugin_detail_test.cpp plugin_test_support.cpp
+            LIBS crease_ofx_test_host crease_program crease_io)
+add_dependencies(plugin_detail_test crease)
+crease_test(plugin_sfs_test SOURCES plugin_sfs_test.cpp plugin_test_support.cpp
+            LIBS crease_ofx_test_host crease_program crease_io)
+add_dependencies(plugin_sfs_test crease)
+crease_test(plugin_relight_test SOURCES plugin_relight_test.cpp plugin_test_support.cpp
+            synthetic_meshes.cpp LIBS crease_ofx_test_host crease_program crease_io)
+add_dependencies(plugin_relight_test crease)
+add_test(NAME plugin_install
+  COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+          -DPREFIX=${CMAKE_CURRENT_BINARY_DIR}/plugin_install_prefix
+          -DHOST_TEST=$<TARGET_FILE:plugin_host_test>
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/install_bundle_test.cmake)
+set_tests_properties(plugin_install PROPERTIES TIMEOUT 600)

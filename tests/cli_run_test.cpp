@@ -315,6 +315,21 @@ int wait_status(pid_t pid) {
   return status;
 }
 
+/// Waits (up to 60 s) until process `pid` blocks SIGTERM in its main thread, which
+/// stop_cleanly_on_termination_signals() does before any work: a signal sent earlier would meet
+/// the default disposition (a loaded machine can take over a second to start the program).
+bool wait_for_termination_handler(pid_t pid) {
+  for (int i = 0; i < 600; ++i) {
+    std::ifstream status("/proc/" + std::to_string(pid) + "/status");
+    for (std::string line; std::getline(status, line);)
+      if (line.rfind("SigBlk:", 0) == 0 &&
+          (std::stoull(line.substr(7), nullptr, 16) >> (SIGTERM - 1) & 1))
+        return true;
+    ::usleep(100'000);
+  }
+  return false;
+}
+
 TEST(CliRunTermination, SigtermStopsTheRunByTheSignalLeavingNothing) {
   TempDir dir;
   // A render that takes minutes, then a step after it.
@@ -335,7 +350,8 @@ TEST(CliRunTermination, SigtermStopsTheRunByTheSignalLeavingNothing) {
        "outputs": {"output": "copy.exr"}}]})");
   const pid_t pid = start_crease({"run", graph.string(), "--threads", "1"}, dir / "err.txt");
   ASSERT_GT(pid, 0);
-  ::usleep(700'000);  // into the render, whose end is hours away at one thread
+  ASSERT_TRUE(wait_for_termination_handler(pid));
+  ::usleep(300'000);  // into the render, whose end is hours away at one thread
   ASSERT_EQ(::kill(pid, SIGTERM), 0);
   const int status = wait_status(pid);
   const std::string err = file_bytes(dir / "err.txt");
