@@ -37,24 +37,9 @@ fs::path write_mesh(const fs::path& path, const Mesh& mesh) {
   return path;
 }
 
-fs::path write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
-
 fs::path write_camera(const fs::path& path, const Camera& camera) {
   AtomicOutput out(path, {});
   write_camera_file(out, camera);
-  return path;
-}
-
-fs::path write_map(const fs::path& path, const Image& pixels) {
-  ImageHeader header;
-  header.format = "openexr";
-  header.display_window = pixels.bounds();
-  header.channel_names = {"R", "G", "B", "A"};
-  AtomicOutput out(path, {});
-  write_image(out, pixels, header, {});
   return path;
 }
 
@@ -95,7 +80,7 @@ FitFiles fit_files(const TempDir& dir) {
     f.targets.names.push_back(fmt::format("m{}", v));
   }
   json += "}";
-  f.landmarks = write_text(dir / "landmarks.json", json);
+  f.landmarks = test::write_text(dir / "landmarks.json", json);
   f.targets.names.push_back("unused");
   f.targets.positions.resize(Eigen::Index(f.targets.names.size()), 3);
   for (std::size_t i = 0; i + 1 < f.targets.names.size(); ++i) {
@@ -143,10 +128,10 @@ TEST(CliFit, BadInputNamesTheFile) {
   const FitFiles f = fit_files(dir);
   const std::string out = f.output.string();
   const fs::path three =
-      write_text(dir / "three.json", R"({"m5": 5, "m46": 46, "m87": 87, "x": 1})");
+      test::write_text(dir / "three.json", R"({"m5": 5, "m46": 46, "m87": 87, "x": 1})");
   expect_bad_input({"fit", f.mesh.string(), three.string(), f.markers.string(), "-o", out},
                    f.markers.string(), "only 3 of the 4 landmarks in " + three.string(), f.output);
-  const fs::path far = write_text(dir / "far.json", R"({"m5": 5, "m46": 100000})");
+  const fs::path far = test::write_text(dir / "far.json", R"({"m5": 5, "m46": 100000})");
   expect_bad_input({"fit", f.mesh.string(), far.string(), f.markers.string(), "-o", out},
                    far.string() + ": m46: vertex 100000 is out of range", f.mesh.string(),
                    f.output);
@@ -156,12 +141,12 @@ TEST(CliFit, BadInputNamesTheFile) {
     text.assign(std::istreambuf_iterator<char>(in), {});
   }
   const std::size_t last_face = text.rfind("\nf ");
-  const fs::path cut = write_text(dir / "cut.obj", text.substr(0, last_face + 5));
+  const fs::path cut = test::write_text(dir / "cut.obj", text.substr(0, last_face + 5));
   const long line = 2 + std::count(text.begin(), text.begin() + long(last_face), '\n');
   expect_bad_input({"fit", cut.string(), f.landmarks.string(), f.markers.string(), "-o", out},
                    fmt::format("{}:{}: ", cut.string(), line),
                    "a face (f) needs at least 3 corners", f.output);
-  const fs::path flat = write_text(dir / "flat.csv", "name,x,y\nm5,1,2\n");
+  const fs::path flat = test::write_text(dir / "flat.csv", "name,x,y\nm5,1,2\n");
   expect_bad_input({"fit", f.mesh.string(), f.landmarks.string(), flat.string(), "-o", out},
                    flat.string(), "the fit needs 3D markers", f.output);
 }
@@ -190,7 +175,8 @@ struct BakeFiles {
 
 BakeFiles bake_files(const TempDir& dir) {
   return {write_mesh(dir / "face.obj", test::grid_mesh(test::face_point, 48)),
-          write_camera(dir / "camera.json", kCamera), write_map(dir / "diff.exr", analytic_map())};
+          write_camera(dir / "camera.json", kCamera),
+          test::write_rgba_exr(dir / "diff.exr", analytic_map())};
 }
 
 TEST(CliBake, RoundTripThroughFilesMatchesTheNodesAndTheMap) {
@@ -250,16 +236,16 @@ TEST(CliBake, BadInputNamesTheFileAndTheLine) {
   const fs::path no_uvs = write_mesh(dir / "no_uvs.obj", plain);
   expect_bad_input(bake(no_uvs, f.map), no_uvs.string(), "has no texture coordinates", out);
 
-  const fs::path range = write_text(
+  const fs::path range = test::write_text(
       dir / "range.obj",
       "v 0 0 0\nv 1 0 0\nv 0 1 0\nvt 0 0\nvt 1 0\nvt 0 1\nf 1/1 2/2 3/3\nf 1/1 2/2 4/3\n");
   expect_bad_input(bake(range, f.map),
                    range.string() + ":8: ", "the vertex index 4 is out of range", out);
-  const fs::path truncated = write_text(dir / "truncated.obj", "v 0 0 0\nv 1 0 0\nv 0 1");
+  const fs::path truncated = test::write_text(dir / "truncated.obj", "v 0 0 0\nv 1 0 0\nv 0 1");
   expect_bad_input(bake(truncated, f.map), truncated.string() + ":3: ", "has 2 numbers", out);
 
   Image small(Rect::from_size(50, 50), 4, 1.0f);
-  const fs::path wrong_size = write_map(dir / "small.exr", small);
+  const fs::path wrong_size = test::write_rgba_exr(dir / "small.exr", small);
   expect_bad_input(bake(f.mesh, wrong_size), wrong_size.string(), "describes a 120x100 image", out);
 
   RunResult r = run_crease({"bake", "--inverse", f.mesh.string(), f.map.string(), "--camera",

@@ -27,24 +27,9 @@ using test::run_crease;
 using test::RunResult;
 using test::TempDir;
 
-fs::path write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
-
 fs::path write_mesh(const fs::path& path, const Mesh& mesh) {
   AtomicOutput out(path, {});
   write_mesh_file(out, mesh);
-  return path;
-}
-
-fs::path write_exr(const fs::path& path, const Image& pixels) {
-  ImageHeader header;
-  header.format = "openexr";
-  header.display_window = pixels.bounds();
-  header.channel_names = {"R", "G", "B", "A"};
-  AtomicOutput out(path, {});
-  write_image(out, pixels, header, {});
   return path;
 }
 
@@ -69,7 +54,7 @@ class CliRender : public ::testing::Test {
   void SetUp() override { write_mesh(dir / "cube.obj", test::cube_mesh(1)); }
   /// Runs `crease render` on `json` and expects bad input naming `fragments`, nothing written.
   void expect_bad(const std::string& json, const std::vector<std::string>& fragments) {
-    write_text(dir / "scene.json", json);
+    test::write_text(dir / "scene.json", json);
     const RunResult r =
         run_crease({"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string()});
     EXPECT_EQ(r.code, 2) << r;
@@ -82,7 +67,7 @@ class CliRender : public ::testing::Test {
 };
 
 TEST_F(CliRender, RoundTripHoldsWhatTheLibraryRenders) {
-  write_text(dir / "scene.json", scene_json());
+  test::write_text(dir / "scene.json", scene_json());
   const RunResult r = run_crease({"render", (dir / "scene.json").string(), "-o",
                                   (dir / "out.exr").string(), "--png", (dir / "out.png").string(),
                                   "--aov", "albedo,N,Z,diffuse,specular,lights"});
@@ -124,7 +109,7 @@ TEST_F(CliRender, RoundTripHoldsWhatTheLibraryRenders) {
 }
 
 TEST_F(CliRender, FramesExpandTokensAndChangeTheNoise) {
-  write_text(dir / "scene.json", scene_json());
+  test::write_text(dir / "scene.json", scene_json());
   const RunResult r =
       run_crease({"render", (dir / "scene.json").string(), "-o", (dir / "out.####.exr").string(),
                   "--frames", "7-8", "--spp", "1"});
@@ -137,7 +122,7 @@ TEST_F(CliRender, FramesExpandTokensAndChangeTheNoise) {
 }
 
 TEST_F(CliRender, PreviewIsOneDirectSample) {
-  write_text(dir / "scene.json", scene_json());
+  test::write_text(dir / "scene.json", scene_json());
   const RunResult r = run_crease(
       {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string(), "--preview"});
   ASSERT_EQ(r.code, 0) << r;
@@ -145,12 +130,12 @@ TEST_F(CliRender, PreviewIsOneDirectSample) {
 }
 
 TEST_F(CliRender, MeshWithOutOfRangeIndexIsBadInput) {
-  write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
+  test::write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
   expect_bad(scene_json("bad.obj"), {"meshes[0].obj", "bad.obj"});
 }
 
 TEST_F(CliRender, MeshWithNanVertexIsBadInput) {
-  write_text(dir / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
+  test::write_text(dir / "nan.obj", "v 0 0 0\nv 1 nan 0\nv 0 1 0\nf 1 2 3\n");
   expect_bad(scene_json("nan.obj"), {"meshes[0].obj", "nan.obj"});
 }
 
@@ -159,7 +144,7 @@ TEST_F(CliRender, MapWithoutUvsIsBadInput) {
   no_uvs.uvs.clear();
   no_uvs.uv_indices.clear();
   write_mesh(dir / "plain.obj", no_uvs);
-  write_exr(dir / "albedo.exr", Image(Rect::from_size(4, 4), 4, 0.5f));
+  test::write_rgba_exr(dir / "albedo.exr", Image(Rect::from_size(4, 4), 4, 0.5f));
   expect_bad(scene_json("plain.obj", R"({"type": "lambert", "maps": {"albedo": "albedo.exr"}})"),
              {"meshes[0].obj", "no texture coordinates"});
 }
@@ -171,7 +156,7 @@ TEST_F(CliRender, MissingTextureIsBadInput) {
 }
 
 TEST_F(CliRender, EnvironmentThatIsNotTwoToOneIsBadInput) {
-  write_exr(dir / "sky.exr", Image(Rect::from_size(8, 8), 4, 1.0f));
+  test::write_rgba_exr(dir / "sky.exr", Image(Rect::from_size(8, 8), 4, 1.0f));
   expect_bad(scene_json("cube.obj", R"({"type": "lambert"})",
                         R"([{"type": "environment", "map": "sky.exr"}])"),
              {"lights[0].map", "8x8"});
@@ -194,10 +179,10 @@ TEST_F(CliRender, SceneJsonErrorsAreBadInput) {
 TEST(SceneFile, CaptureCameraAndTransformAreRead) {
   TempDir dir;
   write_mesh(dir / "cube.obj", test::cube_mesh(1));
-  write_text(dir / "cam.json",
-             R"({"width": 8, "height": 6, "K": [[10, 0, 4], [0, 10, 3], [0, 0, 1]],
+  test::write_text(dir / "cam.json",
+                   R"({"width": 8, "height": 6, "K": [[10, 0, 4], [0, 10, 3], [0, 0, 1]],
                                    "R": [[1, 0, 0], [0, 1, 0], [0, 0, 1]], "t": [0, 0, 5]})");
-  write_text(dir / "scene.json", R"({"camera": {"capture": "cam.json"},
+  test::write_text(dir / "scene.json", R"({"camera": {"capture": "cam.json"},
       "meshes": [{"obj": "cube.obj", "material": "m",
                   "transform": [[2, 0, 0, 1], [0, 2, 0, 0], [0, 0, 2, 0], [0, 0, 0, 1]]}],
       "materials": {"m": {"type": "lambert"}},

@@ -14,6 +14,7 @@
 #include <gtest/gtest.h>
 
 #include "cli/program.h"
+#include "tests/test_files.h"
 
 extern char** environ;
 
@@ -39,14 +40,6 @@ inline RunResult run_crease(const std::vector<std::string>& args) {
   const ProgramResult r = run_program(argv, environment);
   if (!r.started) return {-1, r.out, "posix_spawn failed: " + r.err};
   return {r.status, r.out, r.err};
-}
-
-/// Writes `text` to `path` as is, creating its folder.
-inline std::filesystem::path write_text(const std::filesystem::path& path,
-                                        const std::string& text) {
-  std::filesystem::create_directories(path.parent_path());
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
 }
 
 /// True when `folder` holds an output's temporary (a command that failed left it behind).

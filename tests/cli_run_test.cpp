@@ -58,16 +58,6 @@ Image normals(double seed) {
   return n;
 }
 
-void write_exr(const fs::path& path, const Image& pixels) {
-  ImageHeader header;
-  header.format = "openexr";
-  header.display_window = kWindow;
-  header.channel_names = {"R", "G", "B", "A"};
-  fs::create_directories(path.parent_path());
-  AtomicOutput out(path, {});
-  write_image(out, pixels, header, {});
-}
-
 std::string file_bytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
@@ -109,9 +99,9 @@ const char* kGraph = R"({"steps": [
 class CliRun : public ::testing::Test {
  protected:
   void SetUp() override {
-    write_exr(dir / "plates/neutral.exr", normals(0.2));
+    test::write_rgba_exr(dir / "plates/neutral.exr", normals(0.2), kWindow);
     for (int f = 1; f <= 5; ++f)
-      write_exr(dir / frame_path("plates/face.{:04}.exr", f), normals(f));
+      test::write_rgba_exr(dir / frame_path("plates/face.{:04}.exr", f), normals(f), kWindow);
     fs::create_directories(dir / "work");
     fs::create_directories(dir / "out");
     graph = write_text(dir / "graph.json", kGraph);

@@ -13,6 +13,7 @@
 #include "io/atomic_output.h"
 #include "io/camera_file.h"
 #include "tests/expect_error.h"
+#include "tests/test_files.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -20,11 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using test::expect_bad_input;
 using test::TempDir;
-
-fs::path write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
+using test::write_text;
 
 /// A camera whose numbers have no short decimal form, so a lossy writer would show.
 Camera awkward_camera(double angle) {

@@ -18,17 +18,14 @@
 #include "io/number_text.h"
 #include "nodes/error.h"
 #include "tests/synthetic_meshes.h"
+#include "tests/test_files.h"
 #include "tests/test_support.h"
 
 namespace crease {
 namespace {
 namespace fs = std::filesystem;
 using test::TempDir;
-
-fs::path write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-  return path;
-}
+using test::write_text;
 
 std::string read_text(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
