@@ -36,5 +36,13 @@ target_sources(crease PRIVATE
   step_command.cpp
   termination.cpp)
 target_link_libraries(crease PRIVATE crease_pipeline crease_program)
+# The sample capture and the demo (issue #8).
+target_sources(crease PRIVATE
+  command_runner.cpp
+  demo.cpp
+  demo_method.cpp
+  demo_report.cpp
+  sample_capture.cpp)
+target_link_libraries(crease PRIVATE crease_sample)
 target_link_libraries(crease PRIVATE crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

@@ -34,9 +34,13 @@ void add_render_command(CLI::App& app, CommandContext& context);
 // Pipelines and the farm (issue #8).
 void add_run_command(CLI::App& app, CommandContext& context);
 void add_farm_command(CLI::App& app, CommandContext& context);
+// The sample capture and the demo (issue #8).
+void add_sample_capture_command(CLI::App& app, CommandContext& context);
+void add_demo_command(CLI::App& app, CommandContext& context);
 
-/// Every subcommand that works on files, info to render, in `crease --help`'s order: what `crease`
-/// offers and what a pipeline step may name (run and farm are added after them by main).
+/// Every subcommand that works on files, info to sample-capture, in `crease --help`'s order: what
+/// `crease` offers, what a pipeline step may name and what the demo runs its steps through
+/// (cli/command_runner.h); run, farm and demo are added after them by main.
 void add_operation_commands(CLI::App& app, CommandContext& context);
 
 /// `args` as one command line a shell would split back into them (words with spaces or shell

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// The list of subcommands that work on files, shared by main and the pipeline runner.
+// The list of subcommands that work on files, shared by main, the pipeline runner and the demo.
 
 #include "cli/command.h"
 
@@ -18,6 +18,7 @@ void add_operation_commands(CLI::App& app, CommandContext& context) {
   add_fit_command(app, context);
   add_bake_command(app, context);
   add_render_command(app, context);
+  add_sample_capture_command(app, context);
 }
 
 std::string command_line_text(const std::vector<std::string>& args) {

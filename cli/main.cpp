@@ -62,6 +62,7 @@ int main(int argc, char** argv) {
   crease::add_operation_commands(app, context);
   crease::add_run_command(app, context);
   crease::add_farm_command(app, context);
+  crease::add_demo_command(app, context);
 
   try {
     app.parse(argc, argv);

@@ -7,6 +7,7 @@
 #include "cli/progress.h"
 #include "io/colour.h"
 #include "io/data_image_file.h"
+#include "io/display_image.h"
 #include "io/frame_set.h"
 #include "io/image_file.h"
 #include "nodes/error.h"
@@ -34,33 +35,6 @@ std::vector<std::string> split_names(const std::string& text) {
     start = comma + 1;
   }
   return names;
-}
-
-/// The beauty's RGB through the configuration's default display and view, as an 8-bit PNG. Its
-/// alpha is left out: where no mesh is (A = 0) the beauty holds the environment seen directly,
-/// which is part of the picture, not a premultiplied colour.
-void write_display_png(const std::string& path, const Image& pixels, const std::string& scene,
-                       const std::string& command) {
-  AtomicOutput out(path, {scene});
-  const ColourConfig& config = ColourConfig::current();
-  const std::vector<std::string> displays = config.displays();
-  if (displays.empty())
-    throw_bad_input(fmt::format("{}: no display to show the render on", config.path().string()));
-  ColourTransformOptions colour{config.working_space(), displays[0],
-                                config.views(displays[0]).at(0), -1};
-  Image display(pixels.bounds(), 3);
-  for (int y = pixels.bounds().y0; y < pixels.bounds().y1; ++y)
-    for (int x = pixels.bounds().x0; x < pixels.bounds().x1; ++x)
-      for (int c = 0; c < 3; ++c) display.at(x, y, c) = pixels.at(x, y, c);
-  convert_colour(config, display, display, display.bounds(), colour);
-  ImageHeader header;
-  header.data_window = header.display_window = display.bounds();
-  header.channel_names = {"R", "G", "B"};
-  header.colorspace = config.display_colourspace(colour.to, colour.view);
-  WriteOptions write;
-  write.type = PixelType::UInt8;
-  write.command = command;
-  write_image(out, display, header, write);
 }
 
 void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
@@ -100,7 +74,10 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
   write.compression = "zip";
   write.command = context.command_line;
   write_image(out, pixels, header, write);
-  if (!png.empty()) write_display_png(png, pixels, scene_path, context.command_line);
+  if (!png.empty()) {
+    AtomicOutput png_out(png, {scene_path});
+    write_display_image(png_out, pixels, context.command_line);
+  }
   progress.step(fmt::format("{}wrote {}{}", label, output, png.empty() ? "" : " and " + png));
 }
 

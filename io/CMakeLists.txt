@@ -1,9 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
 # Everything that touches a file: images (OpenImageIO), colour (OpenColorIO), the atomic writer.
 add_library(crease_io STATIC
+  atomic_directory.cpp
   atomic_output.cpp
   camera_file.cpp
   colour.cpp
+  display_image.cpp
   image_file.cpp
   light_file.cpp)
 target_link_libraries(crease_io

@@ -38,6 +38,7 @@ fs::path temporary_name(const fs::path& target) {
 struct LiveTemporaries {
   std::mutex mutex;
   std::set<fs::path> paths;
+  std::set<fs::path> folders;  ///< AtomicDirectory's, removed with everything in them
 };
 
 LiveTemporaries& live_temporaries() {
@@ -55,7 +56,36 @@ std::size_t remove_unfinished_temporaries() {
     std::error_code ec;
     removed += fs::remove(path, ec) ? 1 : 0;
   }
+  for (const fs::path& folder : live.folders) {
+    std::error_code ec;
+    removed += fs::remove_all(folder, ec) > 0 ? 1 : 0;
+  }
   return removed;
+}
+
+void track_temporary_folder(const fs::path& folder) {
+  LiveTemporaries& live = live_temporaries();
+  std::lock_guard lock(live.mutex);
+  live.folders.insert(folder);
+}
+
+void untrack_temporary_folder(const fs::path& folder) {
+  LiveTemporaries& live = live_temporaries();
+  std::lock_guard lock(live.mutex);
+  live.folders.erase(folder);
+}
+
+void require_writable_folder(const fs::path& target) {
+  fs::path folder = target.parent_path().empty() ? fs::path(".") : target.parent_path();
+  std::error_code ec;
+  if (!fs::is_directory(folder, ec))
+    throw_bad_input(fmt::format(
+        "{}: cannot write: {}", target.string(),
+        fs::exists(folder, ec) ? fmt::format("'{}' is not a folder", folder.string())
+                               : fmt::format("the folder '{}' does not exist", folder.string())));
+  if (::access(folder.c_str(), W_OK | X_OK) != 0)
+    throw_bad_input(fmt::format("{}: cannot write: the folder '{}' is not writable",
+                                target.string(), folder.string()));
 }
 
 AtomicOutput::AtomicOutput(fs::path target, const std::vector<fs::path>& inputs)
@@ -67,16 +97,8 @@ AtomicOutput::AtomicOutput(fs::path target, const std::vector<fs::path>& inputs)
           fmt::format("{}: the output is the input file '{}'; Crease never overwrites "
                       "an input, choose another output name",
                       target_.string(), input.string()));
-  fs::path folder = target_.parent_path().empty() ? fs::path(".") : target_.parent_path();
+  require_writable_folder(target_);
   std::error_code ec;
-  if (!fs::is_directory(folder, ec))
-    throw_bad_input(fmt::format(
-        "{}: cannot write: {}", target_.string(),
-        fs::exists(folder, ec) ? fmt::format("'{}' is not a folder", folder.string())
-                               : fmt::format("the folder '{}' does not exist", folder.string())));
-  if (::access(folder.c_str(), W_OK | X_OK) != 0)
-    throw_bad_input(fmt::format("{}: cannot write: the folder '{}' is not writable",
-                                target_.string(), folder.string()));
   if (fs::is_directory(target_, ec))
     throw_bad_input(fmt::format("{}: cannot write: it is a folder", target_.string()));
   temporary_ = temporary_name(target_);

@@ -15,6 +15,10 @@ namespace crease {
 /// writable and that the target is none of the job's inputs (by path and by identity, so links and
 /// `./a.exr` vs `a.exr` are caught), and throws a BadInput Error naming the file otherwise.
 /// Destroying it without commit() removes the temporary: an error leaves nothing behind.
+/// Throws BadInput naming `target` unless the folder it would go into exists, is a folder and
+/// is writable: checked before any work, by every output.
+void require_writable_folder(const std::filesystem::path& target);
+
 class AtomicOutput {
  public:
   AtomicOutput(std::filesystem::path target, const std::vector<std::filesystem::path>& inputs);
@@ -42,5 +46,11 @@ class AtomicOutput {
 /// leaves no half-written file. Outputs that try to start or finish afterwards wait for ever, so
 /// call it only on the way out; an output whose rename already happened is complete and kept.
 std::size_t remove_unfinished_temporaries();
+
+/// A temporary folder (AtomicDirectory's) that remove_unfinished_temporaries removes, with
+/// everything in it, from track_temporary_folder() until untrack_temporary_folder(), which its
+/// owner calls before it renames or removes the folder itself.
+void track_temporary_folder(const std::filesystem::path& folder);
+void untrack_temporary_folder(const std::filesystem::path& folder);
 
 }  // namespace crease

@@ -54,6 +54,16 @@ nlohmann::ordered_json matrix_json(const Eigen::Matrix3d& m) {
   return rows;
 }
 
+nlohmann::ordered_json camera_json(const Camera& camera) {
+  nlohmann::ordered_json json;
+  json["width"] = camera.width;
+  json["height"] = camera.height;
+  json["K"] = matrix_json(camera.K);
+  json["R"] = matrix_json(camera.R);
+  json["t"] = {camera.t.x(), camera.t.y(), camera.t.z()};
+  return json;
+}
+
 }  // namespace
 
 Camera read_camera_file(const fs::path& path) {
@@ -70,12 +80,16 @@ CameraPair read_camera_pair_file(const fs::path& path) {
 
 void write_camera_file(AtomicOutput& out, const Camera& camera) {
   validate_camera(camera, out.target().string());
+  write_json_text(out.temporary(), out.target().filename().string(), camera_json(camera));
+  out.commit();
+}
+
+void write_camera_pair_file(AtomicOutput& out, const CameraPair& cameras) {
+  validate_camera(cameras.left, out.target().string() + ": left");
+  validate_camera(cameras.right, out.target().string() + ": right");
   nlohmann::ordered_json json;
-  json["width"] = camera.width;
-  json["height"] = camera.height;
-  json["K"] = matrix_json(camera.K);
-  json["R"] = matrix_json(camera.R);
-  json["t"] = {camera.t.x(), camera.t.y(), camera.t.z()};
+  json["left"] = camera_json(cameras.left);
+  json["right"] = camera_json(cameras.right);
   write_json_text(out.temporary(), out.target().filename().string(), json);
   out.commit();
 }

@@ -28,4 +28,8 @@ CameraPair read_camera_pair_file(const std::filesystem::path& path);
 /// they read back to the same doubles.
 void write_camera_file(AtomicOutput& out, const Camera& camera);
 
+/// Writes `cameras` as CAMS.json through `out` and commits it, each camera as write_camera_file()
+/// writes one.
+void write_camera_pair_file(AtomicOutput& out, const CameraPair& cameras);
+
 }  // namespace crease

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "io/json_file.h"
+#include "nodes/error.h"
 
 namespace crease {
 
@@ -35,6 +36,20 @@ std::vector<Landmark> read_landmarks_file(const std::filesystem::path& path, int
     landmarks.push_back({name, int(v)});
   }
   return landmarks;
+}
+
+void write_landmarks_file(AtomicOutput& out, const std::vector<Landmark>& landmarks) {
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  for (const Landmark& l : landmarks) {
+    if (l.name.empty() || json.contains(l.name) || l.vertex < 0)
+      throw_processing(
+          fmt::format("{}: landmark \"{}\" (vertex {}) cannot be written: names "
+                      "must be non-empty and distinct, vertices ≥ 0",
+                      out.target().string(), l.name, l.vertex));
+    json[l.name] = l.vertex;
+  }
+  write_json_text(out.temporary(), out.target().filename().string(), json);
+  out.commit();
 }
 
 }  // namespace crease

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "io/atomic_output.h"
+
 namespace crease {
 
 /// A generic face's landmark: the marker it is fitted to and the vertex that carries it.
@@ -23,5 +25,9 @@ struct Landmark {
 /// (`mesh` names it), and a vertex given to two landmarks.
 std::vector<Landmark> read_landmarks_file(const std::filesystem::path& path, int vertex_count,
                                           const std::string& mesh);
+
+/// Writes LANDMARKS.json through `out` and commits it, in the order given. Throws Processing for
+/// an empty or repeated name or a negative vertex (what the reader would reject).
+void write_landmarks_file(AtomicOutput& out, const std::vector<Landmark>& landmarks);
 
 }  // namespace crease

@@ -8,6 +8,7 @@ add_library(crease_nodes STATIC
   blob_detection.cpp
   blend_detail.cpp
   camera.cpp
+  contact_sheet.cpp
   copy_channels.cpp
   depth_normals.cpp
   expression_weights.cpp
@@ -49,6 +50,7 @@ target_sources(crease_nodes PRIVATE
   fan_triangles.cpp
   mesh.cpp
   mesh_shading.cpp
+  parametric_mesh.cpp
   tangent_frame.cpp
   thin_plate_spline.cpp
   triangle_raster.cpp

@@ -126,3 +126,10 @@ add_test(NAME plugin_install
           -DHOST_TEST=$<TARGET_FILE:plugin_host_test>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_bundle_test.cmake)
 set_tests_properties(plugin_install PROPERTIES TIMEOUT 600)
+# The sample capture and the demo (issue #8).
+crease_test(sample_capture_test SOURCES sample_capture_test.cpp LIBS crease_sample)
+crease_test(io_atomic_directory_test SOURCES io_atomic_directory_test.cpp LIBS crease_io)
+crease_test(nodes_contact_sheet_test SOURCES nodes_contact_sheet_test.cpp LIBS crease_nodes)
+crease_test(cli_demo_test SOURCES cli_demo_test.cpp
+            LIBS crease_program crease_io nlohmann_json::nlohmann_json)
+add_dependencies(cli_demo_test crease)

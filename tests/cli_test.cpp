@@ -140,9 +140,10 @@ TEST(CliUsage, HelpListsExactlyTheSubcommands) {
     words >> first;
     subcommands.push_back(first);
   }
-  EXPECT_EQ(subcommands, (std::vector<std::string>{"info", "convert", "sfs", "diff", "apply",
-                                                   "blend", "solve", "markers", "triangulate",
-                                                   "fit", "bake", "render", "run", "farm"}))
+  EXPECT_EQ(subcommands,
+            (std::vector<std::string>{"info", "convert", "sfs", "diff", "apply", "blend", "solve",
+                                      "markers", "triangulate", "fit", "bake", "render",
+                                      "sample-capture", "run", "farm", "demo"}))
       << r;
   EXPECT_NE(r.out.find("--threads"), std::string::npos) << r;
   EXPECT_NE(r.out.find("--quiet"), std::string::npos) << r;

@@ -1,0 +1,87 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "io/atomic_directory.h"
+
+#include <system_error>
+
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include "io/atomic_output.h"
+#include "nodes/error.h"
+
+namespace crease {
+namespace fs = std::filesystem;
+
+namespace {
+
+fs::path hidden_sibling(const fs::path& target, const char* kind) {
+  return target.parent_path() /
+         fmt::format(".{}.crease-{}-{}", target.filename().string(), kind, ::getpid());
+}
+
+}  // namespace
+
+AtomicDirectory::AtomicDirectory(fs::path target, std::string stamp) : stamp_(std::move(stamp)) {
+  if (target.empty()) throw_bad_input("no output folder named");
+  // Absolute, so that the temporary stays valid if the caller changes its working folder, and
+  // without a trailing separator, so that "out/" names the folder "out".
+  target_ = fs::absolute(target).lexically_normal();
+  if (!target_.has_filename()) target_ = target_.parent_path();
+  require_writable_folder(target_);
+  std::error_code ec;
+  const fs::file_status status = fs::symlink_status(target_, ec);
+  if (fs::exists(status)) {
+    if (!fs::is_directory(status))
+      throw_bad_input(fmt::format(
+          "{}: cannot write the output folder here: it exists and is not a folder; name a "
+          "folder that does not exist yet",
+          target_.string()));
+    if (!fs::is_empty(target_, ec) && !fs::exists(target_ / stamp_, ec))
+      throw_bad_input(fmt::format(
+          "{}: cannot write the output folder here: it holds other files (it has no {}, so it "
+          "is not an earlier output of this command, which would be replaced); name a new "
+          "folder",
+          target_.string(), stamp_));
+  }
+  temporary_ = hidden_sibling(target_, "tmp");
+  fs::remove_all(temporary_, ec);
+  if (!fs::create_directory(temporary_, ec) || ec)
+    throw_bad_input(fmt::format("{}: cannot create the temporary folder {}: {}", target_.string(),
+                                temporary_.string(), ec.message()));
+  track_temporary_folder(temporary_);
+}
+
+AtomicDirectory::~AtomicDirectory() {
+  untrack_temporary_folder(temporary_);
+  if (!committed_) {
+    std::error_code ec;
+    fs::remove_all(temporary_, ec);
+  }
+}
+
+void AtomicDirectory::commit() {
+  std::error_code ec;
+  if (!fs::exists(temporary_ / stamp_, ec))
+    throw_processing(fmt::format("{}: the output is incomplete (no {})", target_.string(), stamp_));
+  untrack_temporary_folder(temporary_);
+  const fs::path previous = hidden_sibling(target_, "old");
+  const bool replacing = fs::exists(target_, ec);
+  if (replacing) {
+    fs::remove_all(previous, ec);
+    fs::rename(target_, previous, ec);
+    if (ec)
+      throw_processing(fmt::format("{}: could not move the earlier output aside: {}",
+                                   target_.string(), ec.message()));
+  }
+  fs::rename(temporary_, target_, ec);
+  if (ec) {
+    std::error_code restore;
+    if (replacing) fs::rename(previous, target_, restore);
+    throw_processing(fmt::format("{}: could not move the finished folder into place: {}",
+                                 target_.string(), ec.message()));
+  }
+  committed_ = true;
+  if (replacing) fs::remove_all(previous, ec);
+}
+
+}  // namespace crease

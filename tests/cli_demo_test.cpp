@@ -1,0 +1,126 @@
+// SPDX-License-Identifier: Apache-2.0
+// `crease demo --quick` end to end: the method on the sample capture must recover what the
+// capture's truth says, within bounds set by what the truth allows (below), and its output folder
+// appears whole or not at all.
+#include <filesystem>
+#include <fstream>
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/image_file.h"
+#include "tests/cli_run.h"
+#include "tests/test_support.h"
+
+namespace crease {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// One quick demo for every test here (it takes a minute on two cores).
+class Demo : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new fs::path(fs::temp_directory_path() /
+                           ("crease-cli-demo-test-" + std::to_string(::getpid())));
+    fs::remove_all(*folder_);
+    run_ = new test::RunResult(test::run_crease({"demo", "--quick", "--out", folder_->string()}));
+    if (run_->code == 0) summary_ = new json(json::parse(std::ifstream(*folder_ / "summary.json")));
+  }
+  static void TearDownTestSuite() {
+    fs::remove_all(*folder_);
+    delete folder_;
+    delete run_;
+    delete summary_;
+  }
+  void SetUp() override {
+    ASSERT_EQ(run_->code, 0) << *run_;
+    ASSERT_NE(summary_, nullptr);
+  }
+  static const json& summary() { return *summary_; }
+  static const fs::path& folder() { return *folder_; }
+  static const std::string& run_output() { return run_->out; }
+
+ private:
+  static inline fs::path* folder_ = nullptr;
+  static inline test::RunResult* run_ = nullptr;
+  static inline json* summary_ = nullptr;
+};
+
+TEST_F(Demo, WritesTheContactSheetAndSaysWhere) {
+  for (const char* file : {"contact_sheet.exr", "contact_sheet.png", "summary.json", "commands.txt",
+                           "log.txt", "expression_space/EXAMPLES.json", "held_out/weights.json",
+                           "held_out/detail_uv.exr", "capture/CAPTURE.json"})
+    EXPECT_TRUE(fs::is_regular_file(folder() / file)) << file;
+  // Three lights by three versions of 256² renders, 4 px apart and around.
+  const ImageFile sheet = read_image(folder() / "contact_sheet.exr");
+  EXPECT_EQ(sheet.pixels.bounds(), Rect::from_size(4 + 3 * 260, 4 + 3 * 260));
+  EXPECT_EQ(read_image(folder() / "contact_sheet.png").pixels.bounds(), sheet.pixels.bounds());
+  EXPECT_NE(run_output().find(folder().string()), std::string::npos);
+  EXPECT_NE(run_output().find("synthesized detail"), std::string::npos);
+  EXPECT_FALSE(test::has_temporary(folder().parent_path()));
+}
+
+// Markers are ~0.43 mm per pixel in the side photos; a marker triangulated half a pixel's width
+// off (0.2 mm RMS, ~1 mm at worst where a dot curls round the nose tip) would be misdetected.
+TEST_F(Demo, TriangulatesEveryMarkerToWithinHalfAPixel) {
+  const json& t = summary()["triangulation"];
+  EXPECT_EQ(t["left_out"], 0);
+  EXPECT_EQ(t["markers"], 6 * 44);
+  EXPECT_LT(t["rms_mm"].get<double>(), 0.2);
+  EXPECT_LT(t["max_mm"].get<double>(), 1.0);
+  // The thin-plate fit through 44 markers follows the face to well under the wrinkles' ~7 mm.
+  EXPECT_LT(summary()["fit"]["rms_mm"].get<double>(), 1.0);
+}
+
+TEST_F(Demo, RecoversNormalsAndDetail) {
+  // Photometric stereo on noiseless-but-for-the-camera Lambertian photos: within a degree.
+  EXPECT_LT(summary()["sfs"]["mean_deg"].get<double>(), 1.0);
+  // Each example's baked detail must be closer to the truth than no detail at all, by half.
+  for (const auto& [name, e] : summary()["examples"].items())
+    EXPECT_LT(e["error_deg"].get<double>(), 0.5 * e["no_detail_deg"].get<double>()) << name;
+}
+
+TEST_F(Demo, SolvesTheHeldOutWeightsAndSynthesizesItsDetail) {
+  // Markers move linearly with the latent weights: the solve finds them to within 0.05 (a
+  // twentieth of an expression).
+  EXPECT_LT(summary()["weights"]["max_error"].get<double>(), 0.05);
+  const json& h = summary()["held_out"];
+  EXPECT_LT(h["error_deg"].get<double>(), 0.5 * h["no_detail_deg"].get<double>());
+}
+
+TEST_F(Demo, RelitSynthesizedDetailIsCloserToTheTruthThanNoDetail) {
+  ASSERT_EQ(summary()["relight"].size(), 3u);
+  for (const json& r : summary()["relight"]) {
+    const std::string light = r["light"];
+    EXPECT_LT(r["rmse_synthesized"].get<double>(), r["rmse_no_detail"].get<double>()) << light;
+    // The detail's effect on the relit image (the true face with and without its detail) is
+    // reproduced by the synthesized detail to within 60% of its size: the synthesized detail map
+    // itself is within ~40% of the truth's deflection (held_out above), and shading adds the
+    // renders' noise.
+    EXPECT_LT(r["detail_effect_error"].get<double>(), 0.6 * r["detail_effect_rms"].get<double>())
+        << light;
+  }
+}
+
+TEST(DemoOutput, ABadOutputFolderIsBadInputBeforeAnyWork) {
+  test::TempDir dir;
+  const fs::path file = test::write_text(dir / "taken.txt", "mine\n");
+  test::RunResult r = test::run_crease({"demo", "--quick", "--out", file.string()});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("taken.txt"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("not a folder"), std::string::npos) << r;
+  test::write_text(dir / "photos" / "mine.jpg", "x");
+  r = test::run_crease({"demo", "--quick", "--out", (dir / "photos").string()});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("holds other files"), std::string::npos) << r;
+  r = test::run_crease({"sample-capture", "--out", (dir / "missing" / "capture").string()});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r;
+  EXPECT_FALSE(test::has_temporary(dir.path())) << r;
+  EXPECT_EQ(std::ifstream(file).get(), 'm');
+}
+
+}  // namespace
+}  // namespace crease
