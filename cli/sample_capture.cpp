@@ -33,7 +33,7 @@ void add_sample_capture_command(CLI::App& app, CommandContext& context) {
   CLI::App* sub = app.add_subcommand(
       "sample-capture",
       "Write Crease's sample capture: a procedural face with markers, neutral and five "
-      "expressions photographed front, left and right by the renderer under a calibrated light, "
+      "expressions photographed front, left and right by the renderer under calibrated lights, "
       "and their ground truth");
   sub->add_option("--out", o->out,
                   "Folder to write (must not exist, be empty, or be an earlier sample capture, "
