@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "io/atomic_directory.h"
 
+#include <algorithm>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -31,6 +32,13 @@ AtomicDirectory::AtomicDirectory(fs::path target, std::string stamp) : stamp_(st
   std::error_code ec;
   const fs::file_status status = fs::symlink_status(target_, ec);
   if (fs::exists(status)) {
+    const fs::path here = fs::current_path(ec).lexically_normal();
+    const auto common = std::mismatch(target_.begin(), target_.end(), here.begin(), here.end());
+    if (common.first == target_.end())
+      throw_bad_input(fmt::format(
+          "{}: cannot write the output folder here: the working folder is inside it, and an "
+          "earlier output is replaced by renaming; name a folder elsewhere",
+          target_.string()));
     if (!fs::is_directory(status))
       throw_bad_input(fmt::format(
           "{}: cannot write the output folder here: it exists and is not a folder; name a "

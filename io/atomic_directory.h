@@ -13,8 +13,9 @@ namespace crease {
 ///
 /// The target may be a folder that does not exist, an empty folder, or a previous output of the
 /// same command (recognised by its `stamp` file, e.g. summary.json), which commit() replaces;
-/// anything else (a file, a folder of other things) is refused at construction with BadInput,
-/// as is a parent folder that does not exist or is not writable. Destroying it without commit()
+/// anything else (a file, a folder of other things, the working folder or one holding it) is
+/// refused at construction with BadInput, as is a parent folder that does not exist or is not
+/// writable. Destroying it without commit()
 /// removes the temporary folder and everything in it, and so does a termination signal
 /// (remove_unfinished_temporaries).
 class AtomicDirectory {

@@ -82,6 +82,16 @@ TEST(AtomicDirectory, RefusesFilesOtherFoldersAndMissingParents) {
   EXPECT_TRUE(fs::exists(dir / "photos" / "mine.jpg"));
   test::expect_bad_input([&] { AtomicDirectory(dir / "missing" / "out", "stamp.json"); },
                          {"does not exist"});
+  // An earlier output that holds the working folder cannot be renamed away under it.
+  fs::create_directories(dir / "earlier" / "inside");
+  touch(dir / "earlier" / "stamp.json");
+  const fs::path previous = fs::current_path();
+  fs::current_path(dir / "earlier" / "inside");
+  test::expect_bad_input([&] { AtomicDirectory(dir / "earlier", "stamp.json"); },
+                         {"working folder is inside it"});
+  test::expect_bad_input([&] { AtomicDirectory(".", "stamp.json"); },
+                         {"working folder is inside it"});
+  fs::current_path(previous);
   EXPECT_EQ(hidden_entries(dir.path()), 0);
 }
 
