@@ -16,7 +16,6 @@
 #include "io/atomic_output.h"
 #include "io/colour.h"
 #include "io/json_file.h"
-#include "nodes/error.h"
 
 namespace crease {
 namespace {
@@ -69,7 +68,7 @@ void run_demo(const DemoOptions& o, const CommandContext& context) {
     Progress progress("demo", demo::method_steps() + 1, context.quiet);
     try {
       demo::run_method(settings, [&](const std::string& what) { progress.step(what); });
-    } catch (const Error&) {
+    } catch (const std::exception&) {
       fmt::print(stderr, "demo: a step failed; the end of its log:\n{}",
                  log_tail(demo::paths::kLog, 15));
       throw;
