@@ -10,6 +10,7 @@
 
 #include "io/image_file.h"
 #include "tests/cli_run.h"
+#include "tests/test_files.h"
 #include "tests/test_support.h"
 
 namespace crease {
