@@ -92,13 +92,11 @@ bool is_flag(const CLI::Option* option) {
   return option->get_expected_max() == 0;
 }
 
-/// Turns every callback off, so that parsing checks the command line and runs nothing.
-void disable_callbacks(CLI::App* app) {
-  for (CLI::App* sub : app->get_subcommands([](CLI::App*) { return true; })) {
-    sub->callback(std::function<void()>());
-    disable_callbacks(sub);
-  }
-}
+/// Thrown by the root's parse-complete callback, which CLI11 runs after every check of the
+/// command line and before any subcommand's callback: parsing then checks and runs nothing.
+/// (Replacing the subcommands' callbacks instead would free the option storage they own while
+/// the parse still writes to it.)
+struct ParsedOnly {};
 
 void parse(CLI::App& app, const std::vector<std::string>& arguments) {
   std::vector<std::string> reversed(arguments.rbegin(), arguments.rend());
@@ -200,10 +198,11 @@ std::vector<std::string> StepCommands::arguments(std::size_t s, const StepFiles&
 
 void StepCommands::check(std::size_t s, const StepFiles& files) const {
   Operations operations;
-  disable_callbacks(&operations.app);
+  operations.app.parse_complete_callback([] { throw ParsedOnly{}; });
   const std::vector<std::string> args = arguments(s, files);
   try {
     parse(operations.app, args);
+  } catch (const ParsedOnly&) {
   } catch (const CLI::ParseError& e) {
     std::vector<std::string> line{"crease"};
     line.insert(line.end(), args.begin(), args.end());
