@@ -12,6 +12,7 @@
 
 #include "renderer/integrator.h"
 #include "renderer/subsurface.h"
+#include "tests/polygon_irradiance.h"
 #include "tests/synthetic_meshes.h"
 
 namespace crease::render {
@@ -291,19 +292,8 @@ TEST(Integrator, RectLightAgreesUnderEveryStrategy) {
   rect.edge_u = {1.2f, 0, 0};
   rect.edge_v = {0, -0.8f, 0};  // edge_u × edge_v = −z: it shines down
   rect.radiance = Rgb::Constant(3);
-  expect_agreement("rect light", rect, [&](const Eigen::Vector3d& p) {
-    const Eigen::Vector3d c = rect.centre.cast<double>(), u = rect.edge_u.cast<double>(),
-                          v = rect.edge_v.cast<double>();
-    const Eigen::Vector3d corners[4] = {c - u / 2 - v / 2, c + u / 2 - v / 2, c + u / 2 + v / 2,
-                                        c - u / 2 + v / 2};
-    double sum = 0;
-    for (int k = 0; k < 4; ++k) {
-      const Eigen::Vector3d a = (corners[k] - p).normalized(),
-                            b = (corners[(k + 1) % 4] - p).normalized();
-      sum += std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * a.cross(b).normalized().z();
-    }
-    return 3 / 2.0 * std::abs(sum);
-  });
+  expect_agreement("rect light", rect,
+                   [&](const Eigen::Vector3d& p) { return test::polygon_irradiance(rect, p); });
 }
 
 TEST(Integrator, EnvironmentMapAgreesUnderEveryStrategy) {

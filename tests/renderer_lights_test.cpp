@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include "renderer/lights.h"
+#include "tests/polygon_irradiance.h"
 
 namespace crease::render {
 namespace {
@@ -41,20 +42,7 @@ Light rect_light() {
   return rect;
 }
 
-/// Lambert's formula for the irradiance of a polygon of radiance L at p with normal +z.
-double polygon_irradiance(const Light& rect, const Eigen::Vector3d& p) {
-  const Eigen::Vector3d c = rect.centre.cast<double>(), u = rect.edge_u.cast<double>(),
-                        v = rect.edge_v.cast<double>();
-  const Eigen::Vector3d corners[4] = {c - u / 2 - v / 2, c + u / 2 - v / 2, c + u / 2 + v / 2,
-                                      c - u / 2 + v / 2};
-  double sum = 0;
-  for (int k = 0; k < 4; ++k) {
-    const Eigen::Vector3d a = (corners[k] - p).normalized(),
-                          b = (corners[(k + 1) % 4] - p).normalized();
-    sum += std::acos(std::clamp(a.dot(b), -1.0, 1.0)) * a.cross(b).normalized().z();
-  }
-  return rect.radiance[0] / 2.0 * std::abs(sum);
-}
+using test::polygon_irradiance;
 
 TEST(Lights, RectSamplingEstimatesLambertsPolygonIrradiance) {
   const SceneLights lights({rect_light()});
