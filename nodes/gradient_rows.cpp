@@ -38,26 +38,23 @@ GradientRows::WeightedSums weighted_sums_for(int taps) {
 }  // namespace
 
 GradientRows::GradientRows(const ImageGradientOptions& options, const Rect& bounds, int channels,
-                           int scratch_rows, int max_width)
+                           int max_width)
     : bounds_(bounds),
       radius_(image_gradient_footprint(options)),
       channels_(channels),
-      max_width_(max_width),
-      padded_(max_width + 2 * radius_),
+      max_width_((max_width + 7) / 8 * 8),  // GradientRow's arrays: a multiple of 8 long
+      padded_(max_width_ + 2 * radius_),
       slots_(2 * radius_ + 1),
       gaussian_(options.sigma > 0),
-      slot_size_(std::size_t(channels * padded_ + (gaussian_ ? 2 * max_width : 0))),
+      slot_size_(std::size_t(channels * padded_ + (gaussian_ ? 2 * max_width_ : 0))),
       ring_(std::size_t(slots_) * slot_size_),
-      gx_(std::size_t(max_width)),
-      gy_(std::size_t(max_width)),
-      scratch_(std::size_t(scratch_rows) * std::size_t(max_width)),
+      gx_(std::size_t(max_width_)),
+      gy_(std::size_t(max_width_)),
       fill_rows_(std::size_t(channels)),
       emit_rows_(std::size_t(channels)),
       taps_rows_(std::size_t(slots_)),
       other_rows_(std::size_t(slots_)),
       weighted_sums_(weighted_sums_for(slots_)) {
-  for (int i = 0; i < scratch_rows; ++i)
-    scratch_rows_.push_back(scratch_.data() + std::size_t(i) * std::size_t(max_width));
   if (!gaussian_) return;
   // Weights in double, rounded once to float taps.
   const double sigma = options.sigma;

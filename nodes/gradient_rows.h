@@ -27,13 +27,14 @@ namespace crease {
 /// edges fall (the horizontal pass of a row does not depend on the tile's rows, and rows beyond
 /// `bounds` are clamped ones, not the tile's), so tiles reproduce the whole image bit for bit.
 /// One output row of a tile, as GradientRows hands it over: row y, columns [x0, x1), element
-/// x − x0 of each array.
+/// x − x0 of each array. Each array may be read (not written) up to the next multiple of 8
+/// elements past x1 − x0, so that a vector loop need not peel its last pixels; what it reads
+/// there is unspecified.
 struct GradientRow {
   int y, x0, x1;
   const float* gx;               ///< ∂/∂x, camera frame (x right)
   const float* gy;               ///< ∂/∂y, camera frame (y up: minus the derivative along rows)
   const float* const* channels;  ///< the caller's channels of row y, as filled
-  float* const* scratch;         ///< the caller's scratch rows, free for its use until it returns
 };
 
 class GradientRows {
@@ -44,9 +45,8 @@ class GradientRows {
                                 float* sum_a, float* sum_b);
 
   /// `bounds`: the source's extent, where reads are clamped. Tiles are at most `max_width` wide.
-  /// `scratch_rows`: rows of that width for emit's own use.
   GradientRows(const ImageGradientOptions& options, const Rect& bounds, int channels,
-               int scratch_rows, int max_width);
+               int max_width);
 
   template <class Fill, class Emit>
   void run(const Rect& tile, Fill& fill, Emit& emit);
@@ -70,8 +70,8 @@ class GradientRows {
   // derivative along camera y is minus the one along rows).
   std::vector<float> smooth_, slope_, rise_;
   std::size_t slot_size_;
-  std::vector<float> ring_, gx_, gy_, scratch_;
-  std::vector<float*> fill_rows_, scratch_rows_;
+  std::vector<float> ring_, gx_, gy_;
+  std::vector<float*> fill_rows_;
   std::vector<const float*> emit_rows_, taps_rows_, other_rows_;
   WeightedSums weighted_sums_;
   int first_row_ = 0;
@@ -100,8 +100,7 @@ void GradientRows::run(const Rect& tile, Fill& fill, Emit& emit) {
     else
       central_row(y, tile);
     for (int c = 0; c < channels_; ++c) emit_rows_[std::size_t(c)] = channel(slot_of(y), c) + r;
-    emit(GradientRow{y, tile.x0, tile.x1, gx_.data(), gy_.data(), emit_rows_.data(),
-                     scratch_rows_.data()});
+    emit(GradientRow{y, tile.x0, tile.x1, gx_.data(), gy_.data(), emit_rows_.data()});
   }
 }
 
@@ -109,14 +108,14 @@ void GradientRows::run(const Rect& tile, Fill& fill, Emit& emit) {
 /// engine (and its ring) per worker thread.
 template <class Fill, class Emit>
 void stream_gradient(const ImageGradientOptions& options, const Rect& bounds, const Rect& region,
-                     int channels, int scratch_rows, Fill&& fill, Emit&& emit) {
+                     int channels, Fill&& fill, Emit&& emit) {
   if (region.empty()) return;
   // A strip 1024 columns wide keeps a σ = 1 ring of two channels at ~120 KiB, in L2; bands of
   // at least 32 rows keep the rows re-read above and below a band a small share of the work.
   constexpr int kStripWidth = 512, kBandRows = 64;
   const int strip = std::min(region.width(), kStripWidth);
   tbb::enumerable_thread_specific<GradientRows> engines(
-      [&] { return GradientRows(options, bounds, channels, scratch_rows, strip); });
+      [&] { return GradientRows(options, bounds, channels, strip); });
   parallel_rows(
       region,
       [&](int y0, int y1) {

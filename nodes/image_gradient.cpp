@@ -22,7 +22,7 @@ void image_gradient(const ImageView& dst, const ConstImageView& src, const Rect&
   const std::ptrdiff_t in_stride = src.pixel_stride() / std::ptrdiff_t(sizeof(float));
   const std::ptrdiff_t out_stride = dst.pixel_stride() / std::ptrdiff_t(sizeof(float));
   stream_gradient(
-      options, src.bounds(), region, 1, 0,
+      options, src.bounds(), region, 1,
       [&](int y, int x0, int x1, float* const* rows) {
         const float* in = src.pixel(x0, y);
         for (int x = 0; x < x1 - x0; ++x) rows[0][x] = in[x * in_stride];

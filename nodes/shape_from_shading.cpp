@@ -3,11 +3,13 @@
 
 #include <cmath>
 #include <cstddef>
+#include <cstring>
 #include <limits>
 #include <type_traits>
 
 #include <fmt/format.h>
 
+#include "nodes/float8.h"
 #include "nodes/gradient_rows.h"
 #include "nodes/light_direction.h"
 
@@ -53,52 +55,46 @@ void shade_row(const Formula& formula, const float* intensity, std::ptrdiff_t in
   }
 }
 
-// The normals of one row, into four rows of x, y, z and validity. Every value is computed for
-// every pixel and the invalid ones selected away: no branches. (__restrict: the rows are distinct,
-// which spares the vector loop more run-time overlap checks than GCC makes.)
-void normal_row(const Formula& formula, const float* __restrict shading,
-                const float* __restrict lit, const float* __restrict gx, const float* __restrict gy,
-                int width, float* const* normal) {
-  const Formula f = formula;
-  float* __restrict nx = normal[0];
-  float* __restrict ny = normal[1];
-  float* __restrict nz = normal[2];
-  float* __restrict valid = normal[3];
-  for (int x = 0; x < width; ++x) {
-    const float unclamped = (shading[x] - f.imin) * f.inverse_range;
-    const float c = std::min(unclamped, 1.0f);
+// The normals of a row's pixels [0, width), stored as RGBA pixels `stride` floats apart. Eight
+// pixels at a time, every value computed for every pixel and the invalid ones selected away: no
+// branches. The four outputs are interleaved in registers (GCC's vectoriser neither fuses this
+// with the arithmetic nor interleaves in fewer than sixteen cross-lane shuffles). The inputs are
+// read in whole vectors, up to seven floats past `width`: GradientRows' rows are that long (see
+// its header); those lanes are computed and not stored.
+void normal_pixels(const Formula& f, const float* shading, const float* lit, const float* gx,
+                   const float* gy, int width, float* out, std::ptrdiff_t stride) {
+  using namespace simd;
+  const Float8 imin = broadcast(f.imin), inverse_range = broadcast(f.inverse_range);
+  const Float8 sx = broadcast(f.sx), sy = broadcast(f.sy), sz = broadcast(f.sz);
+  const Float8 px = broadcast(f.px), py = broadcast(f.py), pz = broadcast(f.pz);
+  const Float8 flat_c_min = broadcast(f.flat_c_min), flat_squared = broadcast(f.flat_squared);
+  const Float8 one = broadcast(1.0f), zero = broadcast(0.0f);
+  for (int x = 0; x < width; x += 8) {
+    const Float8 unclamped = (load(shading + x) - imin) * inverse_range;
+    const Float8 c = min(unclamped, one);
     // The tilt t = −G·(Imax − Imin) = (∇I·S) S − ∇I, ∇I = (gx, gy, 0); or, where the image is
     // flat, the prior. One square root gives both the sine and t's normalisation:
     // N = C·S + sqrt((1 − C²) / |t|²)·t. (C = 1 gives N = S exactly.)
-    const float along = gx[x] * f.sx + gy[x] * f.sy;
-    const float ox = along * f.sx - gx[x], oy = along * f.sy - gy[x], oz = along * f.sz;
-    const float length_squared = ox * ox + oy * oy + oz * oz;
-    const bool tilted = length_squared > f.flat_squared;
-    const float tx = tilted ? ox : f.px, ty = tilted ? oy : f.py, tz = tilted ? oz : f.pz;
-    const float scale = std::sqrt((1.0f - c * c) / (tilted ? length_squared : 1.0f));
-    const bool ok = (lit[x] > 0) & (tilted | (unclamped >= f.flat_c_min));
-    nx[x] = ok ? c * f.sx + scale * tx : 0.0f;
-    ny[x] = ok ? c * f.sy + scale * ty : 0.0f;
-    nz[x] = ok ? c * f.sz + scale * tz : 0.0f;
-    valid[x] = ok ? 1.0f : 0.0f;
-  }
-}
-
-// Four rows interleaved into pixels `stride` floats apart (kStride > 0 fixes it, and the loop
-// becomes vector loads, shuffles and stores).
-template <int kStride>
-void store_pixels(const float* const* rows, int width, float* out, std::ptrdiff_t stride) {
-  const std::ptrdiff_t step = kStride > 0 ? kStride : stride;
-  const float* r0 = rows[0];
-  const float* r1 = rows[1];
-  const float* r2 = rows[2];
-  const float* r3 = rows[3];
-  for (int x = 0; x < width; ++x) {
-    float* p = out + x * step;
-    p[0] = r0[x];
-    p[1] = r1[x];
-    p[2] = r2[x];
-    p[3] = r3[x];
+    const Float8 ix = load(gx + x), iy = load(gy + x);
+    const Float8 along = ix * sx + iy * sy;
+    const Float8 ox = along * sx - ix, oy = along * sy - iy, oz = along * sz;
+    const Float8 length_squared = ox * ox + oy * oy + oz * oz;
+    const Mask8 tilted = length_squared > flat_squared;
+    const Float8 tx = select(tilted, ox, px), ty = select(tilted, oy, py),
+                 tz = select(tilted, oz, pz);
+    const Float8 scale = simd::sqrt((one - c * c) / select(tilted, length_squared, one));
+    const Mask8 ok = (load(lit + x) > zero) & (tilted | (unclamped >= flat_c_min));
+    Float8 pixels[4];
+    interleave4(select(ok, c * sx + scale * tx, zero), select(ok, c * sy + scale * ty, zero),
+                select(ok, c * sz + scale * tz, zero), select(ok, one, zero), pixels);
+    if (stride == 4 && x + 8 <= width) {
+      for (int k = 0; k < 4; ++k) store(out + 4 * x + 8 * k, pixels[k]);
+    } else {
+      float values[32];
+      std::memcpy(values, pixels, sizeof values);
+      for (int i = 0; i < std::min(8, width - x); ++i)
+        std::memcpy(out + std::ptrdiff_t(x + i) * stride, values + 4 * i, 4 * sizeof(float));
+    }
   }
 }
 
@@ -158,7 +154,7 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
   };
   const std::ptrdiff_t out_stride = stride(normals);
   stream_gradient(
-      options.gradient, intensity.bounds(), region, 2, 4,
+      options.gradient, intensity.bounds(), region, 2,
       [&](int y, int x0, int x1, float* const* rows) {
         const float* i = intensity.pixel(x0, y);
         const float* m = mask.empty() ? nullptr : mask.pixel(x0, y);
@@ -185,17 +181,8 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
           run(No{}, No{});
       },
       [&](const GradientRow& row) {
-        constexpr int kChunk = 64;
-        for (int x0 = row.x0; x0 < row.x1; x0 += kChunk) {
-          const int j = x0 - row.x0, width = std::min(kChunk, row.x1 - x0);
-          normal_row(f, row.channels[0] + j, row.channels[1] + j, row.gx + j, row.gy + j, width,
-                     row.scratch);
-          float* out = normals.pixel(x0, row.y);
-          if (out_stride == 4)
-            store_pixels<4>(row.scratch, width, out, out_stride);
-          else
-            store_pixels<0>(row.scratch, width, out, out_stride);
-        }
+        normal_pixels(f, row.channels[0], row.channels[1], row.gx, row.gy, row.x1 - row.x0,
+                      normals.pixel(row.x0, row.y), out_stride);
       });
 }
 
