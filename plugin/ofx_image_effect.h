@@ -113,6 +113,8 @@ inline constexpr const char* kOfxImageEffectPropSupportedPixelDepths =
 inline constexpr const char* kOfxImageEffectPropSupportedComponents =
     "OfxImageEffectPropSupportedComponents";
 inline constexpr const char* kOfxImageEffectPropSupportsTiles = "OfxImageEffectPropSupportsTiles";
+inline constexpr const char* kOfxImageEffectPropClipPreferencesSlaveParam =
+    "OfxImageEffectPropClipPreferencesSlaveParam";
 inline constexpr const char* kOfxImageEffectPropSupportsMultiResolution =
     "OfxImageEffectPropSupportsMultiResolution";
 inline constexpr const char* kOfxImageEffectPluginPropSingleInstance =

@@ -1,7 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // Relight: the path tracer of `crease render` (renderer/integrator.h) on the scene a SCENE.json
 // describes, with the Detail input as every material's detail map (UV space, tangent-space D,
-// A = validity), an optional key light from parameters, and the beauty (RGBA, ACEScg) as output.
+// A = validity), the scene's lights (kept or not, with a gain) plus up to three lights from
+// parameters, and as output the beauty or one AOV (RGB; A = the beauty's coverage), ACEScg.
 // Interactive renders use the renderer's preview (direct light, one sample); the host's abort
 // is checked after every sample pass. The subdivided geometry and its BVH are built once per
 // scene file and shared by every render of the instance.
@@ -28,6 +29,16 @@ namespace {
 
 constexpr const char* kDetail = "Detail";
 constexpr const char* kOutput = kOfxImageEffectOutputClipName;
+constexpr int kLightSlots = 3;
+
+/// The `output` menu, in its order: the beauty, then the AOVs of renderer/aov.h by name.
+enum class Output { Beauty, Albedo, Normal, Depth, Diffuse, Specular, Light };
+constexpr const char* kAovNames[] = {"", "albedo", "N", "Z", "diffuse", "specular", "lights"};
+
+// The parameter of light slot `slot` (1-based) named `what`: "light2_type".
+std::string slot_param(int slot, const char* what) {
+  return fmt::format("light{}{}{}", slot, *what ? "_" : "", what);
+}
 
 void describe(const EffectDescriptor& d) {
   // A texture is looked up anywhere: the whole image, never tiles.
@@ -45,11 +56,43 @@ void describe(const EffectDescriptor& d) {
                {"add", "rnm"}, 0);
   p.add_string("detail_material", "Detail material",
                "The material the Detail input goes on (empty: every material)", false);
-  p.add_bool("key", "Key light", "Add a directional light", false);
-  p.add_double3d("key_direction", "Key direction", "Toward the key light, world space (normalised)",
-                 {0, 0, 1}, {-1e6, 1e6, -1, 1});
-  p.add_rgb("key_irradiance", "Key irradiance",
-            "On a surface facing the key light (ACEScg, linear)", {1, 1, 1});
+  p.add_bool("scene_lights", "Scene lights", "Keep the lights the SCENE.json has", true);
+  p.add_double("scene_light_gain", "Scene light gain",
+               "Multiplies every scene light (irradiance or radiance)", 1.0, {0, 1e9, 0, 4});
+  for (int i = 1; i <= kLightSlots; ++i) {
+    const std::string label = fmt::format("Light {}", i);
+    p.add_bool(slot_param(i, "").c_str(), label.c_str(),
+               "Add this light to the scene's (named light1, light2, light3 for the light AOV)",
+               false);
+    p.add_choice(slot_param(i, "type").c_str(), (label + " type").c_str(),
+                 "directional: parallel light from a direction; sphere: an area light at a "
+                 "position; environment: uniform light from every direction",
+                 {"directional", "sphere", "environment"}, 0);
+    p.add_double3d(slot_param(i, "direction").c_str(), (label + " direction").c_str(),
+                   "Toward a directional light, world space (normalised)", {0, 0, 1},
+                   {-1e6, 1e6, -1, 1});
+    p.add_double3d(slot_param(i, "position").c_str(), (label + " position").c_str(),
+                   "A sphere light's centre, world space (scene units)", {0, 0, 5},
+                   {-1e9, 1e9, -10, 10});
+    p.add_double(slot_param(i, "radius").c_str(), (label + " radius").c_str(),
+                 "A sphere light's radius (scene units)", 0.5, {1e-6, 1e9, 0.01, 5});
+    p.add_rgb(slot_param(i, "color").c_str(), (label + " colour").c_str(), "ACEScg, linear",
+              {1, 1, 1});
+    p.add_double(slot_param(i, "intensity").c_str(), (label + " intensity").c_str(),
+                 "Times the colour: the irradiance on a surface facing a directional light, the "
+                 "radiance of a sphere's surface or of the environment",
+                 1.0, {0, 1e9, 0, 10});
+  }
+  // Not animated: clip preferences (which read it without a time) depend on it.
+  p.add_choice("output", "Output",
+               "beauty, or one AOV of `crease render`: albedo, N (world-space shading normal), "
+               "Z (camera depth), diffuse, specular, or the light named below",
+               {"beauty", "albedo", "N", "Z", "diffuse", "specular", "light"}, 0)
+      .set_int(kOfxParamPropAnimates, 0);
+  p.add_string("output_light", "Output light",
+               "The light whose contribution `light` outputs: a scene light's name or light1-3",
+               false);
+  d.properties().set_strings(kOfxImageEffectPropClipPreferencesSlaveParam, {"output"});
   p.add_bool("interactive_preview", "Preview when interactive",
              "Direct light at one sample while the host renders for a viewer", true);
 }
@@ -88,7 +131,12 @@ class RelightEffect final : public Effect {
     const ClipImage detail = fetch_image(*this, kDetail, a, std::nullopt, false);
     if (!detail.empty()) put_detail(p, detail, scene);
     const render::RenderScene ready(scene, loaded->geometry);
-    const render::AovLayout beauty({}, scene.lights);
+    const auto output = Output(p.get_choice("output"));
+    const render::AovLayout layout(output == Output::Beauty
+                                       ? std::vector<std::string>{}
+                                       : std::vector<std::string>{kAovNames[int(output)]},
+                                   scene.lights);
+    const int rgb = output == Output::Beauty ? 0 : aov_offset(p, output, layout, scene.lights);
 
     render::RenderOptions options;
     options.frame = loaded->frame.value_or(0);
@@ -97,11 +145,25 @@ class RelightEffect final : public Effect {
     const int top = scene.camera.height;
     const Rect window = to_rows(a.window, top);
     const Rect region = intersect(window, Rect::from_size(scene.camera.width, top));
-    const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
-    const OutputPixels out(output, window, top);
+    const ClipImage image = fetch_image(*this, kOutput, a, a.window, true);
+    const OutputPixels out(image, window, top);
     for_each_band(region, [&](const Rect& band) {
-      render::render(ready, beauty, options, band, out.view(),
-                     [&](int, int) { throw_if_aborted(); });
+      // The beauty renders straight into the output; an AOV through the full layout, of which
+      // the output keeps the AOV's three channels and the beauty's coverage.
+      if (output == Output::Beauty) {
+        render::render(ready, layout, options, band, out.view(),
+                       [&](int, int) { throw_if_aborted(); });
+        return;
+      }
+      Image all(band, layout.channels());
+      render::render(ready, layout, options, band, all, [&](int, int) { throw_if_aborted(); });
+      for (int y = band.y0; y < band.y1; ++y)
+        for (int x = band.x0; x < band.x1; ++x) {
+          const float* s = all.pixel(x, y);
+          float* d = out.view().pixel(x, y);
+          for (int c = 0; c < 3; ++c) d[c] = s[rgb + (output == Output::Depth ? 0 : c)];
+          d[3] = s[3];
+        }
     });
     out.commit();
   }
@@ -123,28 +185,89 @@ class RelightEffect final : public Effect {
     return loaded;
   }
 
-  // The scene's camera, materials and lights (the geometry is shared), with the key light.
+  // The scene's camera, materials and lights (the geometry is shared), with the parameters'
+  // lights: the scene's kept or not and scaled by the gain, then each enabled slot's. A scene
+  // has at most one environment: a slot's replaces the scene's.
   static render::Scene lit_scene(const ParamValues& p, const render::Scene& from) {
     render::Scene s;
     s.camera = from.camera;
     s.materials = from.materials;
-    s.lights = from.lights;
     s.samples = from.samples;
     s.max_depth = from.max_depth;
-    if (p.get_bool("key")) {
-      const auto d = p.get_double3d("key_direction");
-      const auto e = p.get_double3d("key_irradiance");
-      const Eigen::Vector3d v(d[0], d[1], d[2]);
-      if (!(v.norm() > 0) || !std::isfinite(v.norm()))
-        throw_bad_input("key direction: not a finite, non-zero vector");
-      render::Light key;
-      key.type = render::LightType::Directional;
-      key.name = "key";
-      key.direction = v.normalized().cast<float>();
-      key.irradiance = render::Rgb(float(e[0]), float(e[1]), float(e[2]));
-      s.lights.push_back(key);
+    std::vector<render::Light> added;
+    std::string environment;  // the slot that has one
+    for (int i = 1; i <= kLightSlots; ++i) {
+      if (!p.get_bool(slot_param(i, "").c_str())) continue;
+      added.push_back(slot_light(p, i));
+      if (added.back().type != render::LightType::Environment) continue;
+      if (!environment.empty())
+        throw_bad_input(fmt::format("{}: a scene has at most one environment light, and {} is one",
+                                    added.back().name, environment));
+      environment = added.back().name;
     }
+    if (p.get_bool("scene_lights")) {
+      const float gain = float(p.get_double("scene_light_gain"));
+      for (render::Light light : from.lights) {
+        if (!environment.empty() && light.type == render::LightType::Environment) continue;
+        light.irradiance *= gain;
+        light.radiance *= gain;
+        s.lights.push_back(light);
+      }
+    }
+    s.lights.insert(s.lights.end(), added.begin(), added.end());
     return s;
+  }
+
+  static render::Light slot_light(const ParamValues& p, int slot) {
+    const auto vector = [&](const char* what) {
+      const auto v = p.get_double3d(slot_param(slot, what).c_str());
+      return Eigen::Vector3d(v[0], v[1], v[2]);
+    };
+    const Eigen::Vector3d colour =
+        vector("color") * p.get_double(slot_param(slot, "intensity").c_str());
+    render::Light light;
+    light.name = slot_param(slot, "");
+    switch (p.get_choice(slot_param(slot, "type").c_str())) {
+      case 0: {
+        const Eigen::Vector3d d = vector("direction");
+        if (!(d.norm() > 0) || !std::isfinite(d.norm()))
+          throw_bad_input(fmt::format("{} direction: not a finite, non-zero vector", light.name));
+        light.type = render::LightType::Directional;
+        light.direction = d.normalized().cast<float>();
+        light.irradiance = colour.cast<float>().array();
+        break;
+      }
+      case 1:
+        light.type = render::LightType::Sphere;
+        light.centre = vector("position").cast<float>();
+        light.radius = float(p.get_double(slot_param(slot, "radius").c_str()));
+        light.radiance = colour.cast<float>().array();
+        break;
+      default:
+        light.type = render::LightType::Environment;
+        light.radiance = colour.cast<float>().array();
+        break;
+    }
+    return light;
+  }
+
+  // The first channel of the AOV that `output` names (for a light AOV, the light that
+  // output_light names).
+  static int aov_offset(const ParamValues& p, Output output, const render::AovLayout& layout,
+                        const std::vector<render::Light>& lights) {
+    static constexpr render::AovKind kKinds[] = {
+        render::AovKind::Beauty, render::AovKind::Albedo,  render::AovKind::Normal,
+        render::AovKind::Depth,  render::AovKind::Diffuse, render::AovKind::Specular,
+        render::AovKind::Light};
+    if (output != Output::Light) return layout.offset(kKinds[int(output)]);
+    const std::string name = p.get_string("output_light");
+    std::string known;
+    for (std::size_t i = 0; i < lights.size(); ++i) {
+      if (lights[i].name == name) return layout.offset(render::AovKind::Light, int(i));
+      known += (known.empty() ? "" : ", ") + lights[i].name;
+    }
+    throw_bad_input(fmt::format("output light: the scene has no light named '{}' (it has: {})",
+                                name, known.empty() ? "none" : known));
   }
 
   // A proxy render: the camera's image and intrinsics scaled (pixel centres stay centres).
@@ -191,9 +314,13 @@ class RelightEffect final : public Effect {
 
   void clip_preferences(const PropertySet& out) override {
     Effect::clip_preferences(out);
-    // The beauty is radiance summed over each pixel's samples: the mesh's share of it is
-    // coverage-weighted, i.e. premultiplied by A.
-    out.set_string(kOfxImageEffectPropPreMultiplication, kOfxImagePreMultiplied);
+    // The beauty and the light-transport AOVs are radiance summed over each pixel's samples:
+    // the mesh's share is coverage-weighted, i.e. premultiplied by A. N and Z are not: a unit
+    // normal and a nearest depth, data beside the coverage.
+    const auto output = Output(params(0).get_choice("output"));
+    const bool data = output == Output::Normal || output == Output::Depth;
+    out.set_string(kOfxImageEffectPropPreMultiplication,
+                   data ? kOfxImageUnPreMultiplied : kOfxImagePreMultiplied);
   }
 
   mutable std::mutex mutex_;
@@ -206,7 +333,8 @@ const NodeDefinition kRelightNode{
     "Relight",
     "org.crease.Relight",
     "Path-traced relighting of a SCENE.json (as `crease render`): the Detail input (UV-space "
-    "difference map) on the materials, an optional key light, beauty RGBA in ACEScg. "
+    "difference map) on the materials, the scene's lights and up to three more, the beauty or one "
+    "AOV as RGBA in ACEScg. "
     "Interactive renders preview with direct light at one sample.",
     kOfxImageEffectRenderFullySafe,
     &describe,
