@@ -10,6 +10,7 @@ add_library(crease_ofx MODULE
   host_threads.cpp
   node.cpp
   node_support.cpp
+  normal_channels.cpp
   params.cpp
   pixel_views.cpp
   properties.cpp)

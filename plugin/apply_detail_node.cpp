@@ -7,6 +7,7 @@
 #include "plugin/host_threads.h"
 #include "plugin/node_list.h"
 #include "plugin/node_support.h"
+#include "plugin/normal_channels.h"
 
 namespace crease::ofx {
 namespace {
@@ -31,6 +32,7 @@ void describe(const EffectDescriptor& d) {
   p.add_double("strength", "Strength", "Detail strength s (1 = as measured, 0 = the base)", 1.0,
                {-100, 100, 0, 2});
   p.add_double("mix", "Mix", "Scales the detail's weight with the mask", 1.0, {0, 1, 0, 1});
+  NormalChannels::describe(p);
 }
 
 class ApplyDetailEffect final : public Effect {
@@ -65,9 +67,15 @@ class ApplyDetailEffect final : public Effect {
     require_vectors(b, kBase);
     require_vectors(d, kDetail);
     require_vectors(n, kNeutral);
+    // The base and neutral are normal maps in the node's convention, and so is its output; the
+    // detail is a difference map, in Crease's.
+    const NormalChannels channels = NormalChannels::from(params);
+    Image b_storage, n_storage;
+    const ConstImageView b_view = channels.native(b.view(), b_storage),
+                         n_view = channels.native(n.view(), n_storage);
 
     const Rect window = to_rows(a.window, 0);
-    const Rect region = covered_region(window, {&b.view(), &d.view(), &n.view()});
+    const Rect region = covered_region(window, {&b_view, &d.view(), &n_view});
     const std::optional<Image> weight =
         mask_times_mix(m.mask_channel(), params.get_double("mix"), region);
     const Image weighted = weight ? weighted_detail(d.view(), *weight, region) : Image();
@@ -75,7 +83,8 @@ class ApplyDetailEffect final : public Effect {
     const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
     const OutputPixels out(output, window, 0);
     for_each_band(region, [&](const Rect& band) {
-      apply_detail(out.view(), b.view(), detail_view, n.view(), band, options);
+      apply_detail(out.view(), b_view, detail_view, n_view, band, options);
+      if (!channels.is_native()) channels.encode(out.view(), band);
     });
     out.commit();
   }

@@ -5,6 +5,7 @@
 #include "plugin/host_threads.h"
 #include "plugin/node_list.h"
 #include "plugin/node_support.h"
+#include "plugin/normal_channels.h"
 
 namespace crease::ofx {
 namespace {
@@ -26,6 +27,7 @@ void describe(const EffectDescriptor& d) {
             0, 0, 10000, 100);
   p.add_double("mix", "Mix", "Scales the validity (A) with the mask: where the detail applies", 1.0,
                {0, 1, 0, 1});
+  NormalChannels::describe(p);
 }
 
 class NormalDifferenceEffect final : public Effect {
@@ -62,15 +64,19 @@ class NormalDifferenceEffect final : public Effect {
     const InputPixels e(expression, 0), n(neutral, 0), m(mask, 0);
     require_vectors(e, kExpression);
     require_vectors(n, kNeutral);
+    const NormalChannels channels = NormalChannels::from(params);
+    Image e_storage, n_storage;
+    const ConstImageView e_view = channels.native(e.view(), e_storage),
+                         n_view = channels.native(n.view(), n_storage);
 
     const Rect window = to_rows(a.window, 0);
-    const Rect region = covered_region(window, {&e.view(), &n.view()});
+    const Rect region = covered_region(window, {&e_view, &n_view});
     const std::optional<Image> weight =
         mask_times_mix(m.mask_channel(), params.get_double("mix"), region);
     const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
     const OutputPixels out(output, window, 0);
     for_each_band(region, [&](const Rect& band) {
-      normal_difference(out.view(), e.view(), n.view(), weight ? weight->view() : ConstImageView(),
+      normal_difference(out.view(), e_view, n_view, weight ? weight->view() : ConstImageView(),
                         band, options);
     });
     out.commit();
@@ -92,7 +98,8 @@ const NodeDefinition kNormalDifferenceNode{
     "org.crease.NormalDifference",
     "Difference map D = N_expression - N_neutral (RGB = D, A = validity x mask x mix), as "
     "`crease diff`. Normal maps: RGB = unit xyz in camera space (x right, y up, z toward the "
-    "camera), A = validity; never premultiplied.",
+    "camera; other channel orders, signs and 0-1 packing by parameters), A = validity; never "
+    "premultiplied. The difference map is in Crease's own convention.",
     kOfxImageEffectRenderFullySafe,
     &describe,
     [](OfxImageEffectHandle h) -> std::unique_ptr<Effect> {

@@ -15,6 +15,7 @@
 #include "plugin/host_threads.h"
 #include "plugin/node_list.h"
 #include "plugin/node_support.h"
+#include "plugin/normal_channels.h"
 
 namespace crease::ofx {
 namespace {
@@ -65,6 +66,7 @@ void describe(const EffectDescriptor& d) {
                {0.01, 1000, 0.5, 10});
   p.add_double("denoise_range", "Denoise range sigma", "Degrees between normals", 30.0,
                {0, 180, 0, 90});
+  NormalChannels::describe(p);
 }
 
 class PhotometricStereoEffect final : public Effect {
@@ -151,6 +153,8 @@ class PhotometricStereoEffect final : public Effect {
           }
         }
     }
+    const NormalChannels channels = NormalChannels::from(params);
+    if (!albedo_out && !channels.is_native()) channels.encode(out.view(), region);
     out.commit();
   }
 

@@ -19,6 +19,7 @@
 #include "plugin/host_threads.h"
 #include "plugin/node_list.h"
 #include "plugin/node_support.h"
+#include "plugin/normal_channels.h"
 
 namespace crease::ofx {
 namespace {
@@ -71,6 +72,7 @@ void describe(const EffectDescriptor& d) {
                "Working-space value at or above which a colour channel is clipped (0: none; "
                "byte and short images clip at their top code always)",
                0.0, {0, 1e6, 0, 2});
+  NormalChannels::describe(p);
 }
 
 // The working-space luminance of a colour input over its bounds (grey inputs are copied).
@@ -174,6 +176,8 @@ class ShapeFromShadingEffect final : public Effect {
         bilateral_normals(out.view(), normals, band, s.bilateral);
       });
     }
+    const NormalChannels channels = NormalChannels::from(params(a.time));
+    if (!channels.is_native()) channels.encode(out.view(), intersect(window, frame));
     out.commit();
   }
 

@@ -12,6 +12,7 @@
 #include "io/atomic_output.h"
 #include "io/image_file.h"
 #include "nodes/apply_detail.h"
+#include "nodes/normal_difference.h"
 #include "tests/cli_run.h"
 #include "tests/plugin_test_support.h"
 #include "tests/synthetic_normals.h"
@@ -333,6 +334,78 @@ TEST(PluginDetailBlend, BadFilesAndMarkersAreErrorsWithMessages) {
     EXPECT_EQ(r.status, 1) << describe(r);
     EXPECT_TRUE(has_message(r, "no marker named 'ear'")) << describe(r);
   }
+}
+
+// A DirectX-style packed map, written here independently of the plug-in: R = -y, G = x, B = z,
+// each as v * 0.5 + 0.5; A as it is.
+Image packed_swizzled(const ConstImageView& normals) {
+  Image out(normals.bounds(), 4);
+  for (int y = normals.bounds().y0; y < normals.bounds().y1; ++y)
+    for (int x = normals.bounds().x0; x < normals.bounds().x1; ++x) {
+      const float* n = normals.pixel(x, y);
+      float* p = out.pixel(x, y);
+      p[0] = -n[1] * 0.5f + 0.5f;
+      p[1] = n[0] * 0.5f + 0.5f;
+      p[2] = n[2] * 0.5f + 0.5f;
+      p[3] = n[3];
+    }
+  return out;
+}
+
+void set_packed_swizzled(NodeRun& run) {
+  run.values["normal_x"] = {1};  // G
+  run.values["normal_y"] = {3};  // -R
+  run.values["normal_z"] = {2};  // B
+  run.values["normal_packed"] = {1};
+}
+
+// Normal maps in another channel order, sign and packing give the native results: ApplyDetail
+// reads its base and writes its output in that convention, NormalDifference reads both inputs in
+// it (its difference map stays native). Packing rounds, so within 1e-5.
+TEST(PluginNormalChannels, OtherConventionsGiveTheNativeResults) {
+  const Image base = test::wavy_normals(0.3, kData), detail = test::wavy_normals(-0.8, kData);
+  const Image expression = test::wavy_normals(1.7, kData);
+  const RenderMode mode = standard_modes()[0];
+
+  NodeRun apply;
+  apply.plugin = "org.crease.ApplyDetail";
+  apply.inputs["Base"] = {packed_swizzled(base), kTop, {}, 1};
+  apply.inputs["Detail"] = {detail, kTop, {}, 1};
+  apply.output_top = kTop;
+  set_packed_swizzled(apply);
+  RunResult r = run_node(apply, mode);
+  ASSERT_EQ(r.status, 0) << describe(r);
+  Image native(kData, 4);
+  apply_detail(native, base, detail, {}, kData);
+  ASSERT_EQ(r.output.bounds(), kData);
+  EXPECT_LT(test::compare(r.output, packed_swizzled(native), kData).max, 1e-5);
+
+  NodeRun diff;
+  diff.plugin = "org.crease.NormalDifference";
+  diff.inputs["Expression"] = {packed_swizzled(expression), kTop, {}, 1};
+  diff.inputs["Neutral"] = {packed_swizzled(base), kTop, {}, 1};
+  diff.output_top = kTop;
+  set_packed_swizzled(diff);
+  r = run_node(diff, mode);
+  ASSERT_EQ(r.status, 0) << describe(r);
+  Image difference(kData, 4);
+  normal_difference(difference, expression, base, {}, kData);
+  ASSERT_EQ(r.output.bounds(), kData);
+  EXPECT_LT(test::compare(r.output, difference, kData).max, 1e-5);
+}
+
+TEST(PluginNormalChannels, AnAxisTwiceIsAnError) {
+  NodeRun run;
+  run.plugin = "org.crease.ApplyDetail";
+  run.inputs["Base"] = {test::wavy_normals(0.3, kData), kTop, {}, 1};
+  run.inputs["Detail"] = {test::wavy_normals(-0.8, kData), kTop, {}, 1};
+  run.output_top = kTop;
+  run.values["normal_y"] = {0};  // R, as x
+  const RunResult r = run_node(run, standard_modes()[0]);
+  EXPECT_EQ(r.status, 1) << describe(r);
+  EXPECT_TRUE(std::any_of(r.messages.begin(), r.messages.end(), [](const std::string& m) {
+    return m.find("different channel") != std::string::npos;
+  })) << describe(r);
 }
 
 }  // namespace

@@ -364,5 +364,31 @@ TEST(PluginPhotometricStereo, TooFewPhotosOrAMissingLightAreErrorsWithMessages) 
   EXPECT_TRUE(has_message(r, "light 2")) << describe(r);
 }
 
+// The normal output in another channel order, sign and packing (R = -y, G = x, B = z, packed
+// 0-1) is the native output so stored, bit for bit; invalid pixels stay A = 0.
+TEST(PluginShapeFromShading, NormalChannelsStoreTheOutputInTheirConvention) {
+  const Photo photo = bumpy_photo(kData, kLight);
+  const RenderMode mode = standard_modes()[0];
+  const RunResult native = run_node(sfs_run(photo, mode), mode);
+  ASSERT_EQ(native.status, 0) << describe(native);
+  NodeRun run = sfs_run(photo, mode);
+  run.values["normal_x"] = {1};
+  run.values["normal_y"] = {3};
+  run.values["normal_z"] = {2};
+  run.values["normal_packed"] = {1};
+  const RunResult r = run_node(run, mode);
+  ASSERT_EQ(r.status, 0) << describe(r);
+  ASSERT_EQ(r.output.bounds(), native.output.bounds());
+  const Rect& b = r.output.bounds();
+  long differing = 0;
+  for (int y = b.y0; y < b.y1; ++y)
+    for (int x = b.x0; x < b.x1; ++x) {
+      const float* n = native.output.pixel(x, y);
+      const float expected[4] = {-n[1] * 0.5f + 0.5f, n[0] * 0.5f + 0.5f, n[2] * 0.5f + 0.5f, n[3]};
+      for (int k = 0; k < 4; ++k) differing += r.output.at(x, y, k) != expected[k];
+    }
+  EXPECT_EQ(differing, 0);
+}
+
 }  // namespace
 }  // namespace crease
