@@ -12,10 +12,11 @@ namespace {
 std::optional<Eigen::Vector3d> perpendicular_unit(const Eigen::Vector3d& v,
                                                   const Eigen::Vector3d& n) {
   const Eigen::Vector3d p = v - n * n.dot(v);
-  const double length = p.norm();
+  const double length_squared = p.squaredNorm();
   // Relative test: dP/du at 1e-12 of its length off the normal has lost every meaningful digit.
-  if (!(length > 1e-12 * v.norm())) return std::nullopt;
-  return p / length;
+  // (Squared, which spares a square root on every shading point.)
+  if (!(length_squared > 1e-24 * v.squaredNorm())) return std::nullopt;
+  return p / std::sqrt(length_squared);
 }
 
 }  // namespace

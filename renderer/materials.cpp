@@ -99,8 +99,9 @@ Bsdf::Value Bsdf::eval(const Eigen::Vector3f& wo_world, const Eigen::Vector3f& w
   const float f = fresnel(wo.dot(m));
   float specular = 0;
   for (int k = 0; k < lobes_; ++k) {
-    specular += SkinParameters::kWeight[k] * ggx_[k].brdf(wo, wi);
-    v.pdf += p_specular_ * SkinParameters::kWeight[k] * ggx_[k].pdf_reflection(wo, wi);
+    const Ggx::Reflection r = ggx_[k].reflection(wo, wi, m);
+    specular += SkinParameters::kWeight[k] * r.brdf;
+    v.pdf += p_specular_ * SkinParameters::kWeight[k] * r.pdf;
   }
   v.specular = Rgb::Constant(f * specular);
   return v;

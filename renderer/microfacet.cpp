@@ -40,18 +40,15 @@ Eigen::Vector3f Ggx::sample_visible_normal(const Eigen::Vector3f& wo,
   return Eigen::Vector3f(alpha * nh.x(), alpha * nh.y(), std::max(1e-6f, nh.z())).normalized();
 }
 
-float Ggx::pdf_reflection(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
-  if (wo.z() <= 0 || wi.z() <= 0) return 0;
-  const Eigen::Vector3f m = (wo + wi).normalized();
-  const float om = wo.dot(m);
-  if (om <= 0) return 0;
-  return g1(wo) * d(m) / (4 * wo.z());  // D_ωo(m) / (4 ωo·m), the ωo·m cancelling
-}
-
-float Ggx::brdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
-  if (wo.z() <= 0 || wi.z() <= 0) return 0;
-  const Eigen::Vector3f m = (wo + wi).normalized();
-  return d(m) * g2(wo, wi) / (4 * wo.z() * wi.z());
+Ggx::Reflection Ggx::reflection(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi,
+                                const Eigen::Vector3f& m) const {
+  if (wo.z() <= 0 || wi.z() <= 0) return {};
+  const float dm = d(m), lambda_o = lambda(wo);
+  Reflection r;
+  r.brdf = dm * (1 / (1 + lambda_o + lambda(wi))) / (4 * wo.z() * wi.z());
+  // D_ωo(m) / (4 ωo·m) = G₁(ωo) D(m) / (4 cos θ_o), the ωo·m cancelling.
+  if (wo.dot(m) > 0) r.pdf = 1 / (1 + lambda_o) * dm / (4 * wo.z());
+  return r;
 }
 
 }  // namespace crease::render

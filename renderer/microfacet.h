@@ -19,17 +19,17 @@ struct Ggx {
 
   float d(const Eigen::Vector3f& m) const;
   float lambda(const Eigen::Vector3f& w) const;
-  float g1(const Eigen::Vector3f& w) const { return 1 / (1 + lambda(w)); }
-  float g2(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const {
-    return 1 / (1 + lambda(wo) + lambda(wi));
-  }
   /// A visible normal for `wo` (cos θ_o > 0) from two uniform numbers.
   Eigen::Vector3f sample_visible_normal(const Eigen::Vector3f& wo, const Eigen::Vector2f& u) const;
-  /// The density of ωi = reflect(ωo, m) when m is drawn by sample_visible_normal():
-  /// D_ωo(m) / (4 ωo·m).
-  float pdf_reflection(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
-  /// The reflection BRDF without Fresnel: D G₂ / (4 cos θ_o cos θ_i).
-  float brdf(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
+  /// Reflection from ωo to ωi (both above the surface) about their half vector m (unit, the
+  /// caller's normalize(ωo + ωi)): the BRDF without Fresnel, D G₂ / (4 cos θ_o cos θ_i), and the
+  /// density of ωi when m is drawn by sample_visible_normal(), D_ωo(m) / (4 ωo·m). Together,
+  /// since next-event estimation needs both and they share D(m) and Λ(ωo).
+  struct Reflection {
+    float brdf = 0, pdf = 0;
+  };
+  Reflection reflection(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi,
+                        const Eigen::Vector3f& m) const;
 };
 
 /// Schlick's approximation of the Fresnel reflectance, F0 + (1 − F0)(1 − cos θ)⁵.
