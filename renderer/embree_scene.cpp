@@ -56,7 +56,7 @@ std::optional<Hit> hit_of(const RTCRayHit& rayhit) {
 
 EmbreeScene::EmbreeScene(const std::vector<const MeshShading*>& meshes) {
   DenormalsFlushed flushed;
-  device_ = rtcNewDevice(nullptr);
+  device_ = rtcNewDevice("isa=avx2");  // the same kernels on every machine (see the header)
   if (!device_) throw_processing("Embree: no device (rtcNewDevice failed)");
   scene_ = rtcNewScene(device_);
   check(device_, "rtcNewScene");

@@ -40,6 +40,13 @@ struct Hit {
 /// geometry per mesh, geometry id = mesh index), for closest-hit (rtcIntersect1) and any-hit
 /// (rtcOccluded1) queries from any thread. Embree builds the BVH with TBB, in the caller's TBB
 /// arena, so --threads limits it too.
+///
+/// The device runs Embree's AVX2 kernels on every machine (device config "isa=avx2", the
+/// instruction set Crease itself is built for, CREASE_ARCH x86-64-v3): Embree otherwise picks the
+/// widest the processor has, and its AVX-512 kernels round hit distances and barycentrics
+/// differently (measured: pixels 1.5e-6 apart on a skin render), so an AVX-512 farm machine would
+/// not match an AVX2 one. (Within one instruction set, processors of other vendors may still
+/// differ in the last bits where Embree uses approximate reciprocals.)
 class EmbreeScene {
  public:
   /// Builds the BVH of `meshes` (positions rounded to float). Throws Processing with Embree's
