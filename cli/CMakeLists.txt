@@ -32,6 +32,7 @@ target_link_libraries(crease PRIVATE crease_renderer)
 target_sources(crease PRIVATE
   commands.cpp
   farm.cpp
+  operations.cpp
   run.cpp
   step_command.cpp
   termination.cpp)

@@ -40,7 +40,7 @@ void add_demo_command(CLI::App& app, CommandContext& context);
 
 /// Every subcommand that works on files, info to sample-capture, in `crease --help`'s order: what
 /// `crease` offers, what a pipeline step may name and what the demo runs its steps through
-/// (cli/command_runner.h); run, farm and demo are added after them by main.
+/// (cli/operations.h); run, farm and demo are added after them by main.
 void add_operation_commands(CLI::App& app, CommandContext& context);
 
 /// `args` as one command line a shell would split back into them (words with spaces or shell

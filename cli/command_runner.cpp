@@ -8,7 +8,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include "cli/command.h"
+#include "cli/operations.h"
 #include "nodes/error.h"
 
 namespace crease {
@@ -40,26 +40,16 @@ class StderrTo {
 }  // namespace
 
 void run_command(const std::vector<std::string>& args, const std::filesystem::path& log) {
-  std::vector<std::string> line{"crease"};
-  line.insert(line.end(), args.begin(), args.end());
-  CommandContext context;
-  context.command_line = command_line_text(line);
-  CLI::App app;
-  app.name("crease");
-  app.require_subcommand(1);
-  add_operation_commands(app, context);
-
-  std::vector<char*> argv;
-  for (std::string& a : line) argv.push_back(a.data());
+  const std::string line = operation_line(args);
   const StderrTo redirect(log);
-  fmt::print(stderr, "$ {}\n", context.command_line);
+  fmt::print(stderr, "$ {}\n", line);
   try {
-    app.parse(int(argv.size()), argv.data());
+    Operations().run(args, false);
   } catch (const CLI::ParseError& e) {
-    throw_processing(fmt::format("{}: {}", context.command_line, e.what()));
+    throw_processing(fmt::format("{}: {}", line, e.what()));
   } catch (const Error& e) {
     fmt::print(stderr, "crease: error: {}\n", e.what());
-    throw Error(e.kind(), fmt::format("{}: {}", context.command_line, e.what()));
+    throw Error(e.kind(), fmt::format("{}: {}", line, e.what()));
   }
 }
 

@@ -7,12 +7,9 @@
 
 namespace crease {
 
-/// Runs `crease ARGS...` inside this process: a fresh set of the subcommands
-/// add_operation_commands() builds parses `args` (the subcommand first, no program name) and runs
-/// it, so a step run this way is exactly what the same command line does in a shell, and its
-/// outputs record that command line. (`crease run` runs a graph's steps the same way through
-/// StepCommands, cli/step_command.h, which also binds a step's files; this is for a fixed list of
-/// command lines, the demo's.)
+/// Runs `crease ARGS...` inside this process (cli/operations.h; `args`: the subcommand first, no
+/// program name), for a fixed list of command lines, the demo's. (`crease run` runs a graph's
+/// steps the same way through StepCommands, cli/step_command.h, which also binds a step's files.)
 ///
 /// The step's stderr (its progress lines and reports) is appended to `log` after a `$ crease
 /// ...` line, and stderr is restored afterwards. Errors propagate with their kind, their message

@@ -7,20 +7,12 @@
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
-#include "cli/command.h"
+#include "cli/operations.h"
 #include "nodes/error.h"
 
 namespace crease {
 
 namespace {
-
-/// The operations, as `crease` defines them; the context must outlive the app's callbacks.
-struct Operations {
-  CommandContext context;
-  CLI::App app;
-
-  Operations() { add_operation_commands(app, context); }
-};
 
 std::vector<CLI::App*> subcommands_of(CLI::App* app) {
   std::vector<CLI::App*> subs;
@@ -92,23 +84,12 @@ bool is_flag(const CLI::Option* option) {
   return option->get_expected_max() == 0;
 }
 
-/// Thrown by the root's parse-complete callback, which CLI11 runs after every check of the
-/// command line and before any subcommand's callback: parsing then checks and runs nothing.
-/// (Replacing the subcommands' callbacks instead would free the option storage they own while
-/// the parse still writes to it.)
-struct ParsedOnly {};
-
-void parse(CLI::App& app, const std::vector<std::string>& arguments) {
-  std::vector<std::string> reversed(arguments.rbegin(), arguments.rend());
-  app.parse(std::move(reversed));
-}
-
 }  // namespace
 
 StepCommands::StepCommands(const PipelineGraph& graph) : graph_(graph) {
   Operations operations;
   for (const PipelineStep& step : graph.steps) {
-    CLI::App* op = find_operation(operations.app, graph, step);
+    CLI::App* op = find_operation(operations.app(), graph, step);
     std::vector<const CLI::Option*> positionals;
     for (const CLI::Option* option : op->get_options())
       if (option->get_positional()) positionals.push_back(option);
@@ -197,30 +178,19 @@ std::vector<std::string> StepCommands::arguments(std::size_t s, const StepFiles&
 }
 
 void StepCommands::check(std::size_t s, const StepFiles& files) const {
-  Operations operations;
-  operations.app.parse_complete_callback([] { throw ParsedOnly{}; });
   const std::vector<std::string> args = arguments(s, files);
   try {
-    parse(operations.app, args);
-  } catch (const ParsedOnly&) {
+    Operations().check(args);
   } catch (const CLI::ParseError& e) {
-    std::vector<std::string> line{"crease"};
-    line.insert(line.end(), args.begin(), args.end());
     throw_bad_input(fmt::format("{}: {}: step {}: {} (the step's command: {})",
                                 graph_.file.string(), graph_.steps[s].where,
-                                graph_.steps[s].label(), e.what(), command_line_text(line)));
+                                graph_.steps[s].label(), e.what(), operation_line(args)));
   }
 }
 
 void StepCommands::run(std::size_t s, const StepFiles& files) const {
-  Operations operations;
-  const std::vector<std::string> args = arguments(s, files);
-  std::vector<std::string> line{"crease"};
-  line.insert(line.end(), args.begin(), args.end());
-  operations.context.command_line = command_line_text(line);
-  operations.context.quiet = true;
   try {
-    parse(operations.app, args);
+    Operations().run(arguments(s, files), true);
   } catch (const CLI::ParseError& e) {
     throw_bad_input(
         fmt::format("{}: step {}: {}", graph_.file.string(), graph_.steps[s].label(), e.what()));

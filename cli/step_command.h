@@ -10,14 +10,9 @@
 
 namespace crease {
 
-/// A pipeline step as a command line of the subcommand it names, run in this process through the
-/// same CLI11 definitions `crease` parses its own command line with: a step is exactly
-/// `crease OP ARGS...`, with the same checks, defaults, messages and outputs.
-///
-/// In-process rather than a child process per step: a child pays OpenImageIO's start-up (about
-/// 0.4 s) for every frame and step, more than many steps take; termination signals remove every
-/// unfinished output's temporary in either design (cli/termination.h); what a child would add,
-/// that one step's crash spares the other frames, a farm's retry of the task gives too.
+/// A pipeline step as a command line of the subcommand it names, run in this process
+/// (cli/operations.h): a step is exactly `crease OP ARGS...`, with the same checks, defaults,
+/// messages and outputs.
 class StepCommands {
  public:
   /// Checks every step's op and argument names against the subcommands; throws BadInput naming
