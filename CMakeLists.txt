@@ -28,7 +28,6 @@ include(CreaseDependencies)
 add_subdirectory(nodes)
 add_subdirectory(io)
 add_subdirectory(renderer)
-add_subdirectory(sample)
 add_subdirectory(cli)
 add_subdirectory(plugin)
 

@@ -1,6 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
 # The `crease` command: one file per subcommand, each a short translation to io/ and nodes/ calls.
 add_subdirectory(pipeline)
+add_subdirectory(sample)
 # Running another program with its output captured: `crease farm` and the CLI tests share it.
 add_library(crease_program STATIC program.cpp)
 target_link_libraries(crease_program PUBLIC crease_options)

@@ -8,6 +8,8 @@
 
 #include "cli/command.h"
 #include "cli/command_runner.h"
+#include "cli/sample/capture_files.h"
+#include "cli/sample/expressions.h"
 #include "io/atomic_output.h"
 #include "io/colour.h"
 #include "io/display_image.h"
@@ -16,8 +18,6 @@
 #include "io/light_file.h"
 #include "nodes/contact_sheet.h"
 #include "nodes/error.h"
-#include "sample/capture_files.h"
-#include "sample/expressions.h"
 
 namespace crease::demo {
 namespace fs = std::filesystem;

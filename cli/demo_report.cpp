@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "cli/demo_method.h"
+#include "cli/sample/capture_files.h"
 #include "io/camera_file.h"
 #include "io/data_image_file.h"
 #include "io/examples_file.h"
@@ -18,7 +19,6 @@
 #include "io/weights_file.h"
 #include "nodes/angular_error.h"
 #include "nodes/apply_detail.h"
-#include "sample/capture_files.h"
 
 namespace crease::demo {
 namespace {

@@ -1,14 +1,14 @@
 // SPDX-License-Identifier: Apache-2.0
 // `crease sample-capture --out DIR`: writes Crease's own sample capture (sample/): a procedural
 // face photographed by the renderer, with the truth the demo measures against.
-#include "sample/sample_capture.h"
+#include "cli/sample/sample_capture.h"
 
 #include <fmt/format.h>
 
 #include "cli/command.h"
 #include "cli/progress.h"
+#include "cli/sample/capture_files.h"
 #include "io/atomic_directory.h"
-#include "sample/capture_files.h"
 
 namespace crease {
 namespace {

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "sample/capture_rig.h"
+#include "cli/sample/capture_rig.h"
 
 #include <cmath>
 #include <numbers>

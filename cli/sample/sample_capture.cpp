@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "sample/sample_capture.h"
+#include "cli/sample/sample_capture.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,6 +8,11 @@
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 
+#include "cli/sample/capture_files.h"
+#include "cli/sample/capture_rig.h"
+#include "cli/sample/expressions.h"
+#include "cli/sample/face_model.h"
+#include "cli/sample/marker_paint.h"
 #include "io/atomic_output.h"
 #include "io/camera_file.h"
 #include "io/colour.h"
@@ -24,11 +29,6 @@
 #include "renderer/integrator.h"
 #include "renderer/render_scene.h"
 #include "renderer/sampling.h"
-#include "sample/capture_files.h"
-#include "sample/capture_rig.h"
-#include "sample/expressions.h"
-#include "sample/face_model.h"
-#include "sample/marker_paint.h"
 
 namespace crease::sample {
 namespace {

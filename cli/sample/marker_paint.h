@@ -4,8 +4,8 @@
 #include <array>
 #include <vector>
 
+#include "cli/sample/face_model.h"
 #include "nodes/image.h"
-#include "sample/face_model.h"
 
 namespace crease::sample {
 

@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "sample/marker_paint.h"
+#include "cli/sample/marker_paint.h"
 
 #include <algorithm>
 #include <cmath>

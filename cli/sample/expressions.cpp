@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "sample/expressions.h"
+#include "cli/sample/expressions.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,8 +8,8 @@
 #include <Eigen/Geometry>
 #include <Eigen/LU>
 
+#include "cli/sample/face_model.h"
 #include "nodes/uv_layout.h"
-#include "sample/face_model.h"
 
 namespace crease::sample {
 namespace {

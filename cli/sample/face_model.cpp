@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-#include "sample/face_model.h"
+#include "cli/sample/face_model.h"
 
 #include <algorithm>
 #include <cmath>
