@@ -68,10 +68,10 @@ class MeshShading {
   /// Asks the processor to bring triangle `t`'s record toward the cache (a hint, no effect on
   /// results). A renderer that has found the hits of a row of rays calls it for each before
   /// evaluating any, so the misses overlap instead of stalling one at a time.
-  void prefetch_triangle(int t) const { __builtin_prefetch(&triangles_[std::size_t(t)]); }
+  void prefetch_triangle(int t) const { prefetch(&triangles_[std::size_t(t)]); }
   /// The same for the corners of triangle `t` (reads the triangle's record).
   void prefetch_corners(int t) const {
-    for (int k = 0; k < 3; ++k) __builtin_prefetch(&corner(t, k));
+    for (int k = 0; k < 3; ++k) prefetch(&corner(t, k));
   }
 
   /// The point of triangle `t` with barycentric coordinates `b` (weights of corners 0, 1, 2,
@@ -81,6 +81,14 @@ class MeshShading {
   Point evaluate(int t, const Eigen::Vector3d& b) const;
 
  private:
+  // Every cache line of a record: a corner (112 bytes) spans two or three, a triangle two.
+  template <class Record>
+  static void prefetch(const Record* r) {
+    const char* first = reinterpret_cast<const char*>(r);
+    for (const char* p = first; p < first + sizeof(Record); p += 64) __builtin_prefetch(p);
+    __builtin_prefetch(first + sizeof(Record) - 1);
+  }
+
   std::vector<Triangle> triangles_;
   std::vector<Corner> corners_;
 };
