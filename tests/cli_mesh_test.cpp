@@ -30,12 +30,7 @@ namespace fs = std::filesystem;
 using test::run_crease;
 using test::RunResult;
 using test::TempDir;
-
-fs::path write_mesh(const fs::path& path, const Mesh& mesh) {
-  AtomicOutput out(path, {});
-  write_mesh_file(out, mesh);
-  return path;
-}
+using test::write_mesh;
 
 fs::path write_camera(const fs::path& path, const Camera& camera) {
   AtomicOutput out(path, {});

@@ -26,12 +26,7 @@ namespace fs = std::filesystem;
 using test::run_crease;
 using test::RunResult;
 using test::TempDir;
-
-fs::path write_mesh(const fs::path& path, const Mesh& mesh) {
-  AtomicOutput out(path, {});
-  write_mesh_file(out, mesh);
-  return path;
-}
+using test::write_mesh;
 
 /// A scene of a subdivided cube under a key light and a sky; `material` and `lights` replace
 /// the defaults when given (JSON text).

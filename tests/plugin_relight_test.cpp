@@ -70,8 +70,7 @@ Image detail_texture() {
 class PluginRelight : public ::testing::Test {
  protected:
   void SetUp() override {
-    AtomicOutput out(dir / "sphere.obj", {});
-    write_mesh_file(out, test::uv_sphere(1, 8, 16));
+    test::write_mesh(dir / "sphere.obj", test::uv_sphere(1, 8, 16));
     scene = test::write_text(dir / "scene.json", scene_json(kWidth, kHeight, "", ""));
   }
   NodeRun relight_run(const RenderMode& mode) const {

@@ -9,7 +9,9 @@
 
 #include "io/atomic_output.h"
 #include "io/image_file.h"
+#include "io/mesh_file.h"
 #include "nodes/image.h"
+#include "nodes/mesh.h"
 
 namespace crease::test {
 
@@ -32,6 +34,13 @@ inline std::filesystem::path write_rgba_exr(const std::filesystem::path& path, c
   std::filesystem::create_directories(path.parent_path());
   AtomicOutput out(path, {});
   write_image(out, pixels, header, {});
+  return path;
+}
+
+/// Writes `mesh` as an OBJ (io/mesh_file.h).
+inline std::filesystem::path write_mesh(const std::filesystem::path& path, const Mesh& mesh) {
+  AtomicOutput out(path, {});
+  write_mesh_file(out, mesh);
   return path;
 }
 
