@@ -62,7 +62,7 @@ void describe(const EffectDescriptor& d) {
   for (int i = 1; i <= kLightSlots; ++i) {
     const std::string label = fmt::format("Light {}", i);
     p.add_bool(slot_param(i, "").c_str(), label.c_str(),
-               "Add this light to the scene's (named light1, light2, light3 for the light AOV)",
+               "Add this light to the scene's (named slot1, slot2, slot3 for the light AOV)",
                false);
     p.add_choice(slot_param(i, "type").c_str(), (label + " type").c_str(),
                  "directional: parallel light from a direction; sphere: an area light at a "
@@ -90,7 +90,7 @@ void describe(const EffectDescriptor& d) {
                {"beauty", "albedo", "N", "Z", "diffuse", "specular", "light"}, 0)
       .set_int(kOfxParamPropAnimates, 0);
   p.add_string("output_light", "Output light",
-               "The light whose contribution `light` outputs: a scene light's name or light1-3",
+               "The light whose contribution `light` outputs: a scene light's name or slot1-3",
                false);
   d.properties().set_strings(kOfxImageEffectPropClipPreferencesSlaveParam, {"output"});
   p.add_bool("interactive_preview", "Preview when interactive",
@@ -226,7 +226,7 @@ class RelightEffect final : public Effect {
     const Eigen::Vector3d colour =
         vector("color") * p.get_double(slot_param(slot, "intensity").c_str());
     render::Light light;
-    light.name = slot_param(slot, "");
+    light.name = fmt::format("slot{}", slot);  // not light<i>, the scene's unnamed lights' names
     switch (p.get_choice(slot_param(slot, "type").c_str())) {
       case 0: {
         const Eigen::Vector3d d = vector("direction");

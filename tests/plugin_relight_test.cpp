@@ -32,7 +32,7 @@ constexpr Rect kTexture{0, 0, 32, 16};
 
 // The parameters' light 1 (directional) as the program reads it.
 constexpr const char* kLight1 =
-    R"({"type": "directional", "name": "light1", "direction": [0.5, 0.8, 1], "irradiance": [2, 1.8, 1.6]})";
+    R"({"type": "directional", "name": "slot1", "direction": [0.5, 0.8, 1], "irradiance": [2, 1.8, 1.6]})";
 
 // The scene as the program reads it: a subdivided UV sphere, Lambert (or skin, whose specular
 // lobes give the specular AOV something), a sky `sky` times the scene's (none at 0); with the
@@ -192,7 +192,7 @@ TEST_F(PluginRelight, EachAovOutputIsTheProgramsChannels) {
                                 {3, "Z,Z,Z"},
                                 {4, "diffuse.R,diffuse.G,diffuse.B"},
                                 {5, "specular.R,specular.G,specular.B"},
-                                {6, "light1.R,light1.G,light1.B"}};
+                                {6, "slot1.R,slot1.G,slot1.B"}};
   const fs::path exr = cli(mode, relight_run(mode), "--aov albedo,N,Z,diffuse,specular,lights",
                            std::string(", ") + kLight1, "skin");
   ASSERT_FALSE(exr.empty());
@@ -201,7 +201,7 @@ TEST_F(PluginRelight, EachAovOutputIsTheProgramsChannels) {
     SCOPED_TRACE(c.channels);
     NodeRun run = relight_run(mode);
     run.values["output"] = {double(c.output)};
-    run.strings["output_light"] = "light1";
+    run.strings["output_light"] = "slot1";
     // The skin material, as the program's scene has it.
     const fs::path skin = test::write_text(dir / fmt::format("skin{}.json", c.output),
                                            scene_json(kWidth, kHeight, "", "", "skin"));
@@ -241,12 +241,12 @@ TEST_F(PluginRelight, SceneLightsAndEveryLightTypeAreTheProgramsLights) {
       {"scene gain 2", {{"scene_light_gain", {2}}}, std::string(", ") + kLight1, 2},
       {"sphere",
        {{"light1_type", {1}}, {"light1_position", {1, 2, 3}}, {"light1_radius", {0.4}}},
-       R"(, {"type": "sphere", "name": "light1", "center": [1, 2, 3], "radius": 0.4, "radiance": [2, 1.8, 1.6]})",
+       R"(, {"type": "sphere", "name": "slot1", "center": [1, 2, 3], "radius": 0.4, "radiance": [2, 1.8, 1.6]})",
        1},
       // An environment light replaces the scene's.
       {"environment",
        {{"light1_type", {2}}},
-       R"(, {"type": "environment", "name": "light1", "color": [2, 1.8, 1.6]})",
+       R"(, {"type": "environment", "name": "slot1", "color": [2, 1.8, 1.6]})",
        0},
   };
   for (const Case& c : cases) {
@@ -280,7 +280,7 @@ TEST_F(PluginRelight, TwoEnvironmentLightsAreAnErrorNamingThem) {
   const RunResult r = run_node(run, mode);
   EXPECT_EQ(r.status, 1) << describe(r);
   EXPECT_TRUE(std::any_of(r.messages.begin(), r.messages.end(), [](const std::string& m) {
-    return m.find("light3") != std::string::npos && m.find("light1") != std::string::npos;
+    return m.find("slot3") != std::string::npos && m.find("slot1") != std::string::npos;
   })) << describe(r);
 }
 
@@ -292,7 +292,7 @@ TEST_F(PluginRelight, AnUnknownOutputLightIsAnErrorNamingIt) {
   const RunResult r = run_node(run, mode);
   EXPECT_EQ(r.status, 1) << describe(r);
   EXPECT_TRUE(std::any_of(r.messages.begin(), r.messages.end(), [](const std::string& m) {
-    return m.find("'rim'") != std::string::npos && m.find("light1") != std::string::npos;
+    return m.find("'rim'") != std::string::npos && m.find("slot1") != std::string::npos;
   })) << describe(r);
 }
 
