@@ -195,20 +195,22 @@ class RelightEffect final : public Effect {
     s.samples = from.samples;
     s.max_depth = from.max_depth;
     std::vector<render::Light> added;
-    std::string environment;  // the slot that has one
+    int environment = 0;  // the slot that has one
     for (int i = 1; i <= kLightSlots; ++i) {
       if (!p.get_bool(slot_param(i, "").c_str())) continue;
       added.push_back(slot_light(p, i));
       if (added.back().type != render::LightType::Environment) continue;
-      if (!environment.empty())
-        throw_bad_input(fmt::format("{}: a scene has at most one environment light, and {} is one",
-                                    added.back().name, environment));
-      environment = added.back().name;
+      if (environment)
+        throw_bad_input(fmt::format(
+            "Light {} (slot{}): a scene has at most one environment light, and Light {} (slot{}) "
+            "is one",
+            i, i, environment, environment));
+      environment = i;
     }
     if (p.get_bool("scene_lights")) {
       const float gain = float(p.get_double("scene_light_gain"));
       for (render::Light light : from.lights) {
-        if (!environment.empty() && light.type == render::LightType::Environment) continue;
+        if (environment && light.type == render::LightType::Environment) continue;
         light.irradiance *= gain;
         light.radiance *= gain;
         s.lights.push_back(light);
@@ -231,7 +233,7 @@ class RelightEffect final : public Effect {
       case 0: {
         const Eigen::Vector3d d = vector("direction");
         if (!(d.norm() > 0) || !std::isfinite(d.norm()))
-          throw_bad_input(fmt::format("{} direction: not a finite, non-zero vector", light.name));
+          throw_bad_input(fmt::format("Light {} direction: not a finite, non-zero vector", slot));
         light.type = render::LightType::Directional;
         light.direction = d.normalized().cast<float>();
         light.irradiance = colour.cast<float>().array();
