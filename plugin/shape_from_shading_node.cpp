@@ -3,8 +3,9 @@
 // computes them (nodes/shape_from_shading.h, the method's equations 1-2): the photo's
 // working-space luminance, Imin/Imax from the subject's percentiles, numbers or a calibration
 // sphere or card, an optional albedo, the derivative-of-Gaussian gradient and the bilateral
-// denoise. The gradient's and the filter's footprints widen the region of interest; the
-// automatic range reads the whole photo, so every tile uses the same Imin and Imax.
+// denoise; or the light estimated from the mask's silhouette (`--estimate-light`). The
+// gradient's and the filter's footprints widen the region of interest; the automatic range and
+// the light estimate read the whole photo, so every tile uses the same numbers.
 #include <cmath>
 
 #include <fmt/format.h>
@@ -14,6 +15,7 @@
 #include "nodes/error.h"
 #include "nodes/intensity_range.h"
 #include "nodes/light_direction.h"
+#include "nodes/light_estimation.h"
 #include "nodes/luminance.h"
 #include "nodes/shape_from_shading.h"
 #include "plugin/host_threads.h"
@@ -48,6 +50,11 @@ void describe(const EffectDescriptor& d) {
                  "Toward the light, camera space (x right, y up, z toward the camera); "
                  "normalised; z must be positive",
                  {0, 0, 1}, {-1e6, 1e6, -1, 1});
+  p.add_bool("estimate_light", "Estimate light",
+             "Fit the light to the Mask's silhouette and the shading inside it (a roughly convex "
+             "Lambertian subject), as `crease sfs --estimate-light`; the light direction above "
+             "is then not used",
+             false);
   p.add_choice("range", "Intensity range",
                "auto: Imin, Imax from the subject's 1st and 99th percentiles (inside the mask); "
                "manual: the numbers below",
@@ -112,8 +119,8 @@ class ShapeFromShadingEffect final : public Effect {
     const Settings s = settings(a.time, a.scale);
     const double r = s.source_footprint / std::min(a.scale.x, a.scale.y);
     OfxRectD need = grown(roi, r, r);
-    if (s.range == kAuto && s.calibration != kSphere)
-      if (auto rod = connected_rod(*this, kSource, a.time)) need = *rod;  // the percentiles
+    if (whole_source(s))
+      if (auto rod = connected_rod(*this, kSource, a.time)) need = *rod;
     out.set(kSource, need);
     out.set(kMask, need);
     out.set(kAlbedo, need);
@@ -122,11 +129,10 @@ class ShapeFromShadingEffect final : public Effect {
   }
 
   void render(const RenderArgs& a) override {
-    const Settings s = settings(a.time, a.scale);
+    Settings s = settings(a.time, a.scale);
     const int fp = s.source_footprint;
     const OfxRectI around{a.window.x1 - fp, a.window.y1 - fp, a.window.x2 + fp, a.window.y2 + fp};
-    const bool whole = s.range == kAuto && s.calibration != kSphere;
-    const std::optional<OfxRectI> need = whole ? std::nullopt : std::optional(around);
+    const std::optional<OfxRectI> need = whole_source(s) ? std::nullopt : std::optional(around);
     const InputOptions photo{true, true};
     const ClipImage source = fetch_image(*this, kSource, a, need, true);
     const ClipImage mask_image = fetch_image(*this, kMask, a, need, false);
@@ -145,6 +151,17 @@ class ShapeFromShadingEffect final : public Effect {
       albedo = luminance_of(InputPixels(albedo_image, 0, {true, false}).view());
       if (!albedo.bounds().contains(frame))
         throw_bad_input("the Albedo input does not cover the Source input");
+    }
+
+    if (s.estimate_light) {
+      if (!mask) throw_bad_input("Estimate light needs the Mask input (the subject's silhouette)");
+      LightEstimationOptions options;
+      options.albedo = albedo.view();
+      try {
+        s.light = estimate_light(intensity, mask->view(), frame, options).light;
+      } catch (const Error& e) {
+        throw_bad_input(fmt::format("Estimate light: {}", e.what()));
+      }
     }
 
     ShapeFromShadingOptions sfs;
@@ -184,6 +201,7 @@ class ShapeFromShadingEffect final : public Effect {
  private:
   struct Settings {
     Eigen::Vector3f light;
+    bool estimate_light = false;
     int range = kAuto, calibration = kNone;
     float imin = 0, imax = 1, gradient_sigma = 1, saturation = 0;
     bool denoise = false;
@@ -198,6 +216,7 @@ class ShapeFromShadingEffect final : public Effect {
     // Normalised once, as `crease sfs --light` does before every node call.
     s.light = unit_light(Eigen::Vector3f(float(light[0]), float(light[1]), float(light[2])),
                          "the light parameter");
+    s.estimate_light = p.get_bool("estimate_light");
     s.range = p.get_choice("range");
     s.calibration = p.get_choice("calibration");
     s.imin = float(p.get_double("imin"));
@@ -213,6 +232,12 @@ class ShapeFromShadingEffect final : public Effect {
     s.source_footprint = shape_from_shading_footprint(sfs) +
                          (s.denoise ? bilateral_normals_footprint(s.bilateral) : 0);
     return s;
+  }
+
+  // The percentiles of the automatic range and the light estimate read the whole photo, so that
+  // every tile uses the same numbers.
+  static bool whole_source(const Settings& s) {
+    return (s.range == kAuto && s.calibration != kSphere) || s.estimate_light;
   }
 
   static Image copy_of(const ConstImageView& v) {

@@ -108,6 +108,41 @@ TEST(PluginShapeFromShading, EqualsCreaseSfsInEveryModeWithAutoRangeAndDenoise) 
   EXPECT_EQ(worst[0], 0);
 }
 
+// With Estimate light the node fits the light to the Mask's silhouette and shading, as
+// `crease sfs --estimate-light` does (on the image each mode holds), and ignores the light
+// parameter; without a Mask it fails with a message.
+TEST(PluginShapeFromShading, AnEstimatedLightEqualsCreaseSfsEstimateLight) {
+  TempDir dir;
+  const Photo photo = bumpy_photo(kData, kLight);
+  const auto worst = test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = sfs_run(photo, mode);
+        run.values["estimate_light"] = {1};
+        run.values["light"] = {0, 0, 1};  // not used
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        const std::string p = (dir / mode.name).string();
+        test::write_exr(p + "_photo.exr", run.inputs.at("Source").pixels, {"R", "G", "B"},
+                        "ACEScg");
+        test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
+        return run_cli({"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--estimate-light", "--mask",
+                        p + "_mask.exr", "--gradient-sigma", fmt::format("{}", 1.0 * mode.scale)},
+                       p + "_n.exr");
+      },
+      0, 2);
+  ASSERT_EQ(worst.size(), 4u);
+  EXPECT_EQ(worst[0], 0);
+
+  const RenderMode mode = standard_modes()[0];
+  NodeRun run = sfs_run(photo, mode);
+  run.values["estimate_light"] = {1};
+  run.inputs.erase("Mask");
+  const RunResult r = run_node(run, mode);
+  EXPECT_EQ(r.status, 1) << describe(r);
+  EXPECT_TRUE(has_message(r, "Estimate light needs the Mask")) << describe(r);
+}
+
 TEST(PluginShapeFromShading, ManualRangeAndAPremultipliedSourceEqualTheCli) {
   // A premultiplied Source (A = 0.5 everywhere) is unpremultiplied before the luminance, so the
   // result is the straight photo's; the division rounds, hence the tolerance.
