@@ -60,6 +60,21 @@ fs::path run_cli(const std::vector<std::string>& args, const fs::path& output) {
   return r.code == 0 ? output : fs::path();
 }
 
+// `crease sfs` on the node run's Source (its RGB or RGBA, ACEScg) and Mask, written to files
+// named after `prefix`, with `args` after them: the output's path (empty when the program failed).
+fs::path cli_sfs(const std::string& prefix, const NodeRun& run,
+                 const std::vector<std::string>& args) {
+  const Image& source = run.inputs.at("Source").pixels;
+  std::vector<std::string> channels{"R", "G", "B", "A"};
+  channels.resize(std::size_t(source.channels()));
+  test::write_exr(prefix + "_photo.exr", source, channels, "ACEScg");
+  test::write_exr(prefix + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
+  std::vector<std::string> line{"sfs",    prefix + "_photo.exr", "-o", prefix + "_n.exr",
+                                "--mask", prefix + "_mask.exr"};
+  line.insert(line.end(), args.begin(), args.end());
+  return run_cli(line, prefix + "_n.exr");
+}
+
 ImageLayout components(const char* c) {
   ImageLayout l;
   l.components = c;
@@ -93,15 +108,10 @@ TEST(PluginShapeFromShading, EqualsCreaseSfsInEveryModeWithAutoRangeAndDenoise) 
         return run;
       },
       [&](const RenderMode& mode, const NodeRun& run) {
-        const std::string p = (dir / mode.name).string();
-        test::write_exr(p + "_photo.exr", run.inputs.at("Source").pixels, {"R", "G", "B"},
-                        "ACEScg");
-        test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
         const double k = mode.scale;
-        return run_cli({"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--light", light_text(kLight),
-                        "--mask", p + "_mask.exr", "--gradient-sigma", fmt::format("{}", 1.5 * k),
-                        "--denoise", fmt::format("{},30", 2 * k)},
-                       p + "_n.exr");
+        return cli_sfs((dir / mode.name).string(), run,
+                       {"--light", light_text(kLight), "--gradient-sigma",
+                        fmt::format("{}", 1.5 * k), "--denoise", fmt::format("{},30", 2 * k)});
       },
       0, 2);
   ASSERT_EQ(worst.size(), 4u);
@@ -122,13 +132,8 @@ TEST(PluginShapeFromShading, AnEstimatedLightEqualsCreaseSfsEstimateLight) {
         return run;
       },
       [&](const RenderMode& mode, const NodeRun& run) {
-        const std::string p = (dir / mode.name).string();
-        test::write_exr(p + "_photo.exr", run.inputs.at("Source").pixels, {"R", "G", "B"},
-                        "ACEScg");
-        test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
-        return run_cli({"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--estimate-light", "--mask",
-                        p + "_mask.exr", "--gradient-sigma", fmt::format("{}", 1.0 * mode.scale)},
-                       p + "_n.exr");
+        return cli_sfs((dir / mode.name).string(), run,
+                       {"--estimate-light", "--gradient-sigma", fmt::format("{}", mode.scale)});
       },
       0, 2);
   ASSERT_EQ(worst.size(), 4u);
@@ -166,14 +171,9 @@ TEST(PluginShapeFromShading, ManualRangeAndAPremultipliedSourceEqualTheCli) {
         return run;
       },
       [&](const RenderMode& mode, const NodeRun& run) {
-        const std::string p = (dir / mode.name).string();
-        test::write_exr(p + "_photo.exr", run.inputs.at("Source").pixels, {"R", "G", "B", "A"},
-                        "ACEScg");
-        test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
-        return run_cli({"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--light", light_text(kLight),
-                        "--mask", p + "_mask.exr", "--range", "0.04,0.85", "--gradient-sigma",
-                        fmt::format("{}", mode.scale)},
-                       p + "_n.exr");
+        return cli_sfs((dir / mode.name).string(), run,
+                       {"--light", light_text(kLight), "--range", "0.04,0.85", "--gradient-sigma",
+                        fmt::format("{}", mode.scale)});
       },
       0, 2);
 }
@@ -232,17 +232,13 @@ TEST(PluginShapeFromShading, CalibrationSphereEqualsTheCli) {
       },
       [&](const RenderMode& mode, const NodeRun& run) {
         const std::string p = (dir / mode.name).string();
-        test::write_exr(p + "_photo.exr", run.inputs.at("Source").pixels, {"R", "G", "B"},
-                        "ACEScg");
-        test::write_exr(p + "_mask.exr", run.inputs.at("Mask").pixels, {"Y"});
         test::write_exr(p + "_sphere.exr", run.inputs.at("Calibration").pixels, {"R", "G", "B"},
                         "ACEScg");
         test::write_exr(p + "_sphere_mask.exr", run.inputs.at("CalibrationMask").pixels, {"Y"});
-        return run_cli(
-            {"sfs", p + "_photo.exr", "-o", p + "_n.exr", "--light", light_text(kLight), "--mask",
-             p + "_mask.exr", "--calibration", p + "_sphere.exr", "--calibration-mask",
-             p + "_sphere_mask.exr", "--gradient-sigma", fmt::format("{}", mode.scale)},
-            p + "_n.exr");
+        return cli_sfs(p, run,
+                       {"--light", light_text(kLight), "--calibration", p + "_sphere.exr",
+                        "--calibration-mask", p + "_sphere_mask.exr", "--gradient-sigma",
+                        fmt::format("{}", mode.scale)});
       },
       0, 2);
 }
