@@ -31,9 +31,18 @@ constexpr const char* kDetail = "Detail";
 constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 constexpr int kLightSlots = 3;
 
-/// The `output` menu, in its order: the beauty, then the AOVs of renderer/aov.h by name.
+/// The `output` menu, in its order: the beauty, then the AOVs of renderer/aov.h, each with the
+/// name AovLayout takes and its kind.
 enum class Output { Beauty, Albedo, Normal, Depth, Diffuse, Specular, Light };
-constexpr const char* kAovNames[] = {"", "albedo", "N", "Z", "diffuse", "specular", "lights"};
+struct OutputAov {
+  const char* name;
+  render::AovKind kind;
+};
+constexpr OutputAov kOutputAovs[] = {
+    {"", render::AovKind::Beauty},         {"albedo", render::AovKind::Albedo},
+    {"N", render::AovKind::Normal},        {"Z", render::AovKind::Depth},
+    {"diffuse", render::AovKind::Diffuse}, {"specular", render::AovKind::Specular},
+    {"lights", render::AovKind::Light}};
 
 // The parameter of light slot `slot` (1-based) named `what`: "light2_type".
 std::string slot_param(int slot, const char* what) {
@@ -134,7 +143,7 @@ class RelightEffect final : public Effect {
     const auto output = Output(p.get_choice("output"));
     const render::AovLayout layout(output == Output::Beauty
                                        ? std::vector<std::string>{}
-                                       : std::vector<std::string>{kAovNames[int(output)]},
+                                       : std::vector<std::string>{kOutputAovs[int(output)].name},
                                    scene.lights);
     const int rgb = output == Output::Beauty ? 0 : aov_offset(p, output, layout, scene.lights);
 
@@ -257,11 +266,7 @@ class RelightEffect final : public Effect {
   // output_light names).
   static int aov_offset(const ParamValues& p, Output output, const render::AovLayout& layout,
                         const std::vector<render::Light>& lights) {
-    static constexpr render::AovKind kKinds[] = {
-        render::AovKind::Beauty, render::AovKind::Albedo,  render::AovKind::Normal,
-        render::AovKind::Depth,  render::AovKind::Diffuse, render::AovKind::Specular,
-        render::AovKind::Light};
-    if (output != Output::Light) return layout.offset(kKinds[int(output)]);
+    if (output != Output::Light) return layout.offset(kOutputAovs[int(output)].kind);
     const std::string name = p.get_string("output_light");
     std::string known;
     for (std::size_t i = 0; i < lights.size(); ++i) {
