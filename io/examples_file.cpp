@@ -16,18 +16,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Runs `read`, turning a BadInput from it into one that also says where in EXAMPLES.json the
-/// file was named: "EXAMPLES.json: examples[1].markers: smile.csv:3: ...".
-template <class Read>
-auto named_at(const JsonValue& at, Read&& read) {
-  try {
-    return read();
-  } catch (const Error& e) {
-    if (e.kind() != ErrorKind::BadInput) throw;
-    at.fail(e.what());
-  }
-}
-
 fs::path resolve(const JsonValue& value, const fs::path& folder) {
   fs::path p = value.string("a file name (a string)");
   return p.is_absolute() ? p : folder / p;
@@ -93,7 +81,7 @@ ExampleSet read_examples_file(const fs::path& path) {
   neutral.require_object({"markers"});
   set.neutral_markers_file = resolve(neutral["markers"], folder);
   set.neutral =
-      named_at(neutral["markers"], [&] { return read_marker_file(set.neutral_markers_file); });
+      neutral["markers"].reading([&] { return read_marker_file(set.neutral_markers_file); });
 
   const JsonValue examples = root["examples"];
   const std::vector<JsonValue> entries = examples.array();
@@ -112,11 +100,11 @@ ExampleSet read_examples_file(const fs::path& path) {
           fmt::format("\"{}\" is also the name of examples[{}]", e.name, it->second));
 
     e.markers_file = resolve(entry["markers"], folder);
-    Markers markers = named_at(entry["markers"], [&] { return read_marker_file(e.markers_file); });
+    Markers markers = entry["markers"].reading([&] { return read_marker_file(e.markers_file); });
     e.markers = match_neutral(entry["markers"], e.markers_file, std::move(markers), set);
 
     e.detail_file = resolve(entry["detail"], folder);
-    e.detail_header = named_at(entry["detail"], [&] {
+    e.detail_header = entry["detail"].reading([&] {
       ImageHeader h = read_headers(e.detail_file).front();
       vector_channels(h, "", e.detail_file);
       return h;
@@ -148,7 +136,7 @@ ExampleSet read_examples_file(const fs::path& path) {
       if (region.markers.empty())
         markers.fail("names no markers; a region needs markers to drive it");
       require_neutral_markers(markers, region.markers, set);
-      named_at(entry["mask"], [&] {
+      entry["mask"].reading([&] {
         const ImageHeader h = read_headers(region.mask_file).front();
         if (!h.data_window.contains(set.data_window))
           throw_bad_input(fmt::format("{}: the mask covers {} but the difference maps cover {}",

@@ -8,6 +8,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "nodes/error.h"
+
 namespace crease {
 
 /// A value read from a JSON file, with where it is, so that every complaint about it can say
@@ -27,6 +29,18 @@ class JsonValue {
 
   /// Throws BadInput "FILE: WHERE: problem".
   [[noreturn]] void fail(std::string_view problem) const;
+
+  /// Runs `read` (which reads the file this value names), turning a BadInput from it into one
+  /// that also says where the file was named: "scene.json: meshes[0].obj: face.obj:12: ...".
+  template <class Read>
+  auto reading(Read&& read) const {
+    try {
+      return read();
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::BadInput) throw;
+      fail(e.what());
+    }
+  }
 
   /// Throws unless this is an object whose keys are all among `known` (listing the unknown ones
   /// and the known ones: a misspelt key is an error, not silently ignored).

@@ -22,18 +22,6 @@ namespace crease::render {
 namespace fs = std::filesystem;
 namespace {
 
-/// Runs `read`, turning a BadInput from it into one that also says where in SCENE.json the file
-/// was named: "scene.json: meshes[0].obj: face.obj:12: ...".
-template <class Read>
-auto named_at(const JsonValue& at, Read&& read) {
-  try {
-    return read();
-  } catch (const Error& e) {
-    if (e.kind() != ErrorKind::BadInput) throw;
-    at.fail(e.what());
-  }
-}
-
 struct Reader {
   fs::path folder;
   std::optional<int> frame;
@@ -154,7 +142,7 @@ Camera read_scene_camera(const JsonValue& value, const Reader& reader) {
   if (value.has("capture")) {
     value.require_object({"capture"});
     const fs::path path = reader.file(value["capture"]);
-    return named_at(value["capture"], [&] { return read_camera_file(path); });
+    return value["capture"].reading([&] { return read_camera_file(path); });
   }
   value.require_object({"eye", "target", "up", "fov_deg", "width", "height"});
   const Eigen::Vector3d eye = vector3(value["eye"]), target = vector3(value["target"]);
@@ -221,7 +209,7 @@ Material read_material(const std::string& name, const JsonValue& value, const Re
     maps.require_object({"albedo", "specular", "roughness", "normal", "detail"});
   auto texture = [&](const JsonValue& at, bool colour_map) {
     const fs::path path = reader.file(at);
-    return named_at(at, [&] { return read_texture(path, colour_map); });
+    return at.reading([&] { return read_texture(path, colour_map); });
   };
   if (maps.has("albedo")) m.albedo_map = texture(maps["albedo"], true);
   if (maps.has("specular")) m.specular_map = texture(maps["specular"], false);
@@ -276,7 +264,7 @@ Light read_light(const JsonValue& value, std::size_t index, const Reader& reader
     if (value.has("color")) l.radiance = colour(value["color"]);
     if (value.has("map")) {
       const fs::path path = reader.file(value["map"]);
-      TextureMap map = named_at(value["map"], [&] { return read_texture(path, true); });
+      TextureMap map = value["map"].reading([&] { return read_texture(path, true); });
       const Rect b = map.image->bounds();
       if (b.width() != 2 * b.height())
         value["map"].fail(
@@ -322,7 +310,7 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
     SceneMesh mesh;
     const fs::path obj = reader.file(m["obj"]);
     mesh.name = obj.string();
-    mesh.mesh = named_at(m["obj"], [&] { return read_mesh_file(obj); });
+    mesh.mesh = m["obj"].reading([&] { return read_mesh_file(obj); });
     const std::string material = m["material"].string("a material name (a string)");
     auto it = material_index.find(material);
     if (it == material_index.end())

@@ -23,6 +23,7 @@
 #include "io/image_file.h"
 #include "nodes/error.h"
 #include "nodes/image.h"
+#include "tests/expect_error.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -89,19 +90,8 @@ const ColourConfig& config() {
   return *c;
 }
 
-template <class Fn>
-std::optional<Error> error_of(Fn&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e;
-  }
-  return std::nullopt;
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using test::contains;
+using test::error_of;
 
 // A one-row image of the given RGB(A...) pixels.
 Image row_of(const std::vector<std::vector<float>>& pixels) {

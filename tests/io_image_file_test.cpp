@@ -19,6 +19,7 @@
 #include "io/atomic_output.h"
 #include "io/image_file.h"
 #include "nodes/error.h"
+#include "tests/expect_error.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -29,19 +30,8 @@ using test::TempDir;
 // ---------------------------------------------------------------------------------------------
 // helpers
 
-template <class Fn>
-std::optional<Error> error_of(Fn&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e;
-  }
-  return std::nullopt;
-}
-
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
+using test::contains;
+using test::error_of;
 
 // A BadInput error whose message names `file` (and each of `words`).
 void expect_bad_input(const std::optional<Error>& e, const fs::path& file,

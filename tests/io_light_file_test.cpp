@@ -6,6 +6,7 @@
 
 #include "io/light_file.h"
 #include "nodes/error.h"
+#include "tests/expect_error.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -18,16 +19,7 @@ std::filesystem::path write(const test::TempDir& dir, const std::string& name,
   return p;
 }
 
-template <class F>
-void expect_bad_input(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one mentioning '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::BadInput) << e.what();
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using test::expect_bad_input;
 
 TEST(LightFile, ReadsDirectionsIntensitiesCommentsAndCommas) {
   test::TempDir dir;

@@ -20,6 +20,7 @@
 #include "nodes/error.h"
 #include "nodes/image.h"
 #include "nodes/normal_difference.h"
+#include "tests/expect_error.h"
 
 namespace crease {
 namespace {
@@ -67,16 +68,7 @@ std::vector<Rect> tiles(const Rect& whole, int tw, int th) {
   return out;
 }
 
-template <class Fn>
-ErrorKind error_kind_of(Fn&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no crease::Error was thrown";
-  return ErrorKind::Transient;
-}
+using test::error_kind_of;
 
 /// Unit normals that vary smoothly and cover tilts up to ~70°, different per `seed`.
 Image smooth_normals(const Rect& bounds, double seed) {

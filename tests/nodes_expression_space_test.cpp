@@ -20,6 +20,7 @@
 #include "nodes/rigid_alignment.h"
 #include "nodes/simplex_qp.h"
 #include "nodes/weight_sequence.h"
+#include "tests/expect_error.h"
 #include "tests/synthetic_expressions.h"
 
 namespace crease {
@@ -28,16 +29,7 @@ namespace {
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
 
-template <class F>
-ErrorKind error_kind(F&& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no crease::Error thrown";
-  return ErrorKind::Transient;
-}
+using test::error_kind_of;
 
 template <class F>
 std::string error_message(F&& f) {
@@ -300,20 +292,22 @@ TEST(SimplexQp, OneExampleTakesTheWholeWeight) {
 TEST(SimplexQp, RejectsNonFiniteAndMismatchedInput) {
   MatrixXd a = MatrixXd::Ones(6, 3);
   a(4, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(error_kind([&] { SimplexLeastSquares{a}; }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { SimplexLeastSquares{a}; }), ErrorKind::BadInput);
   a(4, 1) = std::numeric_limits<double>::infinity();
-  EXPECT_EQ(error_kind([&] { SimplexLeastSquares{a}; }), ErrorKind::BadInput);
-  EXPECT_EQ(error_kind([&] { SimplexLeastSquares{MatrixXd(6, 0)}; }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { SimplexLeastSquares{a}; }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { SimplexLeastSquares{MatrixXd(6, 0)}; }), ErrorKind::BadInput);
 
   const SimplexLeastSquares solver(MatrixXd::Identity(6, 3));
   VectorXd g = VectorXd::Zero(6);
   g[2] = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(error_kind([&] { solver.solve(g); }), ErrorKind::BadInput);
-  EXPECT_EQ(error_kind([&] { solver.solve(VectorXd::Zero(5)); }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { solver.solve(g); }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { solver.solve(VectorXd::Zero(5)); }), ErrorKind::BadInput);
   TemporalOptions temporal{-1, Eigen::Vector3d(1, 0, 0)};
-  EXPECT_EQ(error_kind([&] { solver.solve(VectorXd::Zero(6), &temporal); }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { solver.solve(VectorXd::Zero(6), &temporal); }),
+            ErrorKind::BadInput);
   temporal = {1, Eigen::Vector2d(1, 0)};
-  EXPECT_EQ(error_kind([&] { solver.solve(VectorXd::Zero(6), &temporal); }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { solver.solve(VectorXd::Zero(6), &temporal); }),
+            ErrorKind::BadInput);
 }
 
 // --- stabilization -------------------------------------------------------------------------
@@ -370,13 +364,13 @@ TEST(RigidAlignment, AgreesWithEigensUmeyamaAndNeverReflects) {
 TEST(RigidAlignment, RejectsRigidMarkersThatCannotFixARotation) {
   std::mt19937 rng(37);
   const MatrixXd two = random_matrix(rng, 2, 3);
-  EXPECT_EQ(error_kind([&] { fit_similarity(two, two, false, "t"); }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { fit_similarity(two, two, false, "t"); }), ErrorKind::BadInput);
   MatrixXd line(4, 3);
   line << 0, 0, 0, 1, 2, 3, 2, 4, 6, -1, -2, -3;
-  EXPECT_EQ(error_kind([&] { fit_similarity(line, line, false, "t"); }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { fit_similarity(line, line, false, "t"); }), ErrorKind::BadInput);
   MatrixXd bad = random_matrix(rng, 4, 3);
   bad(2, 1) = std::numeric_limits<double>::quiet_NaN();
-  EXPECT_EQ(error_kind([&] { fit_similarity(bad, bad, false, "t"); }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { fit_similarity(bad, bad, false, "t"); }), ErrorKind::BadInput);
 
   const Markers neutral = random_markers(rng, 6, 3);
   Markers frame = neutral;

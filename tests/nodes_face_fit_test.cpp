@@ -12,6 +12,7 @@
 #include "nodes/error.h"
 #include "nodes/face_fit.h"
 #include "nodes/thin_plate_spline.h"
+#include "tests/expect_error.h"
 #include "tests/synthetic_meshes.h"
 
 namespace crease {
@@ -172,16 +173,7 @@ TEST(FaceFit, CountsTheTrianglesAFoldFlips) {
   EXPECT_EQ(fit.flipped_triangles, flips);
 }
 
-ErrorKind kind_of(const std::function<void()>& fn, std::string* message = nullptr) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    if (message) *message = e.what();
-    return e.kind();
-  }
-  ADD_FAILURE() << "no crease::Error was thrown";
-  return ErrorKind::Transient;
-}
+using test::error_kind_of;
 
 TEST(FaceFit, RejectsLandmarksThatCannotFixAFit) {
   const Mesh face = test::grid_mesh(test::face_point, 8);
@@ -189,7 +181,7 @@ TEST(FaceFit, RejectsLandmarksThatCannotFixAFit) {
     return FitLandmark{name, v, face.positions[std::size_t(v)]};
   };
   std::string message;
-  EXPECT_EQ(kind_of(
+  EXPECT_EQ(error_kind_of(
                 [&] {
                   fit_face(face, {at("a", 0), at("b", 8), at("c", 80)}, {}, "f.obj");
                 },
@@ -203,10 +195,10 @@ TEST(FaceFit, RejectsLandmarksThatCannotFixAFit) {
   std::vector<FitLandmark> planar;
   for (int v : {0, 8, 72, 80, 40})
     planar.push_back({fmt::format("p{}", v), v, flat.positions[std::size_t(v)]});
-  EXPECT_EQ(kind_of([&] { fit_face(flat, planar, {}, "flat.obj"); }, &message),
+  EXPECT_EQ(error_kind_of([&] { fit_face(flat, planar, {}, "flat.obj"); }, &message),
             ErrorKind::BadInput);
   EXPECT_NE(message.find("lie on one plane"), std::string::npos) << message;
-  EXPECT_EQ(kind_of(
+  EXPECT_EQ(error_kind_of(
                 [&] {
                   fit_face(face, {at("a", 0), at("b", 8), at("c", 80), at("d", 40), at("e", 8)}, {},
                            "f.obj");
@@ -214,7 +206,7 @@ TEST(FaceFit, RejectsLandmarksThatCannotFixAFit) {
                 &message),
             ErrorKind::BadInput);
   EXPECT_NE(message.find("'b' and 'e' are at the same place"), std::string::npos) << message;
-  EXPECT_EQ(kind_of(
+  EXPECT_EQ(error_kind_of(
                 [&] {
                   fit_face(face,
                            {at("a", 0), at("b", 8), at("c", 80),
@@ -226,7 +218,7 @@ TEST(FaceFit, RejectsLandmarksThatCannotFixAFit) {
   EXPECT_NE(message.find("'d' is vertex 999"), std::string::npos) << message;
   FaceFitOptions negative;
   negative.lambda = -1;
-  EXPECT_EQ(kind_of([&] {
+  EXPECT_EQ(error_kind_of([&] {
               fit_face(face, {at("a", 0), at("b", 8), at("c", 80), at("d", 40)}, negative, "f.obj");
             }),
             ErrorKind::BadInput);

@@ -16,6 +16,7 @@
 #include "nodes/image_view.h"
 #include "nodes/parallel.h"
 #include "nodes/rect.h"
+#include "tests/expect_error.h"
 
 namespace crease {
 namespace {
@@ -27,16 +28,7 @@ float tag(int x, int y, int c) {
 
 constexpr float kSentinel = -12345.5f;
 
-template <class Fn>
-ErrorKind error_kind_of(Fn&& fn) {
-  try {
-    fn();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no crease::Error was thrown";
-  return ErrorKind::Transient;
-}
+using test::error_kind_of;
 
 // ---------------------------------------------------------------------------------------------
 // Rect

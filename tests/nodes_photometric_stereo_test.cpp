@@ -15,6 +15,7 @@
 #include "nodes/image.h"
 #include "nodes/lambertian.h"
 #include "nodes/photometric_stereo.h"
+#include "tests/expect_error.h"
 
 namespace crease {
 namespace {
@@ -387,16 +388,7 @@ TEST(PhotometricStereo, PixelsWithTooFewOrIllConditionedLightsAreInvalid) {
   EXPECT_NEAR(r.albedo.at(8, 8, 2), 0.5f, 1e-6f);
 }
 
-template <class F>
-void expect_bad_input(F&& f, const std::string& needle) {
-  try {
-    f();
-    ADD_FAILURE() << "no error; expected one mentioning '" << needle << "'";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.kind(), ErrorKind::BadInput) << e.what();
-    EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << e.what();
-  }
-}
+using test::expect_bad_input;
 
 TEST(PhotometricStereo, BadInputNamesThePhotoOrLight) {
   const float s = std::sin(0.5f), c = std::cos(0.5f);

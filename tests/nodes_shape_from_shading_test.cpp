@@ -26,6 +26,7 @@
 #include "nodes/light_estimation.h"
 #include "nodes/shape_from_shading.h"
 #include "nodes/silhouette_normals.h"
+#include "tests/expect_error.h"
 
 namespace crease {
 namespace {
@@ -109,15 +110,7 @@ bool same_bits(const Image& a, const Image& b) {
              0;
 }
 
-ErrorKind kind_of(const std::function<void()>& f) {
-  try {
-    f();
-  } catch (const Error& e) {
-    return e.kind();
-  }
-  ADD_FAILURE() << "no crease::Error thrown";
-  return ErrorKind::Transient;
-}
+using test::error_kind_of;
 
 const Eigen::Vector3f kFrontal{0, 0, 1};
 const Eigen::Vector3f kOblique = Eigen::Vector3f(0.4f, 0.3f, 0.866f).normalized();
@@ -426,7 +419,7 @@ TEST(ShapeFromShading, MaskedShadowClippedAndNonFinitePixelsAreInvalid) {
 TEST(ShapeFromShading, BadLightsAndRangesAreBadInput) {
   Image photo(Rect::from_size(8, 8), 1, 0.5f), normals(Rect::from_size(8, 8), 4);
   const auto run = [&](ShapeFromShadingOptions o) {
-    return kind_of([&] { shape_from_shading(normals, photo, {}, photo.bounds(), o); });
+    return error_kind_of([&] { shape_from_shading(normals, photo, {}, photo.bounds(), o); });
   };
   const float nan = std::numeric_limits<float>::quiet_NaN();
   EXPECT_EQ(run(lit_by({0, 0, 0})), ErrorKind::BadInput);
@@ -564,12 +557,12 @@ TEST(IntensityRange, SphereCalibrationMeasuresAmbientAndPeak) {
     }
   }
   Image photo = render(truth, kOblique);
-  EXPECT_EQ(kind_of([&] { calibrate_sphere(photo, {}, photo.bounds(), kOblique); }),
+  EXPECT_EQ(error_kind_of([&] { calibrate_sphere(photo, {}, photo.bounds(), kOblique); }),
             ErrorKind::BadInput);
   Image square(photo.bounds(), 1);
   for (int y = 20; y < 180; ++y)
     for (int x = 20; x < 180; ++x) square.at(x, y, 0) = 1;
-  EXPECT_EQ(kind_of([&] { calibrate_sphere(photo, square, photo.bounds(), kOblique); }),
+  EXPECT_EQ(error_kind_of([&] { calibrate_sphere(photo, square, photo.bounds(), kOblique); }),
             ErrorKind::BadInput);
 }
 
@@ -578,7 +571,7 @@ TEST(IntensityRange, CardCalibrationIsTheMedian) {
   const float values[] = {0.9f, 0.2f, 0.5f, 100.0f, 0.4f};
   for (int x = 0; x < 5; ++x) card.at(x, 0, 0) = values[x];
   EXPECT_EQ(calibrate_card(card, {}, card.bounds()), 0.5f);
-  EXPECT_EQ(kind_of([&] { calibrate_card(card, Image(card.bounds(), 1), card.bounds()); }),
+  EXPECT_EQ(error_kind_of([&] { calibrate_card(card, Image(card.bounds(), 1), card.bounds()); }),
             ErrorKind::BadInput);
 }
 
@@ -653,8 +646,8 @@ TEST(LightEstimation, LargePhotosAreEstimatedAtReducedSize) {
 
 TEST(LightEstimation, NoOutlineOrNoShadingIsBadInput) {
   Image photo(Rect::from_size(20, 20), 1, 0.5f);
-  EXPECT_EQ(kind_of([&] { estimate_light(photo, {}, photo.bounds()); }), ErrorKind::BadInput);
-  EXPECT_EQ(kind_of([&] { estimate_light(photo, Image(photo.bounds(), 1), photo.bounds()); }),
+  EXPECT_EQ(error_kind_of([&] { estimate_light(photo, {}, photo.bounds()); }), ErrorKind::BadInput);
+  EXPECT_EQ(error_kind_of([&] { estimate_light(photo, Image(photo.bounds(), 1), photo.bounds()); }),
             ErrorKind::BadInput);
 }
 
