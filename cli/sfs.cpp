@@ -198,9 +198,10 @@ BilateralNormalsOptions denoise_options(const std::string& text) {
   BilateralNormalsOptions d;
   d.spatial_sigma = v[0];
   if (v.size() > 1) d.range_sigma_deg = v[1];
-  if (!(d.spatial_sigma > 0) || !(d.range_sigma_deg >= 0) || !std::isfinite(d.spatial_sigma) ||
-      !std::isfinite(d.range_sigma_deg))
-    throw_bad_input(fmt::format("{}: expected {} with positive sigmas", what, form));
+  if (!(d.spatial_sigma > 0) || !(d.spatial_sigma <= kMaxBilateralRadius) ||
+      !(d.range_sigma_deg >= 0) || !std::isfinite(d.range_sigma_deg))
+    throw_bad_input(fmt::format("{}: expected {} with positive sigmas, the spatial one at most {}",
+                                what, form, kMaxBilateralRadius));
   return d;
 }
 

@@ -1,16 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "nodes/bilateral_normals.h"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <vector>
+
+#include <fmt/format.h>
 
 #include "nodes/parallel.h"
 
 namespace crease {
 
 int bilateral_normals_footprint(const BilateralNormalsOptions& options) {
-  return options.radius > 0 ? options.radius : int(std::ceil(2.5f * options.spatial_sigma));
+  // Clamped (before the conversion, which would overflow) so that a host asking for the
+  // footprint of options the filter will reject gets a number, not undefined behaviour.
+  const float sigma = std::clamp(options.spatial_sigma, 0.0f, float(kMaxBilateralRadius));
+  return std::clamp(options.radius > 0 ? options.radius : int(std::ceil(2.5f * sigma)), 0,
+                    int(2.5f * kMaxBilateralRadius));
 }
 
 void bilateral_normals(const ImageView& dst, const ConstImageView& normals, const Rect& region,
@@ -19,8 +26,12 @@ void bilateral_normals(const ImageView& dst, const ConstImageView& normals, cons
   require_covers(normals, region, "bilateral_normals", "normals");
   if (dst.channels() < 4 || normals.channels() < 4)
     throw_processing("bilateral_normals: normal maps need four channels");
-  if (!(options.spatial_sigma > 0) || !std::isfinite(options.spatial_sigma) || options.radius < 0)
-    throw_bad_input("bilateral_normals: the spatial sigma must be a positive number of pixels");
+  if (!(options.spatial_sigma > 0) || !(options.spatial_sigma <= kMaxBilateralRadius) ||
+      options.radius < 0 || options.radius > kMaxBilateralRadius)
+    throw_bad_input(fmt::format(
+        "bilateral_normals: the spatial sigma and the radius must be positive numbers of pixels, "
+        "at most {}",
+        kMaxBilateralRadius));
   if (!(options.range_sigma_deg >= 0) || !(options.guide_sigma > 0))
     throw_bad_input("bilateral_normals: range sigmas must be positive");
   const bool guided = !options.guide.empty();
@@ -28,11 +39,12 @@ void bilateral_normals(const ImageView& dst, const ConstImageView& normals, cons
 
   const int r = bilateral_normals_footprint(options);
   const Rect& b = normals.bounds();
+  // The Gaussian is separable: one table of 2r + 1 weights serves both axes (a square table
+  // would hold (2r + 1)² of them, 25 MB at r = 1250).
   std::vector<float> spatial;
-  for (int dy = -r; dy <= r; ++dy)
-    for (int dx = -r; dx <= r; ++dx)
-      spatial.push_back(std::exp(-0.5f * float(dx * dx + dy * dy) /
-                                 (options.spatial_sigma * options.spatial_sigma)));
+  for (int d = -r; d <= r; ++d)
+    spatial.push_back(
+        std::exp(-0.5f * float(d * d) / (options.spatial_sigma * options.spatial_sigma)));
   const bool ranged = options.range_sigma_deg > 0 && std::isfinite(options.range_sigma_deg);
   const double chord = 2 * std::sin(options.range_sigma_deg * std::numbers::pi / 360.0);
   const float range_scale = ranged ? float(-0.5 / (chord * chord)) : 0.0f;
@@ -49,13 +61,13 @@ void bilateral_normals(const ImageView& dst, const ConstImageView& normals, cons
         }
         const float g0 = guided ? options.guide.pixel(x, y)[0] : 0.0f;
         float sx = 0, sy = 0, sz = 0;
-        std::size_t tap = 0;
         // The window is clipped to the bounds rather than clamped: a repeated edge pixel would
-        // only re-weigh the border.
-        for (int dy = -r; dy <= r; ++dy)
-          for (int dx = -r; dx <= r; ++dx, ++tap) {
-            const int qx = x + dx, qy = y + dy;
-            if (!b.contains(qx, qy)) continue;
+        // only re-weigh the border. Clipped before the loops, so a radius far beyond the image
+        // costs what the image holds, not (2r + 1)² tests.
+        const int qy0 = std::max(y - r, b.y0), qy1 = std::min(y + r + 1, b.y1);
+        const int qx0 = std::max(x - r, b.x0), qx1 = std::min(x + r + 1, b.x1);
+        for (int qy = qy0; qy < qy1; ++qy)
+          for (int qx = qx0; qx < qx1; ++qx) {
             const float* q = normals.pixel(qx, qy);
             if (!(q[3] > 0.5f)) continue;
             float exponent = 0;
@@ -69,7 +81,8 @@ void bilateral_normals(const ImageView& dst, const ConstImageView& normals, cons
               if (!std::isfinite(dg)) continue;
               exponent += guide_scale * dg * dg;
             }
-            const float w = spatial[tap] * std::exp(exponent);
+            const float w = spatial[std::size_t(qx - x + r)] * spatial[std::size_t(qy - y + r)] *
+                            std::exp(exponent);
             sx += w * q[0];
             sy += w * q[1];
             sz += w * q[2];

@@ -5,9 +5,13 @@
 
 namespace crease {
 
+inline constexpr int kMaxBilateralRadius = 16384;
+
 struct BilateralNormalsOptions {
   /// Standard deviation of the spatial Gaussian, in pixels; the window reaches `radius` pixels
-  /// each way (0: ceil(2.5 · spatial_sigma)).
+  /// each way (0: ceil(2.5 · spatial_sigma)). Both at most kMaxBilateralRadius: a window wider
+  /// than any image filters nothing more, and its footprint would grow a host's request beyond
+  /// reason.
   float spatial_sigma = 2.0f;
   int radius = 0;
   /// Range term on the normals, in degrees: a neighbour whose normal is this far from the centre's

@@ -788,6 +788,33 @@ TEST(BilateralNormals, InvalidPixelsAreNeitherUsedNorChanged) {
   for (int c = 0; c < 4; ++c) EXPECT_EQ(fa.at(30, 30, c), a.at(30, 30, c));
 }
 
+TEST(BilateralNormals, AWindowWiderThanTheImageIsTheMeanOfItsValidNormals) {
+  // σ = 5000 px on 24 × 24 pixels: every spatial weight is within 3e-5 of 1, so with no range
+  // term each output is the normalised sum of all the valid normals (computed here in double).
+  Sphere sphere{24, 10};
+  Image normals = with_noise(sphere.normals(), 0.2f, 9);
+  Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x)
+      if (normals.at(x, y, 3) > 0.5f) sum += normal_at(normals, x, y).cast<double>();
+  const Eigen::Vector3f mean = sum.normalized().cast<float>();
+  BilateralNormalsOptions o;
+  o.spatial_sigma = 5000;
+  o.range_sigma_deg = 0;
+  const Image filtered = bilateral(normals, o);
+  for (int y = 0; y < 24; ++y)
+    for (int x = 0; x < 24; ++x)
+      if (normals.at(x, y, 3) > 0.5f) {
+        ASSERT_LT((normal_at(filtered, x, y) - mean).norm(), 1e-4f) << x << "," << y;
+      }
+
+  o.spatial_sigma = kMaxBilateralRadius * 2.0f;
+  EXPECT_EQ(error_kind_of([&] { bilateral(normals, o); }), ErrorKind::BadInput);
+  o.spatial_sigma = 2;
+  o.radius = kMaxBilateralRadius + 1;
+  EXPECT_EQ(error_kind_of([&] { bilateral(normals, o); }), ErrorKind::BadInput);
+}
+
 TEST(BilateralNormals, TilesAndThreadCountsGiveTheSameBits) {
   Sphere sphere{120, 50};
   Image noisy = with_noise(sphere.normals(), 0.1f, 4);
