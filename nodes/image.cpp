@@ -3,7 +3,10 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <new>
+
+#include <fmt/format.h>
+
+#include "nodes/error.h"
 
 #if defined(__linux__)
 #include <sys/mman.h>
@@ -16,14 +19,19 @@ constexpr std::size_t kCacheLine = 64;
 constexpr std::size_t kHugePage = std::size_t(2) << 20;
 constexpr std::size_t kHugePageMinimum = std::size_t(4) << 20;
 
-float* allocate(std::size_t floats) {
+float* allocate(const Rect& bounds, int channels) {
+  const std::size_t floats = std::size_t(bounds.area()) * std::size_t(channels);
   if (floats == 0) return nullptr;
   const std::size_t bytes = floats * sizeof(float);
   const std::size_t alignment = bytes >= kHugePageMinimum ? kHugePage : kCacheLine;
   // aligned_alloc wants a size that is a multiple of the alignment.
   const std::size_t rounded = (bytes + alignment - 1) / alignment * alignment;
   void* p = std::aligned_alloc(alignment, rounded);
-  if (!p) throw std::bad_alloc();
+  // Transient: the same job may fit on a machine (or at a moment) with more memory.
+  if (!p)
+    throw Error(ErrorKind::Transient,
+                fmt::format("out of memory for a {}×{} image of {} channels ({:.1f} GiB)",
+                            bounds.width(), bounds.height(), channels, double(bytes) / (1 << 30)));
 #if defined(MADV_HUGEPAGE)
   // Advice only: where the kernel has no huge pages to give, the memory is as before.
   if (alignment == kHugePage) ::madvise(p, rounded, MADV_HUGEPAGE);
@@ -40,12 +48,14 @@ void Image::Free::operator()(float* p) const {
 Image::Image(Rect bounds, int channels, float fill)
     : bounds_(bounds.empty() ? Rect{} : bounds), channels_(channels) {
   if (channels < 1) throw_processing("image: needs at least one channel");
-  data_.reset(allocate(size()));
+  data_.reset(allocate(bounds_, channels_));
   std::fill_n(data_.get(), size(), fill);
 }
 
 Image::Image(const Image& other)
-    : bounds_(other.bounds_), channels_(other.channels_), data_(allocate(other.size())) {
+    : bounds_(other.bounds_),
+      channels_(other.channels_),
+      data_(allocate(other.bounds_, other.channels_)) {
   std::copy_n(other.data_.get(), size(), data_.get());
 }
 

@@ -295,6 +295,19 @@ TEST(Image, EmptyBoundsAndBadChannels) {
   EXPECT_EQ(error_kind_of([] { (void)Image(Rect{0, 0, 2, 2}, 0); }), ErrorKind::Processing);
 }
 
+TEST(Image, MoreThanMemoryHoldsIsATransientErrorGivingTheSize) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer aborts on an allocation this large instead of failing it";
+#else
+  // 2^20 × 2^20 pixels of 64 channels: 256 TiB, more than a 47-bit address space can map.
+  std::string message;
+  EXPECT_EQ(error_kind_of([] { (void)Image(Rect::from_size(1 << 20, 1 << 20), 64); }, &message),
+            ErrorKind::Transient);
+  EXPECT_NE(message.find("1048576×1048576"), std::string::npos) << message;
+  EXPECT_NE(message.find("64 channels"), std::string::npos) << message;
+#endif
+}
+
 // ---------------------------------------------------------------------------------------------
 // copy_channels
 
