@@ -9,6 +9,7 @@ add_executable(crease
   convert.cpp
   info.cpp
   main.cpp
+  number_checks.cpp
   progress.cpp
   sfs.cpp
   working_photo.cpp)

@@ -21,7 +21,7 @@ void run_apply(const ApplyOptions& o, const CommandContext& context) {
   std::vector<std::filesystem::path> inputs{o.base, o.diff};
   if (!o.neutral.empty()) inputs.push_back(o.neutral);
   AtomicOutput out(o.output, inputs);
-  require_exr_output(o.output);
+  require_exr_output(o.output, "normal maps");
   Progress progress("apply", o.neutral.empty() ? 4 : 5, context.quiet);
 
   const ImageFile base = read_vector_image(o.base, o.channels);

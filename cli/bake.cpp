@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/progress.h"
 #include "io/camera_file.h"
 #include "io/data_image_file.h"
@@ -38,7 +39,7 @@ void run_bake(const BakeCommandOptions& o, const CommandContext& context) {
   if (!o.inverse && o.size < 1)
     throw_bad_input("bake: give the UV layout's size with --size N (N x N texels)");
   AtomicOutput out(o.output, {o.mesh, o.map, o.camera});
-  require_exr_output(o.output);
+  require_exr_output(o.output, "vector maps");
   Progress progress("bake", o.inverse ? 6 : 7, context.quiet);
 
   const Mesh mesh = read_mesh_file(o.mesh);
@@ -110,18 +111,18 @@ void add_bake_command(CLI::App& app, CommandContext& context) {
       sub->add_flag("--inverse", o->inverse,
                     "Map a UV map (square EXR, tangent space) back into the camera's image");
   sub->add_option("--size", o->size, "UV layout size N: N x N texels")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->excludes(inverse);
   sub->add_option("--padding", o->padding,
                   "Texels of padding around what was seen (RGB extrapolated, A = 0); 0 = none")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->excludes(inverse);
   sub->add_option("--min-facing", o->bake.min_facing,
                   "Seen only where N.V exceeds this (N normal, V toward the camera)")
       ->check(CLI::Range(-1.0, 1.0));
   sub->add_option("--depth-tolerance", o->bake.depth_tolerance,
                   "Occlusion test tolerance, relative to the depth")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--channels", o->channels,
                   "Channels or layer holding the vectors, e.g. 'N' (default: R,G,B[,A])");
   sub->callback([o, &context] { run_bake(*o, context); });

@@ -40,7 +40,7 @@ void run_blend(const BlendOptions& o, const CommandContext& context) {
   }
   for (const ExampleRegion& r : set.regions) inputs.push_back(r.mask_file);
   AtomicOutput out(o.output, inputs);
-  require_exr_output(o.output);
+  require_exr_output(o.output, "difference maps");
 
   const Weights weights = blend_weights(o, set);
   const BlendPlan plan = plan_blend(set, weights, o.weights);

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/progress.h"
 #include "io/colour.h"
 #include "io/image_file.h"
@@ -95,7 +96,7 @@ void add_convert_command(CLI::App& app, CommandContext& context) {
       ->check(CLI::IsMember({"uint8", "uint16", "half", "float"}))
       ->excludes("--half");
   sub->add_option("--tile", o->tile, "Write square tiles of this size (default: scanlines)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--compression", o->compression, "Compression, e.g. zip, piz, dwaa:45");
   sub->callback([o, &context] { run_convert(*o, context); });
 }

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/progress.h"
 #include "io/data_image_file.h"
 #include "nodes/normal_difference.h"
@@ -19,7 +20,7 @@ void run_diff(const DiffOptions& o, const CommandContext& context) {
   std::vector<std::filesystem::path> inputs{o.expression, o.neutral};
   if (!o.mask.empty()) inputs.push_back(o.mask);
   AtomicOutput out(o.output, inputs);
-  require_exr_output(o.output);
+  require_exr_output(o.output, "difference maps");
   Progress progress("diff", o.mask.empty() ? 4 : 5, context.quiet);
 
   const ImageFile expression = read_vector_image(o.expression, o.channels);
@@ -58,7 +59,7 @@ void add_diff_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--highpass", o->highpass,
                   "Remove drift broader than about R pixels (Gaussian sigma R/3): R in pixels, "
                   "0 = off")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--channels", o->channels,
                   "Channels or layer holding the normals, e.g. 'N' or 'N.x,N.y,N.z' (default: "
                   "R,G,B[,A])");

@@ -12,6 +12,7 @@
 #include <unistd.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/pipeline/deadline_job.h"
 #include "cli/pipeline/frame_chunks.h"
 #include "cli/pipeline/frame_plan.h"
@@ -214,7 +215,7 @@ void add_farm_command(CLI::App& app, CommandContext&) {
       "`crease run` on its chunk; Slurm: a job array with capped retries");
   sub->add_option("graph", o->graph, "GRAPH.json (its tasks read it when they start)")->required();
   sub->add_option("--frames", o->frames, "Frames: 1001-1100, 1-100x2, 1,5,10-20")->required();
-  sub->add_option("--chunk", o->chunk, "Frames per task")->required()->check(CLI::PositiveNumber);
+  sub->add_option("--chunk", o->chunk, "Frames per task")->required()->check(kPositive);
   sub->add_option("--engine", o->engine, "slurm (default), opencue or deadline")
       ->check(CLI::IsMember({"slurm", "opencue", "deadline"}));
   sub->add_flag("--dry-run", o->dry_run, "Write the job files, submit nothing");
@@ -222,10 +223,10 @@ void add_farm_command(CLI::App& app, CommandContext&) {
   sub->add_option("--max-retries", o->max_retries,
                   "Further attempts of a task that failed transiently (exit 75) or was killed "
                   "(default 3)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--cpus-per-task", o->cpus,
                   "Cores per task (Slurm --cpus-per-task; tasks run that many threads)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--name", o->name, "Job name (default crease-GRAPH)");
   sub->add_option("--out", o->out,
                   "Folder for the job files and logs (default GRAPH.farm beside the graph)");

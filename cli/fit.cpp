@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/progress.h"
 #include "io/landmarks_file.h"
 #include "io/marker_file.h"
@@ -93,7 +94,7 @@ void add_fit_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--lambda", o->lambda,
                   "Regularisation in world units: 0 puts every landmark on its marker; more "
                   "bends less and misses the markers more")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->callback([o, &context] { run_fit(*o, context); });
 }
 

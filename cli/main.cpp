@@ -10,6 +10,7 @@
 #include <tbb/global_control.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/termination.h"
 #include "nodes/error.h"
 
@@ -51,7 +52,7 @@ int main(int argc, char** argv) {
   app.add_option("--threads", threads,
                  "Worker threads (default: every core); results are the same "
                  "for any number")
-      ->check(CLI::NonNegativeNumber);
+      ->check(crease::kNonNegative);
   app.add_flag("-q,--quiet", context.quiet, "No progress on stderr");
 
   std::optional<tbb::global_control> thread_limit;

@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/progress.h"
 #include "cli/working_photo.h"
 #include "io/frame_set.h"
@@ -125,10 +126,10 @@ void add_markers_command(CLI::App& app, CommandContext& context) {
                   "Score (0 grey .. 1 the marker colour) above which a pixel is part of a dot")
       ->capture_default_str();
   sub->add_option("--min-area", o->blobs.min_area, "Smallest dot, pixels above the threshold")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--max-area", o->blobs.max_area, "Largest dot, pixels above the threshold")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str();
   sub->add_option("--min-roundness", o->blobs.min_roundness,
                   "Smallest minor/major axis ratio of a dot (1 round, 0 a line)")
@@ -136,7 +137,7 @@ void add_markers_command(CLI::App& app, CommandContext& context) {
       ->capture_default_str();
   sub->add_option("--margin", o->blobs.margin,
                   "Pixels around a dot whose soft edge joins its centroid (about 2x the blur)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--gate", o->naming.gate,
                   "A dot names a marker within this fraction of the marker's distance to its "
@@ -145,7 +146,7 @@ void add_markers_command(CLI::App& app, CommandContext& context) {
       ->capture_default_str();
   sub->add_option("--max-rotation", o->naming.max_rotation_deg,
                   "Largest image rotation of the photo against the layout, degrees")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--frames", o->frames, "Frame set, e.g. 1001-1100, 1-100x2, 1,5,10-20");
   sub->add_option("--colorspace", o->colorspace,

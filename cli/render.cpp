@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/progress.h"
 #include "io/colour.h"
 #include "io/data_image_file.h"
@@ -82,7 +83,7 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
 }
 
 void run_render(const RenderCommandOptions& o, const CommandContext& context) {
-  require_exr_output(o.output);
+  require_exr_output(o.output, "renders (beauty and AOVs)");
   const std::vector<int> frames = o.frames.empty() ? std::vector<int>{} : parse_frame_set(o.frames);
   if (!frames.empty() && !has_frame_token(o.output))
     throw_bad_input(fmt::format(
@@ -107,7 +108,7 @@ void add_render_command(CLI::App& app, CommandContext& context) {
   sub->add_option("-o,--output", o->output, "EXR to write (beauty R,G,B,A and the AOVs)")
       ->required();
   sub->add_option("--spp", o->samples, "Samples per pixel (default: the scene's \"samples\")")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--frames", o->frames,
                   "Frame set (1001-1100, 1-100x2, 1,5,10-20): frame tokens in the paths");
   sub->add_flag("--preview", o->preview,

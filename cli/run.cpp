@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/pipeline/frame_chunks.h"
 #include "cli/pipeline/frame_plan.h"
 #include "cli/progress.h"
@@ -191,12 +192,12 @@ void add_run_command(CLI::App& app, CommandContext& context) {
   sub->add_flag("--force", o->force, "Run every step of every frame again");
   sub->add_option("--threads", o->threads,
                   "Worker threads (default: every core); results are the same for any number")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_option("--chunk", o->chunk,
                   "With --task: the set is cut into chunks of N frames (how farm tasks share it)")
-      ->check(CLI::PositiveNumber);
+      ->check(kPositive);
   sub->add_option("--task", o->task, "With --chunk: run chunk I only, counting from 0")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   CLI::Option* first =
       sub->add_option("--first", o->first, "With --last: run the frames of the set from F to L");
   CLI::Option* last = sub->add_option("--last", o->last, "With --first: the last frame to run");

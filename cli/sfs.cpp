@@ -4,7 +4,6 @@
 // denoising. The stages are separate functions, so further modes (several photos, refinement)
 // are further calls in run_sfs.
 #include <algorithm>
-#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -13,9 +12,11 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/progress.h"
 #include "cli/working_photo.h"
 #include "io/colour.h"
+#include "io/data_image_file.h"
 #include "io/image_file.h"
 #include "io/light_file.h"
 #include "nodes/bilateral_normals.h"
@@ -214,13 +215,6 @@ void denoise_normals(Image& normals, const BilateralNormalsOptions& denoise, Pro
                             denoise.range_sigma_deg));
 }
 
-bool is_exr(const std::string& path) {
-  std::string ext = std::filesystem::path(path).extension().string();
-  std::transform(ext.begin(), ext.end(), ext.begin(),
-                 [](unsigned char c) { return std::tolower(c); });
-  return ext == ".exr";
-}
-
 // `crease sfs IMG1 IMG2 IMG3 ... --lights FILE`: photometric stereo, normals and albedo from
 // photos under known lights (nodes/photometric_stereo.h), colour kept in the working space.
 void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) {
@@ -239,9 +233,7 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
         "sfs: --light, --estimate-light, --range, --calibration, --albedo and --refine are for "
         "one image; "
         "photometric stereo takes its lights from --lights");
-  if (!is_exr(o.output))
-    throw_bad_input(
-        fmt::format("{}: normal maps are written as float EXR; name the output .exr", o.output));
+  require_exr_output(o.output, "normal maps");
   std::vector<PhotometricLight> lights = read_light_file(o.lights);
   if (!o.light_intensities.empty()) read_light_intensities(o.light_intensities, lights);
   if (lights.size() != n)
@@ -319,9 +311,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     throw_bad_input("sfs: --light and --estimate-light exclude each other");
   if (o.estimate_light && o.mask.empty())
     throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
-  if (!is_exr(o.output))
-    throw_bad_input(
-        fmt::format("{}: normal maps are written as float EXR; name the output .exr", o.output));
+  require_exr_output(o.output, "normal maps");
   const std::optional<BilateralNormalsOptions> denoise =
       o.denoise.empty() ? std::nullopt : std::optional(denoise_options(o.denoise));
   std::optional<Eigen::Vector3f> given;
@@ -459,7 +449,7 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--gradient-sigma", o->gradient_sigma,
                   "Derivative-of-Gaussian sigma in pixels for the image gradient; 0: central "
                   "differences (1 is more accurate on photos and on detailed surfaces alike)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(kNonNegative)
       ->capture_default_str();
   sub->add_option("--saturation", o->saturation,
                   "Working-space value at or above which a pixel's colour channel is clipped "
@@ -473,7 +463,7 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                 "and integrability (a height field), coarse to fine");
   sub->add_option("--refine-iterations", o->refine_iterations,
                   "Iterations at the finest pyramid level of --refine (coarser levels run more)")
-      ->check(CLI::PositiveNumber)
+      ->check(kPositive)
       ->capture_default_str()
       ->needs("--refine");
   sub->add_option("--lights", o->lights,

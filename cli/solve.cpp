@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "cli/command.h"
+#include "cli/number_checks.h"
 #include "cli/progress.h"
 #include "io/example_solver.h"
 #include "io/frame_set.h"
@@ -91,7 +92,7 @@ void add_solve_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--frames", o->frames, "Frame set, e.g. 1001-1100, 1-100x2, 1,5,10-20");
   sub->add_option("--lambda", o->lambda,
                   "Temporal weight: adds lambda |c_t - c_{t-1}|^2, less flicker for more residual")
-      ->check(CLI::NonNegativeNumber);
+      ->check(kNonNegative);
   sub->add_flag("--similarity", o->similarity,
                 "Stabilize with rigid motion plus uniform scale (default: rigid motion only)");
   sub->callback([o, &context] { run_solve(*o, context); });

@@ -77,13 +77,12 @@ Image read_mask_image(const fs::path& path, const Rect& window, const fs::path& 
   return read_image(path, {header.channel_names.front(), ""}).pixels;
 }
 
-void require_exr_output(const fs::path& output) {
+void require_exr_output(const fs::path& output, std::string_view what) {
   std::string extension = output.extension().string();
   for (char& c : extension) c = char(std::tolower(static_cast<unsigned char>(c)));
   if (extension != ".exr")
-    throw_bad_input(
-        fmt::format("{}: normal and difference maps are written as float EXR; name the output .exr",
-                    output.string()));
+    throw_bad_input(fmt::format("{}: {} are written as float EXR; name the output .exr",
+                                output.string(), what));
 }
 
 void write_vector_image(AtomicOutput& out, const ConstImageView& pixels, const ImageHeader& like,

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 
 #include "io/image_file.h"
 
@@ -37,8 +38,9 @@ void require_same_window(const ImageFile& a, const std::filesystem::path& a_path
                          const ImageFile& b, const std::filesystem::path& b_path);
 
 /// Throws BadInput unless `output` names an EXR file (.exr, any case): the only format that
-/// holds signed float vectors with a data window. Call it before the work.
-void require_exr_output(const std::filesystem::path& output);
+/// holds signed float vectors with a data window. `what` names what the command writes, for the
+/// message ("normal maps"). Call it before the work.
+void require_exr_output(const std::filesystem::path& output, std::string_view what);
 
 /// Writes a normal or difference map (4 channels: RGB, A) as float EXR through `out`, with the
 /// display window and metadata of `like` (the input it was computed from), channels R,G,B,A,

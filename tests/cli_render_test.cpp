@@ -171,6 +171,17 @@ TEST_F(CliRender, SceneJsonErrorsAreBadInput) {
   expect_bad(scene_json("missing.obj"), {"meshes[0].obj", "missing.obj"});
 }
 
+TEST_F(CliRender, AnOutputThatIsNotExrIsBadInputSayingWhatIsWritten) {
+  test::write_text(dir / "scene.json", scene_json());
+  const RunResult r =
+      run_crease({"render", (dir / "scene.json").string(), "-o", (dir / "out.png").string()});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("out.png: renders (beauty and AOVs) are written as float EXR"),
+            std::string::npos)
+      << r;
+  EXPECT_FALSE(fs::exists(dir / "out.png"));
+}
+
 TEST(SceneFile, CaptureCameraAndTransformAreRead) {
   TempDir dir;
   write_mesh(dir / "cube.obj", test::cube_mesh(1));

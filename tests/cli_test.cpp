@@ -174,6 +174,21 @@ TEST(CliUsage, UnknownSubcommandOrOptionIsBadUsage) {
   }
 }
 
+TEST(CliUsage, NumbersOutOfRangeSayWhatIsExpectedInOneLine) {
+  // CLI11's own positive-number check printed its range up to the largest double (300 digits).
+  for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--threads", "-3", "info", "x.exr"}, "--threads: must be 0 or more, got -3"},
+           {{"render", "scene.json", "-o", "out.exr", "--spp", "0"},
+            "--spp: must be positive, got 0"},
+           {{"sfs", "photo.exr", "-o", "n.exr", "--gradient-sigma", "abc"},
+            "--gradient-sigma: expected a number, got 'abc'"}}) {
+    RunResult r = crease(args);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_NE(r.err.find(message), std::string::npos) << r;
+    EXPECT_LT(r.err.size(), 200u) << r;
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // info
 

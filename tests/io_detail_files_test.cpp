@@ -482,8 +482,9 @@ TEST(DataImageFile, ChannelsMasksAndOutputNames) {
   write_mask(dir / "mask.exr", Rect{0, 0, 20, 20}, 1);
   expect_bad_input([&] { read_mask_image(dir / "mask.exr", kWindow, "normals.exr"); },
                    {"mask.exr", "covers 20x20 at (0, 0)", "normals.exr covers 32x24"});
-  expect_bad_input([&] { require_exr_output("out.png"); }, {"out.png", "EXR"});
-  require_exr_output("out.EXR");
+  expect_bad_input([&] { require_exr_output("out.png", "difference maps"); },
+                   {"out.png: difference maps are written as float EXR"});
+  require_exr_output("out.EXR", "difference maps");
 }
 
 // ---------------------------------------------------------------------------------------------
