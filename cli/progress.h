@@ -20,12 +20,18 @@ class Progress {
 
   /// One unit of work is done; `what` says which.
   void step(std::string_view what);
+  /// Where a long unit has got to ("refine: level 1, iteration 40"), without finishing it: the
+  /// current count with `what`, at most every 10 s on a non-terminal (a log line each) and every
+  /// 0.2 s on a terminal, so that callers may call it as often as they like.
+  void note(std::string_view what);
 
  private:
+  void print(std::string_view what, double unit_seconds, double total_seconds);
+
   std::string task_;
   std::int64_t total_, done_ = 0;
   bool quiet_, terminal_;
-  std::chrono::steady_clock::time_point start_, last_;
+  std::chrono::steady_clock::time_point start_, last_, last_line_;
 };
 
 }  // namespace crease

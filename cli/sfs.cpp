@@ -387,6 +387,10 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     refinement.ambient = range.imin;
     refinement.albedo = range.imax - range.imin;
     refinement.iterations = o.refine_iterations;
+    refinement.progress = [&](const SfsRefinementProgress& p) {
+      progress.note(fmt::format("refine: level {} (1/{} resolution), iteration {}, energy {:.6g}",
+                                p.level, 1 << p.level, p.iteration, p.energy));
+    };
     Image refined(frame, 4);
     refine_shape_from_shading(refined, normals, shading, mask, frame, refinement);
     normals = std::move(refined);
