@@ -375,7 +375,7 @@ void write_sample_capture(const fs::path& folder, const SampleCaptureOptions& op
 
   nlohmann::ordered_json manifest;
   manifest["description"] =
-      "Crease's sample capture: a procedural face, rendered by Crease (sample/ in the source)";
+      "Crease's sample capture: a procedural face, rendered by Crease (cli/sample/ in the source)";
   manifest["units"] = "mm";
   manifest["photo_size"] = options.photo_size;
   manifest["uv_size"] = options.uv_size;
