@@ -25,6 +25,13 @@ class Error : public std::runtime_error {
   ErrorKind kind_;
 };
 
+/// Memory ran out: Transient (the same job may fit on a machine with more, or later), and a type
+/// of its own so that a host that manages memory itself can say so (OpenFX's kOfxStatErrMemory).
+class OutOfMemory : public Error {
+ public:
+  explicit OutOfMemory(const std::string& message) : Error(ErrorKind::Transient, message) {}
+};
+
 [[noreturn]] inline void throw_bad_input(const std::string& message) {
   throw Error(ErrorKind::BadInput, message);
 }

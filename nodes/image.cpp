@@ -27,11 +27,10 @@ float* allocate(const Rect& bounds, int channels) {
   // aligned_alloc wants a size that is a multiple of the alignment.
   const std::size_t rounded = (bytes + alignment - 1) / alignment * alignment;
   void* p = std::aligned_alloc(alignment, rounded);
-  // Transient: the same job may fit on a machine (or at a moment) with more memory.
   if (!p)
-    throw Error(ErrorKind::Transient,
-                fmt::format("out of memory for a {}×{} image of {} channels ({:.1f} GiB)",
-                            bounds.width(), bounds.height(), channels, double(bytes) / (1 << 30)));
+    throw OutOfMemory(fmt::format("out of memory for a {}×{} image of {} channels ({:.1f} GiB)",
+                                  bounds.width(), bounds.height(), channels,
+                                  double(bytes) / (1 << 30)));
 #if defined(MADV_HUGEPAGE)
   // Advice only: where the kernel has no huge pages to give, the memory is as before.
   if (alignment == kHugePage) ::madvise(p, rounded, MADV_HUGEPAGE);

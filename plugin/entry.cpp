@@ -148,6 +148,9 @@ OfxStatus dispatch(const NodeDefinition& node, const char* action, const void* h
   } catch (const HostError& e) {
     report(e.what());
     return e.status() == kOfxStatOK ? kOfxStatFailed : e.status();
+  } catch (const OutOfMemory& e) {
+    report(e.what());
+    return kOfxStatErrMemory;
   } catch (const Error& e) {
     report(e.what());
     return kOfxStatFailed;

@@ -305,6 +305,8 @@ TEST(Image, MoreThanMemoryHoldsIsATransientErrorGivingTheSize) {
             ErrorKind::Transient);
   EXPECT_NE(message.find("1048576×1048576"), std::string::npos) << message;
   EXPECT_NE(message.find("64 channels"), std::string::npos) << message;
+  // Its own type too, which the OpenFX bundle reports to the host as kOfxStatErrMemory.
+  EXPECT_THROW((void)Image(Rect::from_size(1 << 20, 1 << 20), 64), OutOfMemory);
 #endif
 }
 
