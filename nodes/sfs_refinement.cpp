@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "nodes/sfs_refinement.h"
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -17,6 +18,10 @@ namespace crease {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
+
+// The smallest c_pq² (see the header): edges steeper than about 84° (c_pq = cos 84°) count as
+// 84° steep, so that those across an occluding contour (m_z → 0) keep some weight.
+constexpr double kMinEdgeScale = 0.01;
 
 /// One resolution of the problem: its domain and, per unknown, the observed intensity and the
 /// initial normal.
@@ -77,7 +82,23 @@ class Refinement {
         o_(o),
         smoothness_(smoothness),
         anchor_(Eigen::VectorXd::Constant(d_.size(), o.anchor)),
-        edge_weight_(2 * std::size_t(d_.size()), 1.0) {}
+        edge_weight_(2 * std::size_t(d_.size()), 1.0),
+        edge_scale_(2 * std::size_t(d_.size()), 1.0) {
+    // c_pq² of the header's integrability term. An edge's residual r = m·b, b = e_axis + dz e_z,
+    // is |b| times the cosine of the angle between the mean normal m and b, the surface's
+    // direction along the edge; on a consistent surface |b| = |(m_axis, m_z)| / |m_z|. Without
+    // the scaling steep edges would weigh that angle by |b|² and pass the Cauchy loss's scale
+    // sooner. Taken from this level's start normals and held, so that every step stays an
+    // exact minimisation of one objective.
+    for (int k = 0; k < d_.size(); ++k)
+      for (int axis = 0; axis < 2; ++axis)
+        if (int q = axis == 0 ? d_.right(k) : d_.up(k); q >= 0) {
+          const Vec3 m = 0.5 * (n_[k] + n_[q]);
+          const double m2 = m[axis] * m[axis] + m.z() * m.z();
+          edge_scale_[2 * std::size_t(k) + axis] =
+              std::max(kMinEdgeScale, m2 > 0 ? m.z() * m.z() / m2 : 0.0);
+        }
+  }
 
   const std::vector<Vec3>& normals() const { return n_; }
   const Eigen::VectorXd& heights() const { return z_; }
@@ -93,7 +114,8 @@ class Refinement {
         for (int axis = 0; axis < 2; ++axis)  // each edge once: rightward and upward
           if (int q = axis == 0 ? d_.right(k) : d_.up(k); q >= 0) {
             const double ri = integrability_residual(n, n_[q], axis, z_[q] - z_[k]);
-            ek += o_.integrability * cauchy(ri * ri, o_.integrability_scale);
+            ek += o_.integrability *
+                  cauchy(edge_scale_[2 * std::size_t(k) + axis] * ri * ri, o_.integrability_scale);
           }
         for (int axis = 0; axis < 2; ++axis)  // second differences centred here
           if (int lo = low(k, axis), hi = high(k, axis); lo >= 0 && hi >= 0)
@@ -152,15 +174,17 @@ class Refinement {
   // there (the clamped model is flat in N on that side).
   bool lit(int k) const { return intensity_[k] > o_.ambient; }
 
-  // Edge e = 2k + axis joins pixel k to its right (axis 0) or upper (axis 1) neighbour.
+  // Edge e = 2k + axis joins pixel k to its right (axis 0) or upper (axis 1) neighbour. Its
+  // weight is that of the quadratic majoriser of its (scaled) Cauchy loss, in r².
   void update_weights() {
     tbb::parallel_for(tbb::blocked_range<int>(0, d_.size()), [&](const tbb::blocked_range<int>& r) {
       for (int k = r.begin(); k < r.end(); ++k)
         for (int axis = 0; axis < 2; ++axis)
           if (int q = axis == 0 ? d_.right(k) : d_.up(k); q >= 0) {
             const double ri = integrability_residual(n_[k], n_[q], axis, z_[q] - z_[k]);
-            edge_weight_[2 * std::size_t(k) + axis] =
-                cauchy_weight(ri * ri, o_.integrability_scale);
+            const std::size_t e = 2 * std::size_t(k) + axis;
+            edge_weight_[e] =
+                edge_scale_[e] * cauchy_weight(edge_scale_[e] * ri * ri, o_.integrability_scale);
           }
     });
   }
@@ -212,6 +236,7 @@ class Refinement {
   double smoothness_;
   Eigen::VectorXd anchor_;
   std::vector<double> edge_weight_;
+  std::vector<double> edge_scale_;  // c_pq² of each edge, see the constructor
   Eigen::SparseMatrix<double> a_;
   Eigen::VectorXd b_;
   SparseSpdSolver solver_{8};  // refactor once the factor needs more than 8 steps

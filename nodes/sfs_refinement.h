@@ -33,8 +33,10 @@ struct SfsRefinementOptions {
   /// other seven objects.
   double integrability = 0.3;
   /// σ of the Cauchy loss on integrability residuals (0: plain least squares). Residuals are
-  /// sines of angles, roughly; edges much beyond σ (depth discontinuities, occlusions inside
-  /// the mask) stop pulling the normals toward a continuous surface.
+  /// cosines of the angle between an edge's mean normal and the surface along the edge (see
+  /// below), so σ is about a sine of an angle, steep or not; edges much beyond σ (depth
+  /// discontinuities, occlusions inside the mask) stop pulling the normals toward a continuous
+  /// surface.
   double integrability_scale = 0.2;
   double smoothness = 0.2;
   double prior = 0.0;
@@ -46,9 +48,11 @@ struct SfsRefinementOptions {
   int iterations = 60;
   double tolerance = 1e-4;
   /// Coarse to fine: up to `levels` resolutions, halving while the domain keeps at least
-  /// `coarsest_pixels` pixels; each level starts from the one below it.
+  /// `coarsest_pixels` pixels; each level starts from the one below it. 1000 rather than 2000
+  /// gives bench/bench_sfs_accuracy's smaller objects (reading, cow, goblet) one more level; on
+  /// reading, whose frontal rows it otherwise left near the formula, that mattered most.
   int levels = 4;
-  int coarsest_pixels = 2000;
+  int coarsest_pixels = 1000;
   /// Called at each level's start and after every iteration (optional).
   std::function<void(const SfsRefinementProgress&)> progress;
 };
@@ -58,15 +62,20 @@ struct SfsRefinementOptions {
 /// normals n and heights z (pixel units) on the domain it minimises
 ///
 ///   E(n, z) = Σ_p (albedo·n_p·S + ambient − I_p)²                           brightness
-///           + λ_i Σ_pq ρ_σ(m_axis + m_z (z_q − z_p)),  m = (n_p + n_q)/2       integrability
+///           + λ_i Σ_pq ρ_σ(c_pq (m_axis + m_z (z_q − z_p))),  m = (n_p + n_q)/2  integrability
 ///           + λ_s Σ_p Σ_axis |n_p−e − 2 n_p + n_p+e|²                        smoothness
 ///           + λ_p Σ_p |n_p − n0_p|² + λ_a Σ_p (z_p − z_start,p)²               prior, anchor
 ///
 /// over 4-neighbour pairs pq (q right of or above p), with ρ_σ the Cauchy loss of scale σ
-/// (integrability_scale), and second differences along x and y (e: one pixel) where both
-/// neighbours are in the domain: they penalise changes of curvature, not curvature, so a sphere
-/// or a cylinder costs nothing and is not flattened. The integrability term ties the normals to a
-/// height field in the n_z-weighted form of nodes/integrability.h, so that the normals become
+/// (integrability_scale), c_pq = |m°_z| / |(m°_axis, m°_z)| (at least 0.1) from the normals m°
+/// the level starts from: the residual m·(e_axis + Δz e_z) is the cosine of the angle between m
+/// and the surface's direction along the edge times that direction's length, about 1/c_pq, so
+/// c_pq measures every edge in angle rather than weighting steep ones by their steepness squared
+/// (and sending them past σ sooner); held over the level so that each step stays an exact
+/// minimisation of one objective. The second differences run along x and y (e: one pixel) where
+/// both neighbours are in the domain: they penalise changes of curvature, not curvature, so a
+/// sphere or a cylinder costs nothing and is not flattened. The integrability term ties the normals
+/// to a height field in the n_z-weighted form of nodes/integrability.h, so that the normals become
 /// (nearly) the gradient field of a surface; that, not the brightness alone, is what fixes the
 /// normal's azimuth about S that a single image leaves open. The brightness term uses the unclamped
 /// model on lit pixels (I > ambient), so a normal turned away from the light is pulled back; pixels
