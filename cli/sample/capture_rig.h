@@ -10,9 +10,9 @@
 namespace crease::sample {
 
 /// The sample capture's cameras and its calibrated light, in face coordinates (mm; see
-/// cli/sample/face_model.h). The front camera looks down −z with +y up, so its image vectors (x right,
-/// y up, z toward the camera) are world directions; the left and right cameras are it turned by
-/// ∓22° about the vertical through the face, a stereo pair for the markers.
+/// cli/sample/face_model.h). The front camera looks down −z with +y up, so its image vectors (x
+/// right, y up, z toward the camera) are world directions; the left and right cameras are it turned
+/// by ∓22° about the vertical through the face, a stereo pair for the markers.
 struct CaptureRig {
   Camera front, left, right;
   /// Toward the front photos' directional lights, unit (world, = the front camera's image
