@@ -85,9 +85,13 @@ class MeshShading {
   template <class Record>
   static void prefetch(const Record* r) {
     const char* first = reinterpret_cast<const char*>(r);
-    for (const char* p = first; p < first + sizeof(Record); p += 64) __builtin_prefetch(p);
-    __builtin_prefetch(first + sizeof(Record) - 1);
+    for (const char* p = first; p < first + sizeof(Record); p += 64) prefetch_line(p);
+    prefetch_line(first + sizeof(Record) - 1);
   }
+  // A volatile asm, not __builtin_prefetch: GCC 12 counts that builtin as free of side effects,
+  // so a function that only prefetches is found const and its calls are deleted (the renderer's
+  // prefetch pass vanished from the binary that way).
+  static void prefetch_line(const char* p) { asm volatile("prefetcht0 %0" : : "m"(*p)); }
 
   std::vector<Triangle> triangles_;
   std::vector<Corner> corners_;

@@ -4,6 +4,7 @@
 # io/); the integrator works on plain pixel views, as the OpenFX Relight node will call it.
 add_library(crease_renderer STATIC
   aov.cpp
+  camera_rays.cpp
   embree_scene.cpp
   integrator.cpp
   lights.cpp

@@ -99,21 +99,77 @@ std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
   return hit_of(rayhit);
 }
 
-void EmbreeScene::intersect_coherent(const Ray* rays, std::optional<Hit>* hits, int count) const {
-  constexpr int kBatch = 64;  // a few packets; small enough to stay on the stack
+namespace {
+
+// Embree's packet layout (RTCRayHit8/RTCRay8) filled from groups of up to eight rays: lanes past
+// `n` and rays with an empty interval are inactive, the rest take the rays' values lane by lane.
+template <class Packet>
+void fill_lanes(Packet& packet, const Ray* rays, int n, int* valid) {
+  for (int i = 0; i < 8; ++i) {
+    const bool active = i < n && rays[i].t_min <= rays[i].t_max;
+    valid[i] = active ? -1 : 0;
+    if (!active) continue;
+    const Ray& r = rays[i];
+    packet.org_x[i] = r.origin.x();
+    packet.org_y[i] = r.origin.y();
+    packet.org_z[i] = r.origin.z();
+    packet.dir_x[i] = r.direction.x();
+    packet.dir_y[i] = r.direction.y();
+    packet.dir_z[i] = r.direction.z();
+    packet.tnear[i] = r.t_min;
+    packet.tfar[i] = r.t_max;
+    packet.time[i] = 0;
+    packet.mask[i] = ~0u;
+    packet.id[i] = 0;
+    packet.flags[i] = 0;
+  }
+}
+
+RTCIntersectContext coherent_context() {
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
-  RTCRayHit batch[kBatch];
-  for (int start = 0; start < count; start += kBatch) {
-    const int n = std::min(kBatch, count - start);
-    for (int i = 0; i < n; ++i) batch[i] = embree_ray_hit(rays[start + i]);
-    rtcIntersect1M(scene_, &context, batch, unsigned(n), sizeof(RTCRayHit));
-    for (int i = 0; i < n; ++i) hits[start + i] = hit_of(batch[i]);
+  return context;
+}
+
+}  // namespace
+
+void EmbreeScene::intersect_coherent(const Ray* rays, std::optional<Hit>* hits, int count) const {
+  RTCIntersectContext context = coherent_context();
+  alignas(32) RTCRayHit8 packet;
+  alignas(32) int valid[8];
+  for (int start = 0; start < count; start += 8) {
+    const int n = std::min(8, count - start);
+    fill_lanes(packet.ray, rays + start, n, valid);
+    for (int i = 0; i < 8; ++i)
+      packet.hit.geomID[i] = packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
+    rtcIntersect8(valid, scene_, &context, &packet);
+    for (int i = 0; i < n; ++i) {
+      if (!valid[i] || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
+        hits[start + i] = std::nullopt;
+        continue;
+      }
+      hits[start + i] = Hit{packet.ray.tfar[i], int(packet.hit.geomID[i]),
+                            int(packet.hit.primID[i]), packet.hit.u[i], packet.hit.v[i]};
+    }
+  }
+}
+
+void EmbreeScene::occluded_coherent(const Ray* rays, bool* occluded, int count) const {
+  RTCIntersectContext context = coherent_context();
+  alignas(32) RTCRay8 packet;
+  alignas(32) int valid[8];
+  for (int start = 0; start < count; start += 8) {
+    const int n = std::min(8, count - start);
+    fill_lanes(packet, rays + start, n, valid);
+    rtcOccluded8(valid, scene_, &context, &packet);
+    for (int i = 0; i < n; ++i) occluded[start + i] = valid[i] && packet.tfar[i] < 0;
   }
 }
 
 bool EmbreeScene::occluded(const Ray& ray) const {
+  if (!(ray.t_min <= ray.t_max))
+    return false;  // an empty interval (Embree would keep a negative tfar)
   RTCIntersectContext context;
   rtcInitIntersectContext(&context);
   RTCRay r = embree_ray(ray);

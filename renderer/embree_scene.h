@@ -58,11 +58,16 @@ class EmbreeScene {
 
   std::optional<Hit> intersect(const Ray& ray) const;
   /// intersect() for `count` rays that start near each other and point alike (camera rays of
-  /// neighbouring pixels): one call, Embree's coherent stream mode (rtcIntersect1M), which
-  /// traverses them in packets. hits[i] is exactly what intersect(rays[i]) gives.
+  /// neighbouring pixels), eight at a time as one packet (rtcIntersect8): the caller orders them
+  /// so that each group of eight covers a compact tile (4 × 2 pixels traverse faster than 8 × 1).
+  /// hits[i] is exactly what intersect(rays[i]) gives; a ray with t_max < t_min hits nothing.
   void intersect_coherent(const Ray* rays, std::optional<Hit>* hits, int count) const;
-  /// True when anything lies on the ray between t_min and t_max.
+  /// True when anything lies on the ray between t_min and t_max (false when t_max < t_min).
   bool occluded(const Ray& ray) const;
+  /// occluded() for `count` coherent rays (shadow rays from neighbouring points toward one small
+  /// or distant light), eight at a time as one packet; occluded[i] is exactly occluded(rays[i]).
+  /// Incoherent rays (toward an environment) are faster one at a time.
+  void occluded_coherent(const Ray* rays, bool* occluded, int count) const;
 
   /// The bounds of every triangle, for ray offsets and the environment's reach.
   const Eigen::AlignedBox3f& bounds() const { return bounds_; }

@@ -11,6 +11,7 @@
 
 #include "nodes/error.h"
 #include "nodes/parallel.h"
+#include "renderer/camera_rays.h"
 #include "renderer/materials.h"
 #include "renderer/sampling.h"
 #include "renderer/subsurface.h"
@@ -41,26 +42,12 @@ void add(float* pixel, int offset, const Rgb& c) {
   for (int k = 0; k < 3; ++k) pixel[offset + k] += c[k];
 }
 
-/// Pinhole camera rays (nodes/camera.h's model): the pixel position (x right, y down) through
-/// K⁻¹ into the camera frame (y down, z forward), then Rᵀ into the world.
-struct CameraRays {
-  Eigen::Matrix3f world_from_pixel;
-  Eigen::Vector3f origin;
-  Eigen::Vector3f axis;  ///< the optical axis in world space (camera-frame +z)
-  explicit CameraRays(const Camera& camera)
-      : world_from_pixel((camera.R.transpose() * camera.K.inverse()).cast<float>()),
-        origin(camera.centre().cast<float>()),
-        axis(camera.R.row(2).transpose().cast<float>()) {}
-  Ray ray(float x, float y) const {
-    return {origin, (world_from_pixel * Eigen::Vector3f(x, y, 1)).normalized(), 0, kInfinity};
-  }
-};
-
 /// One path's contributions, split among the AOVs: after the first scattering event the path's
 /// throughput is the sum of a diffuse and a specular part, both scaled alike by later events.
 class Path {
  public:
   Path(float* pixel, const Offsets& o) : pixel_(pixel), o_(o) {}
+  float* pixel() const { return pixel_; }
 
   /// Adds radiance `l` arriving at the current vertex with weight already in it (for the first
   /// vertex: `diffuse` and `specular` say how it splits; later they are ignored).
@@ -96,6 +83,17 @@ class Path {
   Rgb beta_diffuse_ = Rgb::Zero(), beta_specular_ = Rgb::Zero();
 };
 
+/// Direct light found at a camera ray's hit whose shadow ray is traced later, with those of the
+/// tile's other pixels toward the same light (a packet): what it adds to the pixel if nothing is
+/// in the way. A first vertex's direct light goes to the pixel's sums alone, not to the path's
+/// throughput, so it can wait.
+struct DeferredLight {
+  Ray shadow;
+  float* pixel;
+  int light;
+  Rgb diffuse, specular;
+};
+
 /// Preview finds direct light by next-event estimation only (weight 1), saving the BSDF ray.
 RenderOptions preview_options(RenderOptions o) {
   if (o.preview) o.sampling = LightSampling::LightOnly;
@@ -107,24 +105,25 @@ class Integrator {
   Integrator(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options)
       : scene_(scene),
         lights_(scene.lights()),
-        camera_(scene.camera()),
+        camera_(scene.camera(), options.frame, options.preview),
         offsets_(layout, scene.lights().count()),
         options_(preview_options(options)),
         max_depth_(
             options.preview ? 1 : (options.max_depth > 0 ? options.max_depth : scene.max_depth())),
         epsilon_(scene.geometry().ray_epsilon()) {}
 
-  /// A sample's camera ray and what it hits, found ahead of its shading (see render()).
-  struct Primary {
-    SampleStream random;
-    Ray ray;
-    std::optional<Hit> hit;
-  };
-  /// The camera rays of sample `s` at pixels x0 ≤ x < x1 of row y and their hits, traced
-  /// together (Embree's coherent stream); their shading records are prefetched (the triangles,
-  /// then the corners they index).
-  void trace_primary(int y, int s, int x0, int x1, std::vector<Primary>& row) const;
-  void sample(Primary primary, float* pixel) const;
+  const CameraRays& camera() const { return camera_; }
+  const EmbreeScene& embree() const { return scene_.geometry().embree(); }
+
+  /// Brings the shading records of the samples' hits toward the cache: the triangles, then the
+  /// corners they index, so the misses of two rows overlap instead of stalling one at a time.
+  void prefetch(const std::vector<CameraSample>& samples) const;
+  /// Traces one camera sample's path into `pixel`'s sums. The direct light of its first vertex
+  /// from lights with coherent shadow rays is appended to `deferred`, for shade_deferred().
+  void sample(const CameraSample& camera, float* pixel, std::vector<DeferredLight>& deferred) const;
+  /// Traces the deferred shadow rays, a packet per light (they come from one tile's pixels), and
+  /// adds the light of those that reach it; empties `deferred`.
+  void shade_deferred(std::vector<DeferredLight>& deferred) const;
 
  private:
   /// The MIS weight of a BSDF-sampled ray that reached a light whose sampler has `light_pdf`.
@@ -141,8 +140,10 @@ class Integrator {
 
   /// Next-event estimation at a vertex: one direction toward every light (a scene has a few;
   /// choosing one of them at random would add its own noise, worst in one-sample previews).
+  /// `deferred` is given at the first vertex only.
   void direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
-                    const Eigen::Vector3f& wo, bool first, SampleStream& random, Path& path) const;
+                    const Eigen::Vector3f& wo, SampleStream& random, Path& path,
+                    std::vector<DeferredLight>* deferred) const;
 
   const RenderScene& scene_;
   const SceneLights& lights_;
@@ -154,8 +155,8 @@ class Integrator {
 };
 
 void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
-                              const Eigen::Vector3f& wo, bool first, SampleStream& random,
-                              Path& path) const {
+                              const Eigen::Vector3f& wo, SampleStream& random, Path& path,
+                              std::vector<DeferredLight>* deferred) const {
   for (int i = 0; i < lights_.count(); ++i) {
     const Eigen::Vector2f u = random.next2();  // drawn for every light, used or not
     const LightSample ls = lights_.sample(i, p, u);
@@ -166,47 +167,57 @@ void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const 
     const float cosine = std::abs(ls.wi.dot(bsdf.frame().n));
     if (((f.diffuse + f.specular) <= 0).all() || cosine <= 0) continue;
     const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
-    if (scene_.geometry().embree().occluded({p + epsilon_ * ng, ls.wi, 0.0f, t_max})) continue;
+    const Ray shadow{p + epsilon_ * ng, ls.wi, 0.0f, t_max};
     const float w = ls.delta || options_.sampling == LightSampling::LightOnly
                         ? 1.0f
                         : power_heuristic(ls.pdf, f.pdf);
     const Rgb l = ls.radiance * (w * cosine / ls.pdf);
-    if (first)
+    if (deferred && lights_.coherent_shadows(i)) {
+      deferred->push_back({shadow, path.pixel(), i, f.diffuse * l, f.specular * l});
+      continue;
+    }
+    if (embree().occluded(shadow)) continue;
+    if (deferred)
       path.add_first(i, f.diffuse * l, f.specular * l);
     else
       path.add_later(i, (f.diffuse + f.specular) * l);
   }
 }
 
-void Integrator::trace_primary(int y, int s, int x0, int x1, std::vector<Primary>& row) const {
-  row.clear();
-  std::vector<Ray> rays;
-  rays.reserve(std::size_t(x1 - x0));
-  for (int x = x0; x < x1; ++x) {
-    SampleStream random(options_.frame, x, y, s);
-    const Eigen::Vector2f jitter = options_.preview ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
-    rays.push_back(camera_.ray(float(x) + jitter.x(), float(y) + jitter.y()));
-    row.push_back({random, rays.back(), std::nullopt});
-  }
-  std::vector<std::optional<Hit>> hits(rays.size());
-  scene_.geometry().embree().intersect_coherent(rays.data(), hits.data(), int(rays.size()));
-  for (std::size_t i = 0; i < row.size(); ++i) row[i].hit = hits[i];
-  for (const Primary& p : row)
-    if (p.hit) scene_.geometry().mesh(p.hit->mesh).prefetch_triangle(p.hit->triangle);
-  for (const Primary& p : row)
-    if (p.hit) scene_.geometry().mesh(p.hit->mesh).prefetch_corners(p.hit->triangle);
+void Integrator::prefetch(const std::vector<CameraSample>& samples) const {
+  for (const CameraSample& c : samples)
+    if (c.hit) scene_.geometry().mesh(c.hit->mesh).prefetch_triangle(c.hit->triangle);
+  for (const CameraSample& c : samples)
+    if (c.hit) scene_.geometry().mesh(c.hit->mesh).prefetch_corners(c.hit->triangle);
 }
 
-void Integrator::sample(Primary primary, float* pixel) const {
-  SampleStream& random = primary.random;
-  Ray ray = primary.ray;
+void Integrator::shade_deferred(std::vector<DeferredLight>& deferred) const {
+  Ray rays[2 * CameraRays::kTileWidth];
+  bool occluded[2 * CameraRays::kTileWidth];
+  for (int i = 0; i < lights_.count() && !deferred.empty(); ++i) {
+    int n = 0;
+    for (const DeferredLight& d : deferred)
+      if (d.light == i) rays[n++] = d.shadow;  // one per pixel: at most a tile's
+    if (n == 0) continue;
+    embree().occluded_coherent(rays, occluded, n);
+    int k = 0;
+    for (const DeferredLight& d : deferred)
+      if (d.light == i && !occluded[k++])
+        Path(d.pixel, offsets_).add_first(i, d.diffuse, d.specular);
+  }
+  deferred.clear();
+}
+
+void Integrator::sample(const CameraSample& camera, float* pixel,
+                        std::vector<DeferredLight>& deferred) const {
+  SampleStream random = camera.random;
+  Ray ray = camera.ray;
   Path path(pixel, offsets_);
   float bsdf_pdf = 0;  // of the last BSDF sample, for MIS at the light it reaches
   // A subsurface walk's exit, or the camera ray's hit: the next vertex, already found.
   std::optional<Hit> exit;
   for (int depth = 0;; ++depth) {
-    std::optional<Hit> hit =
-        depth == 0 ? primary.hit : (exit ? exit : scene_.geometry().embree().intersect(ray));
+    std::optional<Hit> hit = depth == 0 ? camera.hit : (exit ? exit : embree().intersect(ray));
     if (!exit) {
       Ray to_light = ray;
       to_light.t_max = hit ? hit->t : kInfinity;
@@ -248,12 +259,12 @@ void Integrator::sample(Primary primary, float* pixel) const {
       if (offsets_.normal >= 0)
         for (int k = 0; k < 3; ++k) pixel[offsets_.normal + k] += bsdf.frame().n[k];
       if (offsets_.depth >= 0) {
-        const float z = (p - camera_.origin).dot(camera_.axis);
+        const float z = (p - camera_.origin()).dot(camera_.axis());
         pixel[offsets_.depth] = std::min(pixel[offsets_.depth], z);
       }
     }
 
-    direct_light(bsdf, p, ng, wo_bsdf, depth == 0, random, path);
+    direct_light(bsdf, p, ng, wo_bsdf, random, path, depth == 0 ? &deferred : nullptr);
     if (options_.preview) break;  // direct light by next-event estimation alone: one shadow ray
 
     const float u_lobe = random.next();
@@ -310,28 +321,39 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
   for (int s = 0; s < samples; ++s) {
     parallel_rows(region, [&](int y0, int y1) {
       const DenormalsFlushed flushed;
-      // A row's camera rays are traced before any is shaded: their hits' shading records are
-      // then fetched from memory together (a shading point is otherwise one cache miss after
-      // another, which cost as much as the ray casts themselves).
-      std::vector<Integrator::Primary> row;
-      row.reserve(std::size_t(region.width()));
-      for (int y = y0; y < y1; ++y) {
-        integrator.trace_primary(y, s, region.x0, region.x1, row);
-        for (int x = region.x0; x < region.x1; ++x) {
-          float* p = out.pixel(x, y);
-          if (s == 0) {  // the sums start here: no separate pass over the image
-            for (int c = 0; c < channels; ++c) p[c] = 0;
-            if (depth >= 0) p[depth] = kInfinity;
+      // Two rows' camera rays are traced before any is shaded, as packets of 4 × 2 pixels;
+      // their hits' shading records are then fetched from memory together (a shading point is
+      // otherwise one cache miss after another, which cost as much as the ray casts themselves).
+      std::vector<CameraSample> tiles;
+      tiles.reserve(2 * std::size_t(region.width()));
+      std::vector<DeferredLight> deferred;
+      constexpr std::size_t kTile = 2 * CameraRays::kTileWidth;
+      for (int y = y0; y < y1; y += 2) {
+        integrator.camera().trace(integrator.embree(), s,
+                                  {region.x0, y, region.x1, std::min(y + 2, y1)}, tiles);
+        integrator.prefetch(tiles);
+        for (std::size_t t = 0; t < tiles.size(); t += kTile) {
+          const std::size_t end = std::min(tiles.size(), t + kTile);
+          for (std::size_t k = t; k < end; ++k) {
+            float* p = out.pixel(tiles[k].x, tiles[k].y);
+            if (s == 0) {  // the sums start here: no separate pass over the image
+              for (int c = 0; c < channels; ++c) p[c] = 0;
+              if (depth >= 0) p[depth] = kInfinity;
+            }
+            integrator.sample(tiles[k], p, deferred);
           }
-          integrator.sample(row[std::size_t(x - region.x0)], p);
+          integrator.shade_deferred(deferred);
           if (s + 1 < samples) continue;
           // The last sample: sums become means (Z is a minimum; N is made unit again).
-          if (samples > 1)
-            for (int c = 0; c < channels; ++c)
-              if (c != depth) p[c] /= float(samples);
-          if (normal >= 0) {
-            Eigen::Map<Eigen::Vector3f> n(p + normal);
-            if (n.norm() > 0) n.normalize();
+          for (std::size_t k = t; k < end; ++k) {
+            float* p = out.pixel(tiles[k].x, tiles[k].y);
+            if (samples > 1)
+              for (int c = 0; c < channels; ++c)
+                if (c != depth) p[c] /= float(samples);
+            if (normal >= 0) {
+              Eigen::Map<Eigen::Vector3f> n(p + normal);
+              if (n.norm() > 0) n.normalize();
+            }
           }
         }
       }

@@ -57,6 +57,12 @@ class SceneLights {
   /// A direction toward light `i` from point `p` (two uniform numbers `u`).
   LightSample sample(int i, const Eigen::Vector3f& p, const Eigen::Vector2f& u) const;
 
+  /// True when shadow rays toward light `i` from neighbouring points point alike (every light
+  /// but the environment, whose samples go every way): worth tracing as packets.
+  bool coherent_shadows(int i) const {
+    return lights_[std::size_t(i)].type != LightType::Environment;
+  }
+
   /// The closest sphere or rect light on `ray` before ray.t_max, if any.
   std::optional<LightHit> hit_area_light(const Ray& ray) const {
     if (area_lights_.empty()) return std::nullopt;  // inline: the common case costs nothing

@@ -4,6 +4,8 @@
 // point-source law of a sphere light under all three light-sampling strategies, and determinism.
 #include <cmath>
 #include <cstring>
+#include <limits>
+#include <memory>
 #include <numbers>
 
 #include <Eigen/Geometry>
@@ -396,10 +398,10 @@ TEST(Integrator, AovsSplitTheBeauty) {
     }
 }
 
-TEST(EmbreeScene, CoherentStreamsFindExactlyTheSingleRayHits) {
-  // Camera rays over a sphere of 8k triangles, about half hitting: the stream mode (packets)
-  // must give the bits rtcIntersect1 gives, whatever batch a ray falls in, or a tiled render
-  // would differ from a whole one.
+TEST(EmbreeScene, PacketsFindExactlyTheSingleRayHits) {
+  // Camera rays over a sphere of 8k triangles, about half hitting: packets (rtcIntersect8,
+  // rtcOccluded8) must give the bits rtcIntersect1 and the answers rtcOccluded1 give, whatever
+  // packet a ray falls in, or a tiled render would differ from a whole one.
   const MeshShading shading(test::uv_sphere(1, 64, 64), "sphere");
   const EmbreeScene embree({&shading});
   const Camera camera = look_at({0.3, 0.2, 3}, {0, 0, 0}, {0, 1, 0}, 50, 97, 61);
@@ -430,6 +432,32 @@ TEST(EmbreeScene, CoherentStreamsFindExactlyTheSingleRayHits) {
   }
   EXPECT_GT(hits, int(rays.size()) / 4);
   EXPECT_LT(hits, int(rays.size()));
+
+  // Shadow rays from the hit points (and from the camera for misses) toward a light beside the
+  // sphere: some blocked, some not; every fifth ray empty (t_max < t_min), which finds nothing.
+  std::vector<Ray> shadows;
+  for (std::size_t i = 0; i < rays.size(); ++i) {
+    const std::optional<Hit> hit = embree.intersect(rays[i]);
+    const Eigen::Vector3f p = rays[i].origin + (hit ? 0.999f * hit->t : 1.0f) * rays[i].direction;
+    shadows.push_back({p, Eigen::Vector3f(0.8f, 0.3f, -0.5f).normalized(), 0,
+                       i % 5 == 4 ? -1.0f : std::numeric_limits<float>::infinity()});
+  }
+  int blocked = 0;
+  for (int offset : {0, 3}) {
+    const int n = int(shadows.size()) - offset;
+    std::unique_ptr<bool[]> packed(new bool[std::size_t(n)]);
+    embree.occluded_coherent(shadows.data() + offset, packed.get(), n);
+    for (int i = 0; i < n; ++i) {
+      const Ray& r = shadows[std::size_t(offset + i)];
+      ASSERT_EQ(embree.occluded(r), packed[std::size_t(i)]) << i;
+      if (r.t_max < r.t_min) {
+        EXPECT_FALSE(packed[std::size_t(i)]);
+      }
+      blocked += offset == 0 && packed[std::size_t(i)];
+    }
+  }
+  EXPECT_GT(blocked, int(shadows.size()) / 10);
+  EXPECT_LT(blocked, int(shadows.size()) * 4 / 5);
 }
 
 TEST(Subsurface, AlbedoInversionAndLosslessWalk) {

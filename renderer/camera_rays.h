@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "nodes/camera.h"
+#include "nodes/rect.h"
+#include "renderer/embree_scene.h"
+#include "renderer/sampling.h"
+
+namespace crease::render {
+
+/// One camera sample: its pixel (x right, y down, as nodes/camera.h), its random numbers (the
+/// pixel jitter already drawn), its ray in world space (unit direction) and the closest hit.
+struct CameraSample {
+  int x = 0, y = 0;
+  SampleStream random;
+  Ray ray;
+  std::optional<Hit> hit;
+};
+
+/// The renderer's primary visibility: pinhole camera rays (nodes/camera.h's model: the pixel
+/// position through K⁻¹ into the camera frame, then Rᵀ into the world) and their closest hits.
+class CameraRays {
+ public:
+  /// `centred`: every ray through its pixel's centre (the preview); otherwise each sample is
+  /// jittered uniformly within its pixel by the first two numbers of its SampleStream
+  /// (`frame`, x, y, sample), a box filter.
+  CameraRays(const Camera& camera, int frame, bool centred);
+
+  /// The samples of sample index `sample` at pixels x0 ≤ x < x1 of rows y0 ≤ y < y1 (one or two
+  /// rows), traced together: they come out tile by tile (4 × 2 pixels, each tile row by row; the
+  /// last tile narrower when the width is not a multiple of 4), each tile one Embree packet, as
+  /// compact tiles traverse faster than rows. A sample's hit does not depend on its tile
+  /// (EmbreeScene::intersect_coherent), so the image does not depend on how rows are paired.
+  void trace(const EmbreeScene& scene, int sample, const Rect& rows,
+             std::vector<CameraSample>& out) const;
+
+  static constexpr int kTileWidth = 4;  ///< a packet of eight rays covers 4 × 2 pixels
+
+  const Eigen::Vector3f& origin() const { return origin_; }
+  /// The optical axis in world space (camera-frame +z): depth is distance along it.
+  const Eigen::Vector3f& axis() const { return axis_; }
+
+ private:
+  Eigen::Matrix3f world_from_pixel_;
+  Eigen::Vector3f origin_, axis_;
+  int frame_;
+  bool centred_;
+};
+
+}  // namespace crease::render
