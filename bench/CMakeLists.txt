@@ -48,4 +48,4 @@ crease_bench(bench_triangulate LIBS crease_nodes SOURCES ../tests/synthetic_mark
 crease_bench(bench_bake LIBS crease_nodes SOURCES ../tests/synthetic_meshes.cpp)
 
 # The renderer (issue #6): ray rates, path-tracing and preview speed on a ~1M-triangle face.
-crease_bench(bench_render LIBS crease_renderer SOURCES ../tests/synthetic_meshes.cpp)
+crease_bench(bench_render LIBS crease_renderer embree SOURCES raw_embree.cpp ../tests/synthetic_meshes.cpp)

@@ -3,9 +3,12 @@
 // shared data (17.7k triangles, Loop level 3: 1.13M) when present, else a generated head-like
 // ellipsoid (Catmull-Clark level 2 of 128 × 256 quads: 1.05M). Prints
 // - scene build time (subdivision, shading fields and BVH; the Embree BVH alone) and peak memory;
-// - raw Embree closest-hit rates for coherent primary rays and for incoherent random rays;
-// - the renderer's primary-visibility rate (camera rays, shading, AOVs, no lights) and its ratio
-//   to the raw coherent rate (goal ≥ 0.8);
+// - raw Embree closest-hit rates (bench/raw_embree.h) for camera rays one at a time, as row
+//   streams and as 4 × 2 tile packets, and for incoherent random rays;
+// - the renderer's primary-visibility rate (CameraRays::trace, the pass every render sample
+//   starts with: camera rays and their hits) and its ratio to the fastest raw coherent rate
+//   (goal ≥ 0.8); and the rate of the whole first pass with shading and the default AOVs (a
+//   render with no lights), with its ratio;
 // - path-tracing samples per second (skin with subsurface, a key light and a sky, depth 4);
 // - preview time at 960 × 540 (goal ≤ 100 ms).
 // Runs in well under a minute on 2 cores.
@@ -19,7 +22,9 @@
 #include <sys/resource.h>
 #include <tbb/parallel_for.h>
 
+#include "bench/raw_embree.h"
 #include "io/mesh_file.h"
+#include "renderer/camera_rays.h"
 #include "renderer/integrator.h"
 #include "renderer/render_scene.h"
 #include "renderer/sampling.h"
@@ -43,40 +48,10 @@ double peak_memory_mib() {
 
 constexpr int kRuns = 3;  // rates are the best of three runs: the machine is shared
 
-/// Casts `count` rays made by `make(i)` through the raw Embree scene in parallel, in blocks of
-/// 1920 (a camera row); rays per second. `coherent`: each block in one intersect_coherent() call
-/// (Embree's coherent stream, as the renderer traces camera rays), else one rtcIntersect1 each.
-template <class Make>
-double raw_rate(const EmbreeScene& embree, int count, bool coherent, Make&& make) {
-  constexpr int kBlock = 1920;
+template <class Run>
+double best_rate(Run&& run) {
   double best = 0;
-  for (int run = 0; run < kRuns; ++run) {
-    std::atomic<long> hits = 0;
-    const auto start = std::chrono::steady_clock::now();
-    tbb::parallel_for(tbb::blocked_range<int>(0, (count + kBlock - 1) / kBlock, 1),
-                      [&](const tbb::blocked_range<int>& r) {
-                        const DenormalsFlushed flushed;
-                        std::vector<Ray> rays;
-                        std::vector<std::optional<Hit>> found(kBlock);
-                        long local = 0;
-                        for (int block = r.begin(); block < r.end(); ++block) {
-                          rays.clear();
-                          for (int i = block * kBlock; i < std::min(count, (block + 1) * kBlock);
-                               ++i)
-                            rays.push_back(make(i));
-                          const int n = int(rays.size());
-                          if (coherent)
-                            embree.intersect_coherent(rays.data(), found.data(), n);
-                          else
-                            for (int i = 0; i < n; ++i)
-                              found[std::size_t(i)] = embree.intersect(rays[std::size_t(i)]);
-                          for (int i = 0; i < n; ++i) local += found[std::size_t(i)].has_value();
-                        }
-                        hits += local;
-                      });
-    best = std::max(best, count / seconds_since(start));
-    if (run == 0) std::printf("    (%.1f%% of the rays hit)\n", 100.0 * double(hits) / count);
-  }
+  for (int i = 0; i < kRuns; ++i) best = std::max(best, run());
   return best;
 }
 
@@ -110,61 +85,77 @@ int main() {
   scene.materials.push_back(skin);
   scene.camera = look_at(eye, target, {0, 1, 0}, 35, 1920, 1080);
 
+  // Peak memory is read once the scene is built, before the timing copies below exist.
   auto start = std::chrono::steady_clock::now();
-  const Mesh refined = subdivide(mesh.mesh, mesh.subdivision, mesh.name);
-  const double subdivide_s = seconds_since(start);
-  start = std::chrono::steady_clock::now();
   const auto geometry = std::make_shared<const SceneGeometry>(scene.meshes);
   const double build_s = seconds_since(start);
+  const double scene_mib = peak_memory_mib();
   start = std::chrono::steady_clock::now();
-  const EmbreeScene bvh({&geometry->mesh(0)});
-  const double bvh_s = seconds_since(start);
+  const double subdivide_s =
+      (subdivide(mesh.mesh, mesh.subdivision, mesh.name), seconds_since(start));
+  start = std::chrono::steady_clock::now();
+  const double bvh_s = (EmbreeScene({&geometry->mesh(0)}), seconds_since(start));
   std::printf(
-      "scene: %zu triangles; subdivision %.2f s; SceneGeometry (subdivision, shading "
-      "fields, BVH) %.2f s; Embree BVH alone %.2f s; peak memory %.0f MiB\n",
-      geometry->triangle_count(), subdivide_s, build_s, bvh_s, peak_memory_mib());
+      "scene: %zu triangles; SceneGeometry (subdivision, shading fields, BVH) %.2f s, peak "
+      "memory %.0f MiB; of which subdivision %.2f s and the Embree BVH %.2f s (timed again "
+      "alone)\n",
+      geometry->triangle_count(), build_s, scene_mib, subdivide_s, bvh_s);
   const RenderScene dark(scene, geometry);  // no lights: primary visibility alone
 
   const int w = 1920, h = 1080;
   const Eigen::Matrix3f world_from_pixel =
       (scene.camera.R.transpose() * scene.camera.K.inverse()).cast<float>();
   const Eigen::Vector3f origin = scene.camera.centre().cast<float>();
-  const auto camera_ray = [&](int i) {
-    const Eigen::Vector3f d =
-        world_from_pixel * Eigen::Vector3f(float(i % w) + 0.5f, float(i / w) + 0.5f, 1);
-    return Ray{origin, d.normalized(), 0, std::numeric_limits<float>::infinity()};
+  const bench::RawEmbree raw(geometry->mesh(0));
+  long hits = 0;
+  const auto raw_camera = [&](bench::RawEmbree::Method method) {
+    return best_rate([&] { return raw.camera_rate(method, world_from_pixel, origin, w, h, hits); });
   };
-  const double single = raw_rate(bvh, w * h, false, camera_ray);
-  std::printf("raw Embree, primary rays one at a time (rtcIntersect1): %.2f Mrays/s\n",
-              single / 1e6);
-  const double coherent = raw_rate(bvh, w * h, true, camera_ray);
-  std::printf("raw Embree, primary rays as coherent streams (rtcIntersect1M): %.2f Mrays/s\n",
-              coherent / 1e6);
-  const Eigen::AlignedBox3f box = bvh.bounds();
-  const double incoherent = raw_rate(bvh, w * h / 2, false, [&](int i) {
-    SampleStream random(0, i, 0, 0);
-    const Eigen::Vector2f a = random.next2(), b = random.next2();
-    const Eigen::Vector3f o =
-        box.min() + box.sizes().cwiseProduct(Eigen::Vector3f(a.x(), a.y(), b.x()));
-    return Ray{o, uniform_sphere(random.next2()), 0, std::numeric_limits<float>::infinity()};
-  });
+  const double single = raw_camera(bench::RawEmbree::Method::Single);
+  std::printf("raw Embree, camera rays one at a time (rtcIntersect1): %.2f Mrays/s (%.1f%% hit)\n",
+              single / 1e6, 100.0 * double(hits) / (double(w) * h));
+  const double rows = raw_camera(bench::RawEmbree::Method::RowStreams);
+  std::printf("raw Embree, camera rays as row streams of 64 (rtcIntersect1M): %.2f Mrays/s\n",
+              rows / 1e6);
+  const double tiles = raw_camera(bench::RawEmbree::Method::TilePackets);
+  std::printf("raw Embree, camera rays as 4x2 tile packets (rtcIntersect8): %.2f Mrays/s\n",
+              tiles / 1e6);
+  const double coherent = std::max(rows, tiles);
+  const double incoherent = best_rate([&] { return raw.random_rate(w * h / 2); });
   std::printf("raw Embree, incoherent random rays (inside the bounds): %.2f Mrays/s\n",
               incoherent / 1e6);
+
+  // The renderer's own primary visibility: the pass render() starts every sample with, over
+  // the same rows in the same pairs.
+  const CameraRays camera(scene.camera, 0, true);
+  const double visibility = best_rate([&] {
+    start = std::chrono::steady_clock::now();
+    tbb::parallel_for(tbb::blocked_range<int>(0, (h + 1) / 2), [&](const auto& pairs) {
+      const DenormalsFlushed flushed;
+      std::vector<CameraSample> samples;
+      for (int pair = pairs.begin(); pair < pairs.end(); ++pair)
+        camera.trace(geometry->embree(), 0, {0, 2 * pair, w, std::min(h, 2 * pair + 2)}, samples);
+    });
+    return double(w) * h / seconds_since(start);
+  });
+  std::printf(
+      "renderer primary visibility (CameraRays::trace): %.2f Mrays/s = %.2f x the fastest raw "
+      "coherent rate (goal >= 0.8), %.2f x raw one at a time\n",
+      visibility / 1e6, visibility / coherent, visibility / single);
 
   const AovLayout layout(AovLayout::default_names(), {});
   Image image(Rect::from_size(w, h), layout.channels());
   RenderOptions preview;
   preview.preview = true;
-  double primary = 0;
-  for (int run = 0; run < kRuns; ++run) {
+  const double shaded = best_rate([&] {
     start = std::chrono::steady_clock::now();
     render::render(dark, layout, preview, image.bounds(), image);
-    primary = std::max(primary, double(w) * h / seconds_since(start));
-  }
+    return double(w) * h / seconds_since(start);
+  });
   std::printf(
-      "renderer primary visibility (shading + AOVs): %.2f Mrays/s = %.2f x raw coherent "
-      "streams (goal >= 0.8), %.2f x raw one at a time\n",
-      primary / 1e6, primary / coherent, primary / single);
+      "renderer first pass with shading and the %d default AOV channels (no lights): %.2f "
+      "Mrays/s = %.2f x the fastest raw coherent rate\n",
+      layout.channels(), shaded / 1e6, shaded / coherent);
 
   Light key;
   key.type = LightType::Directional;
@@ -193,6 +184,7 @@ int main() {
     best = std::min(best, seconds_since(start));
   }
   std::printf("preview 960x540 (key + sky, best of 5): %.1f ms (goal <= 100 ms)\n", best * 1e3);
-  std::printf("peak memory: %.0f MiB\n", peak_memory_mib());
+  std::printf("peak memory of the whole benchmark (with its raw Embree scene): %.0f MiB\n",
+              peak_memory_mib());
   return 0;
 }

@@ -20,21 +20,25 @@ void CameraRays::trace(const EmbreeScene& scene, int sample, const Rect& rows,
                        std::vector<CameraSample>& out) const {
   assert(rows.height() == 1 || rows.height() == 2);
   out.clear();
-  std::vector<Ray> rays;
-  rays.reserve(std::size_t(rows.area()));
-  for (int tx = rows.x0; tx < rows.x1; tx += kTileWidth)
+  constexpr int kPacket = 2 * kTileWidth;
+  Ray rays[kPacket];
+  std::optional<Hit> hits[kPacket];
+  for (int tx = rows.x0; tx < rows.x1; tx += kTileWidth) {
+    const std::size_t first = out.size();
+    int n = 0;
     for (int y = rows.y0; y < rows.y1; ++y)
       for (int x = tx; x < std::min(tx + kTileWidth, rows.x1); ++x) {
         SampleStream random(frame_, x, y, sample);
         const Eigen::Vector2f jitter = centred_ ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
         const Eigen::Vector3f d =
             world_from_pixel_ * Eigen::Vector3f(float(x) + jitter.x(), float(y) + jitter.y(), 1);
-        rays.push_back({origin_, d.normalized(), 0, std::numeric_limits<float>::infinity()});
-        out.push_back({x, y, random, rays.back(), std::nullopt});
+        rays[n] = {origin_, d.normalized(), 0, std::numeric_limits<float>::infinity()};
+        out.push_back({x, y, random, rays[n], std::nullopt});
+        ++n;
       }
-  std::vector<std::optional<Hit>> hits(rays.size());
-  scene.intersect_coherent(rays.data(), hits.data(), int(rays.size()));
-  for (std::size_t i = 0; i < out.size(); ++i) out[i].hit = hits[i];
+    scene.intersect_coherent(rays, hits, n);
+    for (int i = 0; i < n; ++i) out[first + std::size_t(i)].hit = hits[i];
+  }
 }
 
 }  // namespace crease::render

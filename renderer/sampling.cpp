@@ -10,12 +10,6 @@ namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
 
-std::uint64_t mix(std::uint64_t z) {
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  return z ^ (z >> 31);
-}
-
 std::vector<float> row_sums(const std::vector<float>& weights, int width, int height) {
   std::vector<float> sums(std::size_t(height), 0.0f);
   for (int y = 0; y < height; ++y) {
@@ -28,20 +22,6 @@ std::vector<float> row_sums(const std::vector<float>& weights, int width, int he
 }
 
 }  // namespace
-
-SampleStream::SampleStream(int frame, int x, int y, int sample) {
-  // Each field goes through the mixer before the next is folded in, so nearby keys (adjacent
-  // pixels, consecutive samples) give unrelated streams.
-  std::uint64_t k = mix(std::uint64_t(std::uint32_t(frame)) + 0x9e3779b97f4a7c15ULL);
-  k = mix(k ^ std::uint64_t(std::uint32_t(x)));
-  k = mix(k ^ std::uint64_t(std::uint32_t(y)));
-  key_ = mix(k ^ std::uint64_t(std::uint32_t(sample)));
-}
-
-float SampleStream::next() {
-  const std::uint64_t bits = mix(key_ + 0x9e3779b97f4a7c15ULL * ++counter_);
-  return float(bits >> 40) * 0x1p-24f;
-}
 
 Eigen::Vector3f cosine_hemisphere(const Eigen::Vector2f& u) {
   // Concentric map of [0,1)² onto the unit disk, then lift to the hemisphere.

@@ -17,14 +17,31 @@ namespace crease::render {
 /// that passes BigCrush on consecutive counters; the top 24 bits give a float in [0, 1).
 class SampleStream {
  public:
-  SampleStream(int frame, int x, int y, int sample);
-  float next();
+  // Inline: every camera ray makes one, in the pass bench_render compares with raw Embree.
+  SampleStream(int frame, int x, int y, int sample) {
+    // Each field goes through the mixer before the next is folded in, so nearby keys (adjacent
+    // pixels, consecutive samples) give unrelated streams.
+    std::uint64_t k = mix(std::uint64_t(std::uint32_t(frame)) + 0x9e3779b97f4a7c15ULL);
+    k = mix(k ^ std::uint64_t(std::uint32_t(x)));
+    k = mix(k ^ std::uint64_t(std::uint32_t(y)));
+    key_ = mix(k ^ std::uint64_t(std::uint32_t(sample)));
+  }
+  float next() {
+    const std::uint64_t bits = mix(key_ + 0x9e3779b97f4a7c15ULL * ++counter_);
+    return float(bits >> 40) * 0x1p-24f;
+  }
   Eigen::Vector2f next2() {
     const float a = next();
     return {a, next()};
   }
 
  private:
+  static std::uint64_t mix(std::uint64_t z) {
+    z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+    z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+    return z ^ (z >> 31);
+  }
+
   std::uint64_t key_;
   std::uint64_t counter_ = 0;
 };
