@@ -12,11 +12,10 @@
 // - path-tracing samples per second (skin with subsurface, a key light and a sky, depth 4);
 // - preview time at 960 × 540 (goal ≤ 100 ms).
 // Runs in well under a minute on 2 cores.
-#include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
-#include <optional>
 #include <vector>
 
 #include <sys/resource.h>
@@ -27,7 +26,6 @@
 #include "renderer/camera_rays.h"
 #include "renderer/integrator.h"
 #include "renderer/render_scene.h"
-#include "renderer/sampling.h"
 #include "renderer/subdivision.h"
 #include "tests/synthetic_meshes.h"
 
@@ -177,13 +175,18 @@ int main() {
   scene.camera = look_at(eye, target, {0, 1, 0}, 35, 960, 540);
   const RenderScene small(scene, geometry);
   Image half(Rect::from_size(960, 540), layout.channels());
-  double best = 1e9;
-  for (int run = 0; run < 5; ++run) {
+  // Twenty frames, as an artist's interactive session makes them: the best (what the code can
+  // do) and the median (what a shared machine gives).
+  std::vector<double> frames;
+  for (int run = 0; run < 20; ++run) {
     start = std::chrono::steady_clock::now();
     render::render(small, layout, preview, half.bounds(), half);
-    best = std::min(best, seconds_since(start));
+    frames.push_back(seconds_since(start) * 1e3);
   }
-  std::printf("preview 960x540 (key + sky, best of 5): %.1f ms (goal <= 100 ms)\n", best * 1e3);
+  std::sort(frames.begin(), frames.end());
+  std::printf(
+      "preview 960x540 (key + sky, 20 frames): best %.1f ms, median %.1f ms (goal <= 100 ms)\n",
+      frames.front(), 0.5 * (frames[9] + frames[10]));
   std::printf("peak memory of the whole benchmark (with its raw Embree scene): %.0f MiB\n",
               peak_memory_mib());
   return 0;

@@ -319,7 +319,10 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
   const int depth = layout.offset(AovKind::Depth), normal = layout.offset(AovKind::Normal);
   const int channels = layout.channels();
   for (int s = 0; s < samples; ++s) {
-    parallel_rows(region, [&](int y0, int y1) {
+    // The work is split in pairs of rows counted from the region's top, so every pair (but a
+    // last single row) fills whole 4 × 2 packets whatever the thread count.
+    const Rect pairs{region.x0, 0, region.x1, (region.height() + 1) / 2};
+    parallel_rows(pairs, [&](int p0, int p1) {
       const DenormalsFlushed flushed;
       // Two rows' camera rays are traced before any is shaded, as packets of 4 × 2 pixels;
       // their hits' shading records are then fetched from memory together (a shading point is
@@ -328,9 +331,9 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
       tiles.reserve(2 * std::size_t(region.width()));
       std::vector<DeferredLight> deferred;
       constexpr std::size_t kTile = 2 * CameraRays::kTileWidth;
-      for (int y = y0; y < y1; y += 2) {
+      for (int y = region.y0 + 2 * p0; y < std::min(region.y1, region.y0 + 2 * p1); y += 2) {
         integrator.camera().trace(integrator.embree(), s,
-                                  {region.x0, y, region.x1, std::min(y + 2, y1)}, tiles);
+                                  {region.x0, y, region.x1, std::min(y + 2, region.y1)}, tiles);
         integrator.prefetch(tiles);
         for (std::size_t t = 0; t < tiles.size(); t += kTile) {
           const std::size_t end = std::min(tiles.size(), t + kTile);
