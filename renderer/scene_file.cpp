@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 
 #include <Eigen/Geometry>
@@ -50,10 +51,15 @@ int whole_number(const JsonValue& value, int lo, int hi) {
   return int(v);
 }
 
+/// Three numbers, each within a float's range: the renderer works in float, where anything
+/// beyond would become an infinity (and the image with it).
 Eigen::Vector3d vector3(const JsonValue& value) {
   const std::vector<JsonValue> e = value.array();
   if (e.size() != 3) value.fail(fmt::format("expected 3 numbers, got {}", e.size()));
-  return {e[0].number(), e[1].number(), e[2].number()};
+  const Eigen::Vector3d v(e[0].number(), e[1].number(), e[2].number());
+  if (v.cwiseAbs().maxCoeff() > std::numeric_limits<float>::max())
+    value.fail(fmt::format("{:g} is beyond a float's range", v.cwiseAbs().maxCoeff()));
+  return v;
 }
 
 Eigen::Vector3d direction(const JsonValue& value) {
@@ -66,6 +72,14 @@ Rgb colour(const JsonValue& value) {
   const Eigen::Vector3d c = vector3(value);
   if (c.minCoeff() < 0) value.fail("colours cannot be negative");
   return c.cast<float>().array();
+}
+
+/// A reflectance: above 1 a surface would reflect more light than it receives, and paths
+/// between such surfaces would gain energy at every bounce.
+Rgb albedo(const JsonValue& value) {
+  const Rgb a = colour(value);
+  if (a.maxCoeff() > 1) value.fail("an albedo is a reflectance: each component in [0, 1]");
+  return a;
 }
 
 /// The 4 × 4 affine mesh-to-world matrix, row-major; its linear part must be invertible.
@@ -194,7 +208,7 @@ Material read_material(const std::string& name, const JsonValue& value, const Re
     value["type"].fail(fmt::format("unknown material type \"{}\"; expected lambert or skin", type));
   if (m.type == MaterialType::Lambert)
     value.require_object({"type", "albedo", "maps"});  // the skin-only keys are errors here
-  if (value.has("albedo")) m.albedo = colour(value["albedo"]);
+  if (value.has("albedo")) m.albedo = albedo(value["albedo"]);
   if (value.has("roughness"))
     m.roughness = float(number_in(value["roughness"], 0.01, 10, "a roughness scale in [0.01, 10]"));
   if (value.has("specular"))
@@ -271,6 +285,16 @@ Light read_light(const JsonValue& value, std::size_t index, const Reader& reader
             fmt::format("{}: a lat-long environment is twice as wide as it is high; "
                         "this one is {}x{}",
                         path.string(), b.width(), b.height()));
+      // Light is drawn from the map's pixels as they are (a pixel of it seen directly, sampled
+      // by its luminance): one infinity or NaN would spread NaNs over the image.
+      for (int y = b.y0; y < b.y1; ++y)
+        for (int x = b.x0; x < b.x1; ++x)
+          for (int c = 0; c < 3; ++c)
+            if (!std::isfinite(map.image->at(x, y, c)))
+              value["map"].fail(
+                  fmt::format("{}: pixel ({}, {}) is {} in channel {}; an "
+                              "environment's pixels must be finite",
+                              path.string(), x, y, map.image->at(x, y, c), "RGB"[c]));
       l.map = map.image;
     }
   } else {

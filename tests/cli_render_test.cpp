@@ -5,6 +5,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -157,6 +158,17 @@ TEST_F(CliRender, EnvironmentThatIsNotTwoToOneIsBadInput) {
              {"lights[0].map", "8x8"});
 }
 
+TEST_F(CliRender, EnvironmentWithAnInfinitePixelIsBadInput) {
+  // One infinity in the sky would spread NaNs over the render (measured before the check:
+  // 20,054 NaN pixels from four inf texels of a 64 × 32 map).
+  Image sky(Rect::from_size(16, 8), 4, 0.5f);
+  sky.at(5, 3, 1) = std::numeric_limits<float>::infinity();
+  test::write_rgba_exr(dir / "sky.exr", sky);
+  expect_bad(scene_json("cube.obj", R"({"type": "lambert"})",
+                        R"([{"type": "environment", "map": "sky.exr"}])"),
+             {"lights[0].map", "sky.exr", "pixel (5, 3)", "inf", "channel G"});
+}
+
 TEST_F(CliRender, UnknownTypesAreBadInput) {
   expect_bad(scene_json("cube.obj", R"({"type": "velvet"})"), {"materials.m.type", "velvet"});
   expect_bad(scene_json("cube.obj", R"({"type": "lambert"})", R"([{"type": "laser"}])"),
@@ -167,6 +179,11 @@ TEST_F(CliRender, SceneJsonErrorsAreBadInput) {
   expect_bad("{\"camera\": ", {"scene.json:1"});
   expect_bad(scene_json("cube.obj", R"({"type": "lambert", "albedo": [1, -1, 0]})"),
              {"materials.m.albedo", "negative"});
+  expect_bad(scene_json("cube.obj", R"({"type": "lambert", "albedo": [1, 1.5, 0]})"),
+             {"materials.m.albedo", "[0, 1]"});
+  expect_bad(scene_json("cube.obj", R"({"type": "lambert"})",
+                        R"([{"type": "environment", "color": [1e39, 0, 0]}])"),
+             {"lights[0].color", "1e+39", "float"});
   expect_bad(scene_json("cube.obj", R"({"type": "lambert", "shine": 1})"), {"shine"});
   expect_bad(scene_json("missing.obj"), {"meshes[0].obj", "missing.obj"});
 }
