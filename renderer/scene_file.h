@@ -42,9 +42,10 @@ struct SceneFile {
 ///
 /// Throws BadInput naming the file and the JSON path ("scene.json: lights[1].type: ...") for an
 /// unknown key or type, a missing mesh, camera or map (with the reader's own message), a bad
-/// number (not finite, out of range, a direction of length 0), a mesh without UVs whose material
-/// has maps, a Loop mesh with non-triangles, a crease on an edge the mesh lacks, and an
-/// environment map that is not 2:1.
+/// number (not finite, beyond a float's range, out of range, a negative colour, an albedo
+/// above 1, a direction of length 0), a mesh without UVs whose material has maps, a Loop mesh
+/// with non-triangles, a crease on an edge the mesh lacks, and an environment map that is not
+/// 2:1 or has a pixel that is not finite.
 SceneFile read_scene_file(const std::filesystem::path& path, std::optional<int> frame = {});
 
 }  // namespace crease::render
