@@ -21,6 +21,7 @@ namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
 constexpr int kRouletteDepth = 3;
+constexpr std::size_t kPrefetchTiles = 12;  ///< how far ahead shading records are fetched
 
 /// The channel offsets of the AOVs a sample adds to (−1: not written).
 struct Offsets {
@@ -115,9 +116,10 @@ class Integrator {
   const CameraRays& camera() const { return camera_; }
   const EmbreeScene& embree() const { return scene_.geometry().embree(); }
 
-  /// Brings the shading records of the samples' hits toward the cache: the triangles, then the
-  /// corners they index, so the misses of two rows overlap instead of stalling one at a time.
-  void prefetch(const std::vector<CameraSample>& samples) const;
+  /// Brings the shading records of samples [begin, end) toward the cache: their triangles, or
+  /// (`corners`) the corners those index, which reads the triangles: fetch those first.
+  void prefetch(const std::vector<CameraSample>& samples, std::size_t begin, std::size_t end,
+                bool corners) const;
   /// Traces one camera sample's path into `pixel`'s sums. The direct light of its first vertex
   /// from lights with coherent shadow rays is appended to `deferred`, for shade_deferred().
   void sample(const CameraSample& camera, float* pixel, std::vector<DeferredLight>& deferred) const;
@@ -184,11 +186,17 @@ void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const 
   }
 }
 
-void Integrator::prefetch(const std::vector<CameraSample>& samples) const {
-  for (const CameraSample& c : samples)
-    if (c.hit) scene_.geometry().mesh(c.hit->mesh).prefetch_triangle(c.hit->triangle);
-  for (const CameraSample& c : samples)
-    if (c.hit) scene_.geometry().mesh(c.hit->mesh).prefetch_corners(c.hit->triangle);
+void Integrator::prefetch(const std::vector<CameraSample>& samples, std::size_t begin,
+                          std::size_t end, bool corners) const {
+  for (std::size_t i = begin; i < std::min(end, samples.size()); ++i) {
+    const std::optional<Hit>& hit = samples[i].hit;
+    if (!hit) continue;
+    const MeshShading& mesh = scene_.geometry().mesh(hit->mesh);
+    if (corners)
+      mesh.prefetch_corners(hit->triangle);
+    else
+      mesh.prefetch_triangle(hit->triangle);
+  }
 }
 
 void Integrator::shade_deferred(std::vector<DeferredLight>& deferred) const {
@@ -325,8 +333,9 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
     parallel_rows(pairs, [&](int p0, int p1) {
       const DenormalsFlushed flushed;
       // Two rows' camera rays are traced before any is shaded, as packets of 4 × 2 pixels;
-      // their hits' shading records are then fetched from memory together (a shading point is
-      // otherwise one cache miss after another, which cost as much as the ray casts themselves).
+      // their hits' shading records are then fetched ahead of their shading, so the misses
+      // overlap (a shading point is otherwise one cache miss after another, which cost as much
+      // as the ray casts themselves).
       std::vector<CameraSample> tiles;
       tiles.reserve(2 * std::size_t(region.width()));
       std::vector<DeferredLight> deferred;
@@ -334,9 +343,16 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
       for (int y = region.y0 + 2 * p0; y < std::min(region.y1, region.y0 + 2 * p1); y += 2) {
         integrator.camera().trace(integrator.embree(), s,
                                   {region.x0, y, region.x1, std::min(y + 2, region.y1)}, tiles);
-        integrator.prefetch(tiles);
+        // A window ahead of the tile being shaded, triangles twice as far as corners: fetched
+        // for two rows at once, the records were evicted again by the sky's incoherent shadow
+        // rays before their turn (measured: preview 176.3 → 173.6 ms on one core).
+        constexpr std::size_t kAhead = kPrefetchTiles * kTile;
+        integrator.prefetch(tiles, 0, 2 * kAhead, false);
+        integrator.prefetch(tiles, 0, kAhead, true);
         for (std::size_t t = 0; t < tiles.size(); t += kTile) {
           const std::size_t end = std::min(tiles.size(), t + kTile);
+          integrator.prefetch(tiles, t + 2 * kAhead, end + 2 * kAhead, false);
+          integrator.prefetch(tiles, t + kAhead, end + kAhead, true);
           for (std::size_t k = t; k < end; ++k) {
             float* p = out.pixel(tiles[k].x, tiles[k].y);
             if (s == 0) {  // the sums start here: no separate pass over the image
