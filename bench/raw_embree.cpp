@@ -8,26 +8,15 @@
 #include <stdexcept>
 
 #include <embree3/rtcore.h>
-#include <pmmintrin.h>
 #include <tbb/parallel_for.h>
-#include <xmmintrin.h>
 
+#include "renderer/embree_scene.h"
 #include "renderer/sampling.h"
 
 namespace crease::bench {
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
-
-// Embree wants FTZ/DAZ in every thread that traces.
-struct Flushed {
-  unsigned previous = _mm_getcsr();
-  Flushed() {
-    _MM_SET_FLUSH_ZERO_MODE(_MM_FLUSH_ZERO_ON);
-    _MM_SET_DENORMALS_ZERO_MODE(_MM_DENORMALS_ZERO_ON);
-  }
-  ~Flushed() { _mm_setcsr(previous); }
-};
 
 template <class Rays>
 void set_lane(Rays& r, int i, const Eigen::Vector3f& o, const Eigen::Vector3f& d) {
@@ -59,7 +48,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 RawEmbree::RawEmbree(const MeshShading& mesh) {
-  const Flushed flushed;
+  const render::DenormalsFlushed flushed;
   device_ = rtcNewDevice("isa=avx2");
   scene_ = rtcNewScene(device_);
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -101,7 +90,7 @@ double RawEmbree::camera_rate(Method method, const Eigen::Matrix3f& world_from_p
   const auto start = std::chrono::steady_clock::now();
   // Row pairs, so that tile packets and the other methods split the work alike.
   tbb::parallel_for(tbb::blocked_range<int>(0, (height + 1) / 2), [&](const auto& pairs) {
-    const Flushed flushed;
+    const render::DenormalsFlushed flushed;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     if (method != Method::Single) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -153,7 +142,7 @@ double RawEmbree::random_rate(int count) const {
   constexpr int kBlock = 4096;
   const auto start = std::chrono::steady_clock::now();
   tbb::parallel_for(tbb::blocked_range<int>(0, (count + kBlock - 1) / kBlock), [&](const auto& r) {
-    const Flushed flushed;
+    const render::DenormalsFlushed flushed;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     for (int block = r.begin(); block < r.end(); ++block)

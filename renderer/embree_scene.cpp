@@ -46,10 +46,10 @@ RTCRayHit embree_ray_hit(const Ray& ray) {
   return rayhit;
 }
 
-std::optional<Hit> hit_of(const RTCRayHit& rayhit) {
-  if (rayhit.hit.geomID == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
-  return Hit{rayhit.ray.tfar, int(rayhit.hit.geomID), int(rayhit.hit.primID), rayhit.hit.u,
-             rayhit.hit.v};
+/// What Embree reports for one ray (a single ray's fields or a packet's lane).
+std::optional<Hit> hit_of(unsigned geometry, unsigned primitive, float t, float u, float v) {
+  if (geometry == RTC_INVALID_GEOMETRY_ID) return std::nullopt;
+  return Hit{t, int(geometry), int(primitive), u, v};
 }
 
 }  // namespace
@@ -96,7 +96,7 @@ std::optional<Hit> EmbreeScene::intersect(const Ray& ray) const {
   rtcInitIntersectContext(&context);
   RTCRayHit rayhit = embree_ray_hit(ray);
   rtcIntersect1(scene_, &context, &rayhit);
-  return hit_of(rayhit);
+  return hit_of(rayhit.hit.geomID, rayhit.hit.primID, rayhit.ray.tfar, rayhit.hit.u, rayhit.hit.v);
 }
 
 namespace {
@@ -144,14 +144,9 @@ void EmbreeScene::intersect_coherent(const Ray* rays, std::optional<Hit>* hits, 
     for (int i = 0; i < 8; ++i)
       packet.hit.geomID[i] = packet.hit.instID[0][i] = RTC_INVALID_GEOMETRY_ID;
     rtcIntersect8(valid, scene_, &context, &packet);
-    for (int i = 0; i < n; ++i) {
-      if (!valid[i] || packet.hit.geomID[i] == RTC_INVALID_GEOMETRY_ID) {
-        hits[start + i] = std::nullopt;
-        continue;
-      }
-      hits[start + i] = Hit{packet.ray.tfar[i], int(packet.hit.geomID[i]),
-                            int(packet.hit.primID[i]), packet.hit.u[i], packet.hit.v[i]};
-    }
+    for (int i = 0; i < n; ++i)  // an inactive lane keeps the invalid geometry id set above
+      hits[start + i] = hit_of(packet.hit.geomID[i], packet.hit.primID[i], packet.ray.tfar[i],
+                               packet.hit.u[i], packet.hit.v[i]);
   }
 }
 
