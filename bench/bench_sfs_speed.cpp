@@ -3,6 +3,7 @@
 // the ratio to the memcpy roofline for the bytes it must move, which are its input luminance
 // (4 B per pixel) and its RGBA float normals (16 B per pixel); see bench/roofline.h for the
 // traffic convention. Temporaries the implementation makes are not counted: they are its cost.
+// The label names the row kernel this CPU runs (nodes/sfs_formula.h).
 #include <cmath>
 #include <cstdint>
 
@@ -10,6 +11,7 @@
 
 #include "bench/roofline.h"
 #include "nodes/image.h"
+#include "nodes/sfs_formula.h"
 #include "nodes/shape_from_shading.h"
 
 namespace {
@@ -44,6 +46,8 @@ void BM_shape_from_shading(benchmark::State& state) {
   state.counters["pixels"] =
       benchmark::Counter(double(r.area()), benchmark::Counter::kIsIterationInvariantRate);
   crease::bench::set_traffic_counters(state, r.area() * std::int64_t(sizeof(float)) * (1 + 4));
+  state.SetLabel(crease::sfs_fastest_isa() == crease::SfsIsa::avx512 ? "AVX-512 kernel"
+                                                                     : "AVX2 kernel");
 }
 
 // Arguments: image size, gradient sigma in tenths of a pixel (0: central differences).

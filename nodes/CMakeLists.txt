@@ -31,6 +31,8 @@ add_library(crease_nodes STATIC
   photometric_stereo.cpp
   pixel_domain.cpp
   rigid_alignment.cpp
+  sfs_formula_avx2.cpp
+  sfs_formula_avx512.cpp
   sfs_refinement.cpp
   shape_from_shading.cpp
   silhouette_normals.cpp
@@ -39,6 +41,9 @@ add_library(crease_nodes STATIC
   sphere_quadratic.cpp
   triangulation.cpp
   weight_sequence.cpp)
+# The AVX-512 copy of the shape-from-shading kernel; sfs_formula_avx2.cpp runs it only on CPUs
+# that have x86-64-v4, and it gives the same bits as the AVX2 one (nodes/sfs_formula.h).
+set_source_files_properties(sfs_formula_avx512.cpp PROPERTIES COMPILE_OPTIONS -march=x86-64-v4)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
 
 # Meshes, tangent frames, fitting and baking (issue #5).

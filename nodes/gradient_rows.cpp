@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "nodes/gradient_rows.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 
 namespace crease {
 namespace {
@@ -37,12 +39,23 @@ GradientRows::WeightedSums weighted_sums_for(int taps) {
 
 }  // namespace
 
+// Wide strips, because each strip's row starts a new stream of reads which the hardware
+// prefetcher must pick up again: 4096-pixel rows whole took 0.91× the time of 512-pixel strips.
+// Central differences take rows of up to 10,900 columns of two channels whole, σ = 1 strips of
+// 2,300 (as fast as 512 here).
+int gradient_strip_width(const ImageGradientOptions& options, int channels) {
+  constexpr std::size_t kRingBytes = std::size_t(256) << 10;
+  const std::size_t column = std::size_t(2 * image_gradient_footprint(options) + 1) *
+                             std::size_t(channels + (options.sigma > 0 ? 2 : 0)) * sizeof(float);
+  return int(std::max<std::size_t>(64, kRingBytes / column));
+}
+
 GradientRows::GradientRows(const ImageGradientOptions& options, const Rect& bounds, int channels,
                            int max_width)
     : bounds_(bounds),
       radius_(image_gradient_footprint(options)),
       channels_(channels),
-      max_width_((max_width + 7) / 8 * 8),  // GradientRow's arrays: a multiple of 8 long
+      max_width_((max_width + 15) / 16 * 16),  // GradientRow's arrays: a multiple of 16 long
       padded_(max_width_ + 2 * radius_),
       slots_(2 * radius_ + 1),
       gaussian_(options.sigma > 0),

@@ -27,7 +27,7 @@ namespace crease {
 /// edges fall (the horizontal pass of a row does not depend on the tile's rows, and rows beyond
 /// `bounds` are clamped ones, not the tile's), so tiles reproduce the whole image bit for bit.
 /// One output row of a tile, as GradientRows hands it over: row y, columns [x0, x1), element
-/// x − x0 of each array. Each array may be read (not written) up to the next multiple of 8
+/// x − x0 of each array. Each array may be read (not written) up to the next multiple of 16
 /// elements past x1 − x0, so that a vector loop need not peel its last pixels; what it reads
 /// there is unspecified.
 struct GradientRow {
@@ -104,16 +104,20 @@ void GradientRows::run(const Rect& tile, Fill& fill, Emit& emit) {
   }
 }
 
+/// The widest strip of columns stream_gradient gives one engine: as wide as a ring of 256 KiB
+/// allows, so that it stays in a core's L2.
+int gradient_strip_width(const ImageGradientOptions& options, int channels);
+
 /// Runs GradientRows over `region` in parallel: bands of rows, each in strips of columns, with one
 /// engine (and its ring) per worker thread.
 template <class Fill, class Emit>
 void stream_gradient(const ImageGradientOptions& options, const Rect& bounds, const Rect& region,
                      int channels, Fill&& fill, Emit&& emit) {
   if (region.empty()) return;
-  // A strip 1024 columns wide keeps a σ = 1 ring of two channels at ~120 KiB, in L2; bands of
-  // at least 32 rows keep the rows re-read above and below a band a small share of the work.
-  constexpr int kStripWidth = 512, kBandRows = 64;
-  const int strip = std::min(region.width(), kStripWidth);
+  // Bands of at least 32 rows keep the rows re-read above and below a band a small share of the
+  // work.
+  constexpr int kBandRows = 64;
+  const int strip = std::min(region.width(), gradient_strip_width(options, channels));
   tbb::enumerable_thread_specific<GradientRows> engines(
       [&] { return GradientRows(options, bounds, channels, strip); });
   parallel_rows(

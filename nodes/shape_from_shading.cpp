@@ -9,9 +9,9 @@
 
 #include <fmt/format.h>
 
-#include "nodes/float8.h"
 #include "nodes/gradient_rows.h"
 #include "nodes/light_direction.h"
+#include "nodes/sfs_formula.h"
 
 namespace crease {
 namespace {
@@ -20,28 +20,15 @@ bool finite(float v) {
   return std::abs(v) <= std::numeric_limits<float>::max();
 }
 
-// The formula's constants, in the form the row loops use.
-struct Formula {
-  float imin, inverse_range, saturation;
-  float sx, sy, sz;  // S
-  // The tilt direction of flat pixels: the view's, off the light (unit). When the light is
-  // frontal there is none: any unit vector stands in, and only flat pixels facing S (C = 1) are
-  // valid. flat_c_min is the C from which a flat pixel is valid: −∞, or 1 without a prior.
-  float px, py, pz;
-  float flat_c_min;
-  // flat_gradient on |G|·(Imax − Imin), squared: the loops work on the unscaled gradient.
-  float flat_squared;
-};
-
 // Channel 0 of the gradient's rows: the intensity divided by the albedo, or Imin where the pixel
 // carries no subject (masked out, not finite, albedo not positive). Channel 1: 1 where the pixel
 // gets a normal, also not in shadow (I/albedo ≤ Imin) or clipped (I ≥ saturation); else 0.
 // Strides in floats; kPacked: all are 1, which makes the loads vector loads.
 template <bool kMask, bool kAlbedo, bool kPacked>
-void shade_row(const Formula& formula, const float* intensity, std::ptrdiff_t intensity_stride,
+void shade_row(const SfsFormula& formula, const float* intensity, std::ptrdiff_t intensity_stride,
                const float* mask, std::ptrdiff_t mask_stride, const float* albedo,
                std::ptrdiff_t albedo_stride, int width, float* shading, float* lit) {
-  const Formula f = formula;  // a copy, which the stores cannot alias: held in registers
+  const SfsFormula f = formula;  // a copy, which the stores cannot alias: held in registers
   const std::ptrdiff_t is = kPacked ? 1 : intensity_stride, ms = kPacked ? 1 : mask_stride,
                        as = kPacked ? 1 : albedo_stride;
   for (int x = 0; x < width; ++x) {
@@ -52,49 +39,6 @@ void shade_row(const Formula& formula, const float* intensity, std::ptrdiff_t in
     const bool usable = inside & finite(i) & (a > 0) & finite(s);
     shading[x] = usable ? s : f.imin;
     lit[x] = usable & (i < f.saturation) & (s > f.imin) ? 1.0f : 0.0f;
-  }
-}
-
-// The normals of a row's pixels [0, width), stored as RGBA pixels `stride` floats apart. Eight
-// pixels at a time, every value computed for every pixel and the invalid ones selected away: no
-// branches. The four outputs are interleaved in registers (GCC's vectoriser neither fuses this
-// with the arithmetic nor interleaves in fewer than sixteen cross-lane shuffles). The inputs are
-// read in whole vectors, up to seven floats past `width`: GradientRows' rows are that long (see
-// its header); those lanes are computed and not stored.
-void normal_pixels(const Formula& f, const float* shading, const float* lit, const float* gx,
-                   const float* gy, int width, float* out, std::ptrdiff_t stride) {
-  using namespace simd;
-  const Float8 imin = broadcast(f.imin), inverse_range = broadcast(f.inverse_range);
-  const Float8 sx = broadcast(f.sx), sy = broadcast(f.sy), sz = broadcast(f.sz);
-  const Float8 px = broadcast(f.px), py = broadcast(f.py), pz = broadcast(f.pz);
-  const Float8 flat_c_min = broadcast(f.flat_c_min), flat_squared = broadcast(f.flat_squared);
-  const Float8 one = broadcast(1.0f), zero = broadcast(0.0f);
-  for (int x = 0; x < width; x += 8) {
-    const Float8 unclamped = (load(shading + x) - imin) * inverse_range;
-    const Float8 c = min(unclamped, one);
-    // The tilt t = −G·(Imax − Imin) = (∇I·S) S − ∇I, ∇I = (gx, gy, 0); or, where the image is
-    // flat, the prior. One square root gives both the sine and t's normalisation:
-    // N = C·S + sqrt((1 − C²) / |t|²)·t. (C = 1 gives N = S exactly.)
-    const Float8 ix = load(gx + x), iy = load(gy + x);
-    const Float8 along = ix * sx + iy * sy;
-    const Float8 ox = along * sx - ix, oy = along * sy - iy, oz = along * sz;
-    const Float8 length_squared = ox * ox + oy * oy + oz * oz;
-    const Mask8 tilted = length_squared > flat_squared;
-    const Float8 tx = select(tilted, ox, px), ty = select(tilted, oy, py),
-                 tz = select(tilted, oz, pz);
-    const Float8 scale = simd::sqrt((one - c * c) / select(tilted, length_squared, one));
-    const Mask8 ok = (load(lit + x) > zero) & (tilted | (unclamped >= flat_c_min));
-    Float8 pixels[4];
-    interleave4(select(ok, c * sx + scale * tx, zero), select(ok, c * sy + scale * ty, zero),
-                select(ok, c * sz + scale * tz, zero), select(ok, one, zero), pixels);
-    if (stride == 4 && x + 8 <= width) {
-      for (int k = 0; k < 4; ++k) store(out + 4 * x + 8 * k, pixels[k]);
-    } else {
-      float values[32];
-      std::memcpy(values, pixels, sizeof values);
-      for (int i = 0; i < std::min(8, width - x); ++i)
-        std::memcpy(out + std::ptrdiff_t(x + i) * stride, values + 4 * i, 4 * sizeof(float));
-    }
   }
 }
 
@@ -133,7 +77,7 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
   if (!mask.empty()) require_covers(mask, read, "shape_from_shading", "mask");
   if (!albedo.empty()) require_covers(albedo, read, "shape_from_shading", "albedo");
 
-  Formula f{};
+  SfsFormula f{};
   f.imin = options.imin;
   const float range = options.imax - options.imin;
   f.inverse_range = 1.0f / range;
@@ -153,6 +97,7 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
     return v.pixel_stride() / std::ptrdiff_t(sizeof(float));
   };
   const std::ptrdiff_t out_stride = stride(normals);
+  const SfsNormalRow normal_row = sfs_normal_row(sfs_fastest_isa());
   stream_gradient(
       options.gradient, intensity.bounds(), region, 2,
       [&](int y, int x0, int x1, float* const* rows) {
@@ -181,8 +126,8 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
           run(No{}, No{});
       },
       [&](const GradientRow& row) {
-        normal_pixels(f, row.channels[0], row.channels[1], row.gx, row.gy, row.x1 - row.x0,
-                      normals.pixel(row.x0, row.y), out_stride);
+        normal_row(f, row.channels[0], row.channels[1], row.gx, row.gy, row.x1 - row.x0,
+                   normals.pixel(row.x0, row.y), out_stride);
       });
 }
 

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numbers>
 #include <random>
 #include <vector>
@@ -18,12 +19,14 @@
 #include "nodes/copy_channels.h"
 #include "nodes/depth_normals.h"
 #include "nodes/error.h"
+#include "nodes/gradient_rows.h"
 #include "nodes/image.h"
 #include "nodes/image_gradient.h"
 #include "nodes/intensity_range.h"
 #include "nodes/lambertian.h"
 #include "nodes/light_direction.h"
 #include "nodes/light_estimation.h"
+#include "nodes/sfs_formula.h"
 #include "nodes/shape_from_shading.h"
 #include "nodes/silhouette_normals.h"
 #include "tests/expect_error.h"
@@ -195,17 +198,18 @@ Eigen::Vector2d gradient_by_definition(const Image& src, int x, int y, float sig
 
 TEST(ImageGradient, StripsAndBandsMatchTheDefinition) {
   // Wider than the engine's strips of columns, taller than its bands of rows, offset origin.
-  Image src(Rect{-3, 5, 1100, 150}, 1);
-  std::mt19937 random(5);
-  std::uniform_real_distribution<float> value(0, 1);
-  for (int y = 5; y < 150; ++y)
-    for (int x = -3; x < 1100; ++x) src.at(x, y, 0) = value(random);
   for (float sigma : {0.0f, 1.0f, 2.5f}) {
+    const int x1 = gradient_strip_width({sigma}, 1) + 37;
+    Image src(Rect{-3, 5, x1, 150}, 1);
+    std::mt19937 random(5);
+    std::uniform_real_distribution<float> value(0, 1);
+    for (int y = 5; y < 150; ++y)
+      for (int x = -3; x < x1; ++x) src.at(x, y, 0) = value(random);
     Image g(src.bounds(), 2);
     image_gradient(g, src, src.bounds(), {sigma});
     double worst = 0;
     for (int y = 5; y < 150; ++y)
-      for (int x = -3; x < 1100; ++x) {
+      for (int x = -3; x < x1; ++x) {
         const Eigen::Vector2d d = gradient_by_definition(src, x, y, sigma);
         worst = std::max({worst, std::abs(g.at(x, y, 0) - d.x()), std::abs(g.at(x, y, 1) - d.y())});
       }
@@ -492,20 +496,67 @@ TEST(ShapeFromShading, TilesAndThreadCountsGiveTheSameBits) {
 }
 
 TEST(ShapeFromShading, StridedViewsGiveTheSameBitsAsPackedOnes) {
-  // A sphere wider than the engine's strips, its photo in channel 1 of an RGB buffer and the
-  // normals written into channels 1-4 of a six-channel one: the strided loops against the packed.
-  Sphere sphere{600, 250};
-  Image truth = sphere.normals();
-  Image photo = render(truth, kOblique), rgb(photo.bounds(), 3), mask = alpha_mask(truth);
-  copy_channels(ImageView(rgb).channel_range(1, 1), photo, photo.bounds());
+  // A photo wider than the engine's strips, in channel 1 of an RGB buffer, and the normals
+  // written into channels 1-4 of a six-channel one: the strided loops against the packed.
   for (float sigma : {0.0f, 1.0f}) {
     ShapeFromShadingOptions o = lit_by(kOblique);
     o.gradient.sigma = sigma;
-    Image packed = sfs(photo, mask, o), six(photo.bounds(), 6), strided(photo.bounds(), 4);
+    const Rect bounds = Rect::from_size(gradient_strip_width(o.gradient, 2) + 37, 70);
+    Image photo(bounds, 1), rgb(bounds, 3), mask(bounds, 1);
+    for (int y = 0; y < bounds.y1; ++y)
+      for (int x = 0; x < bounds.x1; ++x) {
+        photo.at(x, y, 0) = 0.5f + 0.45f * std::sin(0.05f * float(x)) * std::cos(0.07f * float(y));
+        mask.at(x, y, 0) = (x / 50 + y / 30) % 5 ? 1.0f : 0.0f;
+      }
+    copy_channels(ImageView(rgb).channel_range(1, 1), photo, bounds);
+    Image packed = sfs(photo, mask, o), six(bounds, 6), strided(bounds, 4);
     shape_from_shading(ImageView(six).channel_range(1, 4), ConstImageView(rgb).channel_range(1, 1),
-                       mask, photo.bounds(), o);
-    copy_channels(strided, ConstImageView(six).channel_range(1, 4), strided.bounds());
+                       mask, bounds, o);
+    copy_channels(strided, ConstImageView(six).channel_range(1, 4), bounds);
     EXPECT_TRUE(same_bits(packed, strided)) << sigma;
+  }
+}
+
+TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
+  // The AVX2 and AVX-512 row kernels (nodes/sfs_formula.h) on rows of every length up to 40, all
+  // cases mixed: tilted and flat, lit and not, C above 1, packed, strided and unaligned output.
+  if (sfs_fastest_isa() != SfsIsa::avx512)
+    GTEST_SKIP() << "this CPU has no x86-64-v4 (AVX-512): only the AVX2 kernel runs here";
+  std::mt19937 random(21);
+  std::uniform_real_distribution<float> value(-0.2f, 1.2f), slope(-0.3f, 0.3f);
+  std::uniform_int_distribution<int> kind(0, 5);
+  for (const bool frontal : {false, true}) {
+    const Eigen::Vector3f s = frontal ? kFrontal : kOblique;
+    SfsFormula f{
+        0.05f, 1 / 0.9f, 2.0f, s.x(), s.y(),
+        s.z(), 0.8f,     0.6f, 0.0f,  frontal ? 1.0f : -std::numeric_limits<float>::infinity(),
+        1e-8f};
+    for (int width = 1; width <= 40; ++width) {
+      std::vector<float> shading(48), lit(48), gx(48), gy(48);
+      for (int x = 0; x < width; ++x) {
+        const int k = kind(random);
+        shading[x] = k == 0 ? 0.95f + 0.1f * value(random) : value(random);
+        lit[x] = k == 1 ? 0.0f : 1.0f;
+        gx[x] = k == 2 ? 0.0f : slope(random);
+        gy[x] = k == 2 ? 0.0f : slope(random);
+      }
+      for (const std::ptrdiff_t stride : {4, 6}) {
+        for (const int offset : {0, 4}) {  // 64-byte aligned rows, and one pixel off
+          // Images' pixels start on a cache line (nodes/image.h).
+          const std::size_t floats = std::size_t(offset + width * stride + 16);
+          Image out[2] = {Image(Rect::from_size(int(floats), 1), 1),
+                          Image(Rect::from_size(int(floats), 1), 1)};
+          for (int i = 0; i < 2; ++i) {
+            std::fill(out[i].data(), out[i].data() + floats, -7.0f);
+            sfs_normal_row(i ? SfsIsa::avx512 : SfsIsa::avx2)(f, shading.data(), lit.data(),
+                                                              gx.data(), gy.data(), width,
+                                                              out[i].data() + offset, stride);
+          }
+          EXPECT_EQ(std::memcmp(out[0].data(), out[1].data(), floats * sizeof(float)), 0)
+              << "width " << width << " stride " << stride << " offset " << offset;
+        }
+      }
+    }
   }
 }
 

@@ -1,0 +1,40 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+// Internal to nodes/: the per-pixel arithmetic of shape_from_shading (nodes/shape_from_shading.h,
+// equations 1–2), one row at a time, compiled for two instruction sets that give the same bits.
+
+#include <cstddef>
+
+namespace crease {
+
+/// The formula's constants, in the form the row kernels use.
+struct SfsFormula {
+  float imin, inverse_range, saturation;
+  float sx, sy, sz;  // S
+  // The tilt direction of flat pixels: the view's, off the light (unit). When the light is
+  // frontal there is none: any unit vector stands in, and only flat pixels facing S (C = 1) are
+  // valid. flat_c_min is the C from which a flat pixel is valid: −∞, or 1 without a prior.
+  float px, py, pz;
+  float flat_c_min;
+  // flat_gradient on |G|·(Imax − Imin), squared: the kernels work on the unscaled gradient.
+  float flat_squared;
+};
+
+/// The normals of a row's pixels [0, width), stored as RGBA pixels `stride` floats apart, from
+/// the intensity over the albedo (`shading`), 1 where a pixel is usable else 0 (`lit`) and the
+/// camera-frame gradient (`gx`, `gy`). The inputs are read in whole vectors, up to 15 floats past
+/// `width` (GradientRows' rows are that long); those lanes are computed and not stored.
+using SfsNormalRow = void (*)(const SfsFormula& f, const float* shading, const float* lit,
+                              const float* gx, const float* gy, int width, float* out,
+                              std::ptrdiff_t stride);
+
+/// The kernels: AVX2 (8 lanes, any x86-64-v3 machine) and AVX-512 (16 lanes, x86-64-v4). Every
+/// lane runs the same IEEE operations in the same order, so both write the same bits.
+enum class SfsIsa { avx2, avx512 };
+SfsNormalRow sfs_normal_row(SfsIsa isa);
+
+/// The widest kernel this CPU runs (checked once).
+SfsIsa sfs_fastest_isa();
+
+}  // namespace crease

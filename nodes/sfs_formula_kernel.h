@@ -1,0 +1,73 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+// Internal to nodes/sfs_formula_*.cpp: the row kernel of nodes/sfs_formula.h as a template over
+// the vector width, included once per instruction set. Internal linkage throughout (see
+// nodes/simd.h): each object keeps its own copy, compiled for its own instructions.
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+
+#include "nodes/sfs_formula.h"
+#include "nodes/simd.h"
+
+namespace crease {
+namespace {
+
+// W pixels at a time, every value computed for every pixel and the invalid ones selected away:
+// no branches. The four outputs are interleaved in registers (GCC's vectoriser neither fuses this
+// with the arithmetic nor interleaves in fewer than sixteen cross-lane shuffles).
+template <int W>
+void sfs_normal_row_kernel(const SfsFormula& f, const float* shading, const float* lit,
+                           const float* gx, const float* gy, int width, float* out,
+                           std::ptrdiff_t stride) {
+  using namespace simd;
+  using V = Floats<W>;
+  using M = Masks<W>;
+  const V imin = broadcast<V>(f.imin), inverse_range = broadcast<V>(f.inverse_range);
+  const V sx = broadcast<V>(f.sx), sy = broadcast<V>(f.sy), sz = broadcast<V>(f.sz);
+  const V px = broadcast<V>(f.px), py = broadcast<V>(f.py), pz = broadcast<V>(f.pz);
+  const V flat_c_min = broadcast<V>(f.flat_c_min), flat_squared = broadcast<V>(f.flat_squared);
+  const V one = broadcast<V>(1.0f), zero = broadcast<V>(0.0f);
+  // Sixteen packed RGBA pixels are four whole lines when aligned: stored so, they are written
+  // without first being read (the normals are 80 % of the bytes the formula moves). Measured
+  // slower with eight-pixel vectors, whose half-line stores the CPU must merge.
+  const bool stream_lines =
+      W == 16 && stride == 4 && reinterpret_cast<std::uintptr_t>(out) % 64 == 0;
+  const auto put = [stream_lines](float* p, V v) {
+    if constexpr (W == 16)
+      if (stream_lines) return stream(p, v);
+    store(p, v);
+  };
+  for (int x = 0; x < width; x += W) {
+    const V unclamped = (load<V>(shading + x) - imin) * inverse_range;
+    const V c = min(unclamped, one);
+    // The tilt t = −G·(Imax − Imin) = (∇I·S) S − ∇I, ∇I = (gx, gy, 0); or, where the image is
+    // flat, the prior. One square root gives both the sine and t's normalisation:
+    // N = C·S + sqrt((1 − C²) / |t|²)·t. (C = 1 gives N = S exactly.)
+    const V ix = load<V>(gx + x), iy = load<V>(gy + x);
+    const V along = ix * sx + iy * sy;
+    const V ox = along * sx - ix, oy = along * sy - iy, oz = along * sz;
+    const V length_squared = ox * ox + oy * oy + oz * oz;
+    const M tilted = length_squared > flat_squared;
+    const V tx = select(tilted, ox, px), ty = select(tilted, oy, py), tz = select(tilted, oz, pz);
+    const V scale = simd::sqrt((one - c * c) / select(tilted, length_squared, one));
+    const M ok = (load<V>(lit + x) > zero) & (tilted | (unclamped >= flat_c_min));
+    V pixels[4];
+    interleave4(select(ok, c * sx + scale * tx, zero), select(ok, c * sy + scale * ty, zero),
+                select(ok, c * sz + scale * tz, zero), select(ok, one, zero), pixels);
+    if (stride == 4 && x + W <= width) {
+      for (int k = 0; k < 4; ++k) put(out + 4 * x + W * k, pixels[k]);
+    } else {
+      float values[4 * W];
+      std::memcpy(values, pixels, sizeof values);
+      for (int i = 0; i < std::min(W, width - x); ++i)
+        std::memcpy(out + std::ptrdiff_t(x + i) * stride, values + 4 * i, 4 * sizeof(float));
+    }
+  }
+  if (stream_lines) stream_fence();  // before another thread reads them (or the row's owner does)
+}
+
+}  // namespace
+}  // namespace crease
