@@ -61,8 +61,9 @@ GradientRows::GradientRows(const ImageGradientOptions& options, const Rect& boun
       gaussian_(options.sigma > 0),
       slot_size_(std::size_t(channels * padded_ + (gaussian_ ? 2 * max_width_ : 0))),
       ring_(std::size_t(slots_) * slot_size_),
-      gx_(std::size_t(max_width_)),
-      gy_(std::size_t(max_width_)),
+      gx_(gaussian_ ? std::size_t(max_width_) : 0),
+      gy_(gaussian_ ? std::size_t(max_width_) : 0),
+      zeros_(gaussian_ ? 0 : std::size_t(max_width_)),
       fill_rows_(std::size_t(channels)),
       emit_rows_(std::size_t(channels)),
       taps_rows_(std::size_t(slots_)),
@@ -113,31 +114,30 @@ void GradientRows::gaussian_row(int y, int width) {
 
 // (I(x+1) − I(x−1)) / 2 inside the bounds, one-sided at their edges. The divisions by a distance
 // of 1 or 2 are multiplications by its reciprocal, which is exact, so the same bits.
-void GradientRows::central_row(int y, const Rect& tile) {
+CentralDifferences GradientRows::central(int y, const Rect& tile) {
   const Rect& b = bounds_;
-  const int width = tile.width();
-  const float* v = channel(slot_of(y), 0) + 1;  // v[j]: column tile.x0 + j
-  float* gx = gx_.data();
-  float* gy = gy_.data();
-  const int inner0 = std::max(tile.x0, b.x0 + 1) - tile.x0;
-  const int inner1 = std::min(tile.x1, b.x1 - 1) - tile.x0;
-  for (int j = inner0; j < inner1; ++j) gx[j] = (v[j + 1] - v[j - 1]) * 0.5f;
+  CentralDifferences c{};
+  c.center = channel(slot_of(y), 0) + 1;  // center[j]: column tile.x0 + j
+  c.left = c.right = -1;
   for (const int x : {b.x0, b.x1 - 1}) {
     if (x < tile.x0 || x >= tile.x1) continue;
     const int left = std::max(x - 1, b.x0), right = std::min(x + 1, b.x1 - 1);
-    gx[x - tile.x0] =
-        right > left ? (v[right - tile.x0] - v[left - tile.x0]) / float(right - left) : 0.0f;
+    const float gx =
+        right > left ? (c.center[right - tile.x0] - c.center[left - tile.x0]) / float(right - left)
+                     : 0.0f;
+    (x == b.x0 ? c.left : c.right) = x - tile.x0;
+    (x == b.x0 ? c.left_gx : c.right_gx) = gx;
   }
-
   const int up = std::max(y - 1, b.y0), down = std::min(y + 1, b.y1 - 1);
   if (down == up) {
-    std::fill(gy, gy + width, 0.0f);
-    return;
+    c.above = c.below = zeros_.data();
+    c.inverse_dy = 0.0f;
+  } else {
+    c.above = channel(slot_of(up), 0) + 1;
+    c.below = channel(slot_of(down), 0) + 1;
+    c.inverse_dy = 1.0f / float(down - up);
   }
-  const float* above = channel(slot_of(up), 0) + 1;
-  const float* below = channel(slot_of(down), 0) + 1;
-  const float inverse = 1.0f / float(down - up);
-  for (int j = 0; j < width; ++j) gy[j] = (above[j] - below[j]) * inverse;
+  return c;
 }
 
 }  // namespace crease

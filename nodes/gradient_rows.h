@@ -8,6 +8,7 @@
 
 #include <tbb/enumerable_thread_specific.h>
 
+#include "nodes/gradient_row.h"
 #include "nodes/image_gradient.h"
 #include "nodes/parallel.h"
 
@@ -26,17 +27,6 @@ namespace crease {
 /// Every output pixel sees the same input values through the same arithmetic wherever the tile's
 /// edges fall (the horizontal pass of a row does not depend on the tile's rows, and rows beyond
 /// `bounds` are clamped ones, not the tile's), so tiles reproduce the whole image bit for bit.
-/// One output row of a tile, as GradientRows hands it over: row y, columns [x0, x1), element
-/// x − x0 of each array. Each array may be read (not written) up to the next multiple of 16
-/// elements past x1 − x0, so that a vector loop need not peel its last pixels; what it reads
-/// there is unspecified.
-struct GradientRow {
-  int y, x0, x1;
-  const float* gx;               ///< ∂/∂x, camera frame (x right)
-  const float* gy;               ///< ∂/∂y, camera frame (y up: minus the derivative along rows)
-  const float* const* channels;  ///< the caller's channels of row y, as filled
-};
-
 class GradientRows {
  public:
   /// Two weighted sums of rows, element by element (gradient_rows.cpp).
@@ -60,7 +50,7 @@ class GradientRows {
 
   void pad(float* values, int begin, int end, int width) const;
   void horizontal(const float* values, float* slope, float* smooth, int width);
-  void central_row(int y, const Rect& tile);
+  CentralDifferences central(int y, const Rect& tile);
   void gaussian_row(int y, int width);
 
   Rect bounds_;
@@ -70,7 +60,7 @@ class GradientRows {
   // derivative along camera y is minus the one along rows).
   std::vector<float> smooth_, slope_, rise_;
   std::size_t slot_size_;
-  std::vector<float> ring_, gx_, gy_;
+  std::vector<float> ring_, gx_, gy_, zeros_;
   std::vector<float*> fill_rows_;
   std::vector<const float*> emit_rows_, taps_rows_, other_rows_;
   WeightedSums weighted_sums_;
@@ -95,12 +85,13 @@ void GradientRows::run(const Rect& tile, Fill& fill, Emit& emit) {
         horizontal(channel(slot, 0), slope_x(slot), smooth_x(slot), width);
       }
     }
-    if (gaussian_)
-      gaussian_row(y, width);
-    else
-      central_row(y, tile);
     for (int c = 0; c < channels_; ++c) emit_rows_[std::size_t(c)] = channel(slot_of(y), c) + r;
-    emit(GradientRow{y, tile.x0, tile.x1, gx_.data(), gy_.data(), emit_rows_.data()});
+    if (gaussian_) {
+      gaussian_row(y, width);
+      emit(GradientRow{y, tile.x0, tile.x1, gx_.data(), gy_.data(), {}, emit_rows_.data()});
+    } else {
+      emit(GradientRow{y, tile.x0, tile.x1, nullptr, nullptr, central(y, tile), emit_rows_.data()});
+    }
   }
 }
 

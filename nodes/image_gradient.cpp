@@ -30,8 +30,8 @@ void image_gradient(const ImageView& dst, const ConstImageView& src, const Rect&
       [&](const GradientRow& row) {
         float* out = dst.pixel(row.x0, row.y);
         for (int x = 0; x < row.x1 - row.x0; ++x) {
-          out[x * out_stride] = row.gx[x];
-          out[x * out_stride + 1] = row.gy[x];
+          out[x * out_stride] = row.gx ? row.gx[x] : central_dx(row.central, x);
+          out[x * out_stride + 1] = row.gy ? row.gy[x] : central_dy(row.central, x);
         }
       });
 }

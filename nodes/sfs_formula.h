@@ -6,6 +6,8 @@
 
 #include <cstddef>
 
+#include "nodes/gradient_row.h"
+
 namespace crease {
 
 /// The formula's constants, in the form the row kernels use.
@@ -21,12 +23,11 @@ struct SfsFormula {
   float flat_squared;
 };
 
-/// The normals of a row's pixels [0, width), stored as RGBA pixels `stride` floats apart, from
-/// the intensity over the albedo (`shading`), 1 where a pixel is usable else 0 (`lit`) and the
-/// camera-frame gradient (`gx`, `gy`). The inputs are read in whole vectors, up to 15 floats past
-/// `width` (GradientRows' rows are that long); those lanes are computed and not stored.
-using SfsNormalRow = void (*)(const SfsFormula& f, const float* shading, const float* lit,
-                              const float* gx, const float* gy, int width, float* out,
+/// The normals of a gradient row's pixels (nodes/gradient_rows.h), stored as RGBA pixels
+/// `stride` floats apart from `out` (the row's first pixel), from its channels: 0, the intensity
+/// over the albedo; 1, 1 where a pixel is usable, else 0. The rows are read in whole vectors past
+/// their end (GradientRow allows it); those lanes are computed and not stored.
+using SfsNormalRow = void (*)(const SfsFormula& f, const GradientRow& row, float* out,
                               std::ptrdiff_t stride);
 
 /// The kernels: AVX2 (8 lanes, any x86-64-v3 machine) and AVX-512 (16 lanes, x86-64-v4). Every

@@ -15,13 +15,34 @@
 namespace crease {
 namespace {
 
+template <class V>
+struct ArrayGradient {  // the Gaussian derivative, as arrays
+  const float *gx, *gy;
+  void at(int x, V& ix, V& iy) const {
+    ix = simd::load<V>(gx + x);
+    iy = simd::load<V>(gy + x);
+  }
+};
+
+template <class V>
+struct CentralGradient {  // central differences, evaluated here (nodes/gradient_rows.h)
+  static constexpr int kLanes = int(sizeof(V) / sizeof(float));
+  const CentralDifferences& c;
+  void at(int x, V& ix, V& iy) const {
+    using namespace simd;
+    ix = (load<V>(c.center + x + 1) - load<V>(c.center + x - 1)) * broadcast<V>(0.5f);
+    if (unsigned(c.left - x) < unsigned(kLanes)) ix[c.left - x] = c.left_gx;
+    if (unsigned(c.right - x) < unsigned(kLanes)) ix[c.right - x] = c.right_gx;
+    iy = (load<V>(c.above + x) - load<V>(c.below + x)) * broadcast<V>(c.inverse_dy);
+  }
+};
+
 // W pixels at a time, every value computed for every pixel and the invalid ones selected away:
 // no branches. The four outputs are interleaved in registers (GCC's vectoriser neither fuses this
 // with the arithmetic nor interleaves in fewer than sixteen cross-lane shuffles).
-template <int W>
-void sfs_normal_row_kernel(const SfsFormula& f, const float* shading, const float* lit,
-                           const float* gx, const float* gy, int width, float* out,
-                           std::ptrdiff_t stride) {
+template <int W, class Gradient>
+void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
+                   const Gradient& gradient, int width, float* out, std::ptrdiff_t stride) {
   using namespace simd;
   using V = Floats<W>;
   using M = Masks<W>;
@@ -46,7 +67,8 @@ void sfs_normal_row_kernel(const SfsFormula& f, const float* shading, const floa
     // The tilt t = −G·(Imax − Imin) = (∇I·S) S − ∇I, ∇I = (gx, gy, 0); or, where the image is
     // flat, the prior. One square root gives both the sine and t's normalisation:
     // N = C·S + sqrt((1 − C²) / |t|²)·t. (C = 1 gives N = S exactly.)
-    const V ix = load<V>(gx + x), iy = load<V>(gy + x);
+    V ix, iy;
+    gradient.at(x, ix, iy);
     const V along = ix * sx + iy * sy;
     const V ox = along * sx - ix, oy = along * sy - iy, oz = along * sz;
     const V length_squared = ox * ox + oy * oy + oz * oz;
@@ -67,6 +89,19 @@ void sfs_normal_row_kernel(const SfsFormula& f, const float* shading, const floa
     }
   }
   if (stream_lines) stream_fence();  // before another thread reads them (or the row's owner does)
+}
+
+template <int W>
+void sfs_normal_row_kernel(const SfsFormula& f, const GradientRow& row, float* out,
+                           std::ptrdiff_t stride) {
+  using V = simd::Floats<W>;
+  const float* shading = row.channels[0];
+  const float* lit = row.channels[1];
+  const int width = row.x1 - row.x0;
+  if (row.gx)
+    normal_pixels<W>(f, shading, lit, ArrayGradient<V>{row.gx, row.gy}, width, out, stride);
+  else
+    normal_pixels<W>(f, shading, lit, CentralGradient<V>{row.central}, width, out, stride);
 }
 
 }  // namespace

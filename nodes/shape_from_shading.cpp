@@ -126,8 +126,7 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
           run(No{}, No{});
       },
       [&](const GradientRow& row) {
-        normal_row(f, row.channels[0], row.channels[1], row.gx, row.gy, row.x1 - row.x0,
-                   normals.pixel(row.x0, row.y), out_stride);
+        normal_row(f, row, normals.pixel(row.x0, row.y), out_stride);
       });
 }
 

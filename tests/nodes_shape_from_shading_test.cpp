@@ -519,7 +519,8 @@ TEST(ShapeFromShading, StridedViewsGiveTheSameBitsAsPackedOnes) {
 
 TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
   // The AVX2 and AVX-512 row kernels (nodes/sfs_formula.h) on rows of every length up to 40, all
-  // cases mixed: tilted and flat, lit and not, C above 1, packed, strided and unaligned output.
+  // cases mixed: tilted and flat, lit and not, C above 1, a gradient given as arrays and as
+  // central differences with and without the source's edges; packed, strided, unaligned output.
   if (sfs_fastest_isa() != SfsIsa::avx512)
     GTEST_SKIP() << "this CPU has no x86-64-v4 (AVX-512): only the AVX2 kernel runs here";
   std::mt19937 random(21);
@@ -532,30 +533,39 @@ TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
         s.z(), 0.8f,     0.6f, 0.0f,  frontal ? 1.0f : -std::numeric_limits<float>::infinity(),
         1e-8f};
     for (int width = 1; width <= 40; ++width) {
-      std::vector<float> shading(48), lit(48), gx(48), gy(48);
+      std::vector<float> shading(48), lit(48), gx(48), gy(48), center(49), above(48), below(48);
       for (int x = 0; x < width; ++x) {
         const int k = kind(random);
         shading[x] = k == 0 ? 0.95f + 0.1f * value(random) : value(random);
         lit[x] = k == 1 ? 0.0f : 1.0f;
         gx[x] = k == 2 ? 0.0f : slope(random);
         gy[x] = k == 2 ? 0.0f : slope(random);
+        center[x + 1] = value(random);
+        above[x] = value(random);
+        below[x] = k == 2 ? above[x] : value(random);
       }
-      for (const std::ptrdiff_t stride : {4, 6}) {
-        for (const int offset : {0, 4}) {  // 64-byte aligned rows, and one pixel off
-          // Images' pixels start on a cache line (nodes/image.h).
-          const std::size_t floats = std::size_t(offset + width * stride + 16);
-          Image out[2] = {Image(Rect::from_size(int(floats), 1), 1),
-                          Image(Rect::from_size(int(floats), 1), 1)};
-          for (int i = 0; i < 2; ++i) {
-            std::fill(out[i].data(), out[i].data() + floats, -7.0f);
-            sfs_normal_row(i ? SfsIsa::avx512 : SfsIsa::avx2)(f, shading.data(), lit.data(),
-                                                              gx.data(), gy.data(), width,
-                                                              out[i].data() + offset, stride);
+      const float* channels[] = {shading.data(), lit.data()};
+      GradientRow arrays{0, 0, width, gx.data(), gy.data(), {}, channels};
+      GradientRow central{0, 0, width, nullptr, nullptr, {}, channels};
+      central.central = {
+          above.data(),       center.data() + 1,          below.data(),  width % 2 ? 1.0f : 0.5f,
+          width % 3 ? 0 : -1, width % 4 ? width - 1 : -1, slope(random), slope(random)};
+      for (const GradientRow* row : {&arrays, &central})
+        for (const std::ptrdiff_t stride : {4, 6})
+          for (const int offset : {0, 4}) {  // 64-byte aligned rows, and one pixel off
+            // Images' pixels start on a cache line (nodes/image.h).
+            const std::size_t floats = std::size_t(offset + width * stride + 16);
+            Image out[2] = {Image(Rect::from_size(int(floats), 1), 1),
+                            Image(Rect::from_size(int(floats), 1), 1)};
+            for (int i = 0; i < 2; ++i) {
+              std::fill(out[i].data(), out[i].data() + floats, -7.0f);
+              sfs_normal_row(i ? SfsIsa::avx512 : SfsIsa::avx2)(f, *row, out[i].data() + offset,
+                                                                stride);
+            }
+            EXPECT_EQ(std::memcmp(out[0].data(), out[1].data(), floats * sizeof(float)), 0)
+                << "width " << width << (row->gx ? " arrays" : " central") << " stride " << stride
+                << " offset " << offset;
           }
-          EXPECT_EQ(std::memcmp(out[0].data(), out[1].data(), floats * sizeof(float)), 0)
-              << "width " << width << " stride " << stride << " offset " << offset;
-        }
-      }
     }
   }
 }
