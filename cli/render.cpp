@@ -46,9 +46,16 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
   const std::string label = frame ? fmt::format("frame {} ", *frame) : "";
 
   render::SceneFile file = render::read_scene_file(scene_path, frame);
+  const render::AovLayout layout = [&] {
+    try {
+      return render::AovLayout(
+          o.aovs.empty() ? render::AovLayout::default_names() : split_names(o.aovs),
+          file.scene.lights);
+    } catch (const Error& e) {  // the library's words, which the OpenFX node shares
+      throw Error(e.kind(), fmt::format("--aov: {}", e.what()));
+    }
+  }();
   AtomicOutput out(output, file.inputs);
-  const render::AovLayout layout(
-      o.aovs.empty() ? render::AovLayout::default_names() : split_names(o.aovs), file.scene.lights);
   const int passes = o.preview ? 1 : (o.samples > 0 ? o.samples : file.scene.samples);
   Progress progress("render", passes + 3, context.quiet);
   progress.step(fmt::format("{}read {} ({} meshes, {} lights)", label, scene_path,

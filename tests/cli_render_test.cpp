@@ -188,6 +188,19 @@ TEST_F(CliRender, SceneJsonErrorsAreBadInput) {
   expect_bad(scene_json("missing.obj"), {"meshes[0].obj", "missing.obj"});
 }
 
+TEST_F(CliRender, BadAovListsNameTheOption) {
+  test::write_text(dir / "scene.json", scene_json());
+  for (const auto& [list, problem] : std::vector<std::pair<std::string, std::string>>{
+           {"N,Z,N", "--aov: AOV \"N\" is asked for twice"},
+           {"albedo,normal", "--aov: unknown AOV \"normal\""}}) {
+    const RunResult r = run_crease(
+        {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string(), "--aov", list});
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_NE(r.err.find(problem), std::string::npos) << r;
+    EXPECT_FALSE(fs::exists(dir / "out.exr"));
+  }
+}
+
 TEST_F(CliRender, AnOutputThatIsNotExrIsBadInputSayingWhatIsWritten) {
   test::write_text(dir / "scene.json", scene_json());
   const RunResult r =
