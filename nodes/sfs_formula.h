@@ -21,12 +21,16 @@ struct SfsFormula {
   float flat_c_min;
   // flat_gradient on |G|·(Imax − Imin), squared: the kernels work on the unscaled gradient.
   float flat_squared;
+  // Whether a pixel is usable follows from its shading alone (imin < shading < saturation) and
+  // the rows have no channel 1: so without an albedo map (nodes/shape_from_shading.cpp).
+  bool lit_from_shading;
 };
 
 /// The normals of a gradient row's pixels (nodes/gradient_rows.h), stored as RGBA pixels
 /// `stride` floats apart from `out` (the row's first pixel), from its channels: 0, the intensity
-/// over the albedo; 1, 1 where a pixel is usable, else 0. The rows are read in whole vectors past
-/// their end (GradientRow allows it); those lanes are computed and not stored.
+/// over the albedo; 1 (unless SfsFormula::lit_from_shading), 1 where a pixel is usable, else 0. The
+/// rows are read in whole vectors past their end (GradientRow allows it); those lanes are computed
+/// and not stored.
 using SfsNormalRow = void (*)(const SfsFormula& f, const GradientRow& row, float* out,
                               std::ptrdiff_t stride);
 

@@ -51,6 +51,7 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
   const V px = broadcast<V>(f.px), py = broadcast<V>(f.py), pz = broadcast<V>(f.pz);
   const V flat_c_min = broadcast<V>(f.flat_c_min), flat_squared = broadcast<V>(f.flat_squared);
   const V one = broadcast<V>(1.0f), zero = broadcast<V>(0.0f);
+  const V saturation = broadcast<V>(f.saturation);
   // Sixteen packed RGBA pixels are four whole lines when aligned: stored so, they are written
   // without first being read (the normals are 80 % of the bytes the formula moves). Measured
   // slower with eight-pixel vectors, whose half-line stores the CPU must merge.
@@ -62,7 +63,9 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
     store(p, v);
   };
   for (int x = 0; x < width; x += W) {
-    const V unclamped = (load<V>(shading + x) - imin) * inverse_range;
+    const V value = load<V>(shading + x);
+    const M usable = lit ? load<V>(lit + x) > zero : (value > imin) & (value < saturation);
+    const V unclamped = (value - imin) * inverse_range;
     const V c = min(unclamped, one);
     // The tilt t = −G·(Imax − Imin) = (∇I·S) S − ∇I, ∇I = (gx, gy, 0); or, where the image is
     // flat, the prior. One square root gives both the sine and t's normalisation:
@@ -75,7 +78,7 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
     const M tilted = length_squared > flat_squared;
     const V tx = select(tilted, ox, px), ty = select(tilted, oy, py), tz = select(tilted, oz, pz);
     const V scale = simd::sqrt((one - c * c) / select(tilted, length_squared, one));
-    const M ok = (load<V>(lit + x) > zero) & (tilted | (unclamped >= flat_c_min));
+    const M ok = usable & (tilted | (unclamped >= flat_c_min));
     V pixels[4];
     interleave4(select(ok, c * sx + scale * tx, zero), select(ok, c * sy + scale * ty, zero),
                 select(ok, c * sz + scale * tz, zero), select(ok, one, zero), pixels);
@@ -96,7 +99,7 @@ void sfs_normal_row_kernel(const SfsFormula& f, const GradientRow& row, float* o
                            std::ptrdiff_t stride) {
   using V = simd::Floats<W>;
   const float* shading = row.channels[0];
-  const float* lit = row.channels[1];
+  const float* lit = f.lit_from_shading ? nullptr : row.channels[1];
   const int width = row.x1 - row.x0;
   if (row.gx)
     normal_pixels<W>(f, shading, lit, ArrayGradient<V>{row.gx, row.gy}, width, out, stride);

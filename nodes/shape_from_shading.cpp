@@ -21,8 +21,10 @@ bool finite(float v) {
 }
 
 // Channel 0 of the gradient's rows: the intensity divided by the albedo, or Imin where the pixel
-// carries no subject (masked out, not finite, albedo not positive). Channel 1: 1 where the pixel
-// gets a normal, also not in shadow (I/albedo ≤ Imin) or clipped (I ≥ saturation); else 0.
+// carries no subject (masked out, not finite, albedo not positive). With an albedo, channel 1:
+// 1 where the pixel gets a normal, also not in shadow (I/albedo ≤ Imin) or clipped
+// (I ≥ saturation); else 0. Without one that is Imin < channel 0 < saturation, which the kernel
+// tests itself (SfsFormula::lit_from_shading): one row fewer to write and read.
 // Strides in floats; kPacked: all are 1, which makes the loads vector loads.
 template <bool kMask, bool kAlbedo, bool kPacked>
 void shade_row(const SfsFormula& formula, const float* intensity, std::ptrdiff_t intensity_stride,
@@ -38,7 +40,7 @@ void shade_row(const SfsFormula& formula, const float* intensity, std::ptrdiff_t
     const bool inside = !kMask || mask[x * ms] > 0.5f;
     const bool usable = inside & finite(i) & (a > 0) & finite(s);
     shading[x] = usable ? s : f.imin;
-    lit[x] = usable & (i < f.saturation) & (s > f.imin) ? 1.0f : 0.0f;
+    if (kAlbedo) lit[x] = usable & (i < f.saturation) & (s > f.imin) ? 1.0f : 0.0f;
   }
 }
 
@@ -82,6 +84,7 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
   const float range = options.imax - options.imin;
   f.inverse_range = 1.0f / range;
   f.saturation = options.saturation;
+  f.lit_from_shading = albedo.empty();
   f.sx = s.x(), f.sy = s.y(), f.sz = s.z();
   const Eigen::Vector3f toward_view = Eigen::Vector3f(0, 0, 1) - s.z() * s;
   const bool has_prior = toward_view.norm() > 1e-6f;
@@ -99,7 +102,7 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
   const std::ptrdiff_t out_stride = stride(normals);
   const SfsNormalRow normal_row = sfs_normal_row(sfs_fastest_isa());
   stream_gradient(
-      options.gradient, intensity.bounds(), region, 2,
+      options.gradient, intensity.bounds(), region, albedo.empty() ? 1 : 2,
       [&](int y, int x0, int x1, float* const* rows) {
         const float* i = intensity.pixel(x0, y);
         const float* m = mask.empty() ? nullptr : mask.pixel(x0, y);
@@ -109,10 +112,10 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
         const auto run = [&](auto with_mask, auto with_albedo) {
           if (is == 1 && ms == 1 && as == 1)
             shade_row<with_mask(), with_albedo(), true>(f, i, is, m, ms, a, as, x1 - x0, rows[0],
-                                                        rows[1]);
+                                                        a ? rows[1] : nullptr);
           else
             shade_row<with_mask(), with_albedo(), false>(f, i, is, m, ms, a, as, x1 - x0, rows[0],
-                                                         rows[1]);
+                                                         a ? rows[1] : nullptr);
         };
         using Yes = std::true_type;
         using No = std::false_type;

@@ -519,19 +519,24 @@ TEST(ShapeFromShading, StridedViewsGiveTheSameBitsAsPackedOnes) {
 
 TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
   // The AVX2 and AVX-512 row kernels (nodes/sfs_formula.h) on rows of every length up to 40, all
-  // cases mixed: tilted and flat, lit and not, C above 1, a gradient given as arrays and as
-  // central differences with and without the source's edges; packed, strided, unaligned output.
+  // cases mixed: tilted and flat, lit and not (given, or found from the shading), C above 1, a
+  // gradient given as arrays and as central differences with and without the source's edges;
+  // packed, strided, unaligned output.
   if (sfs_fastest_isa() != SfsIsa::avx512)
     GTEST_SKIP() << "this CPU has no x86-64-v4 (AVX-512): only the AVX2 kernel runs here";
   std::mt19937 random(21);
   std::uniform_real_distribution<float> value(-0.2f, 1.2f), slope(-0.3f, 0.3f);
   std::uniform_int_distribution<int> kind(0, 5);
-  for (const bool frontal : {false, true}) {
+  for (int variant = 0; variant < 4; ++variant) {
+    const bool frontal = variant & 1, lit_from_shading = variant & 2;
     const Eigen::Vector3f s = frontal ? kFrontal : kOblique;
-    SfsFormula f{
-        0.05f, 1 / 0.9f, 2.0f, s.x(), s.y(),
-        s.z(), 0.8f,     0.6f, 0.0f,  frontal ? 1.0f : -std::numeric_limits<float>::infinity(),
-        1e-8f};
+    // Imin 0.05, Imax 0.95, saturation 1.1 (some values above it).
+    SfsFormula f{0.05f, 1 / 0.9f,
+                 1.1f,  s.x(),
+                 s.y(), s.z(),
+                 0.8f,  0.6f,
+                 0.0f,  frontal ? 1.0f : -std::numeric_limits<float>::infinity(),
+                 1e-8f, lit_from_shading};
     for (int width = 1; width <= 40; ++width) {
       std::vector<float> shading(48), lit(48), gx(48), gy(48), center(49), above(48), below(48);
       for (int x = 0; x < width; ++x) {
