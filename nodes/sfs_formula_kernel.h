@@ -42,7 +42,8 @@ struct CentralGradient {  // central differences, evaluated here (nodes/gradient
 // with the arithmetic nor interleaves in fewer than sixteen cross-lane shuffles).
 template <int W, class Gradient>
 void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
-                   const Gradient& gradient, int width, float* out, std::ptrdiff_t stride) {
+                   const Gradient& gradient, int width, float* out, std::ptrdiff_t stride,
+                   const SfsPrefetch& prefetch) {
   using namespace simd;
   using V = Floats<W>;
   using M = Masks<W>;
@@ -62,7 +63,10 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
       if (stream_lines) return stream(p, v);
     store(p, v);
   };
+  const SfsPrefetch ahead = prefetch;  // a copy the stores cannot alias
   for (int x = 0; x < width; x += W) {
+    for (const float* row : ahead.rows)
+      if (row) __builtin_prefetch(row + x);
     const V value = load<V>(shading + x);
     const M usable = lit ? load<V>(lit + x) > zero : (value > imin) & (value < saturation);
     const V unclamped = (value - imin) * inverse_range;
@@ -96,15 +100,17 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
 
 template <int W>
 void sfs_normal_row_kernel(const SfsFormula& f, const GradientRow& row, float* out,
-                           std::ptrdiff_t stride) {
+                           std::ptrdiff_t stride, const SfsPrefetch& prefetch) {
   using V = simd::Floats<W>;
   const float* shading = row.channels[0];
   const float* lit = f.lit_from_shading ? nullptr : row.channels[1];
   const int width = row.x1 - row.x0;
   if (row.gx)
-    normal_pixels<W>(f, shading, lit, ArrayGradient<V>{row.gx, row.gy}, width, out, stride);
+    normal_pixels<W>(f, shading, lit, ArrayGradient<V>{row.gx, row.gy}, width, out, stride,
+                     prefetch);
   else
-    normal_pixels<W>(f, shading, lit, CentralGradient<V>{row.central}, width, out, stride);
+    normal_pixels<W>(f, shading, lit, CentralGradient<V>{row.central}, width, out, stride,
+                     prefetch);
 }
 
 }  // namespace

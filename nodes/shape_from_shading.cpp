@@ -129,7 +129,16 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
           run(No{}, No{});
       },
       [&](const GradientRow& row) {
-        normal_row(f, row, normals.pixel(row.x0, row.y), out_stride);
+        // The engine fills row y + footprint + 1 next (nodes/gradient_rows.h).
+        const int next = row.y + shape_from_shading_footprint(options) + 1;
+        SfsPrefetch prefetch{};
+        const auto ahead = [&](const ConstImageView& v) {
+          return !v.empty() && next < read.y1 && stride(v) == 1 ? v.pixel(row.x0, next) : nullptr;
+        };
+        prefetch.rows[0] = ahead(intensity);
+        prefetch.rows[1] = ahead(mask);
+        prefetch.rows[2] = ahead(albedo);
+        normal_row(f, row, normals.pixel(row.x0, row.y), out_stride, prefetch);
       });
 }
 

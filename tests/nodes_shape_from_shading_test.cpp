@@ -564,8 +564,8 @@ TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
                             Image(Rect::from_size(int(floats), 1), 1)};
             for (int i = 0; i < 2; ++i) {
               std::fill(out[i].data(), out[i].data() + floats, -7.0f);
-              sfs_normal_row(i ? SfsIsa::avx512 : SfsIsa::avx2)(f, *row, out[i].data() + offset,
-                                                                stride);
+              sfs_normal_row(i ? SfsIsa::avx512 : SfsIsa::avx2)(
+                  f, *row, out[i].data() + offset, stride, {{above.data(), nullptr, nullptr}});
             }
             EXPECT_EQ(std::memcmp(out[0].data(), out[1].data(), floats * sizeof(float)), 0)
                 << "width " << width << (row->gx ? " arrays" : " central") << " stride " << stride
