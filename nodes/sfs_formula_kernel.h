@@ -6,7 +6,6 @@
 // nodes/simd.h): each object keeps its own copy, compiled for its own instructions.
 
 #include <algorithm>
-#include <cstdint>
 #include <cstring>
 
 #include "nodes/sfs_formula.h"
@@ -53,16 +52,6 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
   const V flat_c_min = broadcast<V>(f.flat_c_min), flat_squared = broadcast<V>(f.flat_squared);
   const V one = broadcast<V>(1.0f), zero = broadcast<V>(0.0f);
   const V saturation = broadcast<V>(f.saturation);
-  // Sixteen packed RGBA pixels are four whole lines when aligned: stored so, they are written
-  // without first being read (the normals are 80 % of the bytes the formula moves). Measured
-  // slower with eight-pixel vectors, whose half-line stores the CPU must merge.
-  const bool stream_lines =
-      W == 16 && stride == 4 && reinterpret_cast<std::uintptr_t>(out) % 64 == 0;
-  const auto put = [stream_lines](float* p, V v) {
-    if constexpr (W == 16)
-      if (stream_lines) return stream(p, v);
-    store(p, v);
-  };
   const SfsPrefetch ahead = prefetch;  // a copy the stores cannot alias
   for (int x = 0; x < width; x += W) {
     for (const float* row : ahead.rows)
@@ -86,8 +75,11 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
     V pixels[4];
     interleave4(select(ok, c * sx + scale * tx, zero), select(ok, c * sy + scale * ty, zero),
                 select(ok, c * sz + scale * tz, zero), select(ok, one, zero), pixels);
+    // Plain stores: whole-line non-temporal ones (which skip the read a plain store makes of its
+    // line) measured slower here once the source rows were prefetched (one core, 4096²: 22.7
+    // against 17.3 ms).
     if (stride == 4 && x + W <= width) {
-      for (int k = 0; k < 4; ++k) put(out + 4 * x + W * k, pixels[k]);
+      for (int k = 0; k < 4; ++k) store(out + 4 * x + W * k, pixels[k]);
     } else {
       float values[4 * W];
       std::memcpy(values, pixels, sizeof values);
@@ -95,7 +87,6 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
         std::memcpy(out + std::ptrdiff_t(x + i) * stride, values + 4 * i, 4 * sizeof(float));
     }
   }
-  if (stream_lines) stream_fence();  // before another thread reads them (or the row's owner does)
 }
 
 template <int W>

@@ -10,12 +10,10 @@
 // x86-64-v4 (GCC splits wider vectors into pieces elsewhere).
 //
 // Everything here has internal linkage on purpose (the anonymous namespace): kernels that use it
-// are compiled once per instruction set (nodes/normal_pixels.h), and an inline function with
+// are compiled once per instruction set (nodes/sfs_formula_kernel.h), and an inline function with
 // external linkage compiled for AVX-512 in one object could be the copy the linker keeps for all.
 
 #include <cstring>
-
-#include <immintrin.h>
 
 namespace crease::simd {
 namespace {
@@ -53,16 +51,6 @@ template <class V>
 inline void store(float* p, V v) {
   std::memcpy(p, &v, sizeof v);
 }
-/// A store of one whole cache line that skips the read a plain store makes of its line first
-/// (non-temporal: the line goes to memory, not the cache). `p` 64-byte aligned; x86-64-v4 code
-/// only. The stores are ordered with later ones only by stream_fence().
-inline void stream(float* p, Floats<16> v) {
-  _mm512_stream_ps(p, __m512(v));
-}
-inline void stream_fence() {
-  _mm_sfence();
-}
-
 template <class M, class V>
 inline V select(M m, V a, V b) {
   return m ? a : b;
