@@ -3,7 +3,9 @@
 // the ratio to the memcpy roofline for the bytes it must move, which are its input luminance
 // (4 B per pixel) and its RGBA float normals (16 B per pixel); see bench/roofline.h for the
 // traffic convention. Temporaries the implementation makes are not counted: they are its cost.
-// The label names the row kernel this CPU runs (nodes/sfs_formula.h).
+// The label names the row kernel this CPU runs (nodes/sfs_formula.h). BM_formula_traffic is the
+// same bytes moved with no arithmetic, in the same row bands and plain stores: what this machine
+// allows a kernel that stores as the formula does, beside memcpy's non-temporal copy.
 #include <cmath>
 #include <cstdint>
 
@@ -11,6 +13,7 @@
 
 #include "bench/roofline.h"
 #include "nodes/image.h"
+#include "nodes/parallel.h"
 #include "nodes/sfs_formula.h"
 #include "nodes/shape_from_shading.h"
 
@@ -49,6 +52,35 @@ void BM_shape_from_shading(benchmark::State& state) {
   state.SetLabel(crease::sfs_fastest_isa() == crease::SfsIsa::avx512 ? "AVX-512 kernel"
                                                                      : "AVX2 kernel");
 }
+
+// Each pixel's luminance read and written to all four channels of its RGBA pixel.
+void BM_formula_traffic(benchmark::State& state) {
+  const Rect r = Rect::from_size(int(state.range(0)), int(state.range(0)));
+  Image intensity = photo(r), normals(r, 4);
+  const auto copy = [&] {
+    crease::parallel_rows(
+        r,
+        [&](int y0, int y1) {
+          for (int y = y0; y < y1; ++y) {
+            const float* in = &intensity.at(r.x0, y, 0);
+            float* out = &normals.at(r.x0, y, 0);
+            for (int x = 0; x < r.width(); ++x)
+              for (int c = 0; c < 4; ++c) out[4 * x + c] = in[x];
+          }
+        },
+        64);
+  };
+  copy();  // warm-up, untimed
+  for (auto _ : state) {
+    copy();
+    benchmark::DoNotOptimize(normals.data());
+    benchmark::ClobberMemory();
+  }
+  state.counters["pixels"] =
+      benchmark::Counter(double(r.area()), benchmark::Counter::kIsIterationInvariantRate);
+  crease::bench::set_traffic_counters(state, r.area() * std::int64_t(sizeof(float)) * (1 + 4));
+}
+BENCHMARK(BM_formula_traffic)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Arguments: image size, gradient sigma in tenths of a pixel (0: central differences).
 BENCHMARK(BM_shape_from_shading)
