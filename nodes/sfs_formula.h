@@ -32,12 +32,15 @@ struct SfsFormula {
 /// rows are read in whole vectors past their end (GradientRow allows it); those lanes are computed
 /// and not stored.
 ///
-/// `prefetch`: the source rows the engine reads next (packed floats from the row's first column;
-/// null: none), requested one cache line per vector of pixels while this row is computed. The
-/// engine's next fill would otherwise wait on memory: it reads a row in one burst after a long
+/// `prefetch`: rows requested while this row is computed, a cache line per vector of pixels.
+/// `rows`: the source rows the engine reads next (packed floats from the row's first column; null:
+/// none). Its next fill would otherwise wait on memory: it reads a row in one burst after a long
 /// gap, so the hardware prefetcher picks each row up late (one core, 4096²: 8–10 % faster).
+/// `out`: the next row's normals (packed RGBA; null: none), for writing: a plain store first
+/// reads its line, and the stores behind one waiting for that stall the kernel (10 %).
 struct SfsPrefetch {
   const float* rows[3];
+  float* out;
 };
 using SfsNormalRow = void (*)(const SfsFormula& f, const GradientRow& row, float* out,
                               std::ptrdiff_t stride, const SfsPrefetch& prefetch);

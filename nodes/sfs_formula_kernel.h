@@ -56,6 +56,8 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
   for (int x = 0; x < width; x += W) {
     for (const float* row : ahead.rows)
       if (row) __builtin_prefetch(row + x);
+    if (ahead.out)  // W RGBA pixels: W / 4 lines of 16 floats
+      for (int k = 0; k < W / 4; ++k) __builtin_prefetch(ahead.out + 4 * x + 16 * k, 1);
     const V value = load<V>(shading + x);
     const M usable = lit ? load<V>(lit + x) > zero : (value > imin) & (value < saturation);
     const V unclamped = (value - imin) * inverse_range;

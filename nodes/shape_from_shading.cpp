@@ -138,6 +138,8 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
         prefetch.rows[0] = ahead(intensity);
         prefetch.rows[1] = ahead(mask);
         prefetch.rows[2] = ahead(albedo);
+        prefetch.out =
+            out_stride == 4 && row.y + 1 < region.y1 ? normals.pixel(row.x0, row.y + 1) : nullptr;
         normal_row(f, row, normals.pixel(row.x0, row.y), out_stride, prefetch);
       });
 }

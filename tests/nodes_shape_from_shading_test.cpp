@@ -538,7 +538,8 @@ TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
                  0.0f,  frontal ? 1.0f : -std::numeric_limits<float>::infinity(),
                  1e-8f, lit_from_shading};
     for (int width = 1; width <= 40; ++width) {
-      std::vector<float> shading(48), lit(48), gx(48), gy(48), center(49), above(48), below(48);
+      std::vector<float> shading(48), lit(48), gx(48), gy(48), center(49), above(48), below(48),
+          next(4 * 48);  // stands for the next row of normals, which the kernel prefetches
       for (int x = 0; x < width; ++x) {
         const int k = kind(random);
         shading[x] = k == 0 ? 0.95f + 0.1f * value(random) : value(random);
@@ -565,7 +566,8 @@ TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
             for (int i = 0; i < 2; ++i) {
               std::fill(out[i].data(), out[i].data() + floats, -7.0f);
               sfs_normal_row(i ? SfsIsa::avx512 : SfsIsa::avx2)(
-                  f, *row, out[i].data() + offset, stride, {{above.data(), nullptr, nullptr}});
+                  f, *row, out[i].data() + offset, stride,
+                  {{above.data(), nullptr, nullptr}, next.data()});
             }
             EXPECT_EQ(std::memcmp(out[0].data(), out[1].data(), floats * sizeof(float)), 0)
                 << "width " << width << (row->gx ? " arrays" : " central") << " stride " << stride
