@@ -538,7 +538,8 @@ TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
                  0.0f,  frontal ? 1.0f : -std::numeric_limits<float>::infinity(),
                  1e-8f, lit_from_shading};
     for (int width = 1; width <= 40; ++width) {
-      std::vector<float> shading(48), lit(48), gx(48), gy(48), center(49), above(48), below(48),
+      // Readable up to 48 elements, and the centre row one more either side (gradient_row.h).
+      std::vector<float> shading(48), lit(48), gx(48), gy(48), center(50), above(48), below(48),
           next(4 * 48);  // stands for the next row of normals, which the kernel prefetches
       for (int x = 0; x < width; ++x) {
         const int k = kind(random);
