@@ -24,7 +24,7 @@ struct ArrayGradient {  // the Gaussian derivative, as arrays
 };
 
 template <class V>
-struct CentralGradient {  // central differences, evaluated here (nodes/gradient_rows.h)
+struct CentralGradient {  // central differences, evaluated here (nodes/gradient_row.h)
   static constexpr int kLanes = int(sizeof(V) / sizeof(float));
   const CentralDifferences& c;
   void at(int x, V& ix, V& iy) const {
