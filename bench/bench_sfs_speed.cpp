@@ -41,14 +41,18 @@ void BM_shape_from_shading(benchmark::State& state) {
   options.imax = 1.0f;
   options.gradient.sigma = float(state.range(1)) / 10.0f;
   crease::shape_from_shading(normals, intensity, {}, r, options);  // warm-up, untimed
+  const std::int64_t traffic = r.area() * std::int64_t(sizeof(float)) * (1 + 4);
+  crease::bench::PairedRoofline paired(traffic);
   for (auto _ : state) {
-    crease::shape_from_shading(normals, intensity, {}, r, options);
-    benchmark::DoNotOptimize(normals.data());
-    benchmark::ClobberMemory();
+    paired.iteration(state, [&] {
+      crease::shape_from_shading(normals, intensity, {}, r, options);
+      benchmark::DoNotOptimize(normals.data());
+    });
   }
   state.counters["pixels"] =
       benchmark::Counter(double(r.area()), benchmark::Counter::kIsIterationInvariantRate);
-  crease::bench::set_traffic_counters(state, r.area() * std::int64_t(sizeof(float)) * (1 + 4));
+  crease::bench::set_traffic_counters(state, traffic);
+  paired.set_counters(state);
   state.SetLabel(crease::sfs_fastest_isa() == crease::SfsIsa::avx512 ? "AVX-512 kernel"
                                                                      : "AVX2 kernel");
 }
@@ -71,14 +75,18 @@ void BM_formula_traffic(benchmark::State& state) {
         64);
   };
   copy();  // warm-up, untimed
+  const std::int64_t traffic = r.area() * std::int64_t(sizeof(float)) * (1 + 4);
+  crease::bench::PairedRoofline paired(traffic);
   for (auto _ : state) {
-    copy();
-    benchmark::DoNotOptimize(normals.data());
-    benchmark::ClobberMemory();
+    paired.iteration(state, [&] {
+      copy();
+      benchmark::DoNotOptimize(normals.data());
+    });
   }
   state.counters["pixels"] =
       benchmark::Counter(double(r.area()), benchmark::Counter::kIsIterationInvariantRate);
-  crease::bench::set_traffic_counters(state, r.area() * std::int64_t(sizeof(float)) * (1 + 4));
+  crease::bench::set_traffic_counters(state, traffic);
+  paired.set_counters(state);
 }
 BENCHMARK(BM_formula_traffic)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();
 

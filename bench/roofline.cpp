@@ -96,12 +96,32 @@ struct Pool {
   }
 };
 
+// One reference copy of `copy_bytes` with `threads` threads from the pool's slice `run` (in turn:
+// each was last touched a whole pool's traffic ago, so it is out of cache): its seconds. The pool
+// is sized for the largest copy asked for so far. Callers hold `mutex`.
+std::mutex mutex;
+double timed_copy(std::size_t copy_bytes, int threads, int run) {
+  static Pool pool;
+  // Page-aligned slices of N bytes, enough of them that the buffers exceed twice the cache.
+  const std::size_t slice = round_up(copy_bytes, kPage);
+  const std::size_t wanted = std::max({2 * last_level_cache_bytes(), 2 * slice, kPage});
+  pool.reserve(round_up(std::min(wanted, std::max(kMaxBuffer, 2 * slice)), kHugePage));
+  const std::size_t slices = std::max<std::size_t>(1, pool.bytes / slice);
+  const std::size_t offset = std::size_t(run) % slices * slice;
+  benchmark::ClobberMemory();
+  const auto start = std::chrono::steady_clock::now();
+  parallel_memcpy(pool.dst.get() + offset, pool.src.get() + offset, copy_bytes, threads);
+  benchmark::ClobberMemory();
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  benchmark::DoNotOptimize(pool.dst.get());
+  return seconds;
+}
+
 }  // namespace
 
 const MemcpyBandwidth& memcpy_bandwidth(std::size_t copy_bytes, int threads, int runs) {
-  static std::mutex mutex;
   static std::map<std::tuple<std::size_t, int, int>, MemcpyBandwidth> cache;
-  static Pool pool;
   if (threads <= 0) threads = default_threads();
   runs = std::max(1, runs);
   copy_bytes = std::max<std::size_t>(copy_bytes, 1);
@@ -109,34 +129,42 @@ const MemcpyBandwidth& memcpy_bandwidth(std::size_t copy_bytes, int threads, int
   auto key = std::make_tuple(copy_bytes, threads, runs);
   if (auto found = cache.find(key); found != cache.end()) return found->second;
 
-  // Page-aligned slices of N bytes, enough of them that the buffers exceed twice the cache.
-  std::size_t slice = round_up(copy_bytes, kPage);
-  std::size_t wanted = std::max({2 * last_level_cache_bytes(), 2 * slice, kPage});
-  pool.reserve(round_up(std::min(wanted, std::max(kMaxBuffer, 2 * slice)), kHugePage));
-  std::size_t slices = std::max<std::size_t>(1, pool.bytes / slice);
-
   double best = 0;
   for (int r = 0; r < runs; ++r) {
-    // Slices in turn: each was last touched a whole pool's traffic ago, so it is out of cache.
-    std::size_t offset = std::size_t(r) % slices * slice;
-    benchmark::ClobberMemory();
-    auto start = std::chrono::steady_clock::now();
-    parallel_memcpy(pool.dst.get() + offset, pool.src.get() + offset, copy_bytes, threads);
-    benchmark::ClobberMemory();
-    double seconds =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    benchmark::DoNotOptimize(pool.dst.get());
+    const double seconds = timed_copy(copy_bytes, threads, r);
     if (r == 0 || seconds < best) best = seconds;
   }
 
   MemcpyBandwidth result;
   result.copy_bytes = copy_bytes;
-  result.buffer_bytes = pool.bytes;
   result.threads = threads;
   result.runs = runs;
   result.best_seconds = best;
   result.bytes_per_second = best > 0 ? 2.0 * double(copy_bytes) / best : 0.0;
   return cache.emplace(key, result).first->second;
+}
+
+PairedRoofline::PairedRoofline(std::int64_t traffic_bytes, int threads)
+    : traffic_bytes_(traffic_bytes), threads_(threads <= 0 ? default_threads() : threads) {}
+
+void PairedRoofline::reference() {
+  double seconds = 0;
+  {
+    std::lock_guard lock(mutex);
+    seconds =
+        timed_copy(std::max<std::size_t>(std::size_t(traffic_bytes_) / 2, 1), threads_, copies_++);
+  }
+  if (copies_ == 1 || seconds < best_copy_) best_copy_ = seconds;
+}
+
+void PairedRoofline::set_counters(benchmark::State& state) const {
+  if (best_ <= 0 || best_copy_ <= 0) return;
+  state.counters["best_ms"] = best_ * 1e3;
+  state.counters["memcpy_best_bw"] =
+      benchmark::Counter(double(traffic_bytes_) / best_copy_, benchmark::Counter::kDefaults,
+                         benchmark::Counter::OneK::kIs1024);
+  // Both sides are traffic / best time, so the ratio is the reference's best time over ours.
+  state.counters["roofline_best"] = best_copy_ / best_;
 }
 
 void set_traffic_counters(benchmark::State& state, std::int64_t traffic_bytes, int threads) {

@@ -29,6 +29,7 @@
 // The rates divide by the benchmark's time: register multi-threaded benchmarks with
 // ->UseRealTime(), or the main thread's CPU time is used and the rates are meaningless.
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 
@@ -51,8 +52,7 @@ void parallel_memcpy(void* dst, const void* src, std::size_t n, int threads);
 
 /// One memcpy bandwidth measurement.
 struct MemcpyBandwidth {
-  std::size_t copy_bytes = 0;    ///< N: bytes each timed copy moves from source to destination
-  std::size_t buffer_bytes = 0;  ///< size of each of the source and destination buffers
+  std::size_t copy_bytes = 0;  ///< N: bytes each timed copy moves from source to destination
   int threads = 1;
   int runs = 0;
   double best_seconds = 0;      ///< the fastest of the runs, for one N-byte copy
@@ -74,5 +74,44 @@ const MemcpyBandwidth& memcpy_bandwidth(std::size_t copy_bytes, int threads = 0,
 /// memcpy_bandwidth(traffic_bytes / 2, threads): a copy with the same traffic. Call it after the
 /// benchmark loop.
 void set_traffic_counters(benchmark::State& state, std::int64_t traffic_bytes, int threads = 0);
+
+/// The roofline measured in pairs: each timed iteration of the operation is followed by one
+/// reference copy of the same traffic (outside Google Benchmark's timing), and the ratio is the
+/// best copy's time over the best iteration's. On a shared VM the memory bandwidth drifts by
+/// tens of percent within a minute, so a reference measured once, before or after, can catch a
+/// moment the operation never had; paired, both see the same moments, and best against best is
+/// what the code can do (as the reference is best of its runs). Counters:
+///   best_ms         the fastest iteration
+///   memcpy_best_bw  traffic / the fastest reference copy (same units as memcpy_bw)
+///   roofline_best   fastest copy's time / fastest iteration's time
+/// Google Benchmark's own time and `roofline` (set_traffic_counters) stay the mean iteration.
+class PairedRoofline {
+ public:
+  explicit PairedRoofline(std::int64_t traffic_bytes, int threads = 0);
+
+  /// Times `op()` as one iteration, then one reference copy while `state`'s timer is paused.
+  template <class Op>
+  void iteration(benchmark::State& state, Op&& op) {
+    const auto start = std::chrono::steady_clock::now();
+    op();
+    benchmark::ClobberMemory();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (best_ <= 0 || seconds < best_) best_ = seconds;
+    state.PauseTiming();
+    reference();
+    state.ResumeTiming();
+  }
+  /// Sets the counters above on `state`; call it after the benchmark loop.
+  void set_counters(benchmark::State& state) const;
+
+ private:
+  void reference();
+
+  std::int64_t traffic_bytes_;
+  int threads_;
+  int copies_ = 0;
+  double best_ = 0, best_copy_ = 0;
+};
 
 }  // namespace crease::bench

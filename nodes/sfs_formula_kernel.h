@@ -74,17 +74,16 @@ void normal_pixels(const SfsFormula& f, const float* shading, const float* lit,
     const V tx = select(tilted, ox, px), ty = select(tilted, oy, py), tz = select(tilted, oz, pz);
     const V scale = simd::sqrt((one - c * c) / select(tilted, length_squared, one));
     const M ok = usable & (tilted | (unclamped >= flat_c_min));
-    V pixels[4];
-    interleave4(select(ok, c * sx + scale * tx, zero), select(ok, c * sy + scale * ty, zero),
-                select(ok, c * sz + scale * tz, zero), select(ok, one, zero), pixels);
+    const V nx = select(ok, c * sx + scale * tx, zero), ny = select(ok, c * sy + scale * ty, zero);
+    const V nz = select(ok, c * sz + scale * tz, zero), a = select(ok, one, zero);
     // Plain stores: whole-line non-temporal ones (which skip the read a plain store makes of its
     // line) measured slower here once the source rows were prefetched (one core, 4096²: 22.7
     // against 17.3 ms).
     if (stride == 4 && x + W <= width) {
-      for (int k = 0; k < 4; ++k) store(out + 4 * x + W * k, pixels[k]);
+      store_interleaved4(out + 4 * x, nx, ny, nz, a);
     } else {
       float values[4 * W];
-      std::memcpy(values, pixels, sizeof values);
+      store_interleaved4(values, nx, ny, nz, a);
       for (int i = 0; i < std::min(W, width - x); ++i)
         std::memcpy(out + std::ptrdiff_t(x + i) * stride, values + 4 * i, 4 * sizeof(float));
     }
