@@ -26,19 +26,23 @@ struct SfsRefinementOptions {
   double albedo = 1.0;
   double ambient = 0.0;
   /// Weights of the objective's terms, relative to the brightness term (see below). The
-  /// integrability weight and scale were tuned on bench/bench_sfs_refinement (Lambertian renders
-  /// of Mozart and DiLiGenT); the smoothness was lowered from 0.7 on bench/bench_sfs_accuracy's
-  /// buddha, pot2 and Mozart rows once levels started from the ambiguity-resolved initial normals
-  /// (refined from the true normals, 0.7 drifts 13° away from them; 0.2, 9°), and checked on its
-  /// other seven objects.
+  /// integrability weight was tuned on bench/bench_sfs_refinement (Lambertian renders of Mozart
+  /// and DiLiGenT). Scale and smoothness were swept together on bench/bench_sfs_accuracy's 44
+  /// rows (mean refined error; 0.2 and 0.2 before: 15.55°): scale 0.05/0.07/0.1/0.15/0.2/0.3
+  /// with smoothness 0.2 gave 16.64/15.63/15.17/15.48/15.55/15.58°; with smoothness 0.1, scale
+  /// 0.08/0.1/0.12 gave 15.31/15.06/15.12° (smoothness 0.05 at scale 0.1: 15.57°). The lower
+  /// pair helps the frontal rows, where integrability alone fixes the azimuth (their mean
+  /// 15.0° → 13.7°), and costs the oblique ones a little (16.1° → 16.4°). Neighbouring settings
+  /// move single rows by several degrees between local minima: differences under ~0.15° in the
+  /// mean are noise.
   double integrability = 0.3;
   /// σ of the Cauchy loss on integrability residuals (0: plain least squares). Residuals are
   /// cosines of the angle between an edge's mean normal and the surface along the edge (see
-  /// below), so σ is about a sine of an angle, steep or not; edges much beyond σ (depth
-  /// discontinuities, occlusions inside the mask) stop pulling the normals toward a continuous
-  /// surface.
-  double integrability_scale = 0.2;
-  double smoothness = 0.2;
+  /// below), so σ is about a sine of an angle (0.1: about 6°), steep or not; edges much beyond σ
+  /// (depth discontinuities, occlusions inside the mask) stop pulling the normals toward a
+  /// continuous surface.
+  double integrability_scale = 0.1;
+  double smoothness = 0.1;
   double prior = 0.0;
   /// Weight of Σ (z − z_start)², which only fixes each component's height.
   double anchor = 1e-6;
