@@ -105,28 +105,10 @@ int main() {
       (scene.camera.R.transpose() * scene.camera.K.inverse()).cast<float>();
   const Eigen::Vector3f origin = scene.camera.centre().cast<float>();
   const bench::RawEmbree raw(geometry->mesh(0));
-  long hits = 0;
-  const auto raw_camera = [&](bench::RawEmbree::Method method) {
-    return best_rate([&] { return raw.camera_rate(method, world_from_pixel, origin, w, h, hits); });
-  };
-  const double single = raw_camera(bench::RawEmbree::Method::Single);
-  std::printf("raw Embree, camera rays one at a time (rtcIntersect1): %.2f Mrays/s (%.1f%% hit)\n",
-              single / 1e6, 100.0 * double(hits) / (double(w) * h));
-  const double rows = raw_camera(bench::RawEmbree::Method::RowStreams);
-  std::printf("raw Embree, camera rays as row streams of 64 (rtcIntersect1M): %.2f Mrays/s\n",
-              rows / 1e6);
-  const double tiles = raw_camera(bench::RawEmbree::Method::TilePackets);
-  std::printf("raw Embree, camera rays as 4x2 tile packets (rtcIntersect8): %.2f Mrays/s\n",
-              tiles / 1e6);
-  const double coherent = std::max(rows, tiles);
-  const double incoherent = best_rate([&] { return raw.random_rate(w * h / 2); });
-  std::printf("raw Embree, incoherent random rays (inside the bounds): %.2f Mrays/s\n",
-              incoherent / 1e6);
-
   // The renderer's own primary visibility: the pass render() starts every sample with, over
   // the same rows in the same pairs.
   const CameraRays camera(scene.camera, 0, true);
-  const double visibility = best_rate([&] {
+  const auto primary_visibility = [&] {
     start = std::chrono::steady_clock::now();
     tbb::parallel_for(tbb::blocked_range<int>(0, (h + 1) / 2), [&](const auto& pairs) {
       const DenormalsFlushed flushed;
@@ -135,7 +117,31 @@ int main() {
         camera.trace(geometry->embree(), 0, {0, 2 * pair, w, std::min(h, 2 * pair + 2)}, samples);
     });
     return double(w) * h / seconds_since(start);
-  });
+  };
+  // In rounds, each method once a round, the best of each kept: the ratios then compare the
+  // same minutes of a VM whose ray rate drifts by a third between runs, as a reference timed
+  // once beforehand did not.
+  long hits = 0;
+  double single = 0, rows = 0, tiles = 0, visibility = 0;
+  for (int round = 0; round < kRuns; ++round) {
+    const auto rate = [&](bench::RawEmbree::Method method) {
+      return raw.camera_rate(method, world_from_pixel, origin, w, h, hits);
+    };
+    single = std::max(single, rate(bench::RawEmbree::Method::Single));
+    rows = std::max(rows, rate(bench::RawEmbree::Method::RowStreams));
+    tiles = std::max(tiles, rate(bench::RawEmbree::Method::TilePackets));
+    visibility = std::max(visibility, primary_visibility());
+  }
+  std::printf("raw Embree, camera rays one at a time (rtcIntersect1): %.2f Mrays/s (%.1f%% hit)\n",
+              single / 1e6, 100.0 * double(hits) / (double(w) * h));
+  std::printf("raw Embree, camera rays as row streams of 64 (rtcIntersect1M): %.2f Mrays/s\n",
+              rows / 1e6);
+  std::printf("raw Embree, camera rays as 4x2 tile packets (rtcIntersect8): %.2f Mrays/s\n",
+              tiles / 1e6);
+  const double coherent = std::max(rows, tiles);
+  const double incoherent = best_rate([&] { return raw.random_rate(w * h / 2); });
+  std::printf("raw Embree, incoherent random rays (inside the bounds): %.2f Mrays/s\n",
+              incoherent / 1e6);
   std::printf(
       "renderer primary visibility (CameraRays::trace): %.2f Mrays/s = %.2f x the fastest raw "
       "coherent rate (goal >= 0.8), %.2f x raw one at a time\n",
