@@ -41,8 +41,7 @@ void BM_shape_from_shading(benchmark::State& state) {
   options.imax = 1.0f;
   options.gradient.sigma = float(state.range(1)) / 10.0f;
   crease::shape_from_shading(normals, intensity, {}, r, options);  // warm-up, untimed
-  const std::int64_t traffic = r.area() * std::int64_t(sizeof(float)) * (1 + 4);
-  crease::bench::PairedRoofline paired(traffic);
+  crease::bench::PairedRoofline paired(r.area() * std::int64_t(sizeof(float)) * (1 + 4));
   for (auto _ : state) {
     paired.iteration(state, [&] {
       crease::shape_from_shading(normals, intensity, {}, r, options);
@@ -51,7 +50,6 @@ void BM_shape_from_shading(benchmark::State& state) {
   }
   state.counters["pixels"] =
       benchmark::Counter(double(r.area()), benchmark::Counter::kIsIterationInvariantRate);
-  crease::bench::set_traffic_counters(state, traffic);
   paired.set_counters(state);
   state.SetLabel(crease::sfs_fastest_isa() == crease::SfsIsa::avx512 ? "AVX-512 kernel"
                                                                      : "AVX2 kernel");
@@ -75,8 +73,7 @@ void BM_formula_traffic(benchmark::State& state) {
         64);
   };
   copy();  // warm-up, untimed
-  const std::int64_t traffic = r.area() * std::int64_t(sizeof(float)) * (1 + 4);
-  crease::bench::PairedRoofline paired(traffic);
+  crease::bench::PairedRoofline paired(r.area() * std::int64_t(sizeof(float)) * (1 + 4));
   for (auto _ : state) {
     paired.iteration(state, [&] {
       copy();
@@ -85,7 +82,6 @@ void BM_formula_traffic(benchmark::State& state) {
   }
   state.counters["pixels"] =
       benchmark::Counter(double(r.area()), benchmark::Counter::kIsIterationInvariantRate);
-  crease::bench::set_traffic_counters(state, traffic);
   paired.set_counters(state);
 }
 BENCHMARK(BM_formula_traffic)->Arg(4096)->Unit(benchmark::kMillisecond)->UseRealTime();

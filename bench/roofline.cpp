@@ -158,6 +158,7 @@ void PairedRoofline::reference() {
 }
 
 void PairedRoofline::set_counters(benchmark::State& state) const {
+  set_traffic_counters(state, traffic_bytes_, threads_);
   if (best_ <= 0 || best_copy_ <= 0) return;
   state.counters["best_ms"] = best_ * 1e3;
   state.counters["memcpy_best_bw"] =

@@ -102,7 +102,8 @@ class PairedRoofline {
     reference();
     state.ResumeTiming();
   }
-  /// Sets the counters above on `state`; call it after the benchmark loop.
+  /// Sets the counters above, and set_traffic_counters()' mean-based ones, on `state`; call it
+  /// after the benchmark loop.
   void set_counters(benchmark::State& state) const;
 
  private:
