@@ -14,7 +14,7 @@
 //                      [--refine NAME=VALUE,...]
 //
 // --refine overrides SfsRefinementOptions for exploring (names: integrability, scale, smoothness,
-// prior, iterations, levels); the table's numbers are those of the defaults.
+// prior, iterations, levels, coarsest, tolerance); the table's numbers are those of the defaults.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -306,6 +306,10 @@ bool set_refine_option(SfsRefinementOptions& o, const std::string& assignment) {
     o.iterations = int(v);
   else if (kv[0] == "levels")
     o.levels = int(v);
+  else if (kv[0] == "coarsest")
+    o.coarsest_pixels = int(v);
+  else if (kv[0] == "tolerance")
+    o.tolerance = v;
   else
     return false;
   return true;
@@ -322,7 +326,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr,
                "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n"
                "          [--refine NAME=VALUE,...]  (integrability, scale, smoothness, prior,\n"
-               "          iterations, levels: SfsRefinementOptions for exploring)\n",
+               "          iterations, levels, coarsest, tolerance: SfsRefinementOptions)\n",
                argv[0]);
     return 2;
   };

@@ -29,9 +29,9 @@ std::vector<std::array<Eigen::Vector2d, 3>> texel_triangles(const MeshShading& s
   std::vector<std::array<Eigen::Vector2d, 3>> triangles;
   triangles.reserve(shading.triangles().size());
   for (int t = 0; t < int(shading.triangles().size()); ++t)
-    triangles.push_back({uv_to_texel(shading.corner(t, 0).uv, uv_size),
-                         uv_to_texel(shading.corner(t, 1).uv, uv_size),
-                         uv_to_texel(shading.corner(t, 2).uv, uv_size)});
+    triangles.push_back({uv_to_texel(shading.corner(t, 0).uv.cast<double>(), uv_size),
+                         uv_to_texel(shading.corner(t, 1).uv.cast<double>(), uv_size),
+                         uv_to_texel(shading.corner(t, 2).uv.cast<double>(), uv_size)});
   return triangles;
 }
 

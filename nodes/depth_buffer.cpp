@@ -21,7 +21,8 @@ DepthBuffer::DepthBuffer(const MeshShading& shading, const Camera& camera)
   std::vector<Eigen::Vector3d> inverse_depth(vertices_.size());
   for (std::size_t t = 0; t < vertices_.size(); ++t)
     for (std::size_t k = 0; k < 3; ++k) {
-      const Eigen::Vector3d c = camera.to_camera(shading.corner(int(t), int(k)).position);
+      const Eigen::Vector3d c =
+          camera.to_camera(shading.corner(int(t), int(k)).position.cast<double>());
       vertices_[t][k] = c;
       inverse_depth[t][Eigen::Index(k)] = 1.0 / c.z();
       // A vertex at or behind the centre plane has no image: the raster skips the triangle.

@@ -69,7 +69,12 @@ MeshShading::MeshShading(const Mesh& mesh, const std::string& what) {
   const std::vector<Eigen::Vector3d> normals = corner_normals(mesh, fan);
 
   triangles_.resize(fan.size());
-  // Corners that share position, UV, normal and UV orientation accumulate into one group.
+  // Corners that share position, UV, normal and UV orientation accumulate into one group; the
+  // sums are kept in double until they are normalised and stored.
+  struct Sums {
+    Eigen::Vector3d dp_du = Eigen::Vector3d::Zero(), dp_dv = Eigen::Vector3d::Zero();
+  };
+  std::vector<Sums> sums;
   std::map<std::array<int, 4>, int> group_of;
   for (std::size_t i = 0; i < fan.size(); ++i) {
     Triangle& t = triangles_[i];
@@ -80,7 +85,7 @@ MeshShading::MeshShading(const Mesh& mesh, const std::string& what) {
       p[k] = mesh.positions[std::size_t(mesh.position_indices[c])];
       uv[k] = mesh.uvs[std::size_t(mesh.uv_indices[c])];
     }
-    t.face_normal = unit_or_zero(area_normal(mesh, fan[i]));
+    t.face_normal = unit_or_zero(area_normal(mesh, fan[i])).cast<float>();
     const std::optional<UvDerivatives> d = triangle_uv_derivatives(p, uv);
     const Eigen::Vector2d d1 = uv[1] - uv[0], d2 = uv[2] - uv[0];
     const int mirrored = d1.x() * d2.y() - d2.x() * d1.y() < 0 ? 1 : 0;
@@ -90,32 +95,39 @@ MeshShading::MeshShading(const Mesh& mesh, const std::string& what) {
                                    mesh.has_normals() ? mesh.normal_indices[c] : -1, mirrored};
       auto [it, inserted] = group_of.emplace(key, int(corners_.size()));
       // The key's normal index (or position, without normals) fixes normals[c] for the group.
-      if (inserted)
-        corners_.push_back(
-            {p[k], uv[k], normals[c], Eigen::Vector3d::Zero(), Eigen::Vector3d::Zero()});
+      if (inserted) {
+        corners_.push_back({p[k].cast<float>(), uv[k].cast<float>(), normals[c].cast<float>(),
+                            Eigen::Vector3f::Zero(), Eigen::Vector3f::Zero()});
+        sums.emplace_back();
+      }
       t.corners[k] = it->second;
       if (!d) continue;
-      Corner& corner = corners_[std::size_t(it->second)];
+      Sums& sum = sums[std::size_t(it->second)];
       const double angle = corner_angle(p[k], p[(k + 1) % 3], p[(k + 2) % 3]);
-      corner.dp_du += angle * tangent_part(d->dp_du, corner.normal);
-      corner.dp_dv += angle * tangent_part(d->dp_dv, corner.normal);
+      sum.dp_du += angle * tangent_part(d->dp_du, normals[c]);
+      sum.dp_dv += angle * tangent_part(d->dp_dv, normals[c]);
     }
   }
-  for (Corner& corner : corners_) {
-    corner.dp_du = unit_or_zero(corner.dp_du);
-    corner.dp_dv = unit_or_zero(corner.dp_dv);
+  for (std::size_t c = 0; c < corners_.size(); ++c) {
+    corners_[c].dp_du = unit_or_zero(sums[c].dp_du).cast<float>();
+    corners_[c].dp_dv = unit_or_zero(sums[c].dp_dv).cast<float>();
   }
 }
 
 MeshShading::Point MeshShading::evaluate(int t, const Eigen::Vector3d& b) const {
   const Corner &c0 = corner(t, 0), &c1 = corner(t, 1), &c2 = corner(t, 2);
+  const auto mix = [&](const auto& v0, const auto& v1, const auto& v2) {
+    return (b[0] * v0.template cast<double>() + b[1] * v1.template cast<double>() +
+            b[2] * v2.template cast<double>())
+        .eval();
+  };
   Point point;
-  point.position = b[0] * c0.position + b[1] * c1.position + b[2] * c2.position;
-  point.uv = b[0] * c0.uv + b[1] * c1.uv + b[2] * c2.uv;
-  Eigen::Vector3d n = b[0] * c0.normal + b[1] * c1.normal + b[2] * c2.normal;
-  if (!(n.norm() > 1e-9)) n = triangles_[std::size_t(t)].face_normal;
-  point.frame = tangent_frame(n, b[0] * c0.dp_du + b[1] * c1.dp_du + b[2] * c2.dp_du,
-                              b[0] * c0.dp_dv + b[1] * c1.dp_dv + b[2] * c2.dp_dv);
+  point.position = mix(c0.position, c1.position, c2.position);
+  point.uv = mix(c0.uv, c1.uv, c2.uv);
+  Eigen::Vector3d n = mix(c0.normal, c1.normal, c2.normal);
+  if (!(n.norm() > 1e-9)) n = triangles_[std::size_t(t)].face_normal.cast<double>();
+  point.frame =
+      tangent_frame(n, mix(c0.dp_du, c1.dp_du, c2.dp_du), mix(c0.dp_dv, c1.dp_dv, c2.dp_dv));
   return point;
 }
 

@@ -26,7 +26,7 @@ std::vector<Eigen::Vector3d> corner_normals(const Mesh& mesh,
 /// accumulated unit derivatives) and fan triangles that index them; evaluate() interpolates the
 /// fields at any point of a triangle. Triangle corners that share the position, the UV, the normal
 /// and the UV orientation share one shading corner, so neighbouring triangles read the same
-/// records (a refined face of a million triangles keeps about 90 bytes per triangle).
+/// records (a refined face of a million triangles keeps about 64 bytes per triangle).
 ///
 /// Accumulated derivatives follow Mikkelsen's tangent space (2008): each triangle's dP/du and
 /// dP/dv (triangle_uv_derivatives) is made perpendicular to the corner's normal and normalised,
@@ -39,16 +39,20 @@ class MeshShading {
   /// the mesh has no UVs (tangent space is defined by them).
   MeshShading(const Mesh& mesh, const std::string& what);
 
-  struct Corner {
-    Eigen::Vector3d position;
-    Eigen::Vector2d uv;
-    Eigen::Vector3d normal;  ///< unit (or zero, see corner_normals)
-    Eigen::Vector3d dp_du;   ///< unit accumulated dP/du direction (or zero)
-    Eigen::Vector3d dp_dv;   ///< unit accumulated dP/dv direction (or zero)
+  /// The records are stored in single precision, a cache line each (a corner's 56 bytes padded
+  /// to 64, a triangle's 24 to 32), so that a ray hit reads four lines rather than nine: a
+  /// renderer's shading pass is bound by those reads. Float keeps about 7 significant digits:
+  /// 0.1 µm on a head of 20 cm, which is also the precision of the ray tracer's own vertices.
+  struct alignas(64) Corner {
+    Eigen::Vector3f position;
+    Eigen::Vector2f uv;
+    Eigen::Vector3f normal;  ///< unit (or zero, see corner_normals)
+    Eigen::Vector3f dp_du;   ///< unit accumulated dP/du direction (or zero)
+    Eigen::Vector3f dp_dv;   ///< unit accumulated dP/dv direction (or zero)
   };
-  struct Triangle {
+  struct alignas(32) Triangle {
     std::array<int, 3> corners;   ///< indices into corners(), in the fan triangle's order
-    Eigen::Vector3d face_normal;  ///< unit geometric normal (zero: no area)
+    Eigen::Vector3f face_normal;  ///< unit geometric normal (zero: no area)
   };
 
   /// A point of the surface with its UV and tangent frame.
@@ -77,16 +81,14 @@ class MeshShading {
   /// The point of triangle `t` with barycentric coordinates `b` (weights of corners 0, 1, 2,
   /// summing to 1): position and UV interpolated linearly, the frame from tangent_frame() on the
   /// interpolated normal (the face normal where the interpolation cancels) and derivatives.
-  /// `t` must have area.
+  /// `t` must have area. The arithmetic is in double on the stored (float) records.
   Point evaluate(int t, const Eigen::Vector3d& b) const;
 
  private:
-  // Every cache line of a record: a corner (112 bytes) spans two or three, a triangle two.
+  // A record is one cache line (see Corner).
   template <class Record>
   static void prefetch(const Record* r) {
-    const char* first = reinterpret_cast<const char*>(r);
-    for (const char* p = first; p < first + sizeof(Record); p += 64) prefetch_line(p);
-    prefetch_line(first + sizeof(Record) - 1);
+    prefetch_line(reinterpret_cast<const char*>(r));
   }
   // A volatile asm, not __builtin_prefetch: GCC 12 counts that builtin as free of side effects,
   // so a function that only prefetches is found const and its calls are deleted (the renderer's

@@ -144,8 +144,7 @@ class Integrator {
   /// choosing one of them at random would add its own noise, worst in one-sample previews).
   /// `deferred` is given at the first vertex only.
   void direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
-                    const Eigen::Vector3f& wo, SampleStream& random, Path& path,
-                    std::vector<DeferredLight>* deferred) const;
+                    SampleStream& random, Path& path, std::vector<DeferredLight>* deferred) const;
 
   const RenderScene& scene_;
   const SceneLights& lights_;
@@ -157,7 +156,7 @@ class Integrator {
 };
 
 void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
-                              const Eigen::Vector3f& wo, SampleStream& random, Path& path,
+                              SampleStream& random, Path& path,
                               std::vector<DeferredLight>* deferred) const {
   for (int i = 0; i < lights_.count(); ++i) {
     const Eigen::Vector2f u = random.next2();  // drawn for every light, used or not
@@ -165,7 +164,7 @@ void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const 
     if (!(ls.pdf > 0) || (ls.radiance <= 0).all()) continue;
     if (!ls.delta && options_.sampling == LightSampling::BsdfOnly) continue;
     if (ls.wi.dot(ng) <= 0) continue;  // below the geometric surface: no light leaks through
-    const Bsdf::Value f = bsdf.eval(wo, ls.wi);
+    const Bsdf::Value f = bsdf.eval(ls.wi);
     const float cosine = std::abs(ls.wi.dot(bsdf.frame().n));
     if (((f.diffuse + f.specular) <= 0).all() || cosine <= 0) continue;
     const float t_max = std::isinf(ls.distance) ? kInfinity : ls.distance * (1 - 1e-4f);
@@ -250,7 +249,8 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
                              .mesh(hit->mesh)
                              .triangles()[std::size_t(hit->triangle)]
                              .face_normal.cast<float>();
-    // After a walk, ray.direction is its last step, leaving the surface: ng turns to face it.
+    // After a walk, ray.direction is its last step, leaving the surface: ng turns to face it,
+    // and the exit's BSDF is seen from ng.
     const Eigen::Vector3f wo = -ray.direction;
     const bool from_walk = exit.has_value();
     if ((from_walk ? -1.0f : 1.0f) * ng.dot(wo) < 0) ng = -ng;
@@ -258,9 +258,9 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
     const Bsdf bsdf =
         from_walk ? Bsdf::subsurface_exit(point.frame.normal.cast<float>().dot(ng) >= 0
                                               ? Eigen::Vector3f(point.frame.normal.cast<float>())
-                                              : Eigen::Vector3f(-point.frame.normal.cast<float>()))
+                                              : Eigen::Vector3f(-point.frame.normal.cast<float>()),
+                                          ng)
                   : Bsdf(material, point, wo, !options_.preview);
-    const Eigen::Vector3f wo_bsdf = from_walk ? ng : wo;
     if (depth == 0) {
       if (offsets_.beauty >= 0) pixel[offsets_.beauty + 3] += 1;
       add(pixel, offsets_.albedo, bsdf.albedo());
@@ -272,11 +272,11 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
       }
     }
 
-    direct_light(bsdf, p, ng, wo_bsdf, random, path, depth == 0 ? &deferred : nullptr);
+    direct_light(bsdf, p, ng, random, path, depth == 0 ? &deferred : nullptr);
     if (options_.preview) break;  // direct light by next-event estimation alone: one shadow ray
 
     const float u_lobe = random.next();
-    const std::optional<Bsdf::Sample> bs = bsdf.sample(wo_bsdf, u_lobe, random.next2());
+    const std::optional<Bsdf::Sample> bs = bsdf.sample(u_lobe, random.next2());
     if (!bs) break;
     if (bs->subsurface) {
       const Rgb entry = Rgb::Constant(bs->entry_weight);

@@ -54,6 +54,7 @@ Bsdf::Bsdf(const Material& material, const MeshShading::Point& point, const Eige
     orthonormal_basis(n, frame_.t, frame_.b);
   }
   frame_.n = n;
+  wo_ = frame_.to_local(wo);
 
   albedo_ = material.albedo;
   if (material.albedo_map)
@@ -66,23 +67,28 @@ Bsdf::Bsdf(const Material& material, const MeshShading::Point& point, const Eige
     roughness *= float(sample_texture(material.roughness_map, point.uv).rgb.x());
   if (material.specular_map)
     specular *= float(sample_texture(material.specular_map, point.uv).rgb.x());
-  for (int k = 0; k < 2; ++k)
+  for (int k = 0; k < 2; ++k) {
     ggx_[k].alpha = std::clamp(SkinParameters::kAlpha[k] * roughness, 1e-3f, 1.0f);
+    lambda_o_[k] = ggx_[k].lambda(wo_);
+  }
   f0_ = std::clamp(SkinParameters::kF0 * specular, 0.0f, 1.0f);
+  diffuse_o_ = 1 - fresnel(wo_.z());
   subsurface_ = subsurface && material.mean_free_path > 0;
   // Pick the specular lobes about as often as they reflect: F rises from F0 to 1 at grazing.
-  p_specular_ = f0_ > 0 ? std::clamp(4 * fresnel(frame_.to_local(wo).z()), 0.1f, 0.9f) : 0.0f;
+  p_specular_ = f0_ > 0 ? std::clamp(4 * fresnel(wo_.z()), 0.1f, 0.9f) : 0.0f;
 }
 
-Bsdf Bsdf::subsurface_exit(const Eigen::Vector3f& n) {
+Bsdf Bsdf::subsurface_exit(const Eigen::Vector3f& n, const Eigen::Vector3f& wo) {
   Bsdf bsdf;
   bsdf.frame_.n = n;
   orthonormal_basis(n, bsdf.frame_.t, bsdf.frame_.b);
+  bsdf.wo_ = bsdf.frame_.to_local(wo);
   return bsdf;
 }
 
-Bsdf::Value Bsdf::eval(const Eigen::Vector3f& wo_world, const Eigen::Vector3f& wi_world) const {
-  const Eigen::Vector3f wo = frame_.to_local(wo_world), wi = frame_.to_local(wi_world);
+Bsdf::Value Bsdf::eval(const Eigen::Vector3f& wi_world) const {
+  const Eigen::Vector3f& wo = wo_;
+  const Eigen::Vector3f wi = frame_.to_local(wi_world);
   Value v;
   if (wo.z() <= 0 || wi.z() <= 0) return v;
   const float p_diffuse = 1 - p_specular_;
@@ -92,14 +98,14 @@ Bsdf::Value Bsdf::eval(const Eigen::Vector3f& wo_world, const Eigen::Vector3f& w
     return v;
   }
   if (!subsurface_) {
-    v.diffuse = albedo_ * (kInvPi * (1 - fresnel(wi.z())) * (1 - fresnel(wo.z())));
+    v.diffuse = albedo_ * (kInvPi * (1 - fresnel(wi.z())) * diffuse_o_);
     v.pdf = p_diffuse * wi.z() * kInvPi;
   }
   const Eigen::Vector3f m = (wo + wi).normalized();
   const float f = fresnel(wo.dot(m));
   float specular = 0;
   for (int k = 0; k < lobes_; ++k) {
-    const Ggx::Reflection r = ggx_[k].reflection(wo, wi, m);
+    const Ggx::Reflection r = ggx_[k].reflection(wo, lambda_o_[k], wi, m);
     specular += SkinParameters::kWeight[k] * r.brdf;
     v.pdf += p_specular_ * SkinParameters::kWeight[k] * r.pdf;
   }
@@ -107,9 +113,8 @@ Bsdf::Value Bsdf::eval(const Eigen::Vector3f& wo_world, const Eigen::Vector3f& w
   return v;
 }
 
-std::optional<Bsdf::Sample> Bsdf::sample(const Eigen::Vector3f& wo_world, float u_lobe,
-                                         const Eigen::Vector2f& u) const {
-  const Eigen::Vector3f wo = frame_.to_local(wo_world);
+std::optional<Bsdf::Sample> Bsdf::sample(float u_lobe, const Eigen::Vector2f& u) const {
+  const Eigen::Vector3f& wo = wo_;
   if (wo.z() <= 0) return std::nullopt;
   Sample s;
   if (u_lobe >= p_specular_) {
@@ -119,7 +124,7 @@ std::optional<Bsdf::Sample> Bsdf::sample(const Eigen::Vector3f& wo_world, float 
       // transmitted share 1 − F(cos θ_o) over the probability of this choice.
       s.wi = frame_.to_world(Eigen::Vector3f(local.x(), local.y(), -local.z()));
       s.subsurface = true;
-      s.entry_weight = (1 - fresnel(wo.z())) / (1 - p_specular_);
+      s.entry_weight = diffuse_o_ / (1 - p_specular_);
       return s;
     }
     s.wi = frame_.to_world(local);
@@ -130,7 +135,7 @@ std::optional<Bsdf::Sample> Bsdf::sample(const Eigen::Vector3f& wo_world, float 
     if (wi.z() <= 0) return std::nullopt;
     s.wi = frame_.to_world(wi);
   }
-  s.value = eval(wo_world, s.wi);
+  s.value = eval(s.wi);
   if (!(s.value.pdf > 0)) return std::nullopt;
   return s;
 }

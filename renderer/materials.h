@@ -44,9 +44,11 @@ struct ShadingFrame {
 /// (nodes/tangent_frame.h: x = T toward +u, y = B toward +v, z = N). Unit.
 Eigen::Vector3f shading_normal(const Material& material, const MeshShading::Point& point);
 
-/// The BSDF at one shading point: f(ωo, ωi) as a diffuse and a specular part (the diffuse and
-/// specular AOVs), the density of the mixture that sample() draws from, in world directions
-/// pointing away from the surface.
+/// The BSDF at one shading point seen from one outgoing direction ωo: f(ωo, ωi) as a diffuse
+/// and a specular part (the diffuse and specular AOVs), the density of the mixture that sample()
+/// draws from, in world directions pointing away from the surface. It holds ωo and what depends
+/// on it alone (Smith's Λ(ωo) per lobe, the Fresnel factor of the diffuse base), which every
+/// light's eval() at the point shares.
 class Bsdf {
  public:
   /// `subsurface`: skin's diffuse base goes under the surface (sample() returns entries, eval()
@@ -55,14 +57,14 @@ class Bsdf {
        bool subsurface);
 
   /// Where a subsurface walk leaves the surface: a white Lambertian about the outward normal
-  /// `n` (the diffuse transmission out; the walk carried the colour).
-  static Bsdf subsurface_exit(const Eigen::Vector3f& n);
+  /// `n` (the diffuse transmission out; the walk carried the colour), seen from `wo`.
+  static Bsdf subsurface_exit(const Eigen::Vector3f& n, const Eigen::Vector3f& wo);
 
   struct Value {
     Rgb diffuse = Rgb::Zero(), specular = Rgb::Zero();  ///< f, per sr (no cosine)
     float pdf = 0;  ///< of sample() returning ωi as a reflection, per sr
   };
-  Value eval(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi) const;
+  Value eval(const Eigen::Vector3f& wi) const;
 
   struct Sample {
     Eigen::Vector3f wi;
@@ -72,8 +74,7 @@ class Bsdf {
     bool subsurface = false;
     float entry_weight = 0;
   };
-  std::optional<Sample> sample(const Eigen::Vector3f& wo, float u_lobe,
-                               const Eigen::Vector2f& u) const;
+  std::optional<Sample> sample(float u_lobe, const Eigen::Vector2f& u) const;
 
   const ShadingFrame& frame() const { return frame_; }
   const Rgb& albedo() const { return albedo_; }
@@ -83,11 +84,14 @@ class Bsdf {
   float fresnel(float cos_theta) const { return schlick_fresnel(f0_, cos_theta); }
 
   ShadingFrame frame_;
+  Eigen::Vector3f wo_ = Eigen::Vector3f::UnitZ();  ///< ωo in the frame (local coordinates)
   Rgb albedo_ = Rgb::Ones();
   bool subsurface_ = false;
   int lobes_ = 0;  ///< 0: Lambert; 2: skin
   Ggx ggx_[2] = {{1}, {1}};
+  float lambda_o_[2] = {0, 0};  ///< Λ(ωo) of each lobe
   float f0_ = 0;
+  float diffuse_o_ = 0;  ///< 1 − F(cos θo): the share of the diffuse base that leaves toward ωo
   float p_specular_ = 0;  ///< probability that sample() picks a specular lobe
 };
 

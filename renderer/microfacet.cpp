@@ -40,10 +40,10 @@ Eigen::Vector3f Ggx::sample_visible_normal(const Eigen::Vector3f& wo,
   return Eigen::Vector3f(alpha * nh.x(), alpha * nh.y(), std::max(1e-6f, nh.z())).normalized();
 }
 
-Ggx::Reflection Ggx::reflection(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi,
-                                const Eigen::Vector3f& m) const {
+Ggx::Reflection Ggx::reflection(const Eigen::Vector3f& wo, float lambda_o,
+                                const Eigen::Vector3f& wi, const Eigen::Vector3f& m) const {
   if (wo.z() <= 0 || wi.z() <= 0) return {};
-  const float dm = d(m), lambda_o = lambda(wo);
+  const float dm = d(m);
   Reflection r;
   r.brdf = dm * (1 / (1 + lambda_o + lambda(wi))) / (4 * wo.z() * wi.z());
   // D_ωo(m) / (4 ωo·m) = G₁(ωo) D(m) / (4 cos θ_o), the ωo·m cancelling.

@@ -24,11 +24,12 @@ struct Ggx {
   /// Reflection from ωo to ωi (both above the surface) about their half vector m (unit, the
   /// caller's normalize(ωo + ωi)): the BRDF without Fresnel, D G₂ / (4 cos θ_o cos θ_i), and the
   /// density of ωi when m is drawn by sample_visible_normal(), D_ωo(m) / (4 ωo·m). Together,
-  /// since next-event estimation needs both and they share D(m) and Λ(ωo).
+  /// since next-event estimation needs both and they share D(m) and Λ(ωo); `lambda_o` is
+  /// lambda(ωo), which a shading point computes once for all its lights.
   struct Reflection {
     float brdf = 0, pdf = 0;
   };
-  Reflection reflection(const Eigen::Vector3f& wo, const Eigen::Vector3f& wi,
+  Reflection reflection(const Eigen::Vector3f& wo, float lambda_o, const Eigen::Vector3f& wi,
                         const Eigen::Vector3f& m) const;
 };
 
