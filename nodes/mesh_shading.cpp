@@ -125,7 +125,7 @@ MeshShading::Point MeshShading::evaluate(int t, const Eigen::Vector3d& b) const 
   point.position = mix(c0.position, c1.position, c2.position);
   point.uv = mix(c0.uv, c1.uv, c2.uv);
   Eigen::Vector3d n = mix(c0.normal, c1.normal, c2.normal);
-  if (!(n.norm() > 1e-9)) n = triangles_[std::size_t(t)].face_normal.cast<double>();
+  if (!(n.squaredNorm() > 1e-18)) n = triangles_[std::size_t(t)].face_normal.cast<double>();
   point.frame =
       tangent_frame(n, mix(c0.dp_du, c1.dp_du, c2.dp_du), mix(c0.dp_dv, c1.dp_dv, c2.dp_dv));
   return point;

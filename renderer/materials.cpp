@@ -23,6 +23,7 @@ Eigen::Vector3f reflect(const Eigen::Vector3f& w, const Eigen::Vector3f& m) {
 }  // namespace
 
 Eigen::Vector3f shading_normal(const Material& material, const MeshShading::Point& point) {
+  if (!material.normal_map && !material.detail.map) return point.frame.normal.cast<float>();
   Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
   if (material.normal_map) {
     const Eigen::Vector3f mapped = sample_texture(material.normal_map, point.uv).rgb.cast<float>();
@@ -41,13 +42,17 @@ Eigen::Vector3f shading_normal(const Material& material, const MeshShading::Poin
 
 Bsdf::Bsdf(const Material& material, const MeshShading::Point& point, const Eigen::Vector3f& wo,
            bool subsurface) {
+  const Eigen::Vector3f n_frame = point.frame.normal.cast<float>();
   Eigen::Vector3f n = shading_normal(material, point);
-  if (n.dot(wo) < 0 && point.frame.normal.cast<float>().dot(wo) < 0) n = -n;  // the back side
-  // Keep the tangent toward +u (Gram-Schmidt against the shading normal) so that anisotropic
-  // extensions see the UV layout; the isotropic lobes do not depend on it.
+  if (n.dot(wo) < 0 && n_frame.dot(wo) < 0) n = -n;  // the back side
+  // Keep the tangent toward +u so that anisotropic extensions see the UV layout (the isotropic
+  // lobes do not depend on it): the frame's own where n is its normal (without maps), which is
+  // perpendicular to it already, else made so by Gram-Schmidt.
   Eigen::Vector3f t = point.frame.tangent.cast<float>();
-  t -= n * n.dot(t);
-  if (t.norm() > 1e-6f) {
+  if (n == n_frame) {
+    frame_.t = t;
+    frame_.b = n.cross(t);
+  } else if (t -= n * n.dot(t); t.norm() > 1e-6f) {
     frame_.t = t.normalized();
     frame_.b = n.cross(frame_.t);
   } else {
