@@ -9,13 +9,6 @@
 
 namespace crease::render {
 
-float Ggx::d(const Eigen::Vector3f& m) const {
-  if (m.z() <= 0) return 0;
-  const float a2 = alpha * alpha, c2 = m.z() * m.z();
-  const float denominator = c2 * (a2 - 1) + 1;
-  return a2 / (std::numbers::pi_v<float> * denominator * denominator);
-}
-
 float Ggx::lambda(const Eigen::Vector3f& w) const {
   const float c2 = w.z() * w.z(), s2 = std::max(0.0f, 1 - c2);
   if (c2 <= 0) return std::numeric_limits<float>::infinity();
@@ -42,12 +35,15 @@ Eigen::Vector3f Ggx::sample_visible_normal(const Eigen::Vector3f& wo,
 
 Ggx::Reflection Ggx::reflection(const Eigen::Vector3f& wo, float lambda_o,
                                 const Eigen::Vector3f& wi, const Eigen::Vector3f& m) const {
-  if (wo.z() <= 0 || wi.z() <= 0) return {};
-  const float dm = d(m);
+  if (wo.z() <= 0 || wi.z() <= 0 || m.z() <= 0) return {};
+  // D(m) = α² / (π t²) written into each quotient, so that the lobe costs three divisions (with
+  // Λ(ωi)'s) instead of six: next-event estimation evaluates it for every light at every vertex.
+  const float a2 = alpha * alpha, t = m.z() * m.z() * (a2 - 1) + 1;
+  const float d_denominator = std::numbers::pi_v<float> * t * t;
   Reflection r;
-  r.brdf = dm * (1 / (1 + lambda_o + lambda(wi))) / (4 * wo.z() * wi.z());
+  r.brdf = a2 / (d_denominator * (1 + lambda_o + lambda(wi)) * (4 * wo.z() * wi.z()));
   // D_ωo(m) / (4 ωo·m) = G₁(ωo) D(m) / (4 cos θ_o), the ωo·m cancelling.
-  if (wo.dot(m) > 0) r.pdf = 1 / (1 + lambda_o) * dm / (4 * wo.z());
+  if (wo.dot(m) > 0) r.pdf = a2 / (d_denominator * (1 + lambda_o) * (4 * wo.z()));
   return r;
 }
 

@@ -17,7 +17,6 @@ namespace crease::render {
 struct Ggx {
   float alpha;
 
-  float d(const Eigen::Vector3f& m) const;
   float lambda(const Eigen::Vector3f& w) const;
   /// A visible normal for `wo` (cos θ_o > 0) from two uniform numbers.
   Eigen::Vector3f sample_visible_normal(const Eigen::Vector3f& wo, const Eigen::Vector2f& u) const;
