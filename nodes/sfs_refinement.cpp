@@ -223,7 +223,7 @@ class Refinement {
       if (hi >= 0)
         if (int far = high(hi, axis); far >= 0) c += smoothness_ * (2 * n_[hi] - n_[far]);
     }
-    return minimise_quadratic_on_sphere(m, c);
+    return minimise_quadratic_on_sphere(m, c, &n_[k]);
   }
 
   const PixelDomain& d_;

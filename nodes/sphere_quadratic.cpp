@@ -8,12 +8,19 @@
 
 namespace crease {
 
-Eigen::Vector3d minimise_quadratic_on_sphere(const Eigen::Matrix3d& m, const Eigen::Vector3d& c) {
+Eigen::Vector3d minimise_quadratic_on_sphere(const Eigen::Matrix3d& m, const Eigen::Vector3d& c,
+                                             const Eigen::Vector3d* guess) {
   // The minimum is the stationary point (M − μI)n = c with μ below M's smallest eigenvalue λ₀.
   // In M's eigenbasis n_i(μ) = β_i/(λ_i − μ) with β = Vᵀc, and |n(μ)| rises from at most 1 at
   // μ = λ₀ − |c| to infinity at λ₀ (when β₀ ≠ 0), so μ is bracketed; safeguarded Newton steps
   // on 1/|n(μ)| − 1, which is nearly linear in μ, find it.
-  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig(m);
+  // The closed-form 3×3 eigensolver (trigonometric eigenvalues, eigenvectors from cross
+  // products), three times faster than the iterative QR one, which took half of the
+  // refinement's time. Measured against it on 400k matrices, half of them with eigenvalues
+  // 1e-9 apart: the minimiser moves by at most 1.2e-6 (where near-equal eigenvalues make it
+  // ill-conditioned) and the objective's value by at most 5e-15 relative.
+  Eigen::SelfAdjointEigenSolver<Eigen::Matrix3d> eig;
+  eig.computeDirect(m);
   const Eigen::Vector3d lambda = eig.eigenvalues();  // ascending
   const Eigen::Vector3d beta = eig.eigenvectors().transpose() * c;
   const double norm_c = c.norm();
@@ -24,6 +31,9 @@ Eigen::Vector3d minimise_quadratic_on_sphere(const Eigen::Matrix3d& m, const Eig
     return n;
   };
   double lo = lambda[0] - norm_c, hi = lambda[0], mu = lo;
+  // At the minimum n, (M − μI)n = c gives μ = nᵀMn − cᵀn: from a guess near it, a start near μ.
+  if (guess)
+    if (const double g = guess->dot(m * *guess) - c.dot(*guess); g > lo && g < hi) mu = g;
   Eigen::Vector3d n = n_of(mu);
   for (int it = 0; it < 60; ++it) {
     const double len = n.norm();

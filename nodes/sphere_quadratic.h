@@ -9,6 +9,10 @@ namespace crease {
 /// quadratic on the sphere (the trust-region subproblem on its boundary; Moré & Sorensen,
 /// "Computing a trust region step", SISSC 1983). Used for per-pixel normal updates, where a
 /// pixel's brightness, integrability and smoothness terms are all quadratic in its unit normal.
-Eigen::Vector3d minimise_quadratic_on_sphere(const Eigen::Matrix3d& m, const Eigen::Vector3d& c);
+/// `guess` (optional, unit) only sets where the search for the Lagrange multiplier starts: the
+/// minimum does not depend on it beyond rounding, and a guess near the minimum (the normal the
+/// pixel had before its update) saves most of the search's steps.
+Eigen::Vector3d minimise_quadratic_on_sphere(const Eigen::Matrix3d& m, const Eigen::Vector3d& c,
+                                             const Eigen::Vector3d* guess = nullptr);
 
 }  // namespace crease

@@ -210,6 +210,13 @@ TEST(SphereQuadratic, BeatsEveryPointOfADenseSampling) {
         best = std::min(best, f(m, c, p));
       }
     EXPECT_LE(f(m, c, n), best + 1e-12) << "trial " << trial;
+    // A start guess, near the minimum or not, changes the search only: the same minimum.
+    for (const Vec3& guess : {Vec3((n + Vec3(0.02, -0.01, 0.015)).normalized()),
+                              Vec3(Vec3(c.y(), -c.x(), 1).normalized()), Vec3(-n)}) {
+      const Vec3 g = minimise_quadratic_on_sphere(m, c, &guess);
+      EXPECT_NEAR(g.norm(), 1.0, 1e-12);
+      EXPECT_NEAR(f(m, c, g), f(m, c, n), 1e-12 * (1 + std::abs(f(m, c, n)))) << "trial " << trial;
+    }
   }
 }
 
