@@ -48,8 +48,13 @@ struct SfsRefinementOptions {
   double anchor = 1e-6;
   /// Iterations at the image's level, doubled per coarser level (where they are cheap, and the
   /// low frequencies that local updates move slowly need them), and the stopping rule: a level
-  /// stops early when an iteration lowers its objective by less than `tolerance` times its value.
-  int iterations = 60;
+  /// stops early when an iteration lowers its objective by less than `tolerance` times its value
+  /// (on bench/bench_sfs_accuracy's renders that never happens: 1e-5 gives the same bits).
+  /// bench_sfs_accuracy's mean refined error at 60/90/120 iterations: 15.07/14.76/14.55°, most
+  /// rows a little better with each step (convergence, not a lucky basin), in about 205/222/262 s
+  /// for its 44 rows on two cores. The default was 60 until the per-pixel solve became 2.6×
+  /// faster (nodes/sphere_quadratic.cpp): the benchmark took 238 s then.
+  int iterations = 120;
   double tolerance = 1e-4;
   /// Coarse to fine: up to `levels` resolutions, halving while the domain keeps at least
   /// `coarsest_pixels` pixels; each level starts from the one below it. 1000 rather than 2000
