@@ -356,14 +356,16 @@ int main(int argc, char** argv) {
   }
   const auto start = std::chrono::steady_clock::now();
 
+  // The table's objects in order; a row's noise seed follows from its place in the whole table,
+  // so that --objects subsets repeat the whole table's noisy rows.
+  const std::vector<std::string> all{"ball",    "bear", "buddha", "cat",     "cow",   "goblet",
+                                     "harvest", "pot1", "pot2",   "reading", "mozart"};
   std::vector<Object> objects;
-  for (const char* name :
-       {"ball", "bear", "buddha", "cat", "cow", "goblet", "harvest", "pot1", "pot2", "reading"}) {
+  for (const std::string& name : all) {
     if (!only.empty() && std::find(only.begin(), only.end(), name) == only.end()) continue;
-    objects.push_back(diligent_object(data / "diligent" / name));
+    objects.push_back(name == "mozart" ? mozart(data / "mozart")
+                                       : diligent_object(data / "diligent" / name));
   }
-  if (only.empty() || std::find(only.begin(), only.end(), "mozart") != only.end())
-    objects.push_back(mozart(data / "mozart"));
 
   const std::vector<Light> lights{
       {"frontal", {0, 0, 1}},
@@ -400,7 +402,11 @@ int main(int argc, char** argv) {
   for (const Object& object : objects)
     for (const Light& light : lights)
       for (bool noisy : {false, true}) {
-        const unsigned seed = kSeed + unsigned(rows);
+        const auto place = std::find(all.begin(), all.end(), object.name) - all.begin();
+        const unsigned seed =
+            kSeed +
+            unsigned(2 * (place * std::ptrdiff_t(lights.size()) + (&light - lights.data())) +
+                     noisy);
         Case c{&object,
                &light,
                noisy,
