@@ -2,9 +2,11 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <optional>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 namespace crease {
 
@@ -31,6 +33,19 @@ struct TangentFrame {
   }
 };
 
+namespace detail {
+/// `v` without its component along the unit `n`, normalised; empty when nothing is left of it.
+inline std::optional<Eigen::Vector3d> perpendicular_unit(const Eigen::Vector3d& v,
+                                                         const Eigen::Vector3d& n) {
+  const Eigen::Vector3d p = v - n * n.dot(v);
+  const double length_squared = p.squaredNorm();
+  // Relative test: dP/du at 1e-12 of its length off the normal has lost every meaningful digit.
+  // (Squared, which spares a square root on every shading point.)
+  if (!(length_squared > 1e-24 * v.squaredNorm())) return std::nullopt;
+  return p / std::sqrt(length_squared);
+}
+}  // namespace detail
+
 /// The frame at a surface point from its shading normal and the surface derivatives dP/du, dP/dv
 /// (world units per UV unit). The bake calls it per texel with a mesh's interpolated corner
 /// normals and accumulated derivatives (nodes/mesh_shading.h); the renderer calls it per hit with
@@ -40,8 +55,29 @@ struct TangentFrame {
 /// (Gram-Schmidt), normalised; sign = +1 when (N × T)·dP/dv ≥ 0, else −1; B = sign · N × T.
 /// When dP/du is zero or along N, T is taken from dP/dv instead (T = B × N with B from dP/dv,
 /// sign +1), and when both are, T is any unit vector perpendicular to N (sign +1).
-TangentFrame tangent_frame(const Eigen::Vector3d& normal, const Eigen::Vector3d& dp_du,
-                           const Eigen::Vector3d& dp_dv);
+/// Inline: the renderer builds one at every ray hit (the preview's best frame 1 % faster).
+inline TangentFrame tangent_frame(const Eigen::Vector3d& normal, const Eigen::Vector3d& dp_du,
+                                  const Eigen::Vector3d& dp_dv) {
+  TangentFrame frame;
+  frame.normal = normal.normalized();
+  const Eigen::Vector3d& n = frame.normal;
+  if (std::optional<Eigen::Vector3d> t = detail::perpendicular_unit(dp_du, n)) {
+    frame.tangent = *t;
+    const Eigen::Vector3d nt = n.cross(frame.tangent);
+    frame.sign = nt.dot(dp_dv) < 0 ? -1.0 : 1.0;
+    frame.bitangent = frame.sign * nt;
+  } else if (std::optional<Eigen::Vector3d> b = detail::perpendicular_unit(dp_dv, n)) {
+    frame.bitangent = *b;
+    frame.tangent = b->cross(n);
+  } else {
+    // Any perpendicular: start from the axis least aligned with n, so the cross is well scaled.
+    Eigen::Index axis = 0;
+    n.cwiseAbs().minCoeff(&axis);
+    frame.tangent = n.cross(Eigen::Vector3d::Unit(axis)).normalized();
+    frame.bitangent = n.cross(frame.tangent);
+  }
+  return frame;
+}
 
 /// The derivatives of the affine map that takes a triangle's UVs to its positions.
 struct UvDerivatives {
