@@ -40,9 +40,9 @@ class MeshShading {
   MeshShading(const Mesh& mesh, const std::string& what);
 
   /// The records are stored in single precision, a cache line each (a corner's 56 bytes padded
-  /// to 64, a triangle's 24 to 32), so that a ray hit reads four lines rather than nine: a
-  /// renderer's shading pass is bound by those reads. Float keeps about 7 significant digits:
-  /// 0.1 µm on a head of 20 cm, which is also the precision of the ray tracer's own vertices.
+  /// to 64, a triangle's 24 to 32), so that a ray hit reads four lines rather than about nine.
+  /// Float keeps a relative precision of 6e-8, about 0.01 µm on a head of 20 cm, the precision
+  /// of the ray tracer's own vertices.
   struct alignas(64) Corner {
     Eigen::Vector3f position;
     Eigen::Vector2f uv;

@@ -3,8 +3,6 @@
 
 #include <cmath>
 
-#include <Eigen/Geometry>
-
 namespace crease {
 
 std::optional<UvDerivatives> triangle_uv_derivatives(const std::array<Eigen::Vector3d, 3>& p,
