@@ -333,16 +333,16 @@ TEST(SfsRefinement, ReducesTheErrorOfPerturbedNormals) {
   for (const Case& c : analytic_cases())
     for (const Vec3& light : {kFrontal, kOblique}) {
       Outcome o = refine(c.truth, perturbed(c.truth), light);
-      // Measured ratios 0.43 to 0.67: the perturbation's smooth part is nearly integrable, so
-      // only the brightness can see it.
+      // Measured ratios 0.26 to 0.64 (the defaults of December 2026, 120 iterations): the
+      // perturbation's smooth part is nearly integrable, so only the brightness can see it.
       EXPECT_LT(o.after, 0.8 * o.before) << c.name << ", light z " << light.z();
     }
 }
 
 TEST(SfsRefinement, NeverWorsensTheFormula) {
   // On a plane the image is uniform and the formula has no gradient to work with, so it gives
-  // no normals: the sphere and the wrinkles only. (Measured: sphere 0.07° → 0.02° frontal,
-  // 0.11° → 0.04° oblique; wrinkles 13.6° → 11.7° and 31.5° → 28.7°.)
+  // no normals: the sphere and the wrinkles only. (Measured at 120 iterations: sphere
+  // 0.07° → 0.01° frontal, 0.11° → 0.02° oblique; wrinkles 13.6° → 9.7° and 31.5° → 16.3°.)
   for (const Case& c : analytic_cases()) {
     if (std::string(c.name) == "plane") continue;
     for (const Vec3& light : {kFrontal, kOblique}) {
@@ -380,7 +380,8 @@ TEST(SfsRefinement, ObjectiveNeverRisesAndBrightnessImproves) {
             sum += d * d;
             ++count;
           }
-      // Measured ratios 0.2 to 0.55.
+      // Measured ratios 0.002 to 0.09 at 120 iterations (0.2 to 0.55 with earlier versions of
+      // the refinement; the bound stays where those passed).
       EXPECT_LT(o.progress.back().brightness_rms, 0.75 * std::sqrt(sum / count)) << c.name;
     }
 }
