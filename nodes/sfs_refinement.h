@@ -49,7 +49,8 @@ struct SfsRefinementOptions {
   /// Iterations at the image's level, doubled per coarser level (where they are cheap, and the
   /// low frequencies that local updates move slowly need them), and the stopping rule: a level
   /// stops early when an iteration lowers its objective by less than `tolerance` times its value
-  /// (on bench/bench_sfs_accuracy's renders that never happens: 1e-5 gives the same bits).
+  /// (rarely, on bench/bench_sfs_accuracy's renders: at 60 iterations, 1e-5 instead of 1e-4
+  /// moved four of its 44 rows by at most 0.05° and left the mean at 15.06°).
   /// bench_sfs_accuracy's mean refined error at 60/90/120 iterations: 15.07/14.76/14.55°, most
   /// rows a little better with each step (convergence, not a lucky basin), in about 205/222/262 s
   /// for its 44 rows on two cores. The default was 60 until the per-pixel solve became 2.6×

@@ -240,27 +240,22 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
     }
     if (!hit || depth >= max_depth_) break;
 
-    const MeshShading::Point point =
-        scene_.geometry().mesh(hit->mesh).evaluate(hit->triangle, hit->barycentric());
+    const MeshShading& mesh = scene_.geometry().mesh(hit->mesh);
+    const MeshShading::Point point = mesh.evaluate(hit->triangle, hit->barycentric());
     const Material& material =
         scene_.materials()[std::size_t(scene_.geometry().material_of(hit->mesh))];
     const Eigen::Vector3f p = point.position.cast<float>();
-    Eigen::Vector3f ng = scene_.geometry()
-                             .mesh(hit->mesh)
-                             .triangles()[std::size_t(hit->triangle)]
-                             .face_normal.cast<float>();
+    Eigen::Vector3f ng = mesh.triangles()[std::size_t(hit->triangle)].face_normal;
     // After a walk, ray.direction is its last step, leaving the surface: ng turns to face it,
     // and the exit's BSDF is seen from ng.
     const Eigen::Vector3f wo = -ray.direction;
     const bool from_walk = exit.has_value();
     if ((from_walk ? -1.0f : 1.0f) * ng.dot(wo) < 0) ng = -ng;
     exit.reset();
-    const Bsdf bsdf =
-        from_walk ? Bsdf::subsurface_exit(point.frame.normal.cast<float>().dot(ng) >= 0
-                                              ? Eigen::Vector3f(point.frame.normal.cast<float>())
-                                              : Eigen::Vector3f(-point.frame.normal.cast<float>()),
-                                          ng)
-                  : Bsdf(material, point, wo, !options_.preview);
+    const Eigen::Vector3f n = point.frame.normal.cast<float>();
+    const Bsdf bsdf = from_walk
+                          ? Bsdf::subsurface_exit(n.dot(ng) >= 0 ? n : Eigen::Vector3f(-n), ng)
+                          : Bsdf(material, point, wo, !options_.preview);
     if (depth == 0) {
       if (offsets_.beauty >= 0) pixel[offsets_.beauty + 3] += 1;
       add(pixel, offsets_.albedo, bsdf.albedo());
