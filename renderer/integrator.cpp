@@ -252,10 +252,8 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
     const bool from_walk = exit.has_value();
     if ((from_walk ? -1.0f : 1.0f) * ng.dot(wo) < 0) ng = -ng;
     exit.reset();
-    const Eigen::Vector3f n = point.frame.normal.cast<float>();
-    const Bsdf bsdf = from_walk
-                          ? Bsdf::subsurface_exit(n.dot(ng) >= 0 ? n : Eigen::Vector3f(-n), ng)
-                          : Bsdf(material, point, wo, !options_.preview);
+    const Bsdf bsdf = from_walk ? Bsdf::subsurface_exit(shading_normal(material, point), ng)
+                                : Bsdf(material, point, wo, !options_.preview);
     if (depth == 0) {
       if (offsets_.beauty >= 0) pixel[offsets_.beauty + 3] += 1;
       add(pixel, offsets_.albedo, bsdf.albedo());

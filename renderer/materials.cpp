@@ -85,8 +85,8 @@ Bsdf::Bsdf(const Material& material, const MeshShading::Point& point, const Eige
 
 Bsdf Bsdf::subsurface_exit(const Eigen::Vector3f& n, const Eigen::Vector3f& wo) {
   Bsdf bsdf;
-  bsdf.frame_.n = n;
-  orthonormal_basis(n, bsdf.frame_.t, bsdf.frame_.b);
+  bsdf.frame_.n = n.dot(wo) >= 0 ? n : Eigen::Vector3f(-n);
+  orthonormal_basis(bsdf.frame_.n, bsdf.frame_.t, bsdf.frame_.b);
   bsdf.wo_ = bsdf.frame_.to_local(wo);
   return bsdf;
 }

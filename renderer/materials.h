@@ -56,8 +56,10 @@ class Bsdf {
   Bsdf(const Material& material, const MeshShading::Point& point, const Eigen::Vector3f& wo,
        bool subsurface);
 
-  /// Where a subsurface walk leaves the surface: a white Lambertian about the outward normal
-  /// `n` (the diffuse transmission out; the walk carried the colour), seen from `wo`.
+  /// Where a subsurface walk leaves the surface: a white Lambertian (the diffuse transmission
+  /// out; the walk carried the colour) about the exit's shading normal `n`, normal and detail
+  /// maps applied (shading_normal(): the wrinkles shade the light that leaves through them as
+  /// they shade Lambert's), turned to the side of `wo`, the outward geometric normal there.
   static Bsdf subsurface_exit(const Eigen::Vector3f& n, const Eigen::Vector3f& wo);
 
   struct Value {

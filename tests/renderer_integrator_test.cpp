@@ -7,6 +7,7 @@
 #include <limits>
 #include <memory>
 #include <numbers>
+#include <optional>
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
@@ -205,6 +206,43 @@ TEST(Integrator, DetailMapBendsTheNormalInTangentSpace) {
       EXPECT_NEAR((normal - expected).norm(), 0, 1e-6) << "strength " << strength;
       EXPECT_NEAR(radiance, 0.8 / kPi * expected.dot(l.cast<double>()), 1e-6);
     }
+}
+
+TEST(Integrator, SubsurfaceExitsShadeWithTheNormalMap) {
+  // Skin with its random walk under a light 50° off the plane's normal, toward the tangent T;
+  // a constant normal map tilts the shading normal by 25° toward the light, or away from it.
+  // The light leaves through the exit's Lambertian, so the diffuse radiance scales as
+  // cos(n_mapped, l) / cos(n, l): cos 25° / cos 50° = 1.41 toward, cos 75° / cos 50° = 0.40
+  // away (the walk itself, in a medium of high albedo, forgets the tilted entry's direction).
+  const double a = 50 * kPi / 180, tilt = 25 * kPi / 180;
+  const Eigen::Vector3f l = turned_to_world({std::sin(a), 0, std::cos(a)}).cast<float>();
+  const auto diffuse = [&](std::optional<double> tilted) {
+    Material m;
+    m.type = MaterialType::Skin;
+    m.albedo = Rgb::Constant(0.8f);
+    m.mean_free_path = 0.01f;
+    if (tilted)
+      m.normal_map = constant_map({float(std::sin(*tilted)), 0, float(std::cos(*tilted)), 1});
+    const RenderScene scene(one_mesh_scene(look_at({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 5, 9, 9),
+                                           turned_plane(), m, {directional(l, 1)}));
+    const AovLayout layout({"diffuse"}, {});
+    RenderOptions o;
+    o.samples = 256;
+    o.max_depth = 8;
+    const Image image = render_image(scene, layout, o);
+    const int c = layout.offset(AovKind::Diffuse);
+    double sum = 0;
+    for (int y = 0; y < 9; ++y)
+      for (int x = 0; x < 9; ++x) sum += image.at(x, y, c) / 81;
+    return sum;
+  };
+  const double flat = diffuse(std::nullopt);
+  ASSERT_GT(flat, 0);
+  const double toward = diffuse(tilt) / flat, away = diffuse(-tilt) / flat;
+  std::printf("subsurface exit under a tilted normal map: %.3f toward (%.3f), %.3f away (%.3f)\n",
+              toward, std::cos(a - tilt) / std::cos(a), away, std::cos(a + tilt) / std::cos(a));
+  EXPECT_NEAR(toward, std::cos(a - tilt) / std::cos(a), 0.05);
+  EXPECT_NEAR(away, std::cos(a + tilt) / std::cos(a), 0.05);
 }
 
 /// Per-pixel analytic radiance of a Lambertian floor (z = 0) of albedo `albedo` under one light,
