@@ -61,8 +61,13 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
   progress.step(fmt::format("{}read {} ({} meshes, {} lights)", label, scene_path,
                             file.scene.meshes.size(), file.scene.lights.size()));
   const render::RenderScene scene(file.scene);
-  progress.step(
-      fmt::format("{}built the scene ({} triangles)", label, scene.geometry().triangle_count()));
+  std::string levels;  // the levels chosen for an edge length, which the user did not write
+  for (const render::SceneMesh& m : file.scene.meshes)
+    if (m.subdivision.edge_px > 0)
+      levels += fmt::format("; {} at level {} for edges of {} px", m.name, m.subdivision.level,
+                            m.subdivision.edge_px);
+  progress.step(fmt::format("{}built the scene ({} triangles{})", label,
+                            scene.geometry().triangle_count(), levels));
 
   render::RenderOptions options;
   options.frame = frame.value_or(0);

@@ -14,6 +14,7 @@ add_library(crease_renderer STATIC
   sampling.cpp
   scene_file.cpp
   subdivision.cpp
+  subdivision_level.cpp
   subsurface.cpp
   texture.cpp)
 target_link_libraries(crease_renderer

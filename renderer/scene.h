@@ -36,6 +36,9 @@ struct Subdivision {
   SubdivScheme scheme = SubdivScheme::None;
   int level = 0;  ///< uniform refinement levels (catmark, loop: 1 or more)
   std::vector<CreaseEdge> creases;
+  /// > 0 when the scene asked for a projected edge length (pixels of its camera) instead of a
+  /// level: `level` was then chosen for it (subdivision_level.h). Kept for messages.
+  double edge_px = 0;
 };
 
 struct SceneMesh {

@@ -18,6 +18,7 @@
 #include "io/mesh_file.h"
 #include "nodes/error.h"
 #include "renderer/subdivision.h"
+#include "renderer/subdivision_level.h"
 
 namespace crease::render {
 namespace fs = std::filesystem;
@@ -171,7 +172,7 @@ Camera read_scene_camera(const JsonValue& value, const Reader& reader) {
 }
 
 Subdivision read_subdivision(const JsonValue& value) {
-  value.require_object({"scheme", "level", "creases"});
+  value.require_object({"scheme", "level", "edge_px", "creases"});
   Subdivision s;
   const std::string scheme = value["scheme"].string();
   if (scheme == "catmark")
@@ -183,7 +184,18 @@ Subdivision read_subdivision(const JsonValue& value) {
   else
     value["scheme"].fail(
         fmt::format("unknown scheme \"{}\"; expected catmark, loop or none", scheme));
-  if (s.scheme != SubdivScheme::None) s.level = whole_number(value["level"], 1, 8);
+  if (s.scheme == SubdivScheme::None) {
+    if (value.has("level") || value.has("edge_px"))
+      value["scheme"].fail("scheme none refines nothing; level and edge_px need catmark or loop");
+  } else if (value.has("level") == value.has("edge_px")) {
+    value.fail(
+        "give the refinement as \"level\" (uniform levels) or \"edge_px\" (the longest "
+        "refined edge in view, pixels), one of them");
+  } else if (value.has("level")) {
+    s.level = whole_number(value["level"], 1, kMaxSubdivisionLevel);
+  } else {
+    s.edge_px = number_in(value["edge_px"], 1e-3, 1e6, "a length in pixels, 0.001 or more");
+  }
   if (value.has("creases"))
     for (const JsonValue& c : value["creases"].array()) {
       c.require_object({"edge", "sharpness"});
@@ -349,6 +361,9 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
     if (m.has("subdiv")) mesh.subdivision = read_subdivision(m["subdiv"]);
     if (std::string problem = subdivision_problem(mesh.mesh, mesh.subdivision); !problem.empty())
       m["subdiv"].fail(fmt::format("{}: {}", obj.string(), problem));
+    if (mesh.subdivision.edge_px > 0)
+      mesh.subdivision.level =
+          level_for_edge_length(mesh.mesh, scene.camera, mesh.subdivision.edge_px);
     scene.meshes.push_back(std::move(mesh));
   }
 

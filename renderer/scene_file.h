@@ -22,7 +22,9 @@ struct SceneFile {
 ///        or {"capture": "cam.json"}                   (a camera JSON, io/camera_file.h),
 ///      "meshes": [{"obj": "face.obj", "material": "skin",
 ///                  "transform": [[4 numbers] x 4]     (optional, row-major, affine, mesh to
-///                  world), "subdiv": {"scheme": "catmark"|"loop"|"none", "level": L,
+///                  world), "subdiv": {"scheme": "catmark"|"loop"|"none", "level": L
+///                             or "edge_px": E (the level for which the mesh's edges in view
+///                             project to at most E pixels of the camera: subdivision_level.h),
 ///                             "creases": [{"edge": [i, j], "sharpness": s}, ...]}}],
 ///      "materials": {"skin": {"type": "lambert"|"skin", "albedo": [r,g,b], "roughness": r,
 ///                    "specular": s, "mean_free_path": d,
@@ -44,7 +46,8 @@ struct SceneFile {
 /// unknown key or type, a missing mesh, camera or map (with the reader's own message), a bad
 /// number (not finite, beyond a float's range, out of range, a negative colour, an albedo
 /// above 1, a direction of length 0), a mesh without UVs whose material has maps, a Loop mesh
-/// with non-triangles, a crease on an edge the mesh lacks, and an environment map that is not
+/// with non-triangles, a crease on an edge the mesh lacks, a subdivision with both or neither of
+/// level and edge_px (or either with scheme none), and an environment map that is not
 /// 2:1 or has a pixel that is not finite.
 SceneFile read_scene_file(const std::filesystem::path& path, std::optional<int> frame = {});
 

@@ -29,20 +29,21 @@ using test::RunResult;
 using test::TempDir;
 using test::write_mesh;
 
-/// A scene of a subdivided cube under a key light and a sky; `material` and `lights` replace
-/// the defaults when given (JSON text).
+/// A scene of a subdivided cube under a key light and a sky; `material`, `lights` and `subdiv`
+/// replace the defaults when given (JSON text).
 std::string scene_json(
     const std::string& obj = "cube.obj",
     const std::string& material = R"({"type": "lambert", "albedo": [0.7, 0.6, 0.5]})",
     const std::string& lights =
         R"([{"type": "directional", "name": "key", "direction": [1, 2, 3],
                                 "irradiance": [2, 2, 2]},
-                               {"type": "environment", "color": [0.2, 0.3, 0.4]}])") {
+                               {"type": "environment", "color": [0.2, 0.3, 0.4]}])",
+    const std::string& subdiv = R"({"scheme": "catmark", "level": 2})") {
   return fmt::format(R"({{"camera": {{"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
                                       "fov_deg": 40, "width": 16, "height": 12}},
-      "meshes": [{{"obj": "{}", "subdiv": {{"scheme": "catmark", "level": 2}}, "material": "m"}}],
+      "meshes": [{{"obj": "{}", "subdiv": {}, "material": "m"}}],
       "materials": {{"m": {}}}, "lights": {}, "samples": 2, "max_depth": 3}})",
-                     obj, material, lights);
+                     obj, subdiv, material, lights);
 }
 
 class CliRender : public ::testing::Test {
@@ -123,6 +124,47 @@ TEST_F(CliRender, PreviewIsOneDirectSample) {
       {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string(), "--preview"});
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_NE(r.err.find("sample pass 1/1"), std::string::npos) << r;
+}
+
+TEST_F(CliRender, EdgeLengthChoosesTheLevelAndSaysWhich) {
+  // Halving the edge length asks for one level more (each halves the edges), four times the
+  // triangles: the cube's 6 quads give 12 × 4^L.
+  std::vector<int> levels;
+  for (const double px : {8.0, 4.0}) {
+    test::write_text(
+        dir / "scene.json",
+        scene_json("cube.obj", R"({"type": "lambert"})",
+                   R"([{"type": "directional", "direction": [0, 1, 1], "irradiance": [1, 1, 1]}])",
+                   fmt::format(R"({{"scheme": "catmark", "edge_px": {}}})", px)));
+    const RunResult r = run_crease(
+        {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string(), "--preview"});
+    ASSERT_EQ(r.code, 0) << r;
+    const std::size_t at = r.err.find(fmt::format("cube.obj at level "));
+    ASSERT_NE(at, std::string::npos) << r;
+    const int level = std::stoi(r.err.substr(at + std::strlen("cube.obj at level ")));
+    EXPECT_NE(r.err.find(fmt::format("at level {} for edges of {} px", level, px)),
+              std::string::npos)
+        << r;
+    EXPECT_NE(r.err.find(fmt::format("({} triangles;", 12 << (2 * level))), std::string::npos) << r;
+    levels.push_back(level);
+  }
+  EXPECT_GE(levels[0], 1);
+  EXPECT_EQ(levels[1], levels[0] + 1);
+}
+
+TEST_F(CliRender, SubdivisionNeedsOneOfLevelAndEdgeLength) {
+  const std::string
+      material = R"({"type": "lambert"})",
+      lights = R"([{"type": "directional", "direction": [0, 1, 1], "irradiance": [1, 1, 1]}])";
+  expect_bad(scene_json("cube.obj", material, lights,
+                        R"({"scheme": "catmark", "level": 2, "edge_px": 2})"),
+             {"meshes[0].subdiv", "edge_px"});
+  expect_bad(scene_json("cube.obj", material, lights, R"({"scheme": "loop"})"),
+             {"meshes[0].subdiv", "level"});
+  expect_bad(scene_json("cube.obj", material, lights, R"({"scheme": "none", "edge_px": 2})"),
+             {"meshes[0].subdiv.scheme", "none"});
+  expect_bad(scene_json("cube.obj", material, lights, R"({"scheme": "catmark", "edge_px": 0})"),
+             {"meshes[0].subdiv.edge_px", "pixels"});
 }
 
 TEST_F(CliRender, MeshWithOutOfRangeIndexIsBadInput) {

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // OpenSubdiv refinement (renderer/subdivision.h) against properties of the limit surface that
-// follow from the schemes themselves.
+// follow from the schemes themselves, and the level chosen for a projected edge length.
 #include <map>
 
 #include <Eigen/Geometry>
@@ -8,6 +8,7 @@
 
 #include "nodes/error.h"
 #include "renderer/subdivision.h"
+#include "renderer/subdivision_level.h"
 #include "tests/synthetic_meshes.h"
 
 namespace crease::render {
@@ -144,6 +145,66 @@ TEST(Subdivision, CreaseOffTheMeshIsBadInput) {
   Subdivision s = catmark(1);
   s.creases.push_back({0, 7, 2});  // the cube's body diagonal is no edge
   EXPECT_NE(subdivision_problem(test::cube_mesh(1), s).find("no edge"), std::string::npos);
+}
+
+/// The longest projected edge of `mesh` among edges with both ends in the plane z = 0 within
+/// |x|, |y| ≤ 2 (the grid below, not the quads out of view).
+double longest_grid_edge(const Mesh& mesh, const Camera& camera) {
+  const std::vector<int> offsets = face_offsets(mesh);
+  const auto on_grid = [](const Eigen::Vector3d& p) {
+    return std::abs(p.z()) < 1e-9 && p.head<2>().cwiseAbs().maxCoeff() <= 2 + 1e-9;
+  };
+  double longest = 0;
+  for (int f = 0; f < mesh.face_count(); ++f)
+    for (int c = offsets[std::size_t(f)]; c < offsets[std::size_t(f) + 1]; ++c) {
+      const int next = c + 1 < offsets[std::size_t(f) + 1] ? c + 1 : offsets[std::size_t(f)];
+      const Eigen::Vector3d& p = mesh.positions[std::size_t(mesh.position_indices[std::size_t(c)])];
+      const Eigen::Vector3d& q =
+          mesh.positions[std::size_t(mesh.position_indices[std::size_t(next)])];
+      if (on_grid(p) && on_grid(q))
+        longest = std::max(longest, (camera.project(p) - camera.project(q)).norm());
+    }
+  return longest;
+}
+
+TEST(SubdivisionLevel, FewestLevelsForTheEdgeLengthInView) {
+  // 4 × 4 quads of side 1 in z = 0, seen from z = 10 with a focal length of 100 px (200 px
+  // wide, 90° across): the plane is parallel to the image, so every edge projects to 10 px.
+  Mesh mesh = test::grid_mesh(
+      [](const Eigen::Vector2d& uv) { return Eigen::Vector3d(4 * uv.x() - 2, 4 * uv.y() - 2, 0); },
+      4);
+  const Camera camera = look_at({0, 0, 10}, {0, 0, 0}, {0, 1, 0}, 90, 200, 200);
+  const double edge = (camera.project({2, 0, 0}) - camera.project({1, 0, 0})).norm();
+  ASSERT_NEAR(edge, 10, 1e-9);  // edges along x project to 10 px whatever their place
+  // Quads the camera does not see: behind it, and beside it far outside the image. Each is
+  // 100 units across, so counting either would ask for 3 to 7 more levels.
+  for (const double z : {20.0, 0.0}) {
+    const double x = z > 0 ? 0 : 1000;
+    const int first = mesh.vertex_count();
+    for (const auto& [dx, dy] : {std::pair{0, 0}, {100, 0}, {100, 100}, {0, 100}})
+      mesh.positions.emplace_back(x + dx, dy, z);
+    mesh.face_sizes.push_back(4);
+    for (int k = 0; k < 4; ++k) mesh.position_indices.push_back(first + k);
+  }
+  mesh.uv_indices.clear();  // the added quads have none, and the level does not need them
+  mesh.uvs.clear();
+  ASSERT_EQ(mesh_problem(mesh), "");
+  // ⌈log2(10 / e)⌉, within 1 to 8.
+  EXPECT_EQ(level_for_edge_length(mesh, camera, 20), 1);
+  EXPECT_EQ(level_for_edge_length(mesh, camera, 5), 1);
+  EXPECT_EQ(level_for_edge_length(mesh, camera, 4.9), 2);
+  EXPECT_EQ(level_for_edge_length(mesh, camera, 2.5), 2);
+  EXPECT_EQ(level_for_edge_length(mesh, camera, 2), 3);
+  EXPECT_EQ(level_for_edge_length(mesh, camera, 0.01), kMaxSubdivisionLevel);
+  // The refined grid itself: at the chosen level its longest edge is within the length asked
+  // for, and one level fewer it is not.
+  for (const double e : {4.0, 2.0, 1.0}) {
+    const int level = level_for_edge_length(mesh, camera, e);
+    EXPECT_LE(longest_grid_edge(subdivide(mesh, catmark(level), "grid"), camera), e) << e;
+    if (level > 1) {
+      EXPECT_GT(longest_grid_edge(subdivide(mesh, catmark(level - 1), "grid"), camera), e) << e;
+    }
+  }
 }
 
 }  // namespace
