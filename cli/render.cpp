@@ -48,9 +48,7 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
   render::SceneFile file = render::read_scene_file(scene_path, frame);
   const render::AovLayout layout = [&] {
     try {
-      return render::AovLayout(
-          o.aovs.empty() ? render::AovLayout::default_names() : split_names(o.aovs),
-          file.scene.lights);
+      return render::AovLayout(o.aovs.empty() ? file.aovs : split_names(o.aovs), file.scene.lights);
     } catch (const Error& e) {  // the library's words, which the OpenFX node shares
       throw Error(e.kind(), fmt::format("--aov: {}", e.what()));
     }
@@ -128,8 +126,8 @@ void add_render_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--png", o->png,
                   "Also write the beauty through the OCIO config's default display view (8-bit)");
   sub->add_option("--aov", o->aovs,
-                  "Comma-separated AOVs: albedo, N, Z, diffuse, specular, lights (default: all "
-                  "but lights)");
+                  "Comma-separated AOVs: albedo, N, Z, diffuse, specular, lights (default: the "
+                  "scene's \"aovs\", else all but lights)");
   sub->callback([o, &context] { run_render(*o, context); });
 }
 

@@ -17,6 +17,7 @@
 #include "io/json_file.h"
 #include "io/mesh_file.h"
 #include "nodes/error.h"
+#include "renderer/aov.h"
 #include "renderer/subdivision.h"
 #include "renderer/subdivision_level.h"
 
@@ -323,7 +324,7 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
   result.inputs.push_back(path);
   const nlohmann::json document = read_json_file(path);
   const JsonValue root(path, document, "");
-  root.require_object({"camera", "meshes", "materials", "lights", "samples", "max_depth"});
+  root.require_object({"camera", "meshes", "materials", "lights", "samples", "max_depth", "aovs"});
   const Reader reader{path.parent_path(), frame, &result.inputs};
   Scene& scene = result.scene;
 
@@ -380,6 +381,18 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
                         j, scene.lights[j].name));
     if (scene.lights.back().type == LightType::Environment && ++environments > 1)
       lights[i].fail("a scene has at most one environment");
+  }
+
+  result.aovs = AovLayout::default_names();
+  if (root.has("aovs")) {
+    result.aovs.clear();
+    for (const JsonValue& name : root["aovs"].array())
+      result.aovs.push_back(name.string("an AOV name (a string)"));
+    try {
+      (void)AovLayout(result.aovs, scene.lights);  // its check, here where the file is named
+    } catch (const Error& e) {
+      root["aovs"].fail(e.what());
+    }
   }
   return result;
 }

@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "renderer/scene.h"
@@ -13,6 +14,8 @@ namespace crease::render {
 struct SceneFile {
   Scene scene;
   std::vector<std::filesystem::path> inputs;  ///< the JSON itself, meshes, cameras, maps
+  /// The AOVs to write (AovLayout's names): the scene's "aovs", else AovLayout::default_names().
+  std::vector<std::string> aovs;
 };
 
 /// Reads SCENE.json (interface contract, README "The renderer" for every key):
@@ -36,7 +39,9 @@ struct SceneFile {
 ///                  "radiance": [r,g,b]},
 ///                 {"type": "environment", "color": [r,g,b]} or {..., "map": "sky.exr"}],
 ///                 (each may have a "name", which names its AOV)
-///      "samples": N, "max_depth": D}
+///      "samples": N, "max_depth": D,
+///      "aovs": ["albedo", "N", "Z", "diffuse", "specular", "lights"]}  (optional: the AOVs
+///                 written besides the beauty, renderer/aov.h; the default is all but lights)
 ///
 /// File names are relative to the JSON's folder; with `frame`, frame tokens in them
 /// (io/frame_set.h) are replaced by it. Colour maps (albedo, environment) are converted from the

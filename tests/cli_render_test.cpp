@@ -167,6 +167,32 @@ TEST_F(CliRender, SubdivisionNeedsOneOfLevelAndEdgeLength) {
              {"meshes[0].subdiv.edge_px", "pixels"});
 }
 
+/// `json` (an object's text) with `key_and_value` added at its end.
+std::string with_key(std::string json, const std::string& key_and_value) {
+  return json.insert(json.rfind('}'), ", " + key_and_value);
+}
+
+TEST_F(CliRender, TheScenesAovsAreWrittenUnlessTheOptionSaysOtherwise) {
+  test::write_text(dir / "scene.json", with_key(scene_json(), R"("aovs": ["N", "lights"])"));
+  const auto channels = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args{"render", (dir / "scene.json").string(), "-o",
+                                  (dir / "out.exr").string(), "--preview"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    const RunResult r = run_crease(args);
+    EXPECT_EQ(r.code, 0) << r;
+    std::vector<std::string> names = read_image(dir / "out.exr").header.channel_names;
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  using Names = std::vector<std::string>;
+  EXPECT_EQ(channels({}), (Names{"A", "B", "G", "N.x", "N.y", "N.z", "R", "key.B", "key.G", "key.R",
+                                 "light1.B", "light1.G", "light1.R"}));
+  EXPECT_EQ(channels({"--aov", "Z"}), (Names{"A", "B", "G", "R", "Z"}));
+  fs::remove(dir / "out.exr");
+  expect_bad(with_key(scene_json(), R"("aovs": ["N", "bogus"])"), {"aovs", "bogus"});
+  expect_bad(with_key(scene_json(), R"("aovs": ["N", 3])"), {"aovs[1]", "string"});
+}
+
 TEST_F(CliRender, MeshWithOutOfRangeIndexIsBadInput) {
   test::write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
   expect_bad(scene_json("bad.obj"), {"meshes[0].obj", "bad.obj"});
