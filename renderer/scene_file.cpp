@@ -360,11 +360,11 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
                       obj.string(), material));
     if (m.has("transform")) apply_transform(mesh.mesh, transform(m["transform"]));
     if (m.has("subdiv")) mesh.subdivision = read_subdivision(m["subdiv"]);
-    if (std::string problem = subdivision_problem(mesh.mesh, mesh.subdivision); !problem.empty())
-      m["subdiv"].fail(fmt::format("{}: {}", obj.string(), problem));
-    if (mesh.subdivision.edge_px > 0)
+    if (mesh.subdivision.edge_px > 0 && mesh_problem(mesh.mesh).empty())
       mesh.subdivision.level =
           level_for_edge_length(mesh.mesh, scene.camera, mesh.subdivision.edge_px);
+    if (std::string problem = subdivision_problem(mesh.mesh, mesh.subdivision); !problem.empty())
+      m["subdiv"].fail(fmt::format("{}: {}", obj.string(), problem));
     scene.meshes.push_back(std::move(mesh));
   }
 

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "renderer/subdivision.h"
 
+#include <cmath>
 #include <set>
 #include <utility>
 
@@ -44,6 +45,15 @@ std::set<std::pair<int, int>> mesh_edges(const Mesh& mesh) {
   return edges;
 }
 
+/// The triangles the renderer draws for `mesh` refined `subdivision.level` times: Catmark's
+/// first level turns an n-gon into n quads, each further level a quad into four, and the quads
+/// are drawn as two triangles; Loop's every level turns a triangle into four.
+double refined_triangles(const Mesh& mesh, const Subdivision& subdivision) {
+  const double growth = std::pow(4.0, subdivision.level - 1);
+  if (subdivision.scheme == SubdivScheme::Loop) return 4 * growth * mesh.face_count();
+  return 2 * growth * mesh.corner_count();
+}
+
 }  // namespace
 
 std::string subdivision_problem(const Mesh& mesh, const Subdivision& subdivision) {
@@ -53,6 +63,15 @@ std::string subdivision_problem(const Mesh& mesh, const Subdivision& subdivision
       if (mesh.face_sizes[std::size_t(f)] != 3)
         return fmt::format("face {} has {} corners; Loop subdivision needs triangles", f,
                            mesh.face_sizes[std::size_t(f)]);
+  if (subdivision.scheme != SubdivScheme::None &&
+      refined_triangles(mesh, subdivision) > kMaxRefinedTriangles)
+    return fmt::format(
+        "level {}{} would make {:.3g} triangles of the mesh's {} faces, more than the renderer "
+        "takes ({:.3g}, ~400 bytes each); {}",
+        subdivision.level,
+        subdivision.edge_px > 0 ? fmt::format(" (for edges of {} px)", subdivision.edge_px) : "",
+        refined_triangles(mesh, subdivision), mesh.face_count(), kMaxRefinedTriangles,
+        subdivision.edge_px > 0 ? "raise edge_px" : "lower the level");
   if (subdivision.scheme == SubdivScheme::None && !subdivision.creases.empty())
     return "creases need a subdivision scheme (catmark or loop)";
   if (subdivision.creases.empty()) return {};

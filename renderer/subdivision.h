@@ -8,8 +8,14 @@
 
 namespace crease::render {
 
+/// The most triangles a refined mesh may have: 2^25, ~13 GiB of renderer data at the ~400 bytes
+/// a triangle takes (shading records, BVH, the refinement's own), so that a level too high for
+/// the mesh is an error naming it rather than a render the machine kills for its memory.
+inline constexpr double kMaxRefinedTriangles = 33554432;
+
 /// What makes `subdivision` unusable on `mesh`, in words, or "": mesh_problem()'s faults, a Loop
-/// mesh with a face that is not a triangle, a crease between positions that share no edge.
+/// mesh with a face that is not a triangle, a level that would make more than
+/// kMaxRefinedTriangles, a crease between positions that share no edge.
 std::string subdivision_problem(const Mesh& mesh, const Subdivision& subdivision);
 
 /// The mesh the renderer draws for `mesh` under `subdivision` (scheme None: `mesh` itself).

@@ -165,6 +165,12 @@ TEST_F(CliRender, SubdivisionNeedsOneOfLevelAndEdgeLength) {
              {"meshes[0].subdiv.scheme", "none"});
   expect_bad(scene_json("cube.obj", material, lights, R"({"scheme": "catmark", "edge_px": 0})"),
              {"meshes[0].subdiv.edge_px", "pixels"});
+  // 64² quads in view: edges of 0.001 px need 7 levels, 1.3e8 triangles, over the budget.
+  write_mesh(dir / "grid.obj",
+             test::grid_mesh(
+                 [](const Eigen::Vector2d& uv) { return Eigen::Vector3d(uv.x(), uv.y(), 0); }, 64));
+  expect_bad(scene_json("grid.obj", material, lights, R"({"scheme": "catmark", "edge_px": 0.001})"),
+             {"meshes[0].subdiv", "level 7 (for edges of 0.001 px) would make", "raise edge_px"});
 }
 
 /// `json` (an object's text) with `key_and_value` added at its end.

@@ -147,6 +147,19 @@ TEST(Subdivision, CreaseOffTheMeshIsBadInput) {
   EXPECT_NE(subdivision_problem(test::cube_mesh(1), s).find("no edge"), std::string::npos);
 }
 
+TEST(Subdivision, ALevelBeyondTheTriangleBudgetIsBadInput) {
+  // 64² quads: level L draws 2 × 4^L triangles a quad, 2^25 (the budget, exactly) at level 6.
+  const Mesh grid = test::grid_mesh(
+      [](const Eigen::Vector2d& uv) { return Eigen::Vector3d(uv.x(), uv.y(), 0); }, 64);
+  EXPECT_EQ(subdivision_problem(grid, catmark(6)), "");
+  const std::string problem = subdivision_problem(grid, catmark(7));
+  EXPECT_NE(problem.find("level 7 would make 1.34e+08 triangles of the mesh's 4096 faces"),
+            std::string::npos)
+      << problem;
+  EXPECT_NE(problem.find("lower the level"), std::string::npos) << problem;
+  EXPECT_THROW(subdivide(grid, catmark(7), "grid"), Error);
+}
+
 /// The longest projected edge of `mesh` among edges with both ends in the plane z = 0 within
 /// |x|, |y| ≤ 2 (the grid below, not the quads out of view).
 double longest_grid_edge(const Mesh& mesh, const Camera& camera) {
