@@ -79,7 +79,7 @@ int main() {
   Material skin;
   skin.type = MaterialType::Skin;
   skin.albedo = {0.75f, 0.5f, 0.4f};
-  skin.mean_free_path = 0.05f;
+  skin.mean_free_path = Rgb::Constant(0.05f);
   scene.materials.push_back(skin);
   scene.camera = look_at(eye, target, {0, 1, 0}, 35, 1920, 1080);
 

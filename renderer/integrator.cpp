@@ -280,8 +280,8 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
       Rgb throughput = Rgb::Ones();
       Eigen::Vector3f direction = bs->wi;
       exit = subsurface_walk(scene_.geometry().embree(), p - epsilon_ * ng, direction,
-                             1 / material.mean_free_path, single_scattering_albedo(bsdf.albedo()),
-                             random, throughput);
+                             material.mean_free_path.inverse(),
+                             single_scattering_albedo(bsdf.albedo()), random, throughput);
       if (!exit) break;
       path.scale(throughput);
       ray = {p, direction, 0.0f, kInfinity};

@@ -78,7 +78,7 @@ Bsdf::Bsdf(const Material& material, const MeshShading::Point& point, const Eige
   }
   f0_ = std::clamp(SkinParameters::kF0 * specular, 0.0f, 1.0f);
   diffuse_o_ = 1 - fresnel(wo_.z());
-  subsurface_ = subsurface && material.mean_free_path > 0;
+  subsurface_ = subsurface && (material.mean_free_path > 0).all();
   // Pick the specular lobes about as often as they reflect: F rises from F0 to 1 at grazing.
   p_specular_ = f0_ > 0 ? std::clamp(4 * fresnel(wo_.z()), 0.1f, 0.9f) : 0.0f;
 }

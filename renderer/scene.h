@@ -77,8 +77,11 @@ struct Material {
   MaterialType type = MaterialType::Lambert;
   Rgb albedo = Rgb::Constant(0.8f);  ///< diffuse reflectance (× albedo_map's RGB)
   float roughness = 1;               ///< skin: scales both lobes' GGX α (× roughness_map's R)
-  float specular = 1;        ///< skin: scales the specular reflectance (× specular_map's R)
-  float mean_free_path = 0;  ///< skin: subsurface mean free path, world units; 0: none
+  float specular = 1;  ///< skin: scales the specular reflectance (× specular_map's R)
+  /// Skin: the subsurface mean free path per channel (R, G, B), world units: how far light of
+  /// each colour goes between scatterings (skin's red goes about three to five times as far as
+  /// its blue). Zero: no subsurface scattering.
+  Rgb mean_free_path = Rgb::Zero();
   TextureMap albedo_map, specular_map, roughness_map;
   TextureMap normal_map;  ///< tangent space, RGB = signed unit xyz (not 0..1 encoded)
   DetailMap detail;

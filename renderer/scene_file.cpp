@@ -226,8 +226,14 @@ Material read_material(const std::string& name, const JsonValue& value, const Re
     m.roughness = float(number_in(value["roughness"], 0.01, 10, "a roughness scale in [0.01, 10]"));
   if (value.has("specular"))
     m.specular = float(number_in(value["specular"], 0, 10, "a specular scale in [0, 10]"));
-  if (value.has("mean_free_path"))
-    m.mean_free_path = float(number_in(value["mean_free_path"], 0, 1e30, "a length ≥ 0"));
+  if (value.has("mean_free_path")) {
+    const JsonValue mfp = value["mean_free_path"];
+    m.mean_free_path = mfp.json().is_array()
+                           ? colour(mfp)
+                           : Rgb::Constant(float(number_in(mfp, 0, 1e30, "a length ≥ 0")));
+    if ((m.mean_free_path > 0).any() && !(m.mean_free_path > 0).all())
+      mfp.fail("a mean free path is positive in every channel, or 0 for no subsurface");
+  }
   if (!value.has("maps")) return m;
   const JsonValue maps = value["maps"];
   if (m.type == MaterialType::Lambert)

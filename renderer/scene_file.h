@@ -30,7 +30,7 @@ struct SceneFile {
 ///                             project to at most E pixels of the camera: subdivision_level.h),
 ///                             "creases": [{"edge": [i, j], "sharpness": s}, ...]}}],
 ///      "materials": {"skin": {"type": "lambert"|"skin", "albedo": [r,g,b], "roughness": r,
-///                    "specular": s, "mean_free_path": d,
+///                    "specular": s, "mean_free_path": d or [r, g, b],
 ///                    "maps": {"albedo": F, "specular": F, "roughness": F, "normal": F,
 ///                             "detail": {"file": F, "strength": s, "mode": "add"|"rnm"}}}},
 ///      "lights": [{"type": "directional", "direction": [x,y,z], "irradiance": [r,g,b]},

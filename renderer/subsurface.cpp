@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "renderer/subsurface.h"
 
+#include <algorithm>
 #include <cmath>
 
 namespace crease::render {
@@ -16,13 +17,27 @@ Rgb single_scattering_albedo(const Rgb& albedo) {
 }
 
 std::optional<Hit> subsurface_walk(const EmbreeScene& scene, Eigen::Vector3f origin,
-                                   Eigen::Vector3f& direction, float sigma_t, const Rgb& alpha,
+                                   Eigen::Vector3f& direction, const Rgb& sigma_t, const Rgb& alpha,
                                    SampleStream& random, Rgb& throughput) {
+  const bool grey = sigma_t[0] == sigma_t[1] && sigma_t[1] == sigma_t[2];
   for (int event = 0; event < kMaxEvents; ++event) {
-    const float distance = -std::log1p(-random.next()) / sigma_t;  // free flight, pdf σt e^(−σt s)
-    if (std::optional<Hit> hit = scene.intersect({origin, direction, 0.0f, distance})) return hit;
+    const int channel = grey ? 0 : std::min(2, int(3 * random.next()));
+    // Free flight, pdf σt e^(−σt s) for the chosen channel.
+    const float distance = -std::log1p(-random.next()) / sigma_t[channel];
+    if (std::optional<Hit> hit = scene.intersect({origin, direction, 0.0f, distance})) {
+      if (!grey) {
+        const Rgb transmittance = (-sigma_t * hit->t).exp();
+        throughput *= transmittance / transmittance.mean();
+      }
+      return hit;
+    }
     origin += distance * direction;
-    throughput *= alpha;
+    if (grey) {
+      throughput *= alpha;
+    } else {
+      const Rgb density = sigma_t * (-sigma_t * distance).exp();
+      throughput *= alpha * density / density.mean();
+    }
     direction = uniform_sphere(random.next2());
   }
   return std::nullopt;

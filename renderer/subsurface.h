@@ -16,13 +16,21 @@ namespace crease::render {
 /// tracing", SIGGRAPH 2016 talk), chosen because it is simple and correct for any shape — no
 /// diffusion profile, no planar assumption — with the mesh as the medium's boundary.
 ///
-/// The medium: isotropic scattering, one extinction σt = 1 / mean free path for every channel
-/// (so free-flight distances need no spectral MIS), and a per-channel single-scattering albedo α
-/// chosen so that a semi-infinite slab's multiple-scattering albedo is the material's albedo A
-/// (Chiang et al.'s fit: α = 1 − (4.09712 + 4.20863 A − √(9.59217 + 41.6808 A + 17.7126 A²))²).
-/// Entry and exit are diffuse transmissions (cosine-distributed, scaled by 1 − F), so the
-/// overall albedo is close to, not exactly, A. Red light goes as far as blue: a colour-dependent
-/// radius would need per-channel σt.
+/// The medium: isotropic scattering, an extinction σt = 1 / mean free path per channel, and a
+/// per-channel single-scattering albedo α chosen so that a semi-infinite slab's
+/// multiple-scattering albedo is the material's albedo A (Chiang et al.'s fit, which depends on
+/// A alone: α = 1 − (4.09712 + 4.20863 A − √(9.59217 + 41.6808 A + 17.7126 A²))²). Entry and
+/// exit are diffuse transmissions (cosine-distributed, scaled by 1 − F), so the overall albedo
+/// is close to, not exactly, A.
+///
+/// Channels with different σt (red going further than blue) share one walk: each free flight's
+/// distance is drawn for a channel chosen uniformly, and every channel's throughput takes the
+/// one-sample balance-heuristic weight of that choice (spectral MIS, as Chiang et al. and
+/// production path tracers do): f_k / mean_j p_j, with p_j = σt_j e^(−σt_j s) the density of a
+/// flight of length s for channel j and f_k = α_k p_k its scattering for channel k; a flight
+/// that reaches the surface at t weighs e^(−σt_k t) / mean_j e^(−σt_j t). Each weight is at most
+/// 3 α_k (or 3), so no channel's throughput explodes. With one σt for all channels the walk is
+/// the grey one: one number per flight, throughput × α.
 ///
 /// Limits: the mesh must be closed (a walk that leaves through a hole is lost, darkening
 /// open edges), and a walk ends after 256 scattering events (absorbed: a bias below 1e-3 for
@@ -30,11 +38,12 @@ namespace crease::render {
 Rgb single_scattering_albedo(const Rgb& albedo);
 
 /// Walks from `origin` (just inside the surface) along unit `direction` through a medium of
-/// extinction `sigma_t` and single-scattering albedo `alpha`; `throughput` is multiplied by α at
-/// every scattering event. Returns where the walk reaches the surface (with the ray direction it
-/// arrived along in `direction`), or nothing when it ran out of events.
+/// per-channel extinction `sigma_t` (> 0, per world unit) and single-scattering albedo `alpha`;
+/// `throughput` takes each event's weight (above). Returns where the walk reaches the surface
+/// (with the ray direction it arrived along in `direction`), or nothing when it ran out of
+/// events.
 std::optional<Hit> subsurface_walk(const EmbreeScene& scene, Eigen::Vector3f origin,
-                                   Eigen::Vector3f& direction, float sigma_t, const Rgb& alpha,
+                                   Eigen::Vector3f& direction, const Rgb& sigma_t, const Rgb& alpha,
                                    SampleStream& random, Rgb& throughput);
 
 }  // namespace crease::render

@@ -199,6 +199,21 @@ TEST_F(CliRender, TheScenesAovsAreWrittenUnlessTheOptionSaysOtherwise) {
   expect_bad(with_key(scene_json(), R"("aovs": ["N", 3])"), {"aovs[1]", "string"});
 }
 
+TEST_F(CliRender, MeanFreePathIsOneLengthOrOnePerChannel) {
+  for (const auto& [text, expected] :
+       {std::pair{"0.5", render::Rgb(0.5f, 0.5f, 0.5f)}, {"[1, 0.35, 0.2]", {1, 0.35f, 0.2f}}}) {
+    test::write_text(
+        dir / "scene.json",
+        scene_json("cube.obj", fmt::format(R"({{"type": "skin", "mean_free_path": {}}})", text)));
+    EXPECT_TRUE(
+        (render::read_scene_file(dir / "scene.json").scene.materials[0].mean_free_path == expected)
+            .all())
+        << text;
+  }
+  expect_bad(scene_json("cube.obj", R"({"type": "skin", "mean_free_path": [1, 0, 0.2]})"),
+             {"materials.m.mean_free_path", "positive in every channel"});
+}
+
 TEST_F(CliRender, MeshWithOutOfRangeIndexIsBadInput) {
   test::write_text(dir / "bad.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nf 1 2 9\n");
   expect_bad(scene_json("bad.obj"), {"meshes[0].obj", "bad.obj"});

@@ -220,7 +220,7 @@ TEST(Integrator, SubsurfaceExitsShadeWithTheNormalMap) {
     Material m;
     m.type = MaterialType::Skin;
     m.albedo = Rgb::Constant(0.8f);
-    m.mean_free_path = 0.01f;
+    m.mean_free_path = Rgb::Constant(0.01f);
     if (tilted)
       m.normal_map = constant_map({float(std::sin(*tilted)), 0, float(std::cos(*tilted)), 1});
     const RenderScene scene(one_mesh_scene(look_at({0, 0, 3}, {0, 0, 0}, {0, 1, 0}, 5, 9, 9),
@@ -375,7 +375,7 @@ TEST(Integrator, ImagesAreBitIdenticalForOneAndTwoThreads) {
   Material skin;
   skin.type = MaterialType::Skin;
   skin.albedo = {0.8f, 0.5f, 0.4f};
-  skin.mean_free_path = 0.3f;
+  skin.mean_free_path = Rgb::Constant(0.3f);
   skin.detail.map = constant_map({0.1f, 0, 0, 1});
   Light sky;
   sky.type = LightType::Environment;
@@ -513,12 +513,55 @@ TEST(Subsurface, AlbedoInversionAndLosslessWalk) {
     SampleStream random(0, i, 0, 0);
     Eigen::Vector3f direction = uniform_sphere(random.next2());
     Rgb throughput = Rgb::Ones();
-    if (subsurface_walk(embree, Eigen::Vector3f::Zero(), direction, 4, Rgb::Ones(), random,
-                        throughput))
+    if (subsurface_walk(embree, Eigen::Vector3f::Zero(), direction, Rgb::Constant(4), Rgb::Ones(),
+                        random, throughput))
       ++exits;
     EXPECT_EQ(throughput[0], 1.0f);
   }
   EXPECT_EQ(exits, 200);
+}
+
+TEST(Subsurface, ChromaticWalkGivesEachChannelItsOwnMediumsWalk) {
+  // One walk for three extinctions (spectral MIS) must give each channel what a walk in that
+  // channel's medium alone gives (the grey walk, a second estimator): the same expected exit
+  // throughput, and the same expected exit distance from the entry (× throughput). Walks enter
+  // a cube's top face straight down.
+  Mesh cube = test::cube_mesh(1);
+  MeshShading shading(cube, "cube");
+  const EmbreeScene embree({&shading});
+  const Rgb sigma_t(1.0f, 2.5f, 6.0f), alpha(0.95f, 0.8f, 0.6f);
+  const Eigen::Vector3f entry(0, 0, 1 - 1e-4f);
+  constexpr int kWalks = 20000;
+  const auto walks = [&](const Rgb& s, const Rgb& a, int seed, int channel) {
+    std::vector<double> weight, reach;  // throughput; throughput × distance of the exit
+    for (int i = 0; i < kWalks; ++i) {
+      SampleStream random(seed, i, 0, 0);
+      Eigen::Vector3f direction = -Eigen::Vector3f::UnitZ();
+      Rgb throughput = Rgb::Ones();
+      const std::optional<Hit> exit =
+          subsurface_walk(embree, entry, direction, s, a, random, throughput);
+      const double w = exit ? throughput[channel] : 0;
+      const Eigen::Vector3f p =
+          exit ? shading.evaluate(exit->triangle, exit->barycentric()).position.cast<float>()
+               : entry;
+      weight.push_back(w);
+      reach.push_back(w * (p - entry).norm());
+    }
+    return std::pair{stats(weight), stats(reach)};
+  };
+  double reach[3];
+  for (int c = 0; c < 3; ++c) {
+    const auto [w, d] = walks(sigma_t, alpha, 0, c);
+    const auto [w1, d1] = walks(Rgb::Constant(sigma_t[c]), Rgb::Constant(alpha[c]), c + 1, 0);
+    std::printf(
+        "channel %d: throughput %.4f ± %.4f (own medium %.4f ± %.4f), reach %.4f ± "
+        "%.4f (%.4f ± %.4f)\n",
+        c, w.mean, w.error(), w1.mean, w1.error(), d.mean, d.error(), d1.mean, d1.error());
+    EXPECT_NEAR(w.mean, w1.mean, 4 * std::hypot(w.error(), w1.error())) << c;
+    EXPECT_NEAR(d.mean, d1.mean, 4 * std::hypot(d.error(), d1.error())) << c;
+    reach[c] = d.mean / w.mean;
+  }
+  EXPECT_GT(reach[0], 2 * reach[2]);  // red comes out further from where it went in than blue
 }
 
 }  // namespace
