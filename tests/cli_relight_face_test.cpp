@@ -1,10 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 // `crease render` relighting a refined face with a detail map under every light type (issue #6's
 // acceptance): the sample capture's generic face (128² quads, Catmull-Clark level 1), skin with
-// its subsurface walk, and a difference map that is zero on the face's left half (u < 1/2) and a
-// constant tilt toward +u on its right half. Rendered with and without the map under each light,
-// the shading normals must be unchanged on the left and turned by the map's angle on the right,
-// and a light from the right must brighten the right half, where the map turns the skin toward it.
+// its subsurface walk (red going five times as far as blue), and a difference map that is zero on
+// the face's left half (u < 1/2) and a constant tilt toward +u on its right half. Rendered with and
+// without the map under each light, the shading normals must be unchanged on the left and turned by
+// the map's angle on the right, and a light from the right must brighten the right half, where the
+// map turns the skin toward it.
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -83,7 +84,7 @@ class RelightFace : public ::testing::Test {
             "meshes": [{{"obj": "face.obj", "subdiv": {{"scheme": "catmark", "level": 1}},
                          "material": "skin"}}],
             "materials": {{"skin": {{"type": "skin", "albedo": [0.6, 0.4, 0.3],
-                                     "mean_free_path": 1{1}}}}},
+                                     "mean_free_path": [1.5, 0.6, 0.3]{1}}}}},
             "lights": [{2}], "samples": 16, "max_depth": 3}})",
         kSize, maps, light);
     const std::string stem = name + (detail ? "_detail" : "_plain");
