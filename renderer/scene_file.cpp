@@ -185,17 +185,17 @@ Subdivision read_subdivision(const JsonValue& value) {
   else
     value["scheme"].fail(
         fmt::format("unknown scheme \"{}\"; expected catmark, loop or none", scheme));
-  if (s.scheme == SubdivScheme::None) {
-    if (value.has("level") || value.has("edge_px"))
-      value["scheme"].fail("scheme none refines nothing; level and edge_px need catmark or loop");
-  } else if (value.has("level") == value.has("edge_px")) {
-    value.fail(
-        "give the refinement as \"level\" (uniform levels) or \"edge_px\" (the longest "
-        "refined edge in view, pixels), one of them");
-  } else if (value.has("level")) {
-    s.level = whole_number(value["level"], 1, kMaxSubdivisionLevel);
-  } else {
-    s.edge_px = number_in(value["edge_px"], 1e-3, 1e6, "a length in pixels, 0.001 or more");
+  // Scheme none refines nothing, and ignores a level given with it (the interface contract's
+  // example writes one for every scheme).
+  if (s.scheme != SubdivScheme::None) {
+    if (value.has("level") == value.has("edge_px"))
+      value.fail(
+          "give the refinement as \"level\" (uniform levels) or \"edge_px\" (the longest "
+          "refined edge in view, pixels), one of them");
+    if (value.has("level"))
+      s.level = whole_number(value["level"], 1, kMaxSubdivisionLevel);
+    else
+      s.edge_px = number_in(value["edge_px"], 1e-3, 1e6, "a length in pixels, 0.001 or more");
   }
   if (value.has("creases"))
     for (const JsonValue& c : value["creases"].array()) {

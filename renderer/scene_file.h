@@ -51,9 +51,9 @@ struct SceneFile {
 /// unknown key or type, a missing mesh, camera or map (with the reader's own message), a bad
 /// number (not finite, beyond a float's range, out of range, a negative colour, an albedo
 /// above 1, a direction of length 0), a mesh without UVs whose material has maps, a Loop mesh
-/// with non-triangles, a crease on an edge the mesh lacks, a subdivision with both or neither of
-/// level and edge_px (or either with scheme none), and an environment map that is not
-/// 2:1 or has a pixel that is not finite.
+/// with non-triangles, a crease on an edge the mesh lacks, a catmark or loop subdivision with
+/// both or neither of level and edge_px (scheme none ignores them), and an environment map that is
+/// not 2:1 or has a pixel that is not finite.
 SceneFile read_scene_file(const std::filesystem::path& path, std::optional<int> frame = {});
 
 }  // namespace crease::render

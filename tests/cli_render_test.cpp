@@ -156,13 +156,19 @@ TEST_F(CliRender, SubdivisionNeedsOneOfLevelAndEdgeLength) {
   const std::string
       material = R"({"type": "lambert"})",
       lights = R"([{"type": "directional", "direction": [0, 1, 1], "irradiance": [1, 1, 1]}])";
+  // Scheme none takes the level the interface contract's example gives every scheme.
+  test::write_text(dir / "scene.json",
+                   scene_json("cube.obj", material, lights, R"({"scheme": "none", "level": 0})"));
+  const RunResult none = run_crease(
+      {"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string(), "--preview"});
+  EXPECT_EQ(none.code, 0) << none;
+  EXPECT_NE(none.err.find("(12 triangles)"), std::string::npos) << none;
+  fs::remove(dir / "out.exr");
   expect_bad(scene_json("cube.obj", material, lights,
                         R"({"scheme": "catmark", "level": 2, "edge_px": 2})"),
              {"meshes[0].subdiv", "edge_px"});
   expect_bad(scene_json("cube.obj", material, lights, R"({"scheme": "loop"})"),
              {"meshes[0].subdiv", "level"});
-  expect_bad(scene_json("cube.obj", material, lights, R"({"scheme": "none", "edge_px": 2})"),
-             {"meshes[0].subdiv.scheme", "none"});
   expect_bad(scene_json("cube.obj", material, lights, R"({"scheme": "catmark", "edge_px": 0})"),
              {"meshes[0].subdiv.edge_px", "pixels"});
   // 64² quads in view: edges of 0.001 px need 7 levels, 1.3e8 triangles, over the budget.
