@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "nodes/mesh.h"
 
+#include <algorithm>
+
 #include <fmt/format.h>
 
 namespace crease {
@@ -27,6 +29,19 @@ std::vector<int> face_offsets(const Mesh& mesh) {
   for (std::size_t f = 0; f < mesh.face_sizes.size(); ++f)
     offsets[f + 1] = offsets[f] + mesh.face_sizes[f];
   return offsets;
+}
+
+std::set<std::pair<int, int>> mesh_edges(const Mesh& mesh) {
+  std::set<std::pair<int, int>> edges;
+  const std::vector<int> offsets = face_offsets(mesh);
+  for (int f = 0; f < mesh.face_count(); ++f)
+    for (int c = offsets[std::size_t(f)]; c < offsets[std::size_t(f) + 1]; ++c) {
+      const int next = c + 1 < offsets[std::size_t(f) + 1] ? c + 1 : offsets[std::size_t(f)];
+      const int a = mesh.position_indices[std::size_t(c)];
+      const int b = mesh.position_indices[std::size_t(next)];
+      edges.emplace(std::min(a, b), std::max(a, b));
+    }
+  return edges;
 }
 
 std::string mesh_problem(const Mesh& mesh) {

@@ -1,7 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <set>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -38,6 +40,10 @@ struct Mesh {
 /// The first corner of every face, and the corner count last: face f's corners are
 /// [offsets[f], offsets[f + 1]).
 std::vector<int> face_offsets(const Mesh& mesh);
+
+/// Every edge of the faces once, as (smaller, larger) position index: each face's consecutive
+/// corners, the last back to the first. An edge two faces share appears once.
+std::set<std::pair<int, int>> mesh_edges(const Mesh& mesh);
 
 /// What makes `mesh` unusable, in words ("face 12 has 2 corners; a face needs at least 3"), or
 /// an empty string when it is consistent: face sizes ≥ 3 summing to the corner count, UV and

@@ -32,19 +32,6 @@ struct Primvar {
   }
 };
 
-std::set<std::pair<int, int>> mesh_edges(const Mesh& mesh) {
-  std::set<std::pair<int, int>> edges;
-  const std::vector<int> offsets = face_offsets(mesh);
-  for (int f = 0; f < mesh.face_count(); ++f)
-    for (int c = offsets[std::size_t(f)]; c < offsets[std::size_t(f) + 1]; ++c) {
-      const int next = c + 1 < offsets[std::size_t(f) + 1] ? c + 1 : offsets[std::size_t(f)];
-      const int a = mesh.position_indices[std::size_t(c)];
-      const int b = mesh.position_indices[std::size_t(next)];
-      edges.emplace(std::min(a, b), std::max(a, b));
-    }
-  return edges;
-}
-
 /// The triangles the renderer draws for `mesh` refined `subdivision.level` times: Catmark's
 /// first level turns an n-gon into n quads, each further level a quad into four, and the quads
 /// are drawn as two triangles; Loop's every level turns a triangle into four.

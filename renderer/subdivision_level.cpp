@@ -7,22 +7,15 @@
 namespace crease::render {
 
 int level_for_edge_length(const Mesh& mesh, const Camera& camera, double edge_px) {
-  const std::vector<int> offsets = face_offsets(mesh);
   double longest = 0;
-  // Each edge inside the mesh is met twice, once per face: harmless for a maximum.
-  for (int f = 0; f < mesh.face_count(); ++f) {
-    const int first = offsets[std::size_t(f)], end = offsets[std::size_t(f) + 1];
-    for (int c = first; c < end; ++c) {
-      const Eigen::Vector3d& p = mesh.positions[std::size_t(mesh.position_indices[std::size_t(c)])];
-      const Eigen::Vector3d& q = mesh.positions[std::size_t(
-          mesh.position_indices[std::size_t(c + 1 < end ? c + 1 : first)])];
-      if (!(camera.to_camera(p).z() > 0 && camera.to_camera(q).z() > 0)) continue;
-      const Eigen::Vector2d a = camera.project(p), b = camera.project(q);
-      const Eigen::Vector2d low = a.cwiseMin(b), high = a.cwiseMax(b);
-      if (high.x() < 0 || high.y() < 0 || low.x() > camera.width || low.y() > camera.height)
-        continue;
-      longest = std::max(longest, (a - b).norm());
-    }
+  for (const auto& [i, j] : mesh_edges(mesh)) {
+    const Eigen::Vector3d& p = mesh.positions[std::size_t(i)];
+    const Eigen::Vector3d& q = mesh.positions[std::size_t(j)];
+    if (!(camera.to_camera(p).z() > 0 && camera.to_camera(q).z() > 0)) continue;
+    const Eigen::Vector2d a = camera.project(p), b = camera.project(q);
+    const Eigen::Vector2d low = a.cwiseMin(b), high = a.cwiseMax(b);
+    if (high.x() < 0 || high.y() < 0 || low.x() > camera.width || low.y() > camera.height) continue;
+    longest = std::max(longest, (a - b).norm());
   }
   if (!(longest > edge_px)) return 1;
   return std::clamp(int(std::ceil(std::log2(longest / edge_px))), 1, kMaxSubdivisionLevel);

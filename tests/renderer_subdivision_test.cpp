@@ -163,20 +163,16 @@ TEST(Subdivision, ALevelBeyondTheTriangleBudgetIsBadInput) {
 /// The longest projected edge of `mesh` among edges with both ends in the plane z = 0 within
 /// |x|, |y| ≤ 2 (the grid below, not the quads out of view).
 double longest_grid_edge(const Mesh& mesh, const Camera& camera) {
-  const std::vector<int> offsets = face_offsets(mesh);
   const auto on_grid = [](const Eigen::Vector3d& p) {
     return std::abs(p.z()) < 1e-9 && p.head<2>().cwiseAbs().maxCoeff() <= 2 + 1e-9;
   };
   double longest = 0;
-  for (int f = 0; f < mesh.face_count(); ++f)
-    for (int c = offsets[std::size_t(f)]; c < offsets[std::size_t(f) + 1]; ++c) {
-      const int next = c + 1 < offsets[std::size_t(f) + 1] ? c + 1 : offsets[std::size_t(f)];
-      const Eigen::Vector3d& p = mesh.positions[std::size_t(mesh.position_indices[std::size_t(c)])];
-      const Eigen::Vector3d& q =
-          mesh.positions[std::size_t(mesh.position_indices[std::size_t(next)])];
-      if (on_grid(p) && on_grid(q))
-        longest = std::max(longest, (camera.project(p) - camera.project(q)).norm());
-    }
+  for (const auto& [i, j] : mesh_edges(mesh)) {
+    const Eigen::Vector3d& p = mesh.positions[std::size_t(i)];
+    const Eigen::Vector3d& q = mesh.positions[std::size_t(j)];
+    if (on_grid(p) && on_grid(q))
+      longest = std::max(longest, (camera.project(p) - camera.project(q)).norm());
+  }
   return longest;
 }
 
