@@ -6,6 +6,7 @@
 // without the map under each light, the shading normals must be unchanged on the left and turned by
 // the map's angle on the right, and a light from the right must brighten the right half, where the
 // map turns the skin toward it.
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -42,16 +43,16 @@ void write_map(const fs::path& path, int width, int height, Value&& value) {
   test::write_rgba_exr(path, image);
 }
 
+/// A render's channels as read in this order (io's ReadOptions), whatever order the file keeps.
+constexpr char kChannels[] = "R,G,B,A,N.x,N.y,N.z";
+enum Channel { kR, kG, kB, kA, kN };
+
 struct Render {
-  ImageFile file;
-  float at(int x, int y, const std::string& channel) const {
-    const auto& names = file.header.channel_names;
-    const auto it = std::find(names.begin(), names.end(), channel);
-    EXPECT_NE(it, names.end()) << channel;
-    return file.pixels.at(x, y, int(it - names.begin()));
-  }
+  Image pixels;
+  float at(int x, int y, Channel c) const { return pixels.at(x, y, c); }
   Eigen::Vector3d normal(int x, int y) const {
-    return Eigen::Vector3d(at(x, y, "N.x"), at(x, y, "N.y"), at(x, y, "N.z")).normalized();
+    return Eigen::Vector3d(pixels.at(x, y, kN), pixels.at(x, y, kN + 1), pixels.at(x, y, kN + 2))
+        .normalized();
   }
 };
 
@@ -92,7 +93,7 @@ class RelightFace : public ::testing::Test {
     const test::RunResult r = test::run_crease({"render", (dir / (stem + ".json")).string(), "-o",
                                                 (dir / (stem + ".exr")).string(), "--aov", "N"});
     EXPECT_EQ(r.code, 0) << r;
-    return {read_image(dir / (stem + ".exr"))};
+    return {read_image(dir / (stem + ".exr"), {kChannels, ""}).pixels};
   }
 
   /// Both renders of one light, and what the map must have done to them.
@@ -105,11 +106,11 @@ class RelightFace : public ::testing::Test {
     for (int y = 0; y < kSize; ++y)
       for (int x = 0; x < kSize; ++x) {
         for (const Render* r : {&plain, &detail})
-          for (const char* c : {"R", "G", "B"})
+          for (const Channel c : {kR, kG, kB})
             ASSERT_TRUE(std::isfinite(r->at(x, y, c)) && r->at(x, y, c) >= 0) << x << "," << y;
         // Whole-coverage pixels that face the camera: where the surface turns fast, a pixel's mean
         // normal over its samples is not turned by exactly the samples' angle.
-        if (plain.at(x, y, "A") < 1 || plain.normal(x, y).z() < 0.7) continue;
+        if (plain.at(x, y, kA) < 1 || plain.normal(x, y).z() < 0.7) continue;
         const double angle =
             std::acos(std::clamp(plain.normal(x, y).dot(detail.normal(x, y)), -1.0, 1.0)) * 180 /
             M_PI;
@@ -119,8 +120,8 @@ class RelightFace : public ::testing::Test {
         } else if (x >= kSize / 2 + kMargin) {
           ++right;
           worst_right = std::max(worst_right, std::abs(angle - tilt));
-          plain_right += plain.at(x, y, "G");
-          detail_right += detail.at(x, y, "G");
+          plain_right += plain.at(x, y, kG);
+          detail_right += detail.at(x, y, kG);
         }
       }
     EXPECT_GT(left, 200);
