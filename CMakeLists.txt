@@ -27,7 +27,11 @@ include(CreaseDependencies)
 
 add_subdirectory(nodes)
 add_subdirectory(io)
+add_subdirectory(method)
+add_subdirectory(evaluation)
 add_subdirectory(renderer)
+add_subdirectory(pipeline)
+add_subdirectory(sample)
 add_subdirectory(cli)
 add_subdirectory(plugin)
 

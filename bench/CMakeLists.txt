@@ -7,7 +7,7 @@ target_link_libraries(crease_bench_support PUBLIC benchmark::benchmark crease::o
 function(crease_bench name)
   cmake_parse_arguments(B "" "" "LIBS;SOURCES" ${ARGN})
   add_executable(${name} ${name}.cpp ${B_SOURCES})
-  target_link_libraries(${name} PRIVATE crease_bench_support ${B_LIBS})
+  target_link_libraries(${name} PRIVATE crease_bench_support ${B_LIBS} crease_evaluation)
   target_compile_definitions(${name} PRIVATE CREASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 endfunction()
 
@@ -29,7 +29,7 @@ crease_bench(bench_qp LIBS crease_nodes)
 crease_bench(bench_leave_one_out LIBS crease_nodes SOURCES ../tests/synthetic_expressions.cpp)
 crease_bench(bench_weight_flicker LIBS crease_nodes SOURCES ../tests/synthetic_expressions.cpp)
 
-# Detail maps (issue #4): blend against the memcpy roofline, difference and apply throughput.
+# Detail maps: blend against the memcpy roofline, difference and apply throughput.
 crease_bench(bench_blend LIBS crease_nodes)
 
 # Proves the benchmark program runs (one short pass); its numbers mean nothing.
@@ -41,11 +41,11 @@ endif()
 # Accuracy of the shape-from-shading refinement on the shared data.
 crease_bench(bench_sfs_refinement LIBS crease_io)
 
-# Markers to 3D (issue #5): triangulation error against pixel noise, detection error on rendered
+# Markers to 3D: triangulation error against pixel noise, detection error on rendered
 # dots (a plain program that prints two tables).
 crease_bench(bench_triangulate LIBS crease_nodes SOURCES ../tests/synthetic_markers.cpp)
-# Meshes (issue #5): bake and un-bake on the generated face patch, error and throughput.
+# Meshes: bake and un-bake on the generated face patch, error and throughput.
 crease_bench(bench_bake LIBS crease_nodes SOURCES ../tests/synthetic_meshes.cpp)
 
-# The renderer (issue #6): ray rates, path-tracing and preview speed on a ~1M-triangle face.
+# The renderer: ray rates, path-tracing and preview speed on a ~1M-triangle face.
 crease_bench(bench_render LIBS crease_renderer embree SOURCES raw_embree.cpp ../tests/synthetic_meshes.cpp)

@@ -14,9 +14,9 @@
 
 #include <Eigen/Geometry>
 
-#include "nodes/bake.h"
-#include "nodes/image.h"
-#include "nodes/uv_padding.h"
+#include "nodes/image/image.h"
+#include "nodes/mesh/bake.h"
+#include "nodes/mesh/uv_padding.h"
 #include "tests/synthetic_meshes.h"
 
 using namespace crease;

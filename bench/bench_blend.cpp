@@ -1,9 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
 // Detail maps at 4096×4096 RGBA float (256 MiB per map): blend_detail of 8 maps against the
-// memcpy roofline (issue #4's goal: ≥ 0.6), the regional blend, and normal_difference and
+// memcpy roofline (goal: ≥ 0.6), the regional blend, and normal_difference and
 // apply_detail throughput. Counters: pixels (per second, "M/s" = Mpix/s), bytes_per_second and
 // roofline (bench/roofline.h: bytes read + written, each once). Images of this size are on huge
-// pages (nodes/image.h), as the roofline's buffers are.
+// pages (nodes/image/image.h), as the roofline's buffers are.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
@@ -12,10 +12,10 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/roofline.h"
-#include "nodes/apply_detail.h"
-#include "nodes/blend_detail.h"
-#include "nodes/image.h"
-#include "nodes/normal_difference.h"
+#include "nodes/detail/apply_detail.h"
+#include "nodes/detail/blend_detail.h"
+#include "nodes/detail/normal_difference.h"
+#include "nodes/image/image.h"
 
 namespace {
 

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// copy_channels (nodes/copy_channels.h) on a 4096x4096 RGBA float image, against memcpy of the
-// same bytes in the same run. Counters: pixels (per second: Mpix/s shows as "M/s"),
+// copy_channels (nodes/image/copy_channels.h) on a 4096x4096 RGBA float image, against memcpy of
+// the same bytes in the same run. Counters: pixels (per second: Mpix/s shows as "M/s"),
 // bytes_per_second and roofline (see bench/roofline.h for the traffic convention).
 #include <cstdint>
 #include <cstring>
@@ -8,8 +8,8 @@
 #include <benchmark/benchmark.h>
 
 #include "bench/roofline.h"
-#include "nodes/copy_channels.h"
-#include "nodes/image.h"
+#include "nodes/image/copy_channels.h"
+#include "nodes/image/image.h"
 
 namespace {
 

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "nodes/leave_one_out.h"
+#include "evaluation/leave_one_out.h"
 #include "tests/synthetic_expressions.h"
 
 int main(int argc, char** argv) {

@@ -9,8 +9,8 @@
 #include <benchmark/benchmark.h>
 #include <tbb/global_control.h>
 
-#include "nodes/image.h"
-#include "nodes/photometric_stereo.h"
+#include "nodes/image/image.h"
+#include "nodes/normals/photometric_stereo.h"
 
 namespace {
 

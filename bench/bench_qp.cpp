@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // One expression-space QP solve: 30 examples of 60 3D markers (180 coordinates), the solver built
-// once per example set and reused across frames. Goal (issue #4): median ≤ 10 µs.
+// once per example set and reused across frames. Goal: median ≤ 10 µs.
 // Targets: a new frame near a mix of a few examples (the usual case), a mix of all 30 (the
 // densest support), and an expression outside the examples' hull (projection).
 #include <random>
@@ -9,7 +9,7 @@
 #include <Eigen/Core>
 #include <benchmark/benchmark.h>
 
-#include "nodes/simplex_qp.h"
+#include "nodes/expression/simplex_qp.h"
 
 namespace {
 

@@ -30,7 +30,7 @@
 #include "tests/synthetic_meshes.h"
 
 using namespace crease;
-using namespace crease::render;
+using namespace crease::renderer;
 
 namespace {
 
@@ -153,7 +153,7 @@ int main() {
   preview.preview = true;
   const double shaded = best_rate([&] {
     start = std::chrono::steady_clock::now();
-    render::render(dark, layout, preview, image.bounds(), image);
+    renderer::render(dark, layout, preview, image.bounds(), image);
     return double(w) * h / seconds_since(start);
   });
   std::printf(
@@ -174,7 +174,7 @@ int main() {
   path.samples = 1;
   path.max_depth = 4;
   start = std::chrono::steady_clock::now();
-  render::render(lit, layout, path, image.bounds(), image);
+  renderer::render(lit, layout, path, image.bounds(), image);
   std::printf("path tracing (skin + subsurface, depth 4): %.2f M samples/s at 1920x1080\n",
               double(w) * h / seconds_since(start) / 1e6);
 
@@ -186,7 +186,7 @@ int main() {
   std::vector<double> frames;
   for (int run = 0; run < 20; ++run) {
     start = std::chrono::steady_clock::now();
-    render::render(small, layout, preview, half.bounds(), half);
+    renderer::render(small, layout, preview, half.bounds(), half);
     frames.push_back(seconds_since(start) * 1e3);
   }
   std::sort(frames.begin(), frames.end());

@@ -30,18 +30,18 @@
 
 #include <fmt/format.h>
 
+#include "evaluation/angular_error.h"
+#include "evaluation/depth_normals.h"
+#include "evaluation/lambertian.h"
 #include "io/image_file.h"
 #include "io/light_file.h"
-#include "nodes/angular_error.h"
-#include "nodes/bilateral_normals.h"
-#include "nodes/copy_channels.h"
-#include "nodes/depth_normals.h"
-#include "nodes/intensity_range.h"
-#include "nodes/lambertian.h"
-#include "nodes/light_estimation.h"
-#include "nodes/photometric_stereo.h"
-#include "nodes/sfs_refinement.h"
-#include "nodes/shape_from_shading.h"
+#include "nodes/image/copy_channels.h"
+#include "nodes/normals/bilateral_normals.h"
+#include "nodes/normals/intensity_range.h"
+#include "nodes/normals/light_estimation.h"
+#include "nodes/normals/photometric_stereo.h"
+#include "nodes/normals/shape_from_shading.h"
+#include "nodes/normals/shape_from_shading_refinement.h"
 
 namespace fs = std::filesystem;
 using namespace crease;
@@ -199,8 +199,8 @@ Image denoised(const Image& normals, const Settings& s) {
   return out;
 }
 
-// The formula's normals refined by optimisation (nodes/sfs_refinement.h), with its defaults
-// unless --refine says otherwise.
+// The formula's normals refined by optimisation (nodes/normals/shape_from_shading_refinement.h),
+// with its defaults unless --refine says otherwise.
 Image refined(const Case& c, const Image& formula_normals, const Settings& s) {
   SfsRefinementOptions o = s.refine;
   o.light = c.light->direction.cast<double>();

@@ -17,12 +17,12 @@
 
 #include <fmt/format.h>
 
+#include "evaluation/angular_error.h"
+#include "evaluation/lambertian.h"
 #include "io/image_file.h"
-#include "nodes/angular_error.h"
-#include "nodes/image.h"
-#include "nodes/lambertian.h"
-#include "nodes/normal_integration.h"
-#include "nodes/sfs_refinement.h"
+#include "nodes/image/image.h"
+#include "nodes/normals/normal_integration.h"
+#include "nodes/normals/shape_from_shading_refinement.h"
 
 namespace fs = std::filesystem;
 using crease::ConstImageView;
@@ -97,9 +97,10 @@ Object diligent(const fs::path& dir, const std::string& name) {
   return {name, std::move(truth), std::move(mask)};
 }
 
-// The closed-form estimate (the method's equations 1-2 with the minus sign), written here until
-// nodes/shape_from_shading replaces it: N = C·S − sqrt(1 − C²)·G/|G|, C = (I − Imin)/(Imax − Imin),
-// G = ∇I − (∇I·S)S with ∇I by central differences (one-sided at the mask's edge) in camera y-up.
+// The closed-form estimate (the method's equations 1-2 with the minus sign), written here apart
+// from nodes/normals/shape_from_shading.h as a second implementation: N = C·S − sqrt(1 − C²)·G/|G|,
+// C = (I − Imin)/(Imax − Imin), G = ∇I − (∇I·S)S with ∇I by central differences (one-sided at the
+// mask's edge) in camera y-up.
 Image formula(const Image& intensity, const Image& mask, const Eigen::Vector3d& s, double imin,
               double imax) {
   const Rect r = intensity.bounds();

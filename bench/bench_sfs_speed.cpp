@@ -1,21 +1,22 @@
 // SPDX-License-Identifier: Apache-2.0
-// The shape-from-shading formula (nodes/shape_from_shading.h) on a 4096x4096 photo: Mpix/s and
-// the ratio to the memcpy roofline for the bytes it must move, which are its input luminance
-// (4 B per pixel) and its RGBA float normals (16 B per pixel); see bench/roofline.h for the
-// traffic convention. Temporaries the implementation makes are not counted: they are its cost.
-// The label names the row kernel this CPU runs (nodes/sfs_formula.h). BM_formula_traffic is the
-// same bytes moved with no arithmetic, in the same row bands and plain stores: what this machine
-// allows a kernel that stores as the formula does, beside memcpy's non-temporal copy.
+// The shape-from-shading formula (nodes/normals/shape_from_shading.h) on a 4096x4096 photo: Mpix/s
+// and the ratio to the memcpy roofline for the bytes it must move, which are its input luminance (4
+// B per pixel) and its RGBA float normals (16 B per pixel); see bench/roofline.h for the traffic
+// convention. Temporaries the implementation makes are not counted: they are its cost. The label
+// names the row kernel this CPU runs (nodes/normals/shape_from_shading_formula.h).
+// BM_formula_traffic is the same bytes moved with no arithmetic, in the same row bands and plain
+// stores: what this machine allows a kernel that stores as the formula does, beside memcpy's
+// non-temporal copy.
 #include <cmath>
 #include <cstdint>
 
 #include <benchmark/benchmark.h>
 
 #include "bench/roofline.h"
-#include "nodes/image.h"
-#include "nodes/parallel.h"
-#include "nodes/sfs_formula.h"
-#include "nodes/shape_from_shading.h"
+#include "nodes/image/image.h"
+#include "nodes/image/parallel.h"
+#include "nodes/normals/shape_from_shading.h"
+#include "nodes/normals/shape_from_shading_formula.h"
 
 namespace {
 

@@ -15,9 +15,9 @@
 #include <Eigen/Dense>
 #include <fmt/format.h>
 
-#include "nodes/blob_detection.h"
-#include "nodes/marker_score.h"
-#include "nodes/triangulation.h"
+#include "nodes/capture/blob_detection.h"
+#include "nodes/capture/marker_score.h"
+#include "nodes/capture/triangulation.h"
 #include "tests/synthetic_markers.h"
 
 using namespace crease;

@@ -8,7 +8,7 @@
 #include <cstdlib>
 #include <vector>
 
-#include "nodes/expression_weights.h"
+#include "nodes/expression/expression_weights.h"
 #include "tests/synthetic_expressions.h"
 
 int main(int argc, char** argv) {

@@ -48,7 +48,7 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
 }  // namespace
 
 RawEmbree::RawEmbree(const MeshShading& mesh) {
-  const render::DenormalsFlushed flushed;
+  const renderer::DenormalsFlushed flushed;
   device_ = rtcNewDevice("isa=avx2");
   scene_ = rtcNewScene(device_);
   RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
@@ -90,7 +90,7 @@ double RawEmbree::camera_rate(Method method, const Eigen::Matrix3f& world_from_p
   const auto start = std::chrono::steady_clock::now();
   // Row pairs, so that tile packets and the other methods split the work alike.
   tbb::parallel_for(tbb::blocked_range<int>(0, (height + 1) / 2), [&](const auto& pairs) {
-    const render::DenormalsFlushed flushed;
+    const renderer::DenormalsFlushed flushed;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     if (method != Method::Single) context.flags = RTC_INTERSECT_CONTEXT_FLAG_COHERENT;
@@ -142,16 +142,16 @@ double RawEmbree::random_rate(int count) const {
   constexpr int kBlock = 4096;
   const auto start = std::chrono::steady_clock::now();
   tbb::parallel_for(tbb::blocked_range<int>(0, (count + kBlock - 1) / kBlock), [&](const auto& r) {
-    const render::DenormalsFlushed flushed;
+    const renderer::DenormalsFlushed flushed;
     RTCIntersectContext context;
     rtcInitIntersectContext(&context);
     for (int block = r.begin(); block < r.end(); ++block)
       for (int i = block * kBlock; i < std::min(count, (block + 1) * kBlock); ++i) {
-        render::SampleStream random(0, i, 0, 0);
+        renderer::SampleStream random(0, i, 0, 0);
         const Eigen::Vector2f a = random.next2(), b = random.next2();
         const Eigen::Vector3f o =
             bounds_.min() + bounds_.sizes().cwiseProduct(Eigen::Vector3f(a.x(), a.y(), b.x()));
-        RTCRayHit rh = ray_hit(o, render::uniform_sphere(random.next2()));
+        RTCRayHit rh = ray_hit(o, renderer::uniform_sphere(random.next2()));
         rtcIntersect1(scene_, &context, &rh);
       }
   });

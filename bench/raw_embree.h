@@ -4,7 +4,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "nodes/mesh_shading.h"
+#include "nodes/mesh/mesh_shading.h"
 
 struct RTCDeviceTy;
 struct RTCSceneTy;

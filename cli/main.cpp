@@ -9,9 +9,9 @@
 #include <fmt/format.h>
 #include <tbb/global_control.h>
 
-#include "cli/command.h"
-#include "cli/number_checks.h"
-#include "cli/termination.h"
+#include "cli/runtime/command.h"
+#include "cli/runtime/number_checks.h"
+#include "cli/runtime/termination.h"
 #include "nodes/error.h"
 
 namespace {

@@ -42,9 +42,10 @@ class AtomicOutput {
 };
 
 /// Removes the temporary of every AtomicOutput alive in this process and returns how many there
-/// were, for a termination signal's handler (cli/termination.h): a process stopped by SIGTERM
-/// leaves no half-written file. Outputs that try to start or finish afterwards wait for ever, so
-/// call it only on the way out; an output whose rename already happened is complete and kept.
+/// were, for a termination signal's handler (cli/runtime/termination.h): a process stopped by
+/// SIGTERM leaves no half-written file. Outputs that try to start or finish afterwards wait for
+/// ever, so call it only on the way out; an output whose rename already happened is complete and
+/// kept.
 std::size_t remove_unfinished_temporaries();
 
 /// A temporary folder (AtomicDirectory's) that remove_unfinished_temporaries removes, with

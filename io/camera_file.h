@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "io/atomic_output.h"
-#include "nodes/camera.h"
+#include "nodes/capture/camera.h"
 
 namespace crease {
 
@@ -15,10 +15,10 @@ struct CameraPair {
 };
 
 /// Reads a camera JSON (interface contract): `{"width": W, "height": H, "K": [[3 numbers] x 3],
-/// "R": [[3 numbers] x 3], "t": [3 numbers]}`, K in pixels (conventions in nodes/camera.h), R and
-/// t world to camera. Throws BadInput naming the file and the JSON path of the fault (a missing
-/// or misspelt key, a wrong shape, a non-number) and, through validate_camera(), a singular K or
-/// a non-orthonormal R.
+/// "R": [[3 numbers] x 3], "t": [3 numbers]}`, K in pixels (conventions in nodes/capture/camera.h),
+/// R and t world to camera. Throws BadInput naming the file and the JSON path of the fault (a
+/// missing or misspelt key, a wrong shape, a non-number) and, through validate_camera(), a singular
+/// K or a non-orthonormal R.
 Camera read_camera_file(const std::filesystem::path& path);
 
 /// Reads CAMS.json: `{"left": CAMERA, "right": CAMERA}`, each checked as read_camera_file() does.

@@ -9,9 +9,9 @@
 #include <dlfcn.h>
 #include <fmt/format.h>
 
-#include "nodes/copy_channels.h"
 #include "nodes/error.h"
-#include "nodes/parallel.h"
+#include "nodes/image/copy_channels.h"
+#include "nodes/image/parallel.h"
 
 namespace OCIO = OCIO_NAMESPACE;
 

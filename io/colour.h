@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "io/image_file.h"
-#include "nodes/image_view.h"
+#include "nodes/image/image_view.h"
 
 namespace crease {
 

@@ -7,8 +7,8 @@
 #include <fmt/format.h>
 
 #include "io/colour.h"
-#include "nodes/copy_channels.h"
 #include "nodes/error.h"
+#include "nodes/image/copy_channels.h"
 
 namespace crease {
 namespace fs = std::filesystem;

@@ -6,7 +6,7 @@
 #include "io/colour.h"
 #include "io/image_file.h"
 #include "nodes/error.h"
-#include "nodes/image.h"
+#include "nodes/image/image.h"
 
 namespace crease {
 

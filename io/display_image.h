@@ -4,7 +4,7 @@
 #include <string>
 
 #include "io/atomic_output.h"
-#include "nodes/image_view.h"
+#include "nodes/image/image_view.h"
 
 namespace crease {
 

@@ -6,7 +6,7 @@
 #include <vector>
 
 #include "io/image_file.h"
-#include "nodes/markers.h"
+#include "nodes/capture/markers.h"
 
 namespace crease {
 

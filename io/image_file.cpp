@@ -9,8 +9,8 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
-#include "nodes/copy_channels.h"
 #include "nodes/error.h"
+#include "nodes/image/copy_channels.h"
 
 namespace crease {
 namespace fs = std::filesystem;

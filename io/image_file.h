@@ -8,7 +8,7 @@
 #include <OpenImageIO/paramlist.h>
 
 #include "io/atomic_output.h"
-#include "nodes/image.h"
+#include "nodes/image/image.h"
 
 namespace crease {
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "nodes/photometric_stereo.h"
+#include "nodes/normals/photometric_stereo.h"
 
 namespace crease {
 

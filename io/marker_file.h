@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "io/atomic_output.h"
-#include "nodes/markers.h"
+#include "nodes/capture/markers.h"
 
 namespace crease {
 

@@ -4,7 +4,7 @@
 #include <filesystem>
 
 #include "io/atomic_output.h"
-#include "nodes/mesh.h"
+#include "nodes/mesh/mesh.h"
 
 namespace crease {
 

@@ -50,8 +50,8 @@ struct PipelineGraph {
 /// Reads and checks GRAPH.json's structure: known keys only, a non-empty list of steps with
 /// unique names (letters, digits, `_`, `-`, `.`), each with an op and at least one output. Throws
 /// BadInput naming the file and the JSON path. Whether the ops and keys exist, and how the steps
-/// depend on each other, is checked later against the subcommands (cli/step_command.h) and the
-/// frames (pipeline/frame_plan.h).
+/// depend on each other, is checked later against the subcommands (cli/runtime/step_command.h) and
+/// the frames (pipeline/frame_plan.h).
 PipelineGraph read_pipeline_graph(const std::filesystem::path& file);
 
 }  // namespace crease

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "io/atomic_output.h"
-#include "nodes/triangulation.h"
+#include "nodes/capture/triangulation.h"
 
 namespace crease {
 

@@ -1,62 +1,76 @@
 # SPDX-License-Identifier: Apache-2.0
-# The algorithms: pixel views and images, image operations, expression space, geometry.
-# Depends on Eigen, TBB and fmt only: no files, no hosts, no global state.
-add_library(crease_nodes STATIC
-  angular_error.cpp
-  apply_detail.cpp
-  bilateral_normals.cpp
-  blob_detection.cpp
-  blend_detail.cpp
-  camera.cpp
-  contact_sheet.cpp
-  copy_channels.cpp
-  depth_normals.cpp
-  expression_weights.cpp
-  image.cpp
-  gradient_rows.cpp
-  image_gradient.cpp
-  image_view.cpp
-  integrability.cpp
-  intensity_range.cpp
-  lambertian.cpp
-  leave_one_out.cpp
-  light_direction.cpp
-  light_estimation.cpp
-  luminance.cpp
-  marker_naming.cpp
-  marker_score.cpp
-  markers.cpp
-  normal_difference.cpp
-  normal_integration.cpp
-  photometric_stereo.cpp
-  pixel_domain.cpp
-  rigid_alignment.cpp
-  sfs_formula_avx2.cpp
-  sfs_formula_avx512.cpp
-  sfs_refinement.cpp
-  shape_from_shading.cpp
-  silhouette_normals.cpp
-  simplex_qp.cpp
-  sparse_spd_solve.cpp
-  sphere_quadratic.cpp
-  triangulation.cpp
-  weight_sequence.cpp)
-# The AVX-512 copy of the shape-from-shading kernel; sfs_formula_avx2.cpp runs it only on CPUs
-# that have x86-64-v4, and it gives the same bits as the AVX2 one (nodes/sfs_formula.h).
-set_source_files_properties(sfs_formula_avx512.cpp PROPERTIES COMPILE_OPTIONS -march=x86-64-v4)
+# The algorithms on plain pixel views and meshes, one folder per subject (docs/architecture.md
+# draws which subject may include which). Depends on Eigen, TBB and fmt only: no files, no hosts,
+# no global state.
+add_library(crease_nodes STATIC)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
 
-# Meshes, tangent frames, fitting and baking (issue #5).
+# Image basics: views, images, channels, luminance, the gradient, sampling, the contact sheet.
 target_sources(crease_nodes PRIVATE
-  bake.cpp
-  bilinear_sample.cpp
-  depth_buffer.cpp
-  face_fit.cpp
-  fan_triangles.cpp
-  mesh.cpp
-  mesh_shading.cpp
-  parametric_mesh.cpp
-  tangent_frame.cpp
-  thin_plate_spline.cpp
-  triangle_raster.cpp
-  uv_padding.cpp)
+  image/bilinear_sample.cpp
+  image/contact_sheet.cpp
+  image/copy_channels.cpp
+  image/gradient.cpp
+  image/gradient_stream.cpp
+  image/image.cpp
+  image/image_view.cpp
+  image/luminance.cpp)
+
+# Normals from photos: shape from shading and its refinement, photometric stereo, lights and the
+# intensity range, the bilateral filter, normal integration.
+target_sources(crease_nodes PRIVATE
+  normals/bilateral_normals.cpp
+  normals/integrability.cpp
+  normals/intensity_range.cpp
+  normals/light_direction.cpp
+  normals/light_estimation.cpp
+  normals/normal_integration.cpp
+  normals/photometric_stereo.cpp
+  normals/pixel_domain.cpp
+  normals/shape_from_shading.cpp
+  normals/shape_from_shading_avx2.cpp
+  normals/shape_from_shading_avx512.cpp
+  normals/shape_from_shading_refinement.cpp
+  normals/silhouette_normals.cpp
+  normals/sparse_spd_solve.cpp
+  normals/sphere_quadratic.cpp)
+# The AVX-512 copy of the shape-from-shading kernel; shape_from_shading_avx2.cpp runs it only on
+# CPUs that have x86-64-v4, and it gives the same bits as the AVX2 one
+# (nodes/normals/shape_from_shading_formula.h).
+set_source_files_properties(normals/shape_from_shading_avx512.cpp
+                            PROPERTIES COMPILE_OPTIONS -march=x86-64-v4)
+
+# Detail maps: difference, apply, blend.
+target_sources(crease_nodes PRIVATE
+  detail/apply_detail.cpp
+  detail/blend_detail.cpp
+  detail/normal_difference.cpp)
+
+# Capture geometry: cameras, markers (detection, naming, scores), rigid alignment, triangulation.
+target_sources(crease_nodes PRIVATE
+  capture/blob_detection.cpp
+  capture/camera.cpp
+  capture/marker_naming.cpp
+  capture/marker_score.cpp
+  capture/markers.cpp
+  capture/rigid_alignment.cpp
+  capture/triangulation.cpp)
+
+# The expression space: the weights' QP, stabilization, sequences.
+target_sources(crease_nodes PRIVATE
+  expression/expression_weights.cpp
+  expression/simplex_qp.cpp
+  expression/weight_sequence.cpp)
+
+# Meshes and UV space: shading fields, tangent frames, fitting, baking, rasterization, padding.
+target_sources(crease_nodes PRIVATE
+  mesh/bake.cpp
+  mesh/depth_buffer.cpp
+  mesh/face_fit.cpp
+  mesh/fan_triangles.cpp
+  mesh/mesh.cpp
+  mesh/mesh_shading.cpp
+  mesh/tangent_frame.cpp
+  mesh/thin_plate_spline.cpp
+  mesh/triangle_raster.cpp
+  mesh/uv_padding.cpp)

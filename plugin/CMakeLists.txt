@@ -1,33 +1,32 @@
 # SPDX-License-Identifier: Apache-2.0
-# The OpenFX bundle (issue #7): Crease.ofx.bundle/Contents/Linux-x86-64/Crease.ofx, a shared object
-# holding the ABI support layer and one small file per node over the same libraries as the CLI.
+# The OpenFX bundle: Crease.ofx.bundle/Contents/Linux-x86-64/Crease.ofx, a shared object holding
+# the ABI declarations (abi/), the support layer (support/) and one small file per effect
+# (effects/) over the same libraries as the CLI.
 add_library(crease_ofx MODULE
-  box_reduce.cpp
-  clip.cpp
-  effect.cpp
   entry.cpp
-  host.cpp
-  host_threads.cpp
-  node.cpp
-  node_support.cpp
-  normal_channels.cpp
-  params.cpp
-  pixel_views.cpp
-  properties.cpp)
-# The nodes.
-target_sources(crease_ofx PRIVATE
-  apply_detail_node.cpp
-  detail_blend_node.cpp
-  normal_difference_node.cpp
-  photometric_stereo_node.cpp
-  relight_node.cpp
-  shape_from_shading_node.cpp)
+  support/box_reduce.cpp
+  support/clip.cpp
+  support/effect.cpp
+  support/effect_definition.cpp
+  support/effect_support.cpp
+  support/host.cpp
+  support/host_threads.cpp
+  support/normal_channels.cpp
+  support/params.cpp
+  support/pixel_views.cpp
+  support/properties.cpp
+  effects/apply_detail_effect.cpp
+  effects/detail_blend_effect.cpp
+  effects/normal_difference_effect.cpp
+  effects/photometric_stereo_effect.cpp
+  effects/relight_effect.cpp
+  effects/shape_from_shading_effect.cpp)
 set(CREASE_OFX_BUNDLE_DIR ${CMAKE_BINARY_DIR}/Crease.ofx.bundle CACHE INTERNAL "")
 set_target_properties(crease_ofx PROPERTIES
   OUTPUT_NAME Crease PREFIX "" SUFFIX ".ofx"
   LIBRARY_OUTPUT_DIRECTORY ${CREASE_OFX_BUNDLE_DIR}/Contents/Linux-x86-64
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
-target_link_libraries(crease_ofx PRIVATE crease_renderer crease_io crease_nodes Imath::Imath fmt::fmt)
+target_link_libraries(crease_ofx PRIVATE crease_method crease_renderer crease_io crease_nodes Imath::Imath fmt::fmt)
 target_link_options(crease_ofx PRIVATE
   -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map -Wl,--no-undefined)
 set_property(TARGET crease_ofx APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)

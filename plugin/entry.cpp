@@ -8,15 +8,16 @@
 #include <utility>
 
 #include "nodes/error.h"
-#include "plugin/host.h"
-#include "plugin/node_list.h"
-#include "plugin/status.h"
+#include "plugin/effects/effect_list.h"
+#include "plugin/support/host.h"
+#include "plugin/support/status.h"
 
 namespace crease::ofx {
 namespace {
 
-constexpr std::array kNodes{&kNormalDifferenceNode,  &kApplyDetailNode, &kShapeFromShadingNode,
-                            &kPhotometricStereoNode, &kDetailBlendNode, &kRelightNode};
+constexpr std::array kNodes{&kNormalDifferenceDefinition, &kApplyDetailDefinition,
+                            &kShapeFromShadingDefinition, &kPhotometricStereoDefinition,
+                            &kDetailBlendDefinition,      &kRelightDefinition};
 
 int g_loads = 0;  // Load and Unload come once per plug-in of the binary
 
@@ -53,7 +54,7 @@ RenderArgs render_args(const PropertySet& in) {
   return a;
 }
 
-OfxStatus act(const NodeDefinition& node, const std::string& action, const void* handle,
+OfxStatus act(const EffectDefinition& node, const std::string& action, const void* handle,
               OfxPropertySetHandle in_args, OfxPropertySetHandle out_args) {
   const auto effect = OfxImageEffectHandle(handle);
   if (action == kOfxActionLoad) {
@@ -66,7 +67,7 @@ OfxStatus act(const NodeDefinition& node, const std::string& action, const void*
     return kOfxStatOK;
   }
   if (action == kOfxActionDescribe) {
-    describe_node(EffectDescriptor(effect), node);
+    describe_effect(EffectDescriptor(effect), node);
     return kOfxStatOK;
   }
   if (action == kOfxImageEffectActionDescribeInContext) {
@@ -132,7 +133,7 @@ OfxStatus act(const NodeDefinition& node, const std::string& action, const void*
 }
 
 // The barrier: every exception becomes a status and, unless the host aborted, a message.
-OfxStatus dispatch(const NodeDefinition& node, const char* action, const void* handle,
+OfxStatus dispatch(const EffectDefinition& node, const char* action, const void* handle,
                    OfxPropertySetHandle in_args, OfxPropertySetHandle out_args) noexcept {
   const bool has_handle =
       action && std::string(action) != kOfxActionLoad && std::string(action) != kOfxActionUnload;

@@ -1,7 +1,7 @@
 # SPDX-License-Identifier: Apache-2.0
-# The relighting renderer (issue #6): scene description, OpenSubdiv refinement, the Embree scene,
+# The relighting renderer: scene description, OpenSubdiv refinement, the Embree scene,
 # lights, materials, the path tracer and its AOVs. Reads files only in scene_file.cpp (through
-# io/); the integrator works on plain pixel views, as the OpenFX Relight node will call it.
+# io/); the integrator works on plain pixel views, as the OpenFX Relight effect calls it.
 add_library(crease_renderer STATIC
   aov.cpp
   camera_rays.cpp

@@ -6,15 +6,15 @@
 
 #include <Eigen/Core>
 
-#include "nodes/camera.h"
-#include "nodes/rect.h"
+#include "nodes/capture/camera.h"
+#include "nodes/image/rect.h"
 #include "renderer/embree_scene.h"
 #include "renderer/sampling.h"
 
 namespace crease::render {
 
-/// One camera sample: its pixel (x right, y down, as nodes/camera.h), its random numbers (the
-/// pixel jitter already drawn), its ray in world space (unit direction) and the closest hit.
+/// One camera sample: its pixel (x right, y down, as nodes/capture/camera.h), its random numbers
+/// (the pixel jitter already drawn), its ray in world space (unit direction) and the closest hit.
 struct CameraSample {
   int x = 0, y = 0;
   SampleStream random;
@@ -22,8 +22,9 @@ struct CameraSample {
   std::optional<Hit> hit;
 };
 
-/// The renderer's primary visibility: pinhole camera rays (nodes/camera.h's model: the pixel
-/// position through K⁻¹ into the camera frame, then Rᵀ into the world) and their closest hits.
+/// The renderer's primary visibility: pinhole camera rays (nodes/capture/camera.h's model: the
+/// pixel position through K⁻¹ into the camera frame, then Rᵀ into the world) and their closest
+/// hits.
 class CameraRays {
  public:
   /// `centred`: every ray through its pixel's centre (the preview); otherwise each sample is

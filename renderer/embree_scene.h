@@ -8,7 +8,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
-#include "nodes/mesh_shading.h"
+#include "nodes/mesh/mesh_shading.h"
 
 // Embree's handles, declared here so that only embree_scene.cpp includes Embree's headers.
 struct RTCDeviceTy;

@@ -10,7 +10,7 @@
 #include <fmt/format.h>
 
 #include "nodes/error.h"
-#include "nodes/parallel.h"
+#include "nodes/image/parallel.h"
 #include "renderer/camera_rays.h"
 #include "renderer/materials.h"
 #include "renderer/sampling.h"

@@ -3,7 +3,7 @@
 
 #include <functional>
 
-#include "nodes/image_view.h"
+#include "nodes/image/image_view.h"
 #include "renderer/aov.h"
 #include "renderer/render_scene.h"
 

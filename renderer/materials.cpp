@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-#include "nodes/apply_detail.h"
+#include "nodes/detail/apply_detail.h"
 #include "renderer/sampling.h"
 #include "renderer/texture.h"
 

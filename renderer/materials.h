@@ -5,7 +5,7 @@
 
 #include <Eigen/Core>
 
-#include "nodes/mesh_shading.h"
+#include "nodes/mesh/mesh_shading.h"
 #include "renderer/microfacet.h"
 #include "renderer/rgb.h"
 #include "renderer/scene.h"
@@ -41,7 +41,7 @@ struct ShadingFrame {
 /// The shading normal of `material` at `point`: the tangent-space normal map's vector (else
 /// +z), with the detail map put on by nodes' detail_normal() (neutral = that base, weight
 /// strength × the map's validity), taken to world space through the point's tangent frame
-/// (nodes/tangent_frame.h: x = T toward +u, y = B toward +v, z = N). Unit.
+/// (nodes/mesh/tangent_frame.h: x = T toward +u, y = B toward +v, z = N). Unit.
 Eigen::Vector3f shading_normal(const Material& material, const MeshShading::Point& point);
 
 /// The BSDF at one shading point seen from one outgoing direction ωo: f(ωo, ωi) as a diffuse

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-#include "nodes/mesh_shading.h"
+#include "nodes/mesh/mesh_shading.h"
 #include "renderer/embree_scene.h"
 #include "renderer/lights.h"
 #include "renderer/scene.h"
@@ -13,7 +13,7 @@
 namespace crease::render {
 
 /// The expensive, light-independent part of a scene: each mesh subdivided
-/// (renderer/subdivision.h) into its smooth shading fields (nodes/mesh_shading.h, whose
+/// (renderer/subdivision.h) into its smooth shading fields (nodes/mesh/mesh_shading.h, whose
 /// evaluate() gives a hit its position, UV and tangent frame through nodes' tangent_frame(), the
 /// frame the bake used) and the Embree BVH of those triangles. A host that relights (the Relight
 /// node, a light sweep) builds it once and pairs it with new lights, camera and materials.

@@ -7,10 +7,10 @@
 
 #include <Eigen/Core>
 
-#include "nodes/apply_detail.h"
-#include "nodes/camera.h"
-#include "nodes/image.h"
-#include "nodes/mesh.h"
+#include "nodes/capture/camera.h"
+#include "nodes/detail/apply_detail.h"
+#include "nodes/image/image.h"
+#include "nodes/mesh/mesh.h"
 #include "renderer/rgb.h"
 
 namespace crease::render {
@@ -19,7 +19,8 @@ namespace crease::render {
 /// reads one) and what a host such as the OpenFX Relight node builds from its own inputs.
 ///
 /// World space is the meshes' (after their transforms), in their units; directions are world
-/// directions. The camera is nodes/camera.h's pinhole model. Colours are ACEScg (renderer/rgb.h).
+/// directions. The camera is nodes/capture/camera.h's pinhole model. Colours are ACEScg
+/// (renderer/rgb.h).
 
 /// OpenSubdiv's schemes: Catmull-Clark (any polygons), Loop (triangles only), or none (the
 /// polygons as they are, fan-triangulated, shaded with their smoothed corner normals).
@@ -48,7 +49,7 @@ struct SceneMesh {
   int material = 0;  ///< index into Scene::materials
 };
 
-/// An image read for lookup by UV (nodes/uv_layout.h's convention, v up, any size, bilinear
+/// An image read for lookup by UV (nodes/mesh/uv_layout.h's convention, v up, any size, bilinear
 /// between texel centres): always 4 channels, RGB and A = validity (1 where the file had no
 /// alpha). Colour maps hold ACEScg; data maps (normals, roughness, detail) hold their numbers.
 struct TextureMap {
@@ -56,9 +57,9 @@ struct TextureMap {
   explicit operator bool() const { return image != nullptr; }
 };
 
-/// The detail difference map of the bake (issue #5): UV space, RGB = D in tangent space
-/// (nodes/tangent_frame.h), A = validity, put onto the shading normal by nodes' detail_normal()
-/// with weight strength · A.
+/// The detail difference map of the bake: UV space, RGB = D in tangent space
+/// (nodes/mesh/tangent_frame.h), A = validity, put onto the shading normal by nodes'
+/// detail_normal() with weight strength · A.
 struct DetailMap {
   TextureMap map;
   float strength = 1;

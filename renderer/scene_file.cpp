@@ -107,7 +107,7 @@ void apply_transform(Mesh& mesh, const Eigen::Matrix4d& m) {
   for (Eigen::Vector3d& p : mesh.positions) p = linear * p + m.topRightCorner<3, 1>();
   for (Eigen::Vector3d& n : mesh.normals) n = (normal_matrix * n).normalized();
   // A mirroring transform turns counter-clockwise corners clockwise: reverse every face's corners
-  // so that the right-hand rule still gives the outward normal (nodes/mesh.h).
+  // so that the right-hand rule still gives the outward normal (nodes/mesh/mesh.h).
   if (linear.determinant() < 0) {
     const std::vector<int> offsets = face_offsets(mesh);
     for (int f = 0; f < mesh.face_count(); ++f) {

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "nodes/mesh.h"
+#include "nodes/mesh/mesh.h"
 #include "renderer/scene.h"
 
 namespace crease::render {

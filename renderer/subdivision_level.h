@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
-#include "nodes/camera.h"
-#include "nodes/mesh.h"
+#include "nodes/capture/camera.h"
+#include "nodes/mesh/mesh.h"
 
 namespace crease::render {
 

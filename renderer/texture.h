@@ -3,12 +3,12 @@
 
 #include <Eigen/Core>
 
-#include "nodes/bilinear_sample.h"
+#include "nodes/image/bilinear_sample.h"
 #include "renderer/scene.h"
 
 namespace crease::render {
 
-/// `map` at texture coordinate `uv` (u right, v up; nodes/uv_layout.h's texel convention,
+/// `map` at texture coordinate `uv` (u right, v up; nodes/mesh/uv_layout.h's texel convention,
 /// generalised to W × H: UV (u, v) is at pixel position (u W, (1 − v) H)), bilinear between texel
 /// centres, weighted by validity (nodes' sample_bilinear): `weight` is the validity there, which
 /// falls to 0 half a texel beyond the image's edge. UVs are clamped to [0, 1]².

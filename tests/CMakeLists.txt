@@ -4,7 +4,8 @@
 function(crease_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest_main GTest::gmock crease::options)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} crease_evaluation GTest::gtest_main GTest::gmock
+                        crease::options)
   target_compile_definitions(${name} PRIVATE
     CREASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CREASE_EXE="$<TARGET_FILE:crease>")
@@ -43,16 +44,16 @@ crease_test(nodes_expression_space_test
   LIBS crease_nodes)
 
 
-# Detail maps and the expression space's files (issue #4).
+# Detail maps and the expression space's files.
 crease_test(nodes_detail_test SOURCES nodes_detail_test.cpp LIBS crease_nodes)
 crease_test(io_detail_files_test SOURCES io_detail_files_test.cpp LIBS crease_io)
 crease_test(cli_detail_test SOURCES cli_detail_test.cpp LIBS crease_program crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_detail_test crease)
 
-# Normal integration and shape-from-shading refinement (issue 3, item 5).
+# Normal integration and shape-from-shading refinement.
 crease_test(nodes_sfs_refinement_test SOURCES nodes_sfs_refinement_test.cpp LIBS crease_nodes)
 
-# Markers to 3D (issue #5): detection, naming, tracking, triangulation, cameras.
+# Markers to 3D: detection, naming, tracking, triangulation, cameras.
 crease_test(nodes_marker_detection_test
   SOURCES nodes_marker_detection_test.cpp synthetic_markers.cpp LIBS crease_nodes)
 crease_test(nodes_triangulation_test
@@ -61,7 +62,7 @@ crease_test(io_camera_file_test SOURCES io_camera_file_test.cpp LIBS crease_io)
 crease_test(cli_markers_test SOURCES cli_markers_test.cpp synthetic_markers.cpp
   LIBS crease_program crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_markers_test crease)
-# Meshes, fitting and baking (issue #5).
+# Meshes, fitting and baking.
 crease_test(nodes_mesh_test SOURCES nodes_mesh_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
 crease_test(nodes_face_fit_test SOURCES nodes_face_fit_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
 crease_test(nodes_bake_test SOURCES nodes_bake_test.cpp synthetic_meshes.cpp LIBS crease_nodes)
@@ -69,7 +70,7 @@ crease_test(io_mesh_file_test SOURCES io_mesh_file_test.cpp synthetic_meshes.cpp
 crease_test(cli_mesh_test SOURCES cli_mesh_test.cpp synthetic_meshes.cpp LIBS crease_program crease_io)
 add_dependencies(cli_mesh_test crease)
 
-# The renderer (issue #6).
+# The renderer.
 crease_test(renderer_subdivision_test SOURCES renderer_subdivision_test.cpp synthetic_meshes.cpp
             LIBS crease_renderer)
 crease_test(renderer_integrator_test SOURCES renderer_integrator_test.cpp synthetic_meshes.cpp
@@ -80,9 +81,9 @@ crease_test(cli_relight_face_test SOURCES cli_relight_face_test.cpp LIBS crease_
 add_dependencies(cli_relight_face_test crease)
 crease_test(renderer_lights_test SOURCES renderer_lights_test.cpp LIBS crease_renderer)
 
-# Pipelines and the farm (issue #8).
+# Pipelines and the farm.
 crease_test(pipeline_test SOURCES pipeline_test.cpp LIBS crease_program crease_pipeline)
-crease_test(cli_run_test SOURCES cli_run_test.cpp ${PROJECT_SOURCE_DIR}/cli/termination.cpp
+crease_test(cli_run_test SOURCES cli_run_test.cpp ${PROJECT_SOURCE_DIR}/cli/runtime/termination.cpp
             LIBS crease_program crease_pipeline)
 add_dependencies(cli_run_test crease)
 # A one-node Slurm cluster runs a job array (tests/farm/slurm_test; it installs Slurm and munge
@@ -94,7 +95,7 @@ if(NOT CREASE_SANITIZE)
            COMMAND ${PROJECT_SOURCE_DIR}/tests/farm/slurm_test $<TARGET_FILE:crease>)
   set_tests_properties(farm_slurm_test PROPERTIES TIMEOUT 900 SKIP_RETURN_CODE 77 RUN_SERIAL TRUE)
 endif()
-# The OpenFX bundle (issue #7): a test host written here dlopens the built Crease.ofx and renders
+# The OpenFX bundle: a test host written here dlopens the built Crease.ofx and renders
 # its nodes in every mode; the outputs are compared with the `crease` program's.
 add_library(crease_ofx_test_host STATIC
   ofx_host/effect_suite.cpp
@@ -128,7 +129,7 @@ add_test(NAME plugin_install
           -DHOST_TEST=$<TARGET_FILE:plugin_host_test>
           -P ${CMAKE_CURRENT_SOURCE_DIR}/install_bundle_test.cmake)
 set_tests_properties(plugin_install PROPERTIES TIMEOUT 600)
-# The sample capture and the demo (issue #8).
+# The sample capture and the demo.
 crease_test(sample_capture_test SOURCES sample_capture_test.cpp LIBS crease_sample)
 crease_test(io_atomic_directory_test SOURCES io_atomic_directory_test.cpp LIBS crease_io)
 crease_test(nodes_contact_sheet_test SOURCES nodes_contact_sheet_test.cpp LIBS crease_nodes)

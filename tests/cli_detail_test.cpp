@@ -15,7 +15,7 @@
 
 #include "io/atomic_output.h"
 #include "io/image_file.h"
-#include "nodes/normal_difference.h"
+#include "nodes/detail/normal_difference.h"
 #include "tests/cli_run.h"
 #include "tests/synthetic_normals.h"
 #include "tests/test_support.h"

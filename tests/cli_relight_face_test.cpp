@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// `crease render` relighting a refined face with a detail map under every light type (issue #6's
-// acceptance): the sample capture's generic face (128² quads, Catmull-Clark level 1), skin with
+// `crease render` relighting a refined face with a detail map under every light type: the
+// sample capture's generic face (128² quads, Catmull-Clark level 1), skin with
 // its subsurface walk (red going five times as far as blue), and a difference map that is zero on
 // the face's left half (u < 1/2) and a constant tilt toward +u on its right half. Rendered with and
 // without the map under each light, the shading normals must be unchanged on the left and turned by
@@ -16,8 +16,8 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
-#include "cli/sample/face_model.h"
 #include "io/image_file.h"
+#include "sample/face_model.h"
 #include "tests/cli_run.h"
 #include "tests/test_files.h"
 #include "tests/test_support.h"

@@ -84,12 +84,12 @@ TEST_F(CliRender, RoundTripHoldsWhatTheLibraryRenders) {
   ASSERT_EQ(names, sorted);
 
   // The library, called directly on the same scene, gives the same floats.
-  const render::SceneFile scene_file = render::read_scene_file(dir / "scene.json");
-  const render::RenderScene scene(scene_file.scene);
-  const render::AovLayout layout({"albedo", "N", "Z", "diffuse", "specular", "lights"},
-                                 scene_file.scene.lights);
+  const renderer::SceneFile scene_file = renderer::read_scene_file(dir / "scene.json");
+  const renderer::RenderScene scene(scene_file.scene);
+  const renderer::AovLayout layout({"albedo", "N", "Z", "diffuse", "specular", "lights"},
+                                   scene_file.scene.lights);
   Image direct(Rect::from_size(16, 12), layout.channels());
-  render::render(scene, layout, {}, direct.bounds(), direct);
+  renderer::render(scene, layout, {}, direct.bounds(), direct);
   const std::vector<std::string> ours = layout.channel_names();
   for (std::size_t c = 0; c < ours.size(); ++c) {
     const auto it =
@@ -207,13 +207,13 @@ TEST_F(CliRender, TheScenesAovsAreWrittenUnlessTheOptionSaysOtherwise) {
 
 TEST_F(CliRender, MeanFreePathIsOneLengthOrOnePerChannel) {
   for (const auto& [text, expected] :
-       {std::pair{"0.5", render::Rgb(0.5f, 0.5f, 0.5f)}, {"[1, 0.35, 0.2]", {1, 0.35f, 0.2f}}}) {
+       {std::pair{"0.5", renderer::Rgb(0.5f, 0.5f, 0.5f)}, {"[1, 0.35, 0.2]", {1, 0.35f, 0.2f}}}) {
     test::write_text(
         dir / "scene.json",
         scene_json("cube.obj", fmt::format(R"({{"type": "skin", "mean_free_path": {}}})", text)));
-    EXPECT_TRUE(
-        (render::read_scene_file(dir / "scene.json").scene.materials[0].mean_free_path == expected)
-            .all())
+    EXPECT_TRUE((renderer::read_scene_file(dir / "scene.json").scene.materials[0].mean_free_path ==
+                 expected)
+                    .all())
         << text;
   }
   expect_bad(scene_json("cube.obj", R"({"type": "skin", "mean_free_path": [1, 0, 0.2]})"),
@@ -319,7 +319,7 @@ TEST(SceneFile, CaptureCameraAndTransformAreRead) {
       "materials": {"m": {"type": "lambert"}},
       "lights": [{"type": "rect", "center": [0, 0, 3], "edge_u": [1, 0, 0], "edge_v": [0, 1, 0],
                   "radiance": [1, 1, 1]}]})");
-  const render::SceneFile file = render::read_scene_file(dir / "scene.json");
+  const renderer::SceneFile file = renderer::read_scene_file(dir / "scene.json");
   EXPECT_EQ(file.scene.camera.width, 8);
   EXPECT_EQ(file.scene.camera.t.z(), 5);
   EXPECT_EQ(file.scene.meshes[0].mesh.positions[7], Eigen::Vector3d(3, 2, 2));

@@ -2,7 +2,7 @@
 #pragma once
 
 // Runs the built `crease` program (CREASE_EXE) as users and scripts do: posix_spawn, no shell
-// (cli/program.h, the code `crease farm` runs Slurm's commands with).
+// (cli/runtime/program.h, the code `crease farm` runs Slurm's commands with).
 
 #include <cstring>
 #include <filesystem>
@@ -13,7 +13,7 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/program.h"
+#include "cli/runtime/program.h"
 #include "tests/test_files.h"
 
 extern char** environ;

@@ -26,11 +26,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "cli/pipeline/frame_chunks.h"
-#include "cli/termination.h"
+#include "cli/runtime/termination.h"
 #include "io/atomic_output.h"
 #include "io/frame_set.h"
 #include "io/image_file.h"
+#include "pipeline/frame_chunks.h"
 #include "tests/test_support.h"
 
 namespace crease {

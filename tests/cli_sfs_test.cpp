@@ -18,9 +18,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include "evaluation/angular_error.h"
+#include "evaluation/lambertian.h"
 #include "io/image_file.h"
-#include "nodes/angular_error.h"
-#include "nodes/lambertian.h"
 #include "tests/cli_run.h"
 #include "tests/test_support.h"
 

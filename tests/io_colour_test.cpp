@@ -22,7 +22,7 @@
 #include "io/colour.h"
 #include "io/image_file.h"
 #include "nodes/error.h"
-#include "nodes/image.h"
+#include "nodes/image/image.h"
 #include "tests/expect_error.h"
 #include "tests/test_support.h"
 

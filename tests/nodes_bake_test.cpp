@@ -13,11 +13,11 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
-#include "nodes/bake.h"
 #include "nodes/error.h"
-#include "nodes/image.h"
-#include "nodes/uv_layout.h"
-#include "nodes/uv_padding.h"
+#include "nodes/image/image.h"
+#include "nodes/mesh/bake.h"
+#include "nodes/mesh/uv_layout.h"
+#include "nodes/mesh/uv_padding.h"
 #include "tests/synthetic_meshes.h"
 
 namespace crease {

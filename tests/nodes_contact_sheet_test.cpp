@@ -3,9 +3,9 @@
 // result for any region split. Truth: positions worked out by hand.
 #include <gtest/gtest.h>
 
-#include "nodes/contact_sheet.h"
 #include "nodes/error.h"
-#include "nodes/image.h"
+#include "nodes/image/contact_sheet.h"
+#include "nodes/image/image.h"
 
 namespace crease {
 namespace {

@@ -15,11 +15,11 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
-#include "nodes/apply_detail.h"
-#include "nodes/blend_detail.h"
+#include "nodes/detail/apply_detail.h"
+#include "nodes/detail/blend_detail.h"
+#include "nodes/detail/normal_difference.h"
 #include "nodes/error.h"
-#include "nodes/image.h"
-#include "nodes/normal_difference.h"
+#include "nodes/image/image.h"
 #include "tests/expect_error.h"
 
 namespace crease {

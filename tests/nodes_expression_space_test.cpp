@@ -14,12 +14,12 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "evaluation/leave_one_out.h"
+#include "nodes/capture/rigid_alignment.h"
 #include "nodes/error.h"
-#include "nodes/expression_weights.h"
-#include "nodes/leave_one_out.h"
-#include "nodes/rigid_alignment.h"
-#include "nodes/simplex_qp.h"
-#include "nodes/weight_sequence.h"
+#include "nodes/expression/expression_weights.h"
+#include "nodes/expression/simplex_qp.h"
+#include "nodes/expression/weight_sequence.h"
 #include "tests/expect_error.h"
 #include "tests/synthetic_expressions.h"
 

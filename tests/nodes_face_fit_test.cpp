@@ -10,8 +10,8 @@
 #include <gtest/gtest.h>
 
 #include "nodes/error.h"
-#include "nodes/face_fit.h"
-#include "nodes/thin_plate_spline.h"
+#include "nodes/mesh/face_fit.h"
+#include "nodes/mesh/thin_plate_spline.h"
 #include "tests/expect_error.h"
 #include "tests/synthetic_meshes.h"
 

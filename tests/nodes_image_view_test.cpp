@@ -10,12 +10,12 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include "nodes/copy_channels.h"
 #include "nodes/error.h"
-#include "nodes/image.h"
-#include "nodes/image_view.h"
-#include "nodes/parallel.h"
-#include "nodes/rect.h"
+#include "nodes/image/copy_channels.h"
+#include "nodes/image/image.h"
+#include "nodes/image/image_view.h"
+#include "nodes/image/parallel.h"
+#include "nodes/image/rect.h"
 #include "tests/expect_error.h"
 
 namespace crease {

@@ -9,9 +9,9 @@
 
 #include <gtest/gtest.h>
 
-#include "nodes/blob_detection.h"
-#include "nodes/marker_naming.h"
-#include "nodes/marker_score.h"
+#include "nodes/capture/blob_detection.h"
+#include "nodes/capture/marker_naming.h"
+#include "nodes/capture/marker_score.h"
 #include "tests/expect_error.h"
 #include "tests/synthetic_markers.h"
 

@@ -10,10 +10,10 @@
 #include <gtest/gtest.h>
 
 #include "nodes/error.h"
-#include "nodes/fan_triangles.h"
-#include "nodes/mesh.h"
-#include "nodes/mesh_shading.h"
-#include "nodes/tangent_frame.h"
+#include "nodes/mesh/fan_triangles.h"
+#include "nodes/mesh/mesh.h"
+#include "nodes/mesh/mesh_shading.h"
+#include "nodes/mesh/tangent_frame.h"
 #include "tests/synthetic_meshes.h"
 
 namespace crease {

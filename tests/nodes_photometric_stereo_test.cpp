@@ -10,11 +10,11 @@
 #include <gtest/gtest.h>
 #include <tbb/task_arena.h>
 
-#include "nodes/angular_error.h"
+#include "evaluation/angular_error.h"
+#include "evaluation/lambertian.h"
 #include "nodes/error.h"
-#include "nodes/image.h"
-#include "nodes/lambertian.h"
-#include "nodes/photometric_stereo.h"
+#include "nodes/image/image.h"
+#include "nodes/normals/photometric_stereo.h"
 #include "tests/expect_error.h"
 
 namespace crease {

@@ -10,12 +10,12 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include "nodes/angular_error.h"
-#include "nodes/image.h"
-#include "nodes/lambertian.h"
-#include "nodes/normal_integration.h"
-#include "nodes/sfs_refinement.h"
-#include "nodes/sphere_quadratic.h"
+#include "evaluation/angular_error.h"
+#include "evaluation/lambertian.h"
+#include "nodes/image/image.h"
+#include "nodes/normals/normal_integration.h"
+#include "nodes/normals/shape_from_shading_refinement.h"
+#include "nodes/normals/sphere_quadratic.h"
 
 namespace crease {
 namespace {

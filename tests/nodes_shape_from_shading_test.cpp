@@ -14,21 +14,21 @@
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
-#include "nodes/angular_error.h"
-#include "nodes/bilateral_normals.h"
-#include "nodes/copy_channels.h"
-#include "nodes/depth_normals.h"
+#include "evaluation/angular_error.h"
+#include "evaluation/depth_normals.h"
+#include "evaluation/lambertian.h"
 #include "nodes/error.h"
-#include "nodes/gradient_rows.h"
-#include "nodes/image.h"
-#include "nodes/image_gradient.h"
-#include "nodes/intensity_range.h"
-#include "nodes/lambertian.h"
-#include "nodes/light_direction.h"
-#include "nodes/light_estimation.h"
-#include "nodes/sfs_formula.h"
-#include "nodes/shape_from_shading.h"
-#include "nodes/silhouette_normals.h"
+#include "nodes/image/copy_channels.h"
+#include "nodes/image/gradient.h"
+#include "nodes/image/gradient_stream.h"
+#include "nodes/image/image.h"
+#include "nodes/normals/bilateral_normals.h"
+#include "nodes/normals/intensity_range.h"
+#include "nodes/normals/light_direction.h"
+#include "nodes/normals/light_estimation.h"
+#include "nodes/normals/shape_from_shading.h"
+#include "nodes/normals/shape_from_shading_formula.h"
+#include "nodes/normals/silhouette_normals.h"
 #include "tests/expect_error.h"
 
 namespace crease {
@@ -164,7 +164,7 @@ TEST(ImageGradient, TilesMatchTheWholeImageWhenGivenTheirFootprint) {
   }
 }
 
-// image_gradient.h's definition evaluated directly, per pixel and in double: a second
+// nodes/image/gradient.h's definition evaluated directly, per pixel and in double: a second
 // implementation for the streaming one, which works in float on strips of columns and bands of
 // rows.
 Eigen::Vector2d gradient_by_definition(const Image& src, int x, int y, float sigma) {
@@ -518,10 +518,10 @@ TEST(ShapeFromShading, StridedViewsGiveTheSameBitsAsPackedOnes) {
 }
 
 TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
-  // The AVX2 and AVX-512 row kernels (nodes/sfs_formula.h) on rows of every length up to 40, all
-  // cases mixed: tilted and flat, lit and not (given, or found from the shading), C above 1, a
-  // gradient given as arrays and as central differences with and without the source's edges;
-  // packed, strided, unaligned output.
+  // The AVX2 and AVX-512 row kernels (nodes/normals/shape_from_shading_formula.h) on rows of every
+  // length up to 40, all cases mixed: tilted and flat, lit and not (given, or found from the
+  // shading), C above 1, a gradient given as arrays and as central differences with and without the
+  // source's edges; packed, strided, unaligned output.
   if (sfs_fastest_isa() != SfsIsa::avx512)
     GTEST_SKIP() << "this CPU has no x86-64-v4 (AVX-512): only the AVX2 kernel runs here";
   std::mt19937 random(21);
@@ -538,7 +538,8 @@ TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
                  0.0f,  frontal ? 1.0f : -std::numeric_limits<float>::infinity(),
                  1e-8f, lit_from_shading};
     for (int width = 1; width <= 40; ++width) {
-      // Readable up to 48 elements, and the centre row one more either side (gradient_row.h).
+      // Readable up to 48 elements, and the centre row one more either side
+      // (nodes/image/central_differences.h).
       std::vector<float> shading(48), lit(48), gx(48), gy(48), center(50), above(48), below(48),
           next(4 * 48);  // stands for the next row of normals, which the kernel prefetches
       for (int x = 0; x < width; ++x) {
@@ -560,7 +561,7 @@ TEST(ShapeFromShading, BothKernelsGiveTheSameBits) {
       for (const GradientRow* row : {&arrays, &central})
         for (const std::ptrdiff_t stride : {4, 6})
           for (const int offset : {0, 4}) {  // 64-byte aligned rows, and one pixel off
-            // Images' pixels start on a cache line (nodes/image.h).
+            // Images' pixels start on a cache line (nodes/image/image.h).
             const std::size_t floats = std::size_t(offset + width * stride + 16);
             Image out[2] = {Image(Rect::from_size(int(floats), 1), 1),
                             Image(Rect::from_size(int(floats), 1), 1)};

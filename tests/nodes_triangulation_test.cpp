@@ -9,7 +9,7 @@
 #include <Eigen/Dense>
 #include <gtest/gtest.h>
 
-#include "nodes/triangulation.h"
+#include "nodes/capture/triangulation.h"
 #include "tests/expect_error.h"
 #include "tests/synthetic_markers.h"
 

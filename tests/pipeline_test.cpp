@@ -14,15 +14,15 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
-#include "cli/pipeline/deadline_job.h"
-#include "cli/pipeline/farm_job.h"
-#include "cli/pipeline/frame_chunks.h"
-#include "cli/pipeline/frame_plan.h"
-#include "cli/pipeline/opencue_job.h"
-#include "cli/pipeline/slurm_job.h"
 #include "io/frame_set.h"
 #include "io/pipeline_graph.h"
 #include "nodes/error.h"
+#include "pipeline/deadline_job.h"
+#include "pipeline/farm_job.h"
+#include "pipeline/frame_chunks.h"
+#include "pipeline/frame_plan.h"
+#include "pipeline/opencue_job.h"
+#include "pipeline/slurm_job.h"
 #include "tests/cli_run.h"
 #include "tests/expect_error.h"
 #include "tests/test_support.h"

@@ -11,8 +11,8 @@
 
 #include "io/atomic_output.h"
 #include "io/image_file.h"
-#include "nodes/apply_detail.h"
-#include "nodes/normal_difference.h"
+#include "nodes/detail/apply_detail.h"
+#include "nodes/detail/normal_difference.h"
 #include "tests/cli_run.h"
 #include "tests/plugin_test_support.h"
 #include "tests/synthetic_normals.h"

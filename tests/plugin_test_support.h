@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "nodes/image.h"
+#include "nodes/image/image.h"
 #include "tests/ofx_host/test_host.h"
 
 namespace crease::test {

@@ -15,7 +15,7 @@ namespace crease::test {
 /// Lambert's formula for the irradiance of a polygon of radiance L at p with normal +z:
 /// E = L/2 · |Σ_k θ_k (a_k × a_k+1)/|a_k × a_k+1| · z|, θ_k the angle between the unit
 /// directions a_k, a_k+1 toward consecutive corners.
-inline double polygon_irradiance(const render::Light& rect, const Eigen::Vector3d& p) {
+inline double polygon_irradiance(const renderer::Light& rect, const Eigen::Vector3d& p) {
   const Eigen::Vector3d c = rect.centre.cast<double>(), u = rect.edge_u.cast<double>(),
                         v = rect.edge_v.cast<double>();
   const Eigen::Vector3d corners[4] = {c - u / 2 - v / 2, c + u / 2 - v / 2, c + u / 2 + v / 2,

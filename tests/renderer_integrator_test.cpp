@@ -151,7 +151,7 @@ TEST(Integrator, LambertSphereFollowsTheCosineLaw) {
 }
 
 /// A square facing +z whose UV axes are turned by 90°: dP/du = +y, dP/dv = −x, so the tangent
-/// frame (nodes/tangent_frame.h) is T = +y, B = −x, N = +z.
+/// frame (nodes/mesh/tangent_frame.h) is T = +y, B = −x, N = +z.
 Mesh turned_plane() {
   return test::grid_mesh(
       [](const Eigen::Vector2d& uv) { return Eigen::Vector3d(0.5 - uv.y(), uv.x() - 0.5, 0); }, 1);

@@ -2,7 +2,7 @@
 // The sample capture's invariants. Truth: the face's analytic surface, hand-drawn boxes around
 // where each expression's wrinkles belong, the cameras' depth buffers for visibility, and a
 // second generation of the capture for determinism.
-#include "cli/sample/sample_capture.h"
+#include "sample/sample_capture.h"
 
 #include <algorithm>
 #include <cmath>
@@ -13,17 +13,17 @@
 
 #include <gtest/gtest.h>
 
-#include "cli/sample/capture_files.h"
-#include "cli/sample/capture_rig.h"
-#include "cli/sample/expressions.h"
-#include "cli/sample/face_model.h"
 #include "io/colour.h"
 #include "io/image_file.h"
 #include "io/landmarks_file.h"
 #include "io/mesh_file.h"
-#include "nodes/depth_buffer.h"
-#include "nodes/mesh_shading.h"
-#include "nodes/uv_layout.h"
+#include "nodes/mesh/depth_buffer.h"
+#include "nodes/mesh/mesh_shading.h"
+#include "nodes/mesh/uv_layout.h"
+#include "sample/capture_files.h"
+#include "sample/capture_rig.h"
+#include "sample/expressions.h"
+#include "sample/face_model.h"
 #include "tests/test_support.h"
 
 namespace crease::sample {

@@ -6,9 +6,9 @@
 
 #include <Eigen/Core>
 
-#include "nodes/expression_weights.h"
-#include "nodes/image.h"
-#include "nodes/markers.h"
+#include "nodes/capture/markers.h"
+#include "nodes/expression/expression_weights.h"
+#include "nodes/image/image.h"
 
 namespace crease::test {
 

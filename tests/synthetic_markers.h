@@ -7,9 +7,9 @@
 
 #include <Eigen/Core>
 
-#include "nodes/camera.h"
-#include "nodes/image.h"
-#include "nodes/markers.h"
+#include "nodes/capture/camera.h"
+#include "nodes/capture/markers.h"
+#include "nodes/image/image.h"
 
 namespace crease::test {
 
@@ -44,7 +44,7 @@ std::vector<Dot> dots_at(const Eigen::MatrixXd& positions, double radius);
 /// Two cameras converging on the world origin like a stereo face rig: 1600 × 1200 pixels,
 /// focal length 2000 px, principal point at the image centre, each 600 world units (mm) from the
 /// origin and turned ±`half_angle_deg` about the vertical. World: x right, y up, z toward the
-/// rig; camera frames as nodes/camera.h (y down, z forward).
+/// rig; camera frames as nodes/capture/camera.h (y down, z forward).
 struct StereoRig {
   Camera left, right;
 };

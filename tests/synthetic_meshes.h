@@ -2,19 +2,20 @@
 #pragma once
 
 // Generated meshes with analytic parametrisations for the mesh, fit, bake and renderer tests and
-// the benchmarks (their synthetic cameras are nodes/camera.h's look_at). Every mesh's UVs are its
-// parameters, so a point's uv gives the analytic surface point and derivatives to compare with.
+// the benchmarks (their synthetic cameras are nodes/capture/camera.h's look_at). Every mesh's UVs
+// are its parameters, so a point's uv gives the analytic surface point and derivatives to compare
+// with.
 
 #include <Eigen/Core>
 
-#include "nodes/camera.h"
-#include "nodes/image.h"
-#include "nodes/mesh.h"
-#include "nodes/parametric_mesh.h"
+#include "evaluation/parametric_mesh.h"
+#include "nodes/capture/camera.h"
+#include "nodes/image/image.h"
+#include "nodes/mesh/mesh.h"
 
 namespace crease::test {
 
-// Moved to nodes/parametric_mesh.h (the sample capture builds its meshes with them); the tests
+// Moved to evaluation/parametric_mesh.h (the sample capture builds its meshes with them); the tests
 // and benchmarks keep calling them test::...
 using ::crease::grid_mesh;
 using ::crease::sphere_point;

@@ -3,7 +3,7 @@
 
 #include <cmath>
 
-#include "nodes/image.h"
+#include "nodes/image/image.h"
 
 namespace crease::test {
 

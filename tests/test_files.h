@@ -10,8 +10,8 @@
 #include "io/atomic_output.h"
 #include "io/image_file.h"
 #include "io/mesh_file.h"
-#include "nodes/image.h"
-#include "nodes/mesh.h"
+#include "nodes/image/image.h"
+#include "nodes/mesh/mesh.h"
 
 namespace crease::test {
 

@@ -6,8 +6,8 @@
 #include <string>
 #include <vector>
 
-#include "nodes/image.h"
-#include "plugin/ofx_image_effect.h"
+#include "nodes/image/image.h"
+#include "plugin/abi/ofx_image_effect.h"
 #include "tests/ofx_host/property_store.h"
 
 namespace crease::test::ofx_host {
@@ -29,7 +29,8 @@ std::size_t channel_bytes(const std::string& depth);
 
 /// One image the host hands out: its memory and its property set (the handle the plug-in gets).
 /// Pixels (x, y) in OpenFX pixel coordinates (y up) correspond to rows `top − 1 − y` of the
-/// test's float images (nodes/rect.h), the plug-in's own convention (plugin/coordinates.h).
+/// test's float images (nodes/image/rect.h), the plug-in's own convention
+/// (plugin/support/coordinates.h).
 class HostImage {
  public:
   HostImage(const OfxRectI& bounds, const ImageLayout& layout, double par, double scale);

@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "nodes/image.h"
-#include "plugin/ofx_image_effect.h"
+#include "nodes/image/image.h"
+#include "plugin/abi/ofx_image_effect.h"
 #include "tests/ofx_host/host_image.h"
 #include "tests/ofx_host/param_store.h"
 #include "tests/ofx_host/property_store.h"
@@ -22,7 +22,7 @@ struct HostClip {
   std::string name;
   PropertyStore props;
   bool connected = false;
-  Image source;  ///< float rows (plugin/coordinates.h) at the render scale
+  Image source;  ///< float rows (plugin/support/coordinates.h) at the render scale
   int top = 0;
   ImageLayout layout;
   double par = 1;

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "plugin/ofx_param.h"
+#include "plugin/abi/ofx_param.h"
 #include "tests/ofx_host/property_store.h"
 
 namespace crease::test::ofx_host {

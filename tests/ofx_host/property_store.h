@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "plugin/ofx_core.h"
+#include "plugin/abi/ofx_core.h"
 
 namespace crease::test::ofx_host {
 

@@ -17,13 +17,13 @@
 #include <string>
 #include <vector>
 
-#include "nodes/image.h"
+#include "nodes/image/image.h"
 #include "tests/ofx_host/host_image.h"
 
 namespace crease::test::ofx_host {
 
-/// One input: float rows (plugin/coordinates.h: OpenFX pixel row y is row top − 1 − y) at the
-/// render scale, and how the host lays it out in memory.
+/// One input: float rows (plugin/support/coordinates.h: OpenFX pixel row y is row top − 1 − y) at
+/// the render scale, and how the host lays it out in memory.
 struct InputImage {
   Image pixels;
   int top = 0;

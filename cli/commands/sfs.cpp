@@ -1,0 +1,486 @@
+// SPDX-License-Identifier: Apache-2.0
+// `crease sfs IMAGE -o NORMALS (--light X,Y,Z | --estimate-light)`: normals from one photo under
+// one directional light (the method's equations 1-2), with calibration, light estimation and
+// denoising. The stages are separate functions, so further modes (several photos, refinement)
+// are further calls in run_sfs.
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numbers>
+#include <optional>
+
+#include <fmt/format.h>
+
+#include "cli/runtime/command.h"
+#include "cli/runtime/number_checks.h"
+#include "cli/runtime/progress.h"
+#include "io/colour.h"
+#include "io/data_image_file.h"
+#include "io/image_file.h"
+#include "io/light_file.h"
+#include "method/working_photo.h"
+#include "nodes/image/luminance.h"
+#include "nodes/normals/bilateral_normals.h"
+#include "nodes/normals/intensity_range.h"
+#include "nodes/normals/light_direction.h"
+#include "nodes/normals/light_estimation.h"
+#include "nodes/normals/photometric_stereo.h"
+#include "nodes/normals/shape_from_shading.h"
+#include "nodes/normals/shape_from_shading_refinement.h"
+
+namespace crease {
+namespace {
+
+struct SfsOptions {
+  std::vector<std::string> images;
+  std::string output;
+  std::string light;
+  bool estimate_light = false;
+  std::string mask;
+  std::string range = "auto";
+  std::string calibration, calibration_mask, calibration_target = "sphere";
+  std::string albedo;
+  std::string denoise;
+  float gradient_sigma = 1.0f;
+  std::optional<float> saturation;
+  std::string colorspace, channels;
+  bool refine = false;
+  int refine_iterations = SfsRefinementOptions{}.iterations;
+  // Photometric stereo (several images).
+  std::string lights, light_intensities, albedo_output;
+};
+
+/// A photo as the nodes see it: scene-linear luminance in the working space.
+struct Photo {
+  std::string path;
+  ImageHeader header;
+  Image luminance;
+};
+
+std::vector<float> parse_numbers(const std::string& text, std::size_t count,
+                                 const std::string& what, const char* form) {
+  std::vector<float> values;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t comma = text.find(',', start);
+    std::string part = text.substr(start, comma == std::string::npos ? comma : comma - start);
+    try {
+      std::size_t used = 0;
+      values.push_back(std::stof(part, &used));
+      if (part.find_first_not_of(" \t", used) != std::string::npos) throw std::invalid_argument("");
+    } catch (const std::logic_error&) {
+      throw_bad_input(fmt::format("{}: expected {}", what, form));
+    }
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  if (values.size() != count) throw_bad_input(fmt::format("{}: expected {}", what, form));
+  return values;
+}
+
+Eigen::Vector3f parse_light(const std::string& text) {
+  const std::string what = fmt::format("--light {}", text);
+  std::vector<float> v = parse_numbers(text, 3, what, "X,Y,Z (toward the light, camera space)");
+  Eigen::Vector3f s = unit_light({v[0], v[1], v[2]}, what);
+  if (!(s.z() > 0))
+    throw_bad_input(fmt::format(
+        "{}: the light is behind the subject (z ≤ 0 in camera space: x right, y up, z toward "
+        "the camera)",
+        what));
+  return s;
+}
+
+std::string light_text(const Eigen::Vector3f& s) {
+  return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
+}
+
+// The working-space luminance of a photo read by read_working_photo.
+Image luminance_of(const ImageFile& file) {
+  Image grey(file.pixels.bounds(), 1);
+  LuminanceOptions luma;
+  luma.weights = ColourConfig::current().luma();
+  luminance(grey, file.pixels, grey.bounds(), luma);
+  return grey;
+}
+
+Photo read_photo(const std::string& path, const std::string& colorspace,
+                 const std::string& channels, std::optional<float> saturation) {
+  ImageFile file = read_working_photo(path, colorspace, channels, saturation);
+  Image grey = luminance_of(file);
+  return {path, std::move(file.header), std::move(grey)};
+}
+
+// An albedo map: its colour's luminance in the working space, covering the photo.
+Image read_albedo(const std::string& path, const Photo& photo) {
+  Image albedo = luminance_of(read_working_photo(path, "", "", std::nullopt, false));
+  if (!albedo.bounds().contains(photo.luminance.bounds()))
+    throw_bad_input(fmt::format("{}: its pixels do not cover those of {}", path, photo.path));
+  return albedo;
+}
+
+// A mask (channel 0 > 0.5 is the subject), which is data: no colour transform.
+Image read_mask(const std::string& path, const Rect& need, const std::string& photo_path) {
+  Image mask = std::move(read_image(path).pixels);
+  const Rect& b = mask.bounds();
+  if (!b.contains(need))
+    throw_bad_input(
+        fmt::format("{}: its pixels [{},{})x[{},{}) do not cover those of {} "
+                    "[{},{})x[{},{})",
+                    path, b.x0, b.x1, b.y0, b.y1, photo_path, need.x0, need.x1, need.y0, need.y1));
+  std::int64_t inside = 0;
+  for (int y = need.y0; y < need.y1; ++y)
+    for (int x = need.x0; x < need.x1; ++x) inside += mask.at(x, y, 0) > 0.5f;
+  if (inside == 0) throw_bad_input(fmt::format("{}: selects no pixel of {}", path, photo_path));
+  return mask;
+}
+
+// Imin and Imax: from a calibration sphere; else --range (auto: the subject's percentiles), with
+// Imax from a calibration card if one is given.
+IntensityRange intensity_range_of(const SfsOptions& o, const Photo& photo, const Image& mask,
+                                  const Image& albedo, const Eigen::Vector3f& light,
+                                  std::string& source) {
+  std::optional<Photo> target;
+  Image target_mask;
+  if (!o.calibration.empty()) {
+    target = read_photo(o.calibration, o.colorspace, "", o.saturation);
+    if (!o.calibration_mask.empty())
+      target_mask = read_mask(o.calibration_mask, target->luminance.bounds(), target->path);
+  }
+  const bool sphere = target && o.calibration_target == "sphere";
+  IntensityRange range;
+  try {
+    if (sphere) {
+      if (o.range != "auto")
+        throw_bad_input("a calibration sphere gives both Imin and Imax; drop --range");
+      if (target_mask.empty())
+        throw_bad_input("a calibration sphere needs --calibration-mask (its silhouette)");
+      range = calibrate_sphere(target->luminance, target_mask, target->luminance.bounds(), light);
+      source = fmt::format("calibration sphere {}", o.calibration);
+    } else if (target) {
+      range.imax = calibrate_card(target->luminance, target_mask, target->luminance.bounds());
+    }
+  } catch (const Error& e) {
+    throw_bad_input(fmt::format("{}: {}", o.calibration, e.what()));
+  }
+  if (!sphere) {
+    float imax = range.imax;
+    if (o.range == "auto") {
+      IntensityRangeOptions percentiles;
+      percentiles.albedo = albedo;
+      range = intensity_range(photo.luminance, mask, photo.luminance.bounds(), percentiles);
+      source = fmt::format("{} percentiles {:g}/{:g}", photo.path, percentiles.low_percentile,
+                           percentiles.high_percentile);
+    } else {
+      std::vector<float> v =
+          parse_numbers(o.range, 2, fmt::format("--range {}", o.range), "auto or IMIN,IMAX");
+      range = {v[0], v[1], 0};
+      source = fmt::format("--range {}", o.range);
+    }
+    if (target) {
+      range.imax = imax;
+      source += fmt::format(", Imax from calibration card {}", o.calibration);
+    }
+  }
+  if (!std::isfinite(range.imin) || !std::isfinite(range.imax) || !(range.imax > range.imin))
+    throw_bad_input(
+        fmt::format("{}: Imax ({}) must exceed Imin ({}){}", source, range.imax, range.imin,
+                    o.range == "auto" && !target
+                        ? fmt::format(" inside {}: the subject shows no shading there",
+                                      o.mask.empty() ? "the image" : "the mask " + o.mask)
+                        : ""));
+  return range;
+}
+
+BilateralNormalsOptions denoise_options(const std::string& text) {
+  const std::string what = fmt::format("--denoise {}", text);
+  const char* form = "SPATIAL[,RANGE] (spatial sigma in pixels, range sigma in degrees)";
+  std::vector<float> v =
+      parse_numbers(text, text.find(',') == std::string::npos ? 1 : 2, what, form);
+  BilateralNormalsOptions d;
+  d.spatial_sigma = v[0];
+  if (v.size() > 1) d.range_sigma_deg = v[1];
+  if (!(d.spatial_sigma > 0) || !(d.spatial_sigma <= kMaxBilateralRadius) ||
+      !(d.range_sigma_deg >= 0) || !std::isfinite(d.range_sigma_deg))
+    throw_bad_input(fmt::format("{}: expected {} with positive sigmas, the spatial one at most {}",
+                                what, form, kMaxBilateralRadius));
+  return d;
+}
+
+// The edge-preserving filter of the normals, in place, as one unit of progress.
+void denoise_normals(Image& normals, const BilateralNormalsOptions& denoise, Progress& progress) {
+  Image filtered(normals.bounds(), 4);
+  bilateral_normals(filtered, normals, normals.bounds(), denoise);
+  normals = std::move(filtered);
+  progress.step(fmt::format("denoise spatial {:g} px, range {:g}°", denoise.spatial_sigma,
+                            denoise.range_sigma_deg));
+}
+
+// `crease sfs IMG1 IMG2 IMG3 ... --lights FILE`: photometric stereo, normals and albedo from
+// photos under known lights (nodes/normals/photometric_stereo.h), colour kept in the working space.
+void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) {
+  const std::size_t n = o.images.size();
+  if (o.lights.empty())
+    throw_bad_input(
+        fmt::format("sfs: {} images need --lights FILE (one 'x y z [r g b]' line "
+                    "per image) for photometric stereo",
+                    n));
+  if (n < 3)
+    throw_bad_input(
+        fmt::format("sfs: photometric stereo needs at least three images; {} given", n));
+  if (!o.light.empty() || o.estimate_light || !o.calibration.empty() || !o.albedo.empty() ||
+      o.range != "auto" || o.refine)
+    throw_bad_input(
+        "sfs: --light, --estimate-light, --range, --calibration, --albedo and --refine are for "
+        "one image; "
+        "photometric stereo takes its lights from --lights");
+  require_exr_output(o.output, "normal maps");
+  std::vector<PhotometricLight> lights = read_light_file(o.lights);
+  if (!o.light_intensities.empty()) read_light_intensities(o.light_intensities, lights);
+  if (lights.size() != n)
+    throw_bad_input(fmt::format("{}: {} lights for {} images; give one line per image", o.lights,
+                                lights.size(), n));
+  const std::optional<BilateralNormalsOptions> denoise =
+      o.denoise.empty() ? std::nullopt : std::optional(denoise_options(o.denoise));
+
+  std::vector<std::filesystem::path> inputs(o.images.begin(), o.images.end());
+  for (const std::string* extra : {&o.lights, &o.light_intensities, &o.mask})
+    if (!extra->empty()) inputs.emplace_back(*extra);
+  AtomicOutput out(o.output, inputs);
+  std::optional<AtomicOutput> albedo_out;
+  if (!o.albedo_output.empty()) albedo_out.emplace(o.albedo_output, inputs);
+  const ColourConfig& config = ColourConfig::current();
+  Progress progress(
+      "sfs", std::int64_t(n) + 2 + !o.mask.empty() + denoise.has_value() + albedo_out.has_value(),
+      context.quiet);
+
+  std::vector<ImageFile> photos;
+  for (const std::string& path : o.images) {
+    photos.push_back(read_working_photo(path, o.colorspace, o.channels, o.saturation));
+    const ImageFile& first = photos.front();
+    if (photos.back().pixels.bounds() != first.pixels.bounds() ||
+        photos.back().pixels.channels() != first.pixels.channels())
+      throw_bad_input(
+          fmt::format("{}: its size or channels differ from those of {}", path, o.images.front()));
+    progress.step(fmt::format("read {}", path));
+  }
+  const Rect frame = photos.front().pixels.bounds();
+  Image mask;
+  if (!o.mask.empty()) {
+    mask = read_mask(o.mask, frame, o.images.front());
+    progress.step(fmt::format("read mask {}", o.mask));
+  }
+
+  std::vector<ConstImageView> views;
+  for (const ImageFile& photo : photos) views.push_back(photo.pixels);
+  Image normals(frame, 4), albedo(frame, 3);
+  try {
+    photometric_stereo(normals, albedo, views, lights, mask, frame);
+  } catch (const Error& e) {
+    if (e.kind() != ErrorKind::BadInput) throw;
+    throw_bad_input(fmt::format("sfs with lights {} (images counted from 1 in the order given): {}",
+                                o.lights, e.what()));
+  }
+  progress.step(fmt::format("photometric stereo, {} images", n));
+  if (denoise) {
+    denoise_normals(normals, *denoise, progress);
+  }
+
+  ImageHeader header =
+      derived_header(photos.front().header, {"R", "G", "B", "A"}, config.data_space());
+  header.metadata.attribute("crease:lights", o.lights);
+  WriteOptions write;
+  write.command = context.command_line;
+  if (albedo_out) {
+    write_image(*albedo_out, albedo,
+                derived_header(photos.front().header, {"R", "G", "B"}, config.working_space()),
+                write);
+    progress.step(fmt::format("wrote {}", o.albedo_output));
+  }
+  write_image(out, normals, header, write);
+  progress.step(fmt::format("wrote {}", o.output));
+}
+
+void run_sfs(const SfsOptions& o, const CommandContext& context) {
+  if (o.images.size() > 1 || !o.lights.empty()) return run_photometric_stereo(o, context);
+  if (o.images.size() != 1)
+    throw_bad_input(fmt::format(
+        "sfs: single-light shape from shading takes one image; {} were given", o.images.size()));
+  if (o.light.empty() && !o.estimate_light)
+    throw_bad_input("sfs: give the light (--light X,Y,Z) or --estimate-light");
+  if (!o.light.empty() && o.estimate_light)
+    throw_bad_input("sfs: --light and --estimate-light exclude each other");
+  if (o.estimate_light && o.mask.empty())
+    throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
+  require_exr_output(o.output, "normal maps");
+  const std::optional<BilateralNormalsOptions> denoise =
+      o.denoise.empty() ? std::nullopt : std::optional(denoise_options(o.denoise));
+  std::optional<Eigen::Vector3f> given;
+  if (!o.light.empty()) given = parse_light(o.light);
+
+  const std::string& input = o.images.front();
+  std::vector<std::filesystem::path> inputs{input};
+  for (const std::string* extra : {&o.mask, &o.albedo, &o.calibration, &o.calibration_mask})
+    if (!extra->empty()) inputs.emplace_back(*extra);
+  AtomicOutput out(o.output, inputs);
+  const ColourConfig& config = ColourConfig::current();
+  Progress progress(
+      "sfs",
+      4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light + denoise.has_value() + o.refine,
+      context.quiet);
+
+  const Photo photo = read_photo(input, o.colorspace, o.channels, o.saturation);
+  const Rect frame = photo.luminance.bounds();
+  progress.step(fmt::format("read {}", input));
+  Image mask;
+  if (!o.mask.empty()) {
+    mask = read_mask(o.mask, frame, input);
+    progress.step(fmt::format("read mask {}", o.mask));
+  }
+  Image albedo;
+  if (!o.albedo.empty()) {
+    albedo = read_albedo(o.albedo, photo);
+    progress.step(fmt::format("read albedo {}", o.albedo));
+  }
+
+  Eigen::Vector3f light;
+  if (given) {
+    light = *given;
+  } else {
+    LightEstimate estimate;
+    try {
+      LightEstimationOptions options;
+      options.albedo = albedo;
+      estimate = estimate_light(photo.luminance, mask, frame, options);
+    } catch (const Error& e) {
+      throw_bad_input(fmt::format("{} with mask {}: {}", input, o.mask, e.what()));
+    }
+    light = estimate.light;
+    fmt::print(stderr, "sfs: estimated light {} ({:.1f}° from the view axis)\n", light_text(light),
+               std::acos(std::clamp(light.z(), -1.0f, 1.0f)) * 180 / std::numbers::pi);
+    progress.step(fmt::format("estimated light {}", light_text(light)));
+  }
+
+  std::string range_source;
+  const IntensityRange range = intensity_range_of(o, photo, mask, albedo, light, range_source);
+  progress.step(
+      fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, range_source));
+
+  ShapeFromShadingOptions sfs;
+  sfs.light = light;
+  sfs.imin = range.imin;
+  sfs.imax = range.imax;
+  sfs.gradient.sigma = o.gradient_sigma;
+  sfs.albedo = albedo;
+  Image normals(frame, 4);
+  shape_from_shading(normals, photo.luminance, mask, frame, sfs);
+  progress.step("shape from shading");
+
+  if (o.refine) {
+    // The refinement's model has one albedo: divide an albedo map out of the photo first.
+    Image shading(frame, 1);
+    for (int y = frame.y0; y < frame.y1; ++y)
+      for (int x = frame.x0; x < frame.x1; ++x)
+        shading.at(x, y, 0) =
+            photo.luminance.at(x, y, 0) / (albedo.empty() ? 1.0f : albedo.at(x, y, 0));
+    SfsRefinementOptions refinement;
+    refinement.light = light.cast<double>();
+    refinement.ambient = range.imin;
+    refinement.albedo = range.imax - range.imin;
+    refinement.iterations = o.refine_iterations;
+    refinement.progress = [&](const SfsRefinementProgress& p) {
+      progress.note(fmt::format("refine: level {} (1/{} resolution), iteration {}, energy {:.6g}",
+                                p.level, 1 << p.level, p.iteration, p.energy));
+    };
+    Image refined(frame, 4);
+    refine_shape_from_shading(refined, normals, shading, mask, frame, refinement);
+    normals = std::move(refined);
+    progress.step(
+        fmt::format("refine ({} iterations at the finest level at most)", o.refine_iterations));
+  }
+
+  if (denoise) {
+    denoise_normals(normals, *denoise, progress);
+  }
+
+  ImageHeader header = derived_header(photo.header, {"R", "G", "B", "A"}, config.data_space());
+  header.metadata.attribute("crease:light", light_text(light));
+  header.metadata.attribute("crease:light_source", given ? "given" : "estimated");
+  header.metadata.attribute("crease:range", fmt::format("{:g},{:g}", range.imin, range.imax));
+  WriteOptions write;
+  write.command = context.command_line;
+  write_image(out, normals, header, write);
+  progress.step(fmt::format("wrote {}", o.output));
+}
+
+}  // namespace
+
+void add_sfs_command(CLI::App& app, CommandContext& context) {
+  auto o = std::make_shared<SfsOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "sfs",
+      "Shape from shading: normals (RGBA float EXR, camera space x right, y up, z toward the "
+      "camera; A = validity) from one photo under one directional light");
+  sub->add_option("images", o->images,
+                  "The photo; or three or more photos with --lights (photometric stereo)")
+      ->required();
+  sub->add_option("-o,--output", o->output, "Output normal map (.exr)")->required();
+  sub->add_option("--light", o->light,
+                  "Direction toward the light, X,Y,Z in camera space (normalised)");
+  sub->add_flag("--estimate-light", o->estimate_light,
+                "Estimate the light from the photo and --mask (a roughly convex, matte subject); "
+                "printed and stamped as crease:light");
+  sub->add_option("--mask", o->mask, "Subject mask (channel 0 > 0.5), covering the photo");
+  sub->add_option("--range", o->range,
+                  "Imin,Imax: the intensity of shadow and of a surface facing the light "
+                  "(working-space luminance / albedo); auto: the subject's 1st and 99th "
+                  "percentiles")
+      ->capture_default_str();
+  sub->add_option("--calibration", o->calibration,
+                  "Photo of a calibration target under the same light: a sphere gives Imin and "
+                  "Imax, a card facing the light gives Imax");
+  sub->add_option("--calibration-mask", o->calibration_mask,
+                  "Mask of the calibration target (required for a sphere)")
+      ->needs("--calibration");
+  sub->add_option("--calibration-target", o->calibration_target, "What --calibration shows")
+      ->check(CLI::IsMember({"sphere", "card"}))
+      ->capture_default_str()
+      ->needs("--calibration");
+  sub->add_option("--albedo", o->albedo,
+                  "Albedo map (relative to the calibration), divided out before shading");
+  sub->add_option("--denoise", o->denoise,
+                  "Edge-preserving filter of the normals: SPATIAL[,RANGE] sigmas in pixels and "
+                  "degrees (range default 30)");
+  sub->add_option("--gradient-sigma", o->gradient_sigma,
+                  "Derivative-of-Gaussian sigma in pixels for the image gradient; 0: central "
+                  "differences (1 is more accurate on photos and on detailed surfaces alike)")
+      ->check(kNonNegative)
+      ->capture_default_str();
+  sub->add_option("--saturation", o->saturation,
+                  "Working-space value at or above which a pixel's colour channel is clipped "
+                  "(8/16-bit files: any channel at the top code always is)");
+  sub->add_option("--colorspace", o->colorspace,
+                  "Colour space of the photo (default: as declared; untagged float is ACEScg, "
+                  "untagged 8/16-bit is sRGB texture)");
+  sub->add_option("--channels", o->channels, "Channels or layer of the photo to read");
+  sub->add_flag("--refine", o->refine,
+                "Refine the formula's normals by optimisation: brightness equation, smoothness "
+                "and integrability (a height field), coarse to fine");
+  sub->add_option("--refine-iterations", o->refine_iterations,
+                  "Iterations at the finest pyramid level of --refine (coarser levels run more)")
+      ->check(kPositive)
+      ->capture_default_str()
+      ->needs("--refine");
+  sub->add_option("--lights", o->lights,
+                  "Photometric stereo: a file with one 'x y z [r g b]' line per image (direction "
+                  "toward the light, camera space; optional RGB intensity)");
+  sub->add_option("--light-intensities", o->light_intensities,
+                  "Photometric stereo: RGB intensities, one 'r g b' line per image, when kept "
+                  "apart from the directions (as DiLiGenT does)")
+      ->needs("--lights");
+  sub->add_option("--albedo-output", o->albedo_output,
+                  "Photometric stereo: also write the albedo (RGB, working space)")
+      ->needs("--lights");
+  sub->callback([o, &context] { run_sfs(*o, context); });
+}
+
+}  // namespace crease

@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "cli/runtime/operations.h"
+
+#include <CLI/CLI.hpp>
+
+namespace crease {
+namespace {
+
+/// Thrown by the root's parse-complete callback, which CLI11 runs after every check of the
+/// command line and before any subcommand's callback: parsing then checks and runs nothing.
+/// (Replacing the subcommands' callbacks instead would free the option storage they own while
+/// the parse still writes to it.)
+struct ParsedOnly {};
+
+}  // namespace
+
+Operations::Operations() {
+  app_.name("crease");
+  app_.require_subcommand(1);
+  add_operation_commands(app_, context_);
+}
+
+void Operations::run(const std::vector<std::string>& args, bool quiet) {
+  context_.command_line = operation_line(args);
+  context_.quiet = quiet;
+  parse(args);
+}
+
+void Operations::check(const std::vector<std::string>& args) {
+  app_.parse_complete_callback([] { throw ParsedOnly{}; });
+  try {
+    parse(args);
+  } catch (const ParsedOnly&) {
+  }
+}
+
+void Operations::parse(const std::vector<std::string>& args) {
+  app_.parse(std::vector<std::string>(args.rbegin(), args.rend()));  // CLI11 pops from the back
+}
+
+std::string operation_line(const std::vector<std::string>& args) {
+  std::vector<std::string> line{"crease"};
+  line.insert(line.end(), args.begin(), args.end());
+  return command_line_text(line);
+}
+
+}  // namespace crease

@@ -1,0 +1,53 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "method/working_photo.h"
+
+#include <algorithm>
+#include <limits>
+
+#include "io/colour.h"
+
+namespace crease {
+
+ImageFile read_working_photo(const std::string& path, const std::string& colorspace,
+                             const std::string& channels, std::optional<float> saturation,
+                             bool clip) {
+  ImageFile file = read_image(path, {channels, ""});
+  const ColourConfig& config = ColourConfig::current();
+  const Rect b = file.pixels.bounds();
+  const ImageHeader& h = file.header;
+  const int colour = std::min(file.pixels.channels(), 3);
+  const bool integer = !h.channel_types.empty() && (h.channel_types[0] == PixelType::UInt8 ||
+                                                    h.channel_types[0] == PixelType::UInt16);
+  Image clipped(b, 1);
+  if (integer && clip)
+    for (int y = b.y0; y < b.y1; ++y)
+      for (int x = b.x0; x < b.x1; ++x)
+        for (int c = 0; c < colour; ++c)
+          if (file.pixels.at(x, y, c) >= 1.0f) clipped.at(x, y, 0) = 1;
+  ColourTransformOptions transform{input_colourspace(config, h, colorspace), config.working_space(),
+                                   "", -1};
+  for (std::size_t c = 0; c < h.channel_names.size(); ++c)
+    if (h.channel_names[c] == "A") transform.alpha_channel = int(c);
+  convert_colour(config, file.pixels, file.pixels, b, transform);
+  for (int y = b.y0; y < b.y1; ++y)
+    for (int x = b.x0; x < b.x1; ++x) {
+      float* p = file.pixels.pixel(x, y);
+      bool lost = clipped.at(x, y, 0) > 0;
+      for (int c = 0; c < colour && saturation; ++c) lost = lost || p[c] >= *saturation;
+      if (lost)
+        for (int c = 0; c < colour; ++c) p[c] = std::numeric_limits<float>::quiet_NaN();
+    }
+  return file;
+}
+
+std::array<float, 3> working_colour(const ImageHeader& header, const std::string& colorspace,
+                                    const std::array<float, 3>& stored) {
+  const ColourConfig& config = ColourConfig::current();
+  Image pixel(Rect::from_size(1, 1), 3);
+  for (int c = 0; c < 3; ++c) pixel.at(0, 0, c) = stored[std::size_t(c)];
+  convert_colour(config, pixel, pixel, pixel.bounds(),
+                 {input_colourspace(config, header, colorspace), config.working_space(), "", -1});
+  return {pixel.at(0, 0, 0), pixel.at(0, 0, 1), pixel.at(0, 0, 2)};
+}
+
+}  // namespace crease

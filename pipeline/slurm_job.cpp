@@ -1,0 +1,173 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "pipeline/slurm_job.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <map>
+#include <sstream>
+
+#include <fmt/format.h>
+
+#include "io/frame_set.h"
+#include "pipeline/frame_chunks.h"
+
+namespace crease {
+
+namespace {
+
+constexpr const char* kIndex = "\"${SLURM_ARRAY_TASK_ID}\"";
+constexpr const char* kThreads = "\"${SLURM_CPUS_PER_TASK:-0}\"";
+
+/// Slurm's array index lists ("2-3", "4,6-9", "0-15:4", with a "%N" throttle) as indices.
+std::vector<int> array_indices(std::string text) {
+  if (auto percent = text.find('%'); percent != std::string::npos) text.resize(percent);
+  std::replace(text.begin(), text.end(), ':', 'x');
+  text.erase(std::remove(text.begin(), text.end(), '['), text.end());
+  text.erase(std::remove(text.begin(), text.end(), ']'), text.end());
+  try {
+    return parse_frame_set(text);
+  } catch (const std::exception&) {
+    return {};
+  }
+}
+
+std::map<std::string, std::string> key_values(const std::string& line) {
+  std::map<std::string, std::string> values;
+  std::istringstream words(line);
+  for (std::string word; words >> word;)
+    if (auto eq = word.find('='); eq != std::string::npos && eq > 0)
+      values.emplace(word.substr(0, eq), word.substr(eq + 1));
+  return values;
+}
+
+std::vector<std::string> split(const std::string& line, char separator) {
+  std::vector<std::string> parts;
+  std::size_t start = 0;
+  while (true) {
+    std::size_t end = line.find(separator, start);
+    parts.push_back(line.substr(start, end == std::string::npos ? end : end - start));
+    if (end == std::string::npos) return parts;
+    start = end + 1;
+  }
+}
+
+}  // namespace
+
+std::string slurm_batch_script(const FarmJob& job) {
+  const std::string command =
+      shell_command(task_command_by_index(job, kIndex, kThreads), {kIndex, kThreads});
+  std::string script = "#!/bin/bash\n";
+  script += fmt::format(
+      "# Crease farm job {}: {} over frames {}, {} task(s) of {} frame(s).\n"
+      "# Written by `crease farm submit`; submit it with `sbatch {}.sbatch`.\n",
+      job.name, job.graph.string(), frame_set_text(job.frames), job.task_count(), job.chunk,
+      job.name);
+  script += fmt::format("#SBATCH --job-name={}\n", job.name);
+  script += fmt::format("#SBATCH --array=0-{}\n", job.task_count() - 1);
+  script += fmt::format("#SBATCH --output={}/logs/%x-%A_%a.log\n", job.folder.string());
+  script += "#SBATCH --open-mode=append\n";
+  script += "#SBATCH --requeue\n";
+  script += fmt::format("#SBATCH --chdir={}\n", job.folder.string());
+  if (!job.partition.empty()) script += fmt::format("#SBATCH --partition={}\n", job.partition);
+  if (job.cpus > 0) script += fmt::format("#SBATCH --cpus-per-task={}\n", job.cpus);
+  script += fmt::format(
+      R"SH(
+# Slurm requeues without limit, so each task counts its own restarts and requeues itself only
+# below the cap, and only for exit 75 (transient) or a death by signal (128 + the signal).
+max_retries={0}
+restarts=${{SLURM_RESTART_COUNT:-0}}
+task=${{SLURM_ARRAY_TASK_ID}}
+echo "crease farm: task $task attempt $((restarts + 1)) of $((max_retries + 1)) on $(hostname)"
+{1}
+status=$?
+if [ "$status" -eq 75 ] || [ "$status" -gt 128 ]; then
+  if [ "$restarts" -lt "$max_retries" ]; then
+    echo "crease farm: task $task exited $status; requeueing it (retry $((restarts + 1)) of $max_retries)"
+    scontrol requeue "${{SLURM_ARRAY_JOB_ID}}_$task" && exit "$status"
+    echo "crease farm: task $task: scontrol requeue failed; the task fails"
+  else
+    echo "crease farm: task $task exited $status after $max_retries retries; it fails"
+  fi
+fi
+exit "$status"
+)SH",
+      job.max_retries, command);
+  return script;
+}
+
+std::vector<SlurmTask> parse_scontrol_jobs(const std::string& text) {
+  std::vector<SlurmTask> tasks;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    auto values = key_values(line);
+    if (!values.count("JobState")) continue;
+    SlurmTask task;
+    task.indices =
+        values.count("ArrayTaskId") ? array_indices(values["ArrayTaskId"]) : std::vector<int>{0};
+    task.state = values["JobState"];
+    task.restarts = std::atoi(values["Restarts"].c_str());
+    task.exit_code = values["ExitCode"];
+    task.nodes = values["NodeList"] == "(null)" ? "" : values["NodeList"];
+    task.reason = values["Reason"] == "None" ? "" : values["Reason"];
+    tasks.push_back(std::move(task));
+  }
+  return tasks;
+}
+
+std::vector<SlurmTask> parse_sacct_jobs(const std::string& text) {
+  std::map<std::string, SlurmTask> by_id;  // the last attempt of each, and how many there were
+  std::vector<std::string> order;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    std::vector<std::string> fields = split(line, '|');
+    if (fields.size() < 4 || fields[0].empty()) continue;
+    const std::string& id = fields[0];
+    const std::size_t underscore = id.find('_');
+    auto [it, inserted] = by_id.try_emplace(id);
+    if (inserted) {
+      order.push_back(id);
+      it->second.indices = underscore == std::string::npos
+                               ? std::vector<int>{0}
+                               : array_indices(id.substr(underscore + 1));
+    } else {
+      ++it->second.restarts;
+    }
+    it->second.state = split(fields[1], ' ').front();  // "CANCELLED by 0" → CANCELLED
+    it->second.exit_code = fields[2];
+    it->second.nodes = fields[3] == "None assigned" ? "" : fields[3];
+  }
+  std::vector<SlurmTask> tasks;
+  for (const std::string& id : order) tasks.push_back(by_id[id]);
+  return tasks;
+}
+
+std::string slurm_status_text(const std::string& job_id, const std::vector<SlurmTask>& tasks) {
+  std::map<std::string, std::size_t> by_state;
+  std::size_t total = 0;
+  for (const SlurmTask& t : tasks) {
+    by_state[t.state] += t.indices.size();
+    total += t.indices.size();
+  }
+  std::vector<std::string> counts;
+  for (const auto& [state, n] : by_state) counts.push_back(fmt::format("{} {}", n, state));
+  std::string text = fmt::format("Slurm job {}: {} task{}: {}\n", job_id, total,
+                                 total == 1 ? "" : "s", fmt::join(counts, ", "));
+  std::vector<const SlurmTask*> listed;
+  for (const SlurmTask& t : tasks)
+    if (t.state != "COMPLETED" || t.restarts > 0) listed.push_back(&t);
+  std::sort(listed.begin(), listed.end(),
+            [](const SlurmTask* a, const SlurmTask* b) { return a->indices < b->indices; });
+  for (const SlurmTask* t : listed) {
+    std::string line = fmt::format("  task {}: {}", frame_set_text(t->indices), t->state);
+    if (!t->reason.empty()) line += fmt::format(" ({})", t->reason);
+    if (t->restarts > 0)
+      line += fmt::format(", restarted {} time{}", t->restarts, t->restarts == 1 ? "" : "s");
+    if (!t->exit_code.empty() && t->state != "PENDING" && t->state != "RUNNING")
+      line += fmt::format(", exit {}", t->exit_code);
+    if (!t->nodes.empty()) line += fmt::format(", on {}", t->nodes);
+    text += line + "\n";
+  }
+  return text;
+}
+
+}  // namespace crease

@@ -1,0 +1,197 @@
+// SPDX-License-Identifier: Apache-2.0
+// PhotometricStereo: normals (or albedo) from three to eight photos, one per light, as
+// `crease sfs IMG1 IMG2 IMG3 ... --lights FILE` computes them (nodes/normals/photometric_stereo.h:
+// the robust per-pixel fit), each light's direction and RGB intensity a parameter of its input.
+#include <array>
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+
+#include "nodes/error.h"
+#include "nodes/normals/bilateral_normals.h"
+#include "nodes/normals/photometric_stereo.h"
+#include "plugin/effects/effect_list.h"
+#include "plugin/support/effect_support.h"
+#include "plugin/support/host_threads.h"
+#include "plugin/support/normal_channels.h"
+
+namespace crease::ofx {
+namespace {
+
+constexpr int kLights = 8, kRequired = 3;
+constexpr const char* kMask = "Mask";
+constexpr const char* kOutput = kOfxImageEffectOutputClipName;
+
+// Clip and parameter names per light, kept alive for the host (it may hold the pointers).
+struct LightNames {
+  std::string clip, direction, intensity;
+};
+const std::array<LightNames, kLights>& light_names() {
+  static const std::array<LightNames, kLights> names = [] {
+    std::array<LightNames, kLights> n;
+    for (int i = 0; i < kLights; ++i)
+      n[std::size_t(i)] = {fmt::format("Light{}", i + 1), fmt::format("light{}_direction", i + 1),
+                           fmt::format("light{}_intensity", i + 1)};
+    return n;
+  }();
+  return names;
+}
+
+void describe(const EffectDescriptor& d) {
+  ParamDefiner p = d.params();
+  for (int i = 0; i < kLights; ++i) {
+    const LightNames& n = light_names()[std::size_t(i)];
+    d.add_clip(n.clip.c_str(),
+               {kOfxImageComponentRGBA, kOfxImageComponentRGB, kOfxImageComponentAlpha},
+               i >= kRequired);
+    const std::string label = fmt::format("Light {} direction", i + 1);
+    p.add_double3d(n.direction.c_str(), label.c_str(),
+                   "Toward the light of this input's photo, camera space (x right, y up, z "
+                   "toward the camera); normalised",
+                   {0, 0, 1}, {-1e6, 1e6, -1, 1});
+    const std::string intensity = fmt::format("Light {} intensity", i + 1);
+    p.add_rgb(n.intensity.c_str(), intensity.c_str(),
+              "The light's RGB brightness (linear): each photo is divided by it", {1, 1, 1});
+  }
+  d.add_mask_clip(kMask);
+  d.add_output_clip();
+  p.add_choice("output", "Output",
+               "normals: RGB = unit xyz, A = validity; albedo: RGB = the fitted albedo (working "
+               "space), A = 1",
+               {"normals", "albedo"}, 0);
+  p.add_bool("denoise", "Denoise", "Edge-preserving (bilateral) filter of the normals", false);
+  p.add_double("denoise_spatial", "Denoise spatial sigma", "Full-resolution pixels", 2.0,
+               {0.01, 1000, 0.5, 10});
+  p.add_double("denoise_range", "Denoise range sigma", "Degrees between normals", 30.0,
+               {0, 180, 0, 90});
+  NormalChannels::describe(p);
+}
+
+class PhotometricStereoEffect final : public Effect {
+ public:
+  using Effect::Effect;
+
+  std::optional<OfxRectD> region_of_definition(const FrameArgs& a) override {
+    return connected_rod(*this, light_names()[0].clip.c_str(), a.time);
+  }
+
+  void regions_of_interest(const FrameArgs& a, const OfxRectD& roi,
+                           const RegionsOfInterest& out) override {
+    const double r = footprint(a.time, a.scale) / std::min(a.scale.x, a.scale.y);
+    for (const LightNames& n : light_names()) out.set(n.clip, grown(roi, r, r));
+    out.set(kMask, grown(roi, r, r));
+  }
+
+  void render(const RenderArgs& a) override {
+    const ParamValues params = this->params(a.time);
+    const int fp = footprint(a.time, a.scale);
+    const OfxRectI need{a.window.x1 - fp, a.window.y1 - fp, a.window.x2 + fp, a.window.y2 + fp};
+    std::vector<ClipImage> images;
+    std::vector<PhotometricLight> lights;
+    for (int i = 0; i < kLights; ++i) {
+      const LightNames& n = light_names()[std::size_t(i)];
+      ClipImage image = fetch_image(*this, n.clip.c_str(), a, need, i < kRequired);
+      if (image.empty()) continue;
+      const auto d = params.get_double3d(n.direction.c_str());
+      const auto e = params.get_double3d(n.intensity.c_str());
+      PhotometricLight light;
+      // Normalised as a --lights file's direction is (io/light_file.cpp): the float values'
+      // norm in double, so both give the same bits.
+      const Eigen::Vector3d v =
+          Eigen::Vector3f(float(d[0]), float(d[1]), float(d[2])).cast<double>();
+      if (!(v.norm() > 0) || !std::isfinite(v.norm()))
+        throw_bad_input(
+            fmt::format("light {}: the direction is not a finite, non-zero vector", i + 1));
+      light.direction = (v / v.norm()).cast<float>();
+      light.intensity = Eigen::Vector3f(float(e[0]), float(e[1]), float(e[2]));
+      lights.push_back(light);
+      images.push_back(std::move(image));
+    }
+    std::vector<InputPixels> photos;
+    std::vector<ConstImageView> views;
+    for (const ClipImage& image : images) {
+      photos.emplace_back(image, 0, InputOptions{true, true});
+      // The fit takes grey or RGB photos: the colour of RGBA, the grey of Alpha.
+      const ConstImageView& v = photos.back().view();
+      views.push_back(v.channels() == 4 ? v.channel_range(0, 3) : v);
+    }
+    const ClipImage mask_image = fetch_image(*this, kMask, a, need, false);
+    const InputPixels mask_pixels(mask_image, 0);
+    const Rect frame = views.front().bounds();
+    const std::optional<Image> mask = mask_times_mix(mask_pixels.mask_channel(), 1.0, frame);
+
+    const bool albedo_out = params.get_choice("output") == 1;
+    const bool denoise = params.get_bool("denoise") && !albedo_out;
+    const Rect window = to_rows(a.window, 0);
+    const Rect fit = intersect(denoise ? window.padded(fp) : window, frame);
+    Image normals(fit, 4), albedo(albedo_out ? fit : Rect{}, 3);
+    for_each_band(fit, [&](const Rect& band) {
+      photometric_stereo(normals, albedo, views, lights, mask ? mask->view() : ConstImageView(),
+                         band);
+    });
+    throw_if_aborted();
+
+    const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
+    const OutputPixels out(output, window, 0);
+    const Rect region = intersect(window, frame);
+    if (denoise) {
+      const BilateralNormalsOptions bilateral = denoise_options(params, a.scale);
+      for_each_band(region, [&](const Rect& band) {
+        bilateral_normals(out.view(), normals, band, bilateral);
+      });
+    } else {
+      for (int y = region.y0; y < region.y1; ++y)
+        for (int x = region.x0; x < region.x1; ++x) {
+          float* p = out.view().pixel(x, y);
+          if (albedo_out) {
+            std::copy_n(albedo.pixel(x, y), 3, p);
+            p[3] = 1;
+          } else {
+            std::copy_n(normals.pixel(x, y), 4, p);
+          }
+        }
+    }
+    const NormalChannels channels = NormalChannels::from(params);
+    if (!albedo_out && !channels.is_native()) channels.encode(out.view(), region);
+    out.commit();
+  }
+
+ private:
+  static BilateralNormalsOptions denoise_options(const ParamValues& p, RenderScale scale) {
+    BilateralNormalsOptions b;
+    b.spatial_sigma = float(p.get_double("denoise_spatial") * std::min(scale.x, scale.y));
+    b.range_sigma_deg = float(p.get_double("denoise_range"));
+    return b;
+  }
+  int footprint(OfxTime time, RenderScale scale) const {
+    const ParamValues p = params(time);
+    if (!p.get_bool("denoise") || p.get_choice("output") == 1) return 0;
+    return bilateral_normals_footprint(denoise_options(p, scale));
+  }
+  std::vector<const char*> clip_names() const override {
+    std::vector<const char*> names;
+    for (const LightNames& n : light_names()) names.push_back(n.clip.c_str());
+    names.push_back(kMask);
+    names.push_back(kOutput);
+    return names;
+  }
+};
+
+}  // namespace
+
+const EffectDefinition kPhotometricStereoDefinition{
+    "PhotometricStereo",
+    "org.crease.PhotometricStereo",
+    "Normals (RGB = unit xyz in camera space, A = validity) or albedo from 3 to 8 photos of one "
+    "viewpoint, each under its own distant light (direction and RGB intensity per input), as "
+    "`crease sfs IMG1 IMG2 IMG3 ... --lights FILE`: robust per-pixel least squares. Photos are "
+    "scene-linear (working space); premultiplied ones are unpremultiplied first.",
+    kOfxImageEffectRenderFullySafe,
+    &describe,
+    [](OfxImageEffectHandle h) -> std::unique_ptr<Effect> {
+      return std::make_unique<PhotometricStereoEffect>(h);
+    }};
+
+}  // namespace crease::ofx

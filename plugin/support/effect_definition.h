@@ -1,0 +1,51 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <initializer_list>
+#include <memory>
+
+#include "plugin/support/effect.h"
+#include "plugin/support/params.h"
+#include "plugin/support/properties.h"
+
+namespace crease::ofx {
+
+/// An effect descriptor (Describe, DescribeInContext): its properties, clips and parameters.
+class EffectDescriptor {
+ public:
+  explicit EffectDescriptor(OfxImageEffectHandle handle);
+
+  const PropertySet& properties() const { return props_; }
+  /// A clip reading `components`. `tiles` false asks the host for whole images (a node that
+  /// looks pixels up anywhere, such as a texture).
+  PropertySet add_clip(const char* name, std::initializer_list<const char*> components,
+                       bool optional, bool tiles = true) const;
+  /// An optional mask input (Alpha, or the alpha of RGBA), flagged so hosts show it as a mask.
+  PropertySet add_mask_clip(const char* name) const;
+  /// The RGBA output clip.
+  void add_output_clip() const;
+  ParamDefiner params() const;
+
+ private:
+  OfxImageEffectHandle handle_;
+  PropertySet props_;
+};
+
+/// A node of the bundle: what Describe and DescribeInContext declare and how an instance is
+/// made. The identifier is "org.crease." + name; every node is in the grouping "Crease", takes
+/// byte, short, half and float images (converted to float), tiles and any render scale, and
+/// does its own threading through the host's multithread suite.
+struct EffectDefinition {
+  const char* name;
+  const char* identifier;
+  const char* description;
+  /// Truthful: every node's render is re-entrant (no state but mutex-guarded caches).
+  const char* thread_safety;
+  void (*describe_in_context)(const EffectDescriptor& descriptor);
+  std::unique_ptr<Effect> (*create)(OfxImageEffectHandle handle);
+};
+
+/// Declares what every node shares (labels, grouping, contexts, depths, tiles, threading).
+void describe_effect(const EffectDescriptor& descriptor, const EffectDefinition& node);
+
+}  // namespace crease::ofx
