@@ -20,6 +20,7 @@ add_library(crease_io STATIC
   number_text.cpp
   obj_scan.cpp
   pipeline_graph.cpp
+  text_list.cpp
   triangulation_report.cpp
   weights_file.cpp)
 target_link_libraries(crease_io

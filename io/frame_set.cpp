@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "io/text_list.h"
 #include "nodes/error.h"
 
 namespace crease {
@@ -21,12 +22,6 @@ constexpr std::int64_t kMaxFrames = 10'000'000;
 
 bool is_digit(char c) {
   return c >= '0' && c <= '9';
-}
-
-std::string_view trim(std::string_view s) {
-  std::size_t first = s.find_first_not_of(" \t");
-  if (first == std::string_view::npos) return {};
-  return s.substr(first, s.find_last_not_of(" \t") - first + 1);
 }
 
 /// An optionally negative integer at the start of `s`; advances `s` past it.
@@ -95,12 +90,11 @@ std::string padded(int frame, int digits) {
 }  // namespace
 
 std::vector<int> parse_frame_set(std::string_view text) {
-  if (trim(text).empty()) throw_bad_input("the frame set is empty; give frames such as 1001-1100");
+  if (trim_blanks(text).empty())
+    throw_bad_input("the frame set is empty; give frames such as 1001-1100");
   std::vector<int> frames;
-  std::string_view rest = text;
-  while (true) {
-    const std::size_t comma = rest.find(',');
-    const std::string_view item = trim(rest.substr(0, comma));
+  for (const std::string_view field : split_list(text)) {
+    const std::string_view item = trim_blanks(field);
     if (item.empty()) bad_set(text, item, "is an empty item");
     std::string_view s = item;
     const auto first = take_number(s);
@@ -127,8 +121,6 @@ std::vector<int> parse_frame_set(std::string_view text) {
     if ((last - *first) / step + 1 + std::int64_t(frames.size()) > kMaxFrames)
       bad_set(text, item, fmt::format("makes more than {} frames", kMaxFrames));
     for (std::int64_t f = *first; f <= last; f += step) frames.push_back(int(f));
-    if (comma == std::string_view::npos) break;
-    rest.remove_prefix(comma + 1);
   }
   std::sort(frames.begin(), frames.end());
   frames.erase(std::unique(frames.begin(), frames.end()), frames.end());

@@ -9,6 +9,7 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
+#include "io/text_list.h"
 #include "nodes/error.h"
 #include "nodes/image/copy_channels.h"
 
@@ -120,13 +121,8 @@ std::vector<int> resolve_channels(const ImageHeader& h, const std::string& list,
     for (int c = 0; c < int(h.channel_names.size()); ++c) picked.push_back(c);
     return picked;
   }
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    std::size_t comma = list.find(',', start);
-    std::string name =
-        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    name.erase(0, name.find_first_not_of(" \t"));
-    name.erase(name.find_last_not_of(" \t") + 1);
+  for (const std::string_view field : split_list(list)) {
+    const std::string name(trim_blanks(field));
     if (!name.empty()) {
       auto exact = std::find(h.channel_names.begin(), h.channel_names.end(), name);
       if (exact != h.channel_names.end()) {
@@ -141,8 +137,6 @@ std::vector<int> resolve_channels(const ImageHeader& h, const std::string& list,
                                       path.string(), name, join(h.channel_names)));
       }
     }
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   if (picked.empty())
     throw_bad_input(fmt::format("{}: the channel list '{}' names no channel", path.string(), list));

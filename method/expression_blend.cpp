@@ -67,4 +67,24 @@ void blend_examples(const ImageView& dst, const BlendPlan& plan,
     blend_detail(dst, maps, region, {plan.weights.front()});
 }
 
+BlendInputs read_blend_inputs(const ExampleSet& set, const BlendPlan& plan,
+                              const std::string& examples_file,
+                              const std::function<void(const std::string& file)>& on_read) {
+  BlendInputs inputs;
+  for (std::size_t i : plan.used) {
+    inputs.maps.push_back(read_detail(set, i));
+    if (on_read) on_read(set.examples[i].detail_file.string());
+  }
+  for (const ImageFile& m : inputs.maps) inputs.map_views.push_back(m.pixels);
+  if (plan.regional) {
+    for (std::size_t r = 0; r < set.regions.size(); ++r) {
+      inputs.masks.push_back(read_region_mask(set, r));
+      if (on_read) on_read(set.regions[r].mask_file.string());
+    }
+    for (const Image& m : inputs.masks) inputs.mask_views.push_back(m);
+    check_region_masks(inputs.mask_views, set.data_window, examples_file);
+  }
+  return inputs;
+}
+
 }  // namespace crease

@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cstddef>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -32,6 +33,22 @@ BlendPlan plan_blend(const ExampleSet& set, const Weights& weights,
 /// (within 0.01, the quantization of 8-bit soft masks) where they are non-zero.
 void check_region_masks(std::span<const ConstImageView> masks, const Rect& window,
                         const std::string& examples_file);
+
+/// The files a plan blends, read: the difference maps of `plan.used` (read_detail, in that order)
+/// and, for a regional plan, the set's region masks, checked by check_region_masks over the set's
+/// data window. The views point into the images, which stay where they are when this is moved.
+struct BlendInputs {
+  std::vector<ImageFile> maps;
+  std::vector<Image> masks;
+  std::vector<ConstImageView> map_views, mask_views;
+};
+
+/// Reads what `plan` blends from `set` (whose file is `examples_file`, for messages); calls
+/// `on_read(file)` after each file, for progress. Throws what read_detail and read_region_mask
+/// throw, and BadInput when the masks do not sum to 1.
+BlendInputs read_blend_inputs(const ExampleSet& set, const BlendPlan& plan,
+                              const std::string& examples_file,
+                              const std::function<void(const std::string& file)>& on_read = {});
 
 /// The blend over `region` (nodes/detail/blend_detail.h): `maps[k]` is example `plan.used[k]`'s
 /// difference map; `masks` the set's region masks (regional plans only).

@@ -5,6 +5,8 @@
 #include <limits>
 
 #include "io/colour.h"
+#include "nodes/image/luminance.h"
+#include "nodes/image/parallel.h"
 
 namespace crease {
 
@@ -15,29 +17,53 @@ ImageFile read_working_photo(const std::string& path, const std::string& colorsp
   const ColourConfig& config = ColourConfig::current();
   const Rect b = file.pixels.bounds();
   const ImageHeader& h = file.header;
-  const int colour = std::min(file.pixels.channels(), 3);
   const bool integer = !h.channel_types.empty() && (h.channel_types[0] == PixelType::UInt8 ||
                                                     h.channel_types[0] == PixelType::UInt16);
-  Image clipped(b, 1);
-  if (integer && clip)
-    for (int y = b.y0; y < b.y1; ++y)
-      for (int x = b.x0; x < b.x1; ++x)
-        for (int c = 0; c < colour; ++c)
-          if (file.pixels.at(x, y, c) >= 1.0f) clipped.at(x, y, 0) = 1;
+  // The top code is found before the colour conversion moves it.
+  Image top_code;
+  if (integer && clip) {
+    top_code = Image(b, 1);
+    const int colour = std::min(file.pixels.channels(), 3);
+    parallel_rows(b, [&](int y0, int y1) {
+      for (int y = y0; y < y1; ++y)
+        for (int x = b.x0; x < b.x1; ++x)
+          for (int c = 0; c < colour; ++c)
+            if (file.pixels.at(x, y, c) >= 1.0f) top_code.at(x, y, 0) = 1;
+    });
+  }
   ColourTransformOptions transform{input_colourspace(config, h, colorspace), config.working_space(),
                                    "", -1};
   for (std::size_t c = 0; c < h.channel_names.size(); ++c)
     if (h.channel_names[c] == "A") transform.alpha_channel = int(c);
   convert_colour(config, file.pixels, file.pixels, b, transform);
-  for (int y = b.y0; y < b.y1; ++y)
-    for (int x = b.x0; x < b.x1; ++x) {
-      float* p = file.pixels.pixel(x, y);
-      bool lost = clipped.at(x, y, 0) > 0;
-      for (int c = 0; c < colour && saturation; ++c) lost = lost || p[c] >= *saturation;
-      if (lost)
-        for (int c = 0; c < colour; ++c) p[c] = std::numeric_limits<float>::quiet_NaN();
-    }
+  mark_clipped(file.pixels, top_code, saturation);
   return file;
+}
+
+void mark_clipped(const ImageView& photo, const ConstImageView& top_code,
+                  std::optional<float> saturation) {
+  const Rect b = photo.bounds();
+  if (!top_code.empty()) require_covers(top_code, b, "mark_clipped", "top-code mask");
+  if (top_code.empty() && !saturation) return;
+  const int colour = std::min(photo.channels(), 3);
+  parallel_rows(b, [&](int y0, int y1) {
+    for (int y = y0; y < y1; ++y)
+      for (int x = b.x0; x < b.x1; ++x) {
+        float* p = photo.pixel(x, y);
+        bool lost = !top_code.empty() && top_code.pixel(x, y)[0] > 0;
+        for (int c = 0; c < colour && saturation; ++c) lost = lost || p[c] >= *saturation;
+        if (lost)
+          for (int c = 0; c < colour; ++c) p[c] = std::numeric_limits<float>::quiet_NaN();
+      }
+  });
+}
+
+Image working_luminance(const ConstImageView& colour) {
+  Image grey(colour.bounds(), 1);
+  LuminanceOptions luma;
+  luma.weights = ColourConfig::current().luma();
+  luminance(grey, colour, colour.bounds(), luma);
+  return grey;
 }
 
 std::array<float, 3> working_colour(const ImageHeader& header, const std::string& colorspace,

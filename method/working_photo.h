@@ -6,18 +6,29 @@
 #include <string>
 
 #include "io/image_file.h"
+#include "nodes/image/image.h"
 
 namespace crease {
 
 /// Reads a photo and brings its colour (first three channels, or its grey) to the working space,
 /// from its colour space (declared, or `colorspace`; see input_colourspace). A pixel is clipped
-/// where an 8/16-bit file stores any colour channel at its top code, or where a working-space
-/// colour channel reaches `saturation`: its intensity is unknown, so every channel is NaN, which
-/// every node skips. Maps that are not photos (albedo) pass `clip` false: their top code is a
-/// real value.
+/// (mark_clipped) where an 8/16-bit file stores any colour channel at its top code, or where a
+/// working-space colour channel reaches `saturation`. Maps that are not photos (albedo) pass
+/// `clip` false: their top code is a real value.
 ImageFile read_working_photo(const std::string& path, const std::string& colorspace,
                              const std::string& channels, std::optional<float> saturation,
                              bool clip = true);
+
+/// Marks the pixels of a working-space photo whose intensity is unknown: every colour channel
+/// (the first three, or fewer) becomes NaN, which every node skips, where `top_code` (optional,
+/// channel 0 > 0) marks a stored value at the file's or host's top code, or where a colour channel
+/// reaches `saturation` (when given). Over the photo's bounds; `top_code` must cover them.
+void mark_clipped(const ImageView& photo, const ConstImageView& top_code,
+                  std::optional<float> saturation);
+
+/// The working-space luminance of a working-space colour image over its bounds (the config's
+/// luma weights, ColourConfig::luma()); a one- or two-channel image is grey already and copied.
+Image working_luminance(const ConstImageView& colour);
 
 /// An RGB colour given as a file with `header` stores it (0..1 for 8- and 16-bit files: what a
 /// colour picker shows), in the working space, converted as read_working_photo converts the

@@ -8,6 +8,7 @@ target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb
 # Image basics: views, images, channels, luminance, the gradient, sampling, the contact sheet.
 target_sources(crease_nodes PRIVATE
   image/bilinear_sample.cpp
+  image/channel_arithmetic.cpp
   image/contact_sheet.cpp
   image/copy_channels.cpp
   image/gradient.cpp

@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "io/frame_set.h"
+#include "io/text_list.h"
 #include "pipeline/frame_chunks.h"
 
 namespace crease {
@@ -38,17 +39,6 @@ std::map<std::string, std::string> key_values(const std::string& line) {
     if (auto eq = word.find('='); eq != std::string::npos && eq > 0)
       values.emplace(word.substr(0, eq), word.substr(eq + 1));
   return values;
-}
-
-std::vector<std::string> split(const std::string& line, char separator) {
-  std::vector<std::string> parts;
-  std::size_t start = 0;
-  while (true) {
-    std::size_t end = line.find(separator, start);
-    parts.push_back(line.substr(start, end == std::string::npos ? end : end - start));
-    if (end == std::string::npos) return parts;
-    start = end + 1;
-  }
 }
 
 }  // namespace
@@ -119,7 +109,8 @@ std::vector<SlurmTask> parse_sacct_jobs(const std::string& text) {
   std::vector<std::string> order;
   std::istringstream lines(text);
   for (std::string line; std::getline(lines, line);) {
-    std::vector<std::string> fields = split(line, '|');
+    const std::vector<std::string_view> fields_view = split_list(line, '|');
+    const std::vector<std::string> fields(fields_view.begin(), fields_view.end());
     if (fields.size() < 4 || fields[0].empty()) continue;
     const std::string& id = fields[0];
     const std::size_t underscore = id.find('_');
@@ -132,7 +123,8 @@ std::vector<SlurmTask> parse_sacct_jobs(const std::string& text) {
     } else {
       ++it->second.restarts;
     }
-    it->second.state = split(fields[1], ' ').front();  // "CANCELLED by 0" → CANCELLED
+    it->second.state =
+        std::string(split_list(fields[1], ' ').front());  // "CANCELLED by 0" → CANCELLED
     it->second.exit_code = fields[2];
     it->second.nodes = fields[3] == "None assigned" ? "" : fields[3];
   }

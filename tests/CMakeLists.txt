@@ -20,6 +20,12 @@ if(CLANG_FORMAT)
            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
 endif()
 
+# The include directions of docs/architecture.md hold for every file.
+crease_test(architecture_test SOURCES architecture_test.cpp)
+
+# The set-up both front ends share.
+crease_test(method_test SOURCES method_test.cpp LIBS crease_method)
+
 crease_test(nodes_image_view_test SOURCES nodes_image_view_test.cpp LIBS crease_nodes)
 crease_test(io_image_file_test SOURCES io_image_file_test.cpp LIBS crease_io)
 crease_test(io_colour_test SOURCES io_colour_test.cpp LIBS crease_io)

@@ -2,6 +2,7 @@
 // Rect, pixel views (offset bounds, negative row strides, wide pixel strides), Image, and
 // copy_channels. Every address is checked against an index computed by hand from the layout.
 #include <atomic>
+#include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <cstring>
@@ -11,6 +12,7 @@
 #include <tbb/global_control.h>
 
 #include "nodes/error.h"
+#include "nodes/image/channel_arithmetic.h"
 #include "nodes/image/copy_channels.h"
 #include "nodes/image/image.h"
 #include "nodes/image/image_view.h"
@@ -535,6 +537,81 @@ TEST(CopyChannels, DeterministicAcrossThreadsAndTiles) {
       EXPECT_EQ(one.at(x, y, 2), 0.125f);
       EXPECT_EQ(one.at(x, y, 3), f.host.memory[f.host.index(x, y, 0)]);
     }
+}
+
+}  // namespace
+}  // namespace crease
+
+namespace crease {
+namespace {
+
+// A 5×3 image whose pixel (x, y) channel c holds 100·c + 10·y + x − 7 (negative, zero and
+// positive values), over a data window that does not start at the origin.
+Image numbered(int channels) {
+  Image image(Rect{2, 1, 7, 4}, channels);
+  for (int y = 1; y < 4; ++y)
+    for (int x = 2; x < 7; ++x)
+      for (int c = 0; c < channels; ++c) image.at(x, y, c) = float(100 * c + 10 * y + x - 7);
+  return image;
+}
+
+TEST(ChannelArithmetic, MultiplyAndDivideOneChannelInsideTheRegion) {
+  const Image factor = numbered(1);
+  Image product = numbered(4), quotient = numbered(4);
+  const Rect region{3, 1, 6, 3};
+  multiply_channel(product, factor, region, {3});
+  divide_channel(quotient, factor, region, {3});
+  for (int y = 1; y < 4; ++y)
+    for (int x = 2; x < 7; ++x)
+      for (int c = 0; c < 4; ++c) {
+        const float before = float(100 * c + 10 * y + x - 7), f = float(10 * y + x - 7);
+        const bool changed = c == 3 && region.contains(x, y);
+        EXPECT_EQ(product.at(x, y, c), changed ? before * f : before) << x << "," << y << "," << c;
+        if (changed && f == 0)
+          EXPECT_TRUE(std::isinf(quotient.at(x, y, c)));
+        else
+          EXPECT_EQ(quotient.at(x, y, c), changed ? before / f : before);
+      }
+  // 0 / 0 is NaN, which nodes read as an unknown pixel.
+  Image zero(Rect::from_size(1, 1), 1);
+  divide_channel(zero, zero, zero.bounds());
+  EXPECT_TRUE(std::isnan(zero.at(0, 0, 0)));
+}
+
+TEST(ChannelArithmetic, CountAboveMatchesACountByHand) {
+  const Image image = numbered(2);
+  for (const float threshold : {-100.0f, -1.0f, 0.0f, 12.5f, 1000.0f})
+    for (const int channel : {0, 1}) {
+      std::int64_t expected = 0;
+      for (int y = 1; y < 4; ++y)
+        for (int x = 3; x < 7; ++x) expected += image.at(x, y, channel) > threshold;
+      EXPECT_EQ(count_above(image, Rect{3, 1, 7, 4}, threshold, {channel}), expected);
+    }
+  Image nan(Rect::from_size(2, 1), 1);
+  nan.at(0, 0, 0) = std::nanf("");
+  nan.at(1, 0, 0) = 1;
+  EXPECT_EQ(count_above(nan, nan.bounds(), 0.5f), 1);
+}
+
+TEST(ChannelArithmetic, SameCountAtAnyThreadCount) {
+  Image big(Rect::from_size(301, 257), 1);
+  for (int y = 0; y < 257; ++y)
+    for (int x = 0; x < 301; ++x) big.at(x, y, 0) = float((x * 7 + y * 13) % 17);
+  const std::int64_t many = count_above(big, big.bounds(), 8.0f);
+  const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+  EXPECT_EQ(count_above(big, big.bounds(), 8.0f), many);
+}
+
+TEST(ChannelArithmetic, BadChannelsAndCoverageThrow) {
+  Image image = numbered(2);
+  EXPECT_EQ(test::error_kind_of([&] { multiply_channel(image, image, image.bounds(), {2}); }),
+            ErrorKind::Processing);
+  EXPECT_EQ(test::error_kind_of([&] { count_above(image, image.bounds(), 0, {-1}); }),
+            ErrorKind::Processing);
+  EXPECT_EQ(test::error_kind_of([&] {
+              divide_channel(image, image, Rect{0, 0, 3, 3});
+            }),
+            ErrorKind::Processing);
 }
 
 }  // namespace

@@ -13,6 +13,7 @@
 #include "io/data_image_file.h"
 #include "io/mesh_file.h"
 #include "nodes/error.h"
+#include "nodes/image/channel_arithmetic.h"
 #include "nodes/image/image.h"
 #include "nodes/mesh/uv_padding.h"
 
@@ -29,9 +30,7 @@ struct BakeCommandOptions {
 
 /// The share of `image`'s pixels with A > 0, for the progress line.
 double seen_fraction(const Image& image) {
-  std::int64_t seen = 0;
-  for (int y = image.bounds().y0; y < image.bounds().y1; ++y)
-    for (int x = image.bounds().x0; x < image.bounds().x1; ++x) seen += image.at(x, y, 3) > 0;
+  const std::int64_t seen = count_above(image, image.bounds(), 0.0f, {3});
   return double(seen) / double(std::max<std::int64_t>(1, image.bounds().area()));
 }
 

@@ -55,27 +55,11 @@ void run_blend(const BlendOptions& o, const CommandContext& context) {
                             regional              ? "per-region weights"
                             : set.regions.empty() ? "weights"
                                                   : "whole-face weights; it has no regions"));
-  std::vector<ImageFile> maps;
-  std::vector<ConstImageView> views;
-  for (std::size_t i : plan.used) {
-    maps.push_back(read_detail(set, i));
-    progress.step(fmt::format("read {}", set.examples[i].detail_file.string()));
-  }
-  for (const ImageFile& m : maps) views.push_back(m.pixels);
-
+  const BlendInputs read = read_blend_inputs(
+      set, plan, o.examples, [&](const std::string& file) { progress.step("read " + file); });
   const Rect window = set.data_window;
   Image result(window, 4);
-  std::vector<Image> masks;
-  std::vector<ConstImageView> mask_views;
-  if (regional) {
-    for (std::size_t r = 0; r < set.regions.size(); ++r) {
-      masks.push_back(read_region_mask(set, r));
-      progress.step(fmt::format("read {}", set.regions[r].mask_file.string()));
-    }
-    for (const Image& m : masks) mask_views.push_back(m);
-    check_region_masks(mask_views, window, o.examples);
-  }
-  blend_examples(result, plan, views, mask_views, window);
+  blend_examples(result, plan, read.map_views, read.mask_views, window);
   progress.step(fmt::format("blend of {} map(s){}", plan.used.size(),
                             regional ? fmt::format(" in {} regions", set.regions.size()) : ""));
   write_vector_image(out, result, set.examples.front().detail_header, context.command_line);

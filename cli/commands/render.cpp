@@ -11,6 +11,7 @@
 #include "io/display_image.h"
 #include "io/frame_set.h"
 #include "io/image_file.h"
+#include "io/text_list.h"
 #include "nodes/error.h"
 #include "nodes/image/image.h"
 #include "renderer/aov.h"
@@ -29,12 +30,8 @@ struct RenderCommandOptions {
 
 std::vector<std::string> split_names(const std::string& text) {
   std::vector<std::string> names;
-  std::size_t start = 0;
-  while (start <= text.size()) {
-    const std::size_t comma = std::min(text.find(',', start), text.size());
-    if (comma > start) names.push_back(text.substr(start, comma - start));
-    start = comma + 1;
-  }
+  for (const std::string_view name : split_list(text))
+    if (!name.empty()) names.emplace_back(name);
   return names;
 }
 

@@ -18,12 +18,12 @@
 #include "io/data_image_file.h"
 #include "io/image_file.h"
 #include "io/light_file.h"
+#include "io/text_list.h"
+#include "method/intensity_range_choice.h"
+#include "method/light_choice.h"
 #include "method/working_photo.h"
-#include "nodes/image/luminance.h"
+#include "nodes/image/channel_arithmetic.h"
 #include "nodes/normals/bilateral_normals.h"
-#include "nodes/normals/intensity_range.h"
-#include "nodes/normals/light_direction.h"
-#include "nodes/normals/light_estimation.h"
 #include "nodes/normals/photometric_stereo.h"
 #include "nodes/normals/shape_from_shading.h"
 #include "nodes/normals/shape_from_shading_refinement.h"
@@ -60,10 +60,8 @@ struct Photo {
 std::vector<float> parse_numbers(const std::string& text, std::size_t count,
                                  const std::string& what, const char* form) {
   std::vector<float> values;
-  std::size_t start = 0;
-  while (true) {
-    std::size_t comma = text.find(',', start);
-    std::string part = text.substr(start, comma == std::string::npos ? comma : comma - start);
+  for (const std::string_view field : split_list(text)) {
+    const std::string part(field);
     try {
       std::size_t used = 0;
       values.push_back(std::stof(part, &used));
@@ -71,8 +69,6 @@ std::vector<float> parse_numbers(const std::string& text, std::size_t count,
     } catch (const std::logic_error&) {
       throw_bad_input(fmt::format("{}: expected {}", what, form));
     }
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   if (values.size() != count) throw_bad_input(fmt::format("{}: expected {}", what, form));
   return values;
@@ -81,38 +77,23 @@ std::vector<float> parse_numbers(const std::string& text, std::size_t count,
 Eigen::Vector3f parse_light(const std::string& text) {
   const std::string what = fmt::format("--light {}", text);
   std::vector<float> v = parse_numbers(text, 3, what, "X,Y,Z (toward the light, camera space)");
-  Eigen::Vector3f s = unit_light({v[0], v[1], v[2]}, what);
-  if (!(s.z() > 0))
-    throw_bad_input(fmt::format(
-        "{}: the light is behind the subject (z ≤ 0 in camera space: x right, y up, z toward "
-        "the camera)",
-        what));
-  return s;
+  return given_light({v[0], v[1], v[2]}, what);
 }
 
 std::string light_text(const Eigen::Vector3f& s) {
   return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
 }
 
-// The working-space luminance of a photo read by read_working_photo.
-Image luminance_of(const ImageFile& file) {
-  Image grey(file.pixels.bounds(), 1);
-  LuminanceOptions luma;
-  luma.weights = ColourConfig::current().luma();
-  luminance(grey, file.pixels, grey.bounds(), luma);
-  return grey;
-}
-
 Photo read_photo(const std::string& path, const std::string& colorspace,
                  const std::string& channels, std::optional<float> saturation) {
   ImageFile file = read_working_photo(path, colorspace, channels, saturation);
-  Image grey = luminance_of(file);
+  Image grey = working_luminance(file.pixels);
   return {path, std::move(file.header), std::move(grey)};
 }
 
 // An albedo map: its colour's luminance in the working space, covering the photo.
 Image read_albedo(const std::string& path, const Photo& photo) {
-  Image albedo = luminance_of(read_working_photo(path, "", "", std::nullopt, false));
+  Image albedo = working_luminance(read_working_photo(path, "", "", std::nullopt, false).pixels);
   if (!albedo.bounds().contains(photo.luminance.bounds()))
     throw_bad_input(fmt::format("{}: its pixels do not cover those of {}", path, photo.path));
   return albedo;
@@ -127,68 +108,36 @@ Image read_mask(const std::string& path, const Rect& need, const std::string& ph
         fmt::format("{}: its pixels [{},{})x[{},{}) do not cover those of {} "
                     "[{},{})x[{},{})",
                     path, b.x0, b.x1, b.y0, b.y1, photo_path, need.x0, need.x1, need.y0, need.y1));
-  std::int64_t inside = 0;
-  for (int y = need.y0; y < need.y1; ++y)
-    for (int x = need.x0; x < need.x1; ++x) inside += mask.at(x, y, 0) > 0.5f;
-  if (inside == 0) throw_bad_input(fmt::format("{}: selects no pixel of {}", path, photo_path));
+  if (count_above(mask, need, 0.5f) == 0)
+    throw_bad_input(fmt::format("{}: selects no pixel of {}", path, photo_path));
   return mask;
 }
 
-// Imin and Imax: from a calibration sphere; else --range (auto: the subject's percentiles), with
-// Imax from a calibration card if one is given.
-IntensityRange intensity_range_of(const SfsOptions& o, const Photo& photo, const Image& mask,
-                                  const Image& albedo, const Eigen::Vector3f& light,
-                                  std::string& source) {
+// Imin and Imax (method/intensity_range_choice.h): from a calibration sphere; else --range
+// (auto: the subject's percentiles), with Imax from a calibration card if one is given.
+ChosenIntensityRange intensity_range_of(const SfsOptions& o, const Photo& photo, const Image& mask,
+                                        const Image& albedo, const Eigen::Vector3f& light) {
+  IntensityRangeChoice choice;
+  if (o.range != "auto") {
+    const std::vector<float> v =
+        parse_numbers(o.range, 2, fmt::format("--range {}", o.range), "auto or IMIN,IMAX");
+    choice.given = {v[0], v[1]};
+  }
   std::optional<Photo> target;
   Image target_mask;
   if (!o.calibration.empty()) {
     target = read_photo(o.calibration, o.colorspace, "", o.saturation);
     if (!o.calibration_mask.empty())
       target_mask = read_mask(o.calibration_mask, target->luminance.bounds(), target->path);
+    choice.target =
+        o.calibration_target == "sphere" ? CalibrationTarget::Sphere : CalibrationTarget::Card;
+    choice.target_luminance = target->luminance;
+    choice.target_mask = target_mask;
   }
-  const bool sphere = target && o.calibration_target == "sphere";
-  IntensityRange range;
-  try {
-    if (sphere) {
-      if (o.range != "auto")
-        throw_bad_input("a calibration sphere gives both Imin and Imax; drop --range");
-      if (target_mask.empty())
-        throw_bad_input("a calibration sphere needs --calibration-mask (its silhouette)");
-      range = calibrate_sphere(target->luminance, target_mask, target->luminance.bounds(), light);
-      source = fmt::format("calibration sphere {}", o.calibration);
-    } else if (target) {
-      range.imax = calibrate_card(target->luminance, target_mask, target->luminance.bounds());
-    }
-  } catch (const Error& e) {
-    throw_bad_input(fmt::format("{}: {}", o.calibration, e.what()));
-  }
-  if (!sphere) {
-    float imax = range.imax;
-    if (o.range == "auto") {
-      IntensityRangeOptions percentiles;
-      percentiles.albedo = albedo;
-      range = intensity_range(photo.luminance, mask, photo.luminance.bounds(), percentiles);
-      source = fmt::format("{} percentiles {:g}/{:g}", photo.path, percentiles.low_percentile,
-                           percentiles.high_percentile);
-    } else {
-      std::vector<float> v =
-          parse_numbers(o.range, 2, fmt::format("--range {}", o.range), "auto or IMIN,IMAX");
-      range = {v[0], v[1], 0};
-      source = fmt::format("--range {}", o.range);
-    }
-    if (target) {
-      range.imax = imax;
-      source += fmt::format(", Imax from calibration card {}", o.calibration);
-    }
-  }
-  if (!std::isfinite(range.imin) || !std::isfinite(range.imax) || !(range.imax > range.imin))
-    throw_bad_input(
-        fmt::format("{}: Imax ({}) must exceed Imin ({}){}", source, range.imax, range.imin,
-                    o.range == "auto" && !target
-                        ? fmt::format(" inside {}: the subject shows no shading there",
-                                      o.mask.empty() ? "the image" : "the mask " + o.mask)
-                        : ""));
-  return range;
+  choice.names = {
+      photo.path,     o.calibration,        fmt::format("--range {}", o.range),
+      "drop --range", "--calibration-mask", o.mask.empty() ? "the image" : "the mask " + o.mask};
+  return choose_intensity_range(choice, photo.luminance, mask, albedo, light);
 }
 
 BilateralNormalsOptions denoise_options(const std::string& text) {
@@ -346,24 +295,17 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   if (given) {
     light = *given;
   } else {
-    LightEstimate estimate;
-    try {
-      LightEstimationOptions options;
-      options.albedo = albedo;
-      estimate = estimate_light(photo.luminance, mask, frame, options);
-    } catch (const Error& e) {
-      throw_bad_input(fmt::format("{} with mask {}: {}", input, o.mask, e.what()));
-    }
-    light = estimate.light;
+    light = estimated_light(photo.luminance, mask, albedo,
+                            fmt::format("{} with mask {}", input, o.mask));
     fmt::print(stderr, "sfs: estimated light {} ({:.1f}° from the view axis)\n", light_text(light),
                std::acos(std::clamp(light.z(), -1.0f, 1.0f)) * 180 / std::numbers::pi);
     progress.step(fmt::format("estimated light {}", light_text(light)));
   }
 
-  std::string range_source;
-  const IntensityRange range = intensity_range_of(o, photo, mask, albedo, light, range_source);
+  const ChosenIntensityRange chosen = intensity_range_of(o, photo, mask, albedo, light);
+  const IntensityRange& range = chosen.range;
   progress.step(
-      fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, range_source));
+      fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, chosen.source));
 
   ShapeFromShadingOptions sfs;
   sfs.light = light;
@@ -377,11 +319,8 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
 
   if (o.refine) {
     // The refinement's model has one albedo: divide an albedo map out of the photo first.
-    Image shading(frame, 1);
-    for (int y = frame.y0; y < frame.y1; ++y)
-      for (int x = frame.x0; x < frame.x1; ++x)
-        shading.at(x, y, 0) =
-            photo.luminance.at(x, y, 0) / (albedo.empty() ? 1.0f : albedo.at(x, y, 0));
+    Image shading = photo.luminance;
+    if (!albedo.empty()) divide_channel(shading, albedo, frame);
     SfsRefinementOptions refinement;
     refinement.light = light.cast<double>();
     refinement.ambient = range.imin;

@@ -5,6 +5,8 @@
 // in.
 #include "nodes/detail/apply_detail.h"
 #include "nodes/error.h"
+#include "nodes/image/channel_arithmetic.h"
+#include "nodes/image/copy_channels.h"
 #include "plugin/effects/effect_list.h"
 #include "plugin/support/effect_support.h"
 #include "plugin/support/host_threads.h"
@@ -95,15 +97,8 @@ class ApplyDetailEffect final : public Effect {
   static Image weighted_detail(const ConstImageView& detail, const Image& weight,
                                const Rect& region) {
     Image w(region, 4);
-    for (int y = region.y0; y < region.y1; ++y)
-      for (int x = region.x0; x < region.x1; ++x) {
-        const float* s = detail.pixel(x, y);
-        float* p = w.pixel(x, y);
-        p[0] = s[0];
-        p[1] = s[1];
-        p[2] = s[2];
-        p[3] = (detail.channels() > 3 ? s[3] : 1.0f) * weight.at(x, y, 0);
-      }
+    copy_channels(w, detail, region, {{0, 1, 2, detail.channels() > 3 ? 3 : -1}, 1.0f});
+    multiply_channel(w, weight, region, {3});
     return w;
   }
   std::vector<const char*> clip_names() const override {

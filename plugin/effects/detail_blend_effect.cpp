@@ -19,6 +19,7 @@
 #include "method/expression_solve.h"
 #include "nodes/detail/blend_detail.h"
 #include "nodes/error.h"
+#include "nodes/image/channel_arithmetic.h"
 #include "plugin/effects/effect_list.h"
 #include "plugin/support/box_reduce.h"
 #include "plugin/support/effect_support.h"
@@ -88,8 +89,7 @@ struct FileBlend {
   std::string key;
   ExampleSet set;
   BlendPlan plan;
-  std::vector<ImageFile> maps;
-  std::vector<Image> masks;
+  BlendInputs inputs;
   int top = 0;  ///< the maps' rows: OpenFX pixel row y is row top − 1 − y (flipped display window)
 };
 
@@ -152,9 +152,8 @@ class DetailBlendEffect final : public Effect {
     // The full-resolution pixels this window covers, in the maps' rows.
     const OfxRectI full_window{a.window.x1 * k, a.window.y1 * k, a.window.x2 * k, a.window.y2 * k};
     const Rect full = intersect(to_rows(full_window, blend->top), blend->set.data_window);
-    std::vector<ConstImageView> maps, masks;
-    for (const ImageFile& m : blend->maps) maps.push_back(m.pixels);
-    for (const Image& m : blend->masks) masks.push_back(m);
+    const std::vector<ConstImageView>& maps = blend->inputs.map_views;
+    const std::vector<ConstImageView>& masks = blend->inputs.mask_views;
     const int top = k == 1 ? blend->top : 0;
     const Rect window = to_rows(a.window, top);
     const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
@@ -181,9 +180,7 @@ class DetailBlendEffect final : public Effect {
     const InputPixels mask(mask_image, top);
     const std::optional<Image> weight =
         mask_times_mix(mask.mask_channel(), p.get_double("mix"), region);
-    if (!weight) return;
-    for (int y = region.y0; y < region.y1; ++y)
-      for (int x = region.x0; x < region.x1; ++x) out.view().pixel(x, y)[3] *= weight->at(x, y, 0);
+    if (weight) multiply_channel(out.view(), *weight, region, {3});
   }
 
   // The markers file with the offsets applied (canonical offsets: x right, y up; marker pixels
@@ -227,14 +224,7 @@ class DetailBlendEffect final : public Effect {
     const Weights weights =
         ExampleSolver(blend->set, similarity).solve(markers, markers_file).weights;
     blend->plan = plan_blend(blend->set, weights, markers_file);
-    for (std::size_t i : blend->plan.used) blend->maps.push_back(read_detail(blend->set, i));
-    if (blend->plan.regional) {
-      std::vector<ConstImageView> views;
-      for (std::size_t r = 0; r < blend->set.regions.size(); ++r)
-        blend->masks.push_back(read_region_mask(blend->set, r));
-      for (const Image& m : blend->masks) views.push_back(m);
-      check_region_masks(views, blend->set.data_window, examples);
-    }
+    blend->inputs = read_blend_inputs(blend->set, blend->plan, examples);
     const Rect display = blend->set.examples.front().detail_header.display_window;
     blend->top = display.y0 + display.y1;
     cache_ = blend;

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "nodes/error.h"
+#include "nodes/image/copy_channels.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/photometric_stereo.h"
 #include "plugin/effects/effect_list.h"
@@ -141,17 +142,10 @@ class PhotometricStereoEffect final : public Effect {
       for_each_band(region, [&](const Rect& band) {
         bilateral_normals(out.view(), normals, band, bilateral);
       });
+    } else if (albedo_out) {
+      copy_channels(out.view(), albedo, region, {{0, 1, 2, -1}, 1.0f});
     } else {
-      for (int y = region.y0; y < region.y1; ++y)
-        for (int x = region.x0; x < region.x1; ++x) {
-          float* p = out.view().pixel(x, y);
-          if (albedo_out) {
-            std::copy_n(albedo.pixel(x, y), 3, p);
-            p[3] = 1;
-          } else {
-            std::copy_n(normals.pixel(x, y), 4, p);
-          }
-        }
+      copy_channels(out.view(), normals, region);
     }
     const NormalChannels channels = NormalChannels::from(params);
     if (!albedo_out && !channels.is_native()) channels.encode(out.view(), region);

@@ -11,11 +11,13 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
 #include "io/frame_set.h"
 #include "nodes/error.h"
+#include "nodes/image/copy_channels.h"
 #include "plugin/effects/effect_list.h"
 #include "plugin/support/effect_support.h"
 #include "plugin/support/host_threads.h"
@@ -146,6 +148,11 @@ class RelightEffect final : public Effect {
                                          : std::vector<std::string>{kOutputAovs[int(output)].name},
                                      scene.lights);
     const int rgb = output == Output::Beauty ? 0 : aov_offset(p, output, layout, scene.lights);
+    // The output's channels in the full layout: the AOV's three (depth's one, repeated), then the
+    // beauty's coverage.
+    const std::vector<int> aov_channels = output == Output::Depth
+                                              ? std::vector<int>{rgb, rgb, rgb, 3}
+                                              : std::vector<int>{rgb, rgb + 1, rgb + 2, 3};
 
     renderer::RenderOptions options;
     options.frame = loaded->frame.value_or(0);
@@ -166,13 +173,7 @@ class RelightEffect final : public Effect {
       }
       Image all(band, layout.channels());
       renderer::render(ready, layout, options, band, all, [&](int, int) { throw_if_aborted(); });
-      for (int y = band.y0; y < band.y1; ++y)
-        for (int x = band.x0; x < band.x1; ++x) {
-          const float* s = all.pixel(x, y);
-          float* d = out.view().pixel(x, y);
-          for (int c = 0; c < 3; ++c) d[c] = s[rgb + (output == Output::Depth ? 0 : c)];
-          d[3] = s[3];
-        }
+      copy_channels(out.view(), all, band, {aov_channels});
     });
     out.commit();
   }
@@ -291,13 +292,7 @@ class RelightEffect final : public Effect {
     require_vectors(pixels, kDetail);
     const ConstImageView& v = pixels.view();
     auto texture = std::make_shared<Image>(v.bounds(), 4);
-    for (int y = v.bounds().y0; y < v.bounds().y1; ++y)
-      for (int x = v.bounds().x0; x < v.bounds().x1; ++x) {
-        const float* s = v.pixel(x, y);
-        float* d = texture->pixel(x, y);
-        for (int c = 0; c < 3; ++c) d[c] = s[c];
-        d[3] = v.channels() > 3 ? s[3] : 1.0f;
-      }
+    copy_channels(*texture, v, v.bounds(), {{0, 1, 2, v.channels() > 3 ? 3 : -1}, 1.0f});
     const std::string material = p.get_string("detail_material");
     bool found = material.empty();
     for (renderer::Material& m : scene.materials) {

@@ -6,17 +6,12 @@
 // denoise; or the light estimated from the mask's silhouette (`--estimate-light`). The
 // gradient's and the filter's footprints widen the region of interest; the automatic range and
 // the light estimate read the whole photo, so every tile uses the same numbers.
-#include <cmath>
-
-#include <fmt/format.h>
-
-#include "io/colour.h"
+#include "method/intensity_range_choice.h"
+#include "method/light_choice.h"
+#include "method/working_photo.h"
 #include "nodes/error.h"
-#include "nodes/image/luminance.h"
+#include "nodes/image/copy_channels.h"
 #include "nodes/normals/bilateral_normals.h"
-#include "nodes/normals/intensity_range.h"
-#include "nodes/normals/light_direction.h"
-#include "nodes/normals/light_estimation.h"
 #include "nodes/normals/shape_from_shading.h"
 #include "plugin/effects/effect_list.h"
 #include "plugin/support/effect_support.h"
@@ -82,30 +77,6 @@ void describe(const EffectDescriptor& d) {
   NormalChannels::describe(p);
 }
 
-// The working-space luminance of a colour input over its bounds (grey inputs are copied).
-Image luminance_of(const ConstImageView& colour) {
-  Image grey(colour.bounds(), 1);
-  LuminanceOptions luma;
-  luma.weights = ColourConfig::current().luma();
-  luminance(grey, colour, colour.bounds(), luma);
-  return grey;
-}
-
-// Colour channels at or above `saturation` mark the pixel clipped (NaN), as `--saturation`.
-void clip_saturated(Image& photo, float saturation) {
-  if (!(saturation > 0)) return;
-  const Rect b = photo.bounds();
-  const int colour = std::min(photo.channels(), 3);
-  for (int y = b.y0; y < b.y1; ++y)
-    for (int x = b.x0; x < b.x1; ++x) {
-      float* p = photo.pixel(x, y);
-      bool lost = false;
-      for (int c = 0; c < colour; ++c) lost = lost || p[c] >= saturation;
-      if (lost)
-        for (int c = 0; c < colour; ++c) p[c] = std::nanf("");
-    }
-}
-
 class ShapeFromShadingEffect final : public Effect {
  public:
   using Effect::Effect;
@@ -140,35 +111,32 @@ class ShapeFromShadingEffect final : public Effect {
     require_square_pixels(source);
 
     // The photo's luminance, and the albedo's (colour, never clipped), in the working space.
-    Image photo_rgb = copy_of(InputPixels(source, 0, photo).view());
-    clip_saturated(photo_rgb, s.saturation);
-    const Image intensity = luminance_of(photo_rgb);
+    const InputPixels source_pixels(source, 0, photo);
+    Image photo_rgb(source_pixels.view().bounds(), source_pixels.view().channels());
+    copy_channels(photo_rgb, source_pixels.view(), photo_rgb.bounds());
+    mark_clipped(photo_rgb, ConstImageView(),
+                 s.saturation > 0 ? std::optional(s.saturation) : std::nullopt);
+    const Image intensity = working_luminance(photo_rgb);
     const Rect frame = intensity.bounds();
     const InputPixels mask_pixels(mask_image, 0);
     const std::optional<Image> mask = mask_times_mix(mask_pixels.mask_channel(), 1.0, frame);
     Image albedo;
     if (!albedo_image.empty()) {
-      albedo = luminance_of(InputPixels(albedo_image, 0, {true, false}).view());
+      albedo = working_luminance(InputPixels(albedo_image, 0, {true, false}).view());
       if (!albedo.bounds().contains(frame))
         throw_bad_input("the Albedo input does not cover the Source input");
     }
 
     if (s.estimate_light) {
       if (!mask) throw_bad_input("Estimate light needs the Mask input (the subject's silhouette)");
-      LightEstimationOptions options;
-      options.albedo = albedo.view();
-      try {
-        s.light = estimate_light(intensity, mask->view(), frame, options).light;
-      } catch (const Error& e) {
-        throw_bad_input(fmt::format("Estimate light: {}", e.what()));
-      }
+      s.light = estimated_light(intensity, mask->view(), albedo, "Estimate light");
     }
 
     ShapeFromShadingOptions sfs;
     sfs.light = s.light;
     sfs.gradient.sigma = s.gradient_sigma;
     sfs.albedo = albedo.view();
-    const IntensityRange range = intensity_range_of(a, s, intensity, mask, albedo);
+    const IntensityRange range = intensity_range_of(a, s, intensity, mask, albedo).range;
     sfs.imin = range.imin;
     sfs.imax = range.imax;
 
@@ -200,7 +168,7 @@ class ShapeFromShadingEffect final : public Effect {
 
  private:
   struct Settings {
-    Eigen::Vector3f light;
+    Eigen::Vector3f light{0, 0, 1};
     bool estimate_light = false;
     int range = kAuto, calibration = kNone;
     float imin = 0, imax = 1, gradient_sigma = 1, saturation = 0;
@@ -213,10 +181,11 @@ class ShapeFromShadingEffect final : public Effect {
     const ParamValues p = params(time);
     Settings s;
     const auto light = p.get_double3d("light");
-    // Normalised once, as `crease sfs --light` does before every node call.
-    s.light = unit_light(Eigen::Vector3f(float(light[0]), float(light[1]), float(light[2])),
-                         "the light parameter");
     s.estimate_light = p.get_bool("estimate_light");
+    // Normalised once, as `crease sfs --light` does before every node call.
+    if (!s.estimate_light)
+      s.light = given_light(Eigen::Vector3f(float(light[0]), float(light[1]), float(light[2])),
+                            "the light parameter");
     s.range = p.get_choice("range");
     s.calibration = p.get_choice("calibration");
     s.imin = float(p.get_double("imin"));
@@ -237,67 +206,46 @@ class ShapeFromShadingEffect final : public Effect {
   // The percentiles of the automatic range and the light estimate read the whole photo, so that
   // every tile uses the same numbers.
   static bool whole_source(const Settings& s) {
-    return (s.range == kAuto && s.calibration != kSphere) || s.estimate_light;
+    return reads_whole_photo(range_choice(s)) || s.estimate_light;
   }
 
-  static Image copy_of(const ConstImageView& v) {
-    Image c(v.bounds(), v.channels());
-    for (int y = v.bounds().y0; y < v.bounds().y1; ++y)
-      std::copy_n(v.pixel(v.bounds().x0, y),
-                  std::size_t(v.bounds().width()) * std::size_t(v.channels()),
-                  c.pixel(v.bounds().x0, y));
-    return c;
+  // The range and calibration parameters as method/intensity_range_choice.h takes them (without
+  // the calibration's images, which only a render fetches).
+  static IntensityRangeChoice range_choice(const Settings& s) {
+    IntensityRangeChoice choice;
+    if (s.range != kAuto) choice.given = {s.imin, s.imax};
+    choice.target = s.calibration == kSphere ? CalibrationTarget::Sphere
+                    : s.calibration == kCard ? CalibrationTarget::Card
+                                             : CalibrationTarget::None;
+    choice.names = {"the Source input",          "Calibration",
+                    "the manual range",          "set the range to auto",
+                    "the CalibrationMask input", "the Mask input"};
+    return choice;
   }
 
-  // Imin and Imax as `crease sfs` finds them: a sphere gives both; otherwise the percentiles or
-  // the numbers, with Imax from a card when there is one.
-  IntensityRange intensity_range_of(const RenderArgs& a, const Settings& s, const Image& intensity,
-                                    const std::optional<Image>& mask, const Image& albedo) const {
-    IntensityRange range;
+  // Imin and Imax as `crease sfs` finds them (method/intensity_range_choice.h).
+  ChosenIntensityRange intensity_range_of(const RenderArgs& a, const Settings& s,
+                                          const Image& intensity, const std::optional<Image>& mask,
+                                          const Image& albedo) const {
+    IntensityRangeChoice choice = range_choice(s);
+    Image target, target_mask;
     if (s.calibration != kNone) {
       const ClipImage target_image = fetch_image(*this, kCalibration, a, std::nullopt, false);
       if (target_image.empty())
         throw_bad_input("calibration is on but the Calibration input is not connected");
-      const Image target = luminance_of(InputPixels(target_image, 0, {true, true}).view());
+      target = working_luminance(InputPixels(target_image, 0, {true, true}).view());
       const ClipImage target_mask_image =
           fetch_image(*this, kCalibrationMask, a, std::nullopt, false);
       const InputPixels target_mask_pixels(target_mask_image, 0);
-      const std::optional<Image> target_mask =
-          mask_times_mix(target_mask_pixels.mask_channel(), 1.0, target.bounds());
-      const ConstImageView target_mask_view = target_mask ? target_mask->view() : ConstImageView();
-      try {
-        if (s.calibration == kSphere) {
-          if (s.range != kAuto)
-            throw_bad_input("a calibration sphere gives both Imin and Imax; set the range to auto");
-          if (!target_mask)
-            throw_bad_input(
-                "a calibration sphere needs the CalibrationMask input (its silhouette)");
-          range = calibrate_sphere(target, target_mask_view, target.bounds(), s.light);
-        } else {
-          range.imax = calibrate_card(target, target_mask_view, target.bounds());
-        }
-      } catch (const Error& e) {
-        throw_bad_input(fmt::format("Calibration: {}", e.what()));
-      }
+      if (std::optional<Image> m =
+              mask_times_mix(target_mask_pixels.mask_channel(), 1.0, target.bounds()))
+        target_mask = std::move(*m);
+      choice.target_luminance = target;
+      choice.target_mask = target_mask;
     }
-    if (s.calibration != kSphere) {
-      const float card = range.imax;
-      if (s.range == kAuto) {
-        IntensityRangeOptions percentiles;
-        percentiles.albedo = albedo.view();
-        range = intensity_range(intensity, mask ? mask->view() : ConstImageView(),
-                                intensity.bounds(), percentiles);
-      } else {
-        range = {s.imin, s.imax, 0};
-      }
-      if (s.calibration == kCard) range.imax = card;
-    }
-    if (!std::isfinite(range.imin) || !std::isfinite(range.imax) || !(range.imax > range.imin))
-      throw_bad_input(fmt::format("Imax ({}) must exceed Imin ({}){}", range.imax, range.imin,
-                                  s.range == kAuto && s.calibration == kNone
-                                      ? ": the subject shows no shading inside the mask"
-                                      : ""));
-    return range;
+    if (!mask) choice.names.subject = "the image";
+    return choose_intensity_range(choice, intensity, mask ? mask->view() : ConstImageView(), albedo,
+                                  s.light);
   }
 
   std::vector<const char*> clip_names() const override {
