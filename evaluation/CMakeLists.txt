@@ -5,7 +5,9 @@
 add_library(crease_evaluation STATIC
   angular_error.cpp
   depth_normals.cpp
+  detail_error.cpp
   lambertian.cpp
   leave_one_out.cpp
-  parametric_mesh.cpp)
+  parametric_mesh.cpp
+  relight_error.cpp)
 target_link_libraries(crease_evaluation PUBLIC crease_nodes)

@@ -18,6 +18,7 @@
 
 #include "io/atomic_output.h"
 #include "io/image_file.h"
+#include "io/text_list.h"
 #include "nodes/error.h"
 #include "tests/expect_error.h"
 #include "tests/test_support.h"
@@ -776,6 +777,27 @@ TEST(AtomicOutput, WriteImageGoesThroughIt) {
   }
   EXPECT_TRUE(crease_temporaries(dir.path()).empty());
   EXPECT_TRUE(same_pixels(read_image(dir / "y.exr").pixels, pixels));
+}
+
+}  // namespace
+}  // namespace crease
+
+namespace crease {
+namespace {
+
+TEST(TextList, SplitKeepsEveryFieldAndTrimRemovesBlanks) {
+  using List = std::vector<std::string_view>;
+  EXPECT_EQ(split_list("0.1,0.9"), (List{"0.1", "0.9"}));
+  EXPECT_EQ(split_list(",a,"), (List{"", "a", ""}));
+  EXPECT_EQ(split_list(""), (List{""}));
+  EXPECT_EQ(split_list("1|RUNNING|0:0|node1", '|'), (List{"1", "RUNNING", "0:0", "node1"}));
+  EXPECT_EQ(trim_blanks(" \tN.x \t"), "N.x");
+  EXPECT_EQ(trim_blanks(" \t "), "");
+  // The fields joined again give the text back.
+  const std::string text = "a,,b c, d,";
+  std::string joined;
+  for (const std::string_view f : split_list(text)) joined += std::string(f) + ",";
+  EXPECT_EQ(joined, text + ",");
 }
 
 }  // namespace

@@ -4,12 +4,13 @@
 #include <algorithm>
 #include <cmath>
 #include <map>
-#include <numbers>
 
 #include <fmt/format.h>
 
 #include "cli/commands/demo_method.h"
 #include "evaluation/angular_error.h"
+#include "evaluation/detail_error.h"
+#include "evaluation/relight_error.h"
 #include "io/camera_file.h"
 #include "io/data_image_file.h"
 #include "io/examples_file.h"
@@ -17,7 +18,6 @@
 #include "io/marker_file.h"
 #include "io/mesh_file.h"
 #include "io/weights_file.h"
-#include "nodes/detail/apply_detail.h"
 #include "sample/capture_files.h"
 
 namespace crease::demo {
@@ -26,7 +26,6 @@ namespace {
 namespace files = sample::files;
 using nlohmann::ordered_json;
 
-constexpr double kDegrees = 180 / std::numbers::pi;
 // Texels where the truth turns the normal by less than this hold no wrinkle to compare.
 constexpr double kWrinkleDeg = 1.0;
 
@@ -100,40 +99,13 @@ ordered_json sfs_errors(const std::vector<std::string>& expressions, bool single
   return {{"mean_deg", rounded(mean / double(expressions.size()), 3)}, {"expressions", per}};
 }
 
-// normalize((0, 0, 1) + D) where the map is valid (A > 0.5), else invalid: a tangent-space
-// difference map as the normal it puts on a flat base (the renderer's detail_normal()).
-Image detail_normals(const Image& detail) {
-  Image normals(detail.bounds(), 4);
-  const Eigen::Vector3f up = Eigen::Vector3f::UnitZ();
-  for (int y = detail.bounds().y0; y < detail.bounds().y1; ++y)
-    for (int x = detail.bounds().x0; x < detail.bounds().x1; ++x) {
-      const float* d = detail.pixel(x, y);
-      if (!(d[3] > 0.5f)) continue;
-      const Eigen::Vector3f n = detail_normal(up, up, {d[0], d[1], d[2]}, 1, DetailMode::Add);
-      float* out = normals.pixel(x, y);
-      for (int c = 0; c < 3; ++c) out[c] = n[c];
-      out[3] = n.squaredNorm() > 0 ? 1.0f : 0.0f;
-    }
-  return normals;
-}
-
 // The estimate's detail against the truth's over the wrinkled texels both cover.
 ordered_json detail_errors(const std::string& estimate_path, const std::string& truth_path) {
-  const Image estimate = detail_normals(read_vector_image(estimate_path).pixels);
-  const Image truth = detail_normals(read_vector_image(truth_path).pixels);
-  Image flat(truth.bounds(), 4), wrinkled(truth.bounds(), 1);
-  for (int y = truth.bounds().y0; y < truth.bounds().y1; ++y)
-    for (int x = truth.bounds().x0; x < truth.bounds().x1; ++x) {
-      flat.at(x, y, 2) = flat.at(x, y, 3) = 1;
-      const double tilt = std::acos(std::clamp(double(truth.at(x, y, 2)), -1.0, 1.0)) * kDegrees;
-      const bool seen = estimate.bounds().contains(x, y) && estimate.at(x, y, 3) > 0.5f;
-      wrinkled.at(x, y, 0) = seen && tilt > kWrinkleDeg ? 1.0f : 0.0f;
-    }
-  const AngularErrorStats error = angular_error(estimate, truth, truth.bounds(), wrinkled);
-  const AngularErrorStats none = angular_error(flat, truth, truth.bounds(), wrinkled);
-  return {{"error_deg", rounded(error.mean_deg, 3)},
-          {"no_detail_deg", rounded(none.mean_deg, 3)},
-          {"texels", error.pixels}};
+  const DetailError e = detail_error(read_vector_image(estimate_path).pixels,
+                                     read_vector_image(truth_path).pixels, kWrinkleDeg);
+  return {{"error_deg", rounded(e.error_deg, 3)},
+          {"no_detail_deg", rounded(e.no_detail_deg, 3)},
+          {"texels", e.texels}};
 }
 
 ordered_json weight_errors() {
@@ -161,35 +133,14 @@ ordered_json relight_errors() {
     std::vector<Image> beauty;
     for (const char* variant : kVariants)
       beauty.push_back(read_image(paths::relit(light, variant, "exr"), {"R,G,B,A", ""}).pixels);
-    const Image &none = beauty[0], &synthesized = beauty[1], &truth = beauty[2], &plain = beauty[3];
-    double none_sq = 0, synth_sq = 0, effect_sq = 0, effect_error_sq = 0, sum = 0;
-    std::int64_t values = 0;
-    for (int y = truth.bounds().y0; y < truth.bounds().y1; ++y)
-      for (int x = truth.bounds().x0; x < truth.bounds().x1; ++x) {
-        bool covered = true;
-        for (const Image& b : beauty) covered = covered && b.at(x, y, 3) >= 0.999f;
-        if (!covered) continue;
-        for (int c = 0; c < 3; ++c) {
-          const double t = truth.at(x, y, c), n = none.at(x, y, c), s = synthesized.at(x, y, c);
-          none_sq += (n - t) * (n - t);
-          synth_sq += (s - t) * (s - t);
-          // What the detail does to the image, on each mesh: the fitted mesh's difference from
-          // the true one cancels out of it.
-          const double effect = t - plain.at(x, y, c), synthesized_effect = s - n;
-          effect_sq += effect * effect;
-          effect_error_sq += (synthesized_effect - effect) * (synthesized_effect - effect);
-          sum += t;
-          ++values;
-        }
-      }
-    const double n = double(std::max<std::int64_t>(values, 1));
+    const RelightError e = relight_error(beauty[0], beauty[1], beauty[2], beauty[3]);
     per.push_back({{"light", light},
-                   {"rmse_no_detail", rounded(std::sqrt(none_sq / n), 5)},
-                   {"rmse_synthesized", rounded(std::sqrt(synth_sq / n), 5)},
-                   {"detail_effect_rms", rounded(std::sqrt(effect_sq / n), 5)},
-                   {"detail_effect_error", rounded(std::sqrt(effect_error_sq / n), 5)},
-                   {"truth_mean", rounded(sum / n, 5)},
-                   {"pixels", values / 3}});
+                   {"rmse_no_detail", rounded(e.rmse_no_detail, 5)},
+                   {"rmse_synthesized", rounded(e.rmse_synthesized, 5)},
+                   {"detail_effect_rms", rounded(e.detail_effect_rms, 5)},
+                   {"detail_effect_error", rounded(e.detail_effect_error, 5)},
+                   {"truth_mean", rounded(e.truth_mean, 5)},
+                   {"pixels", e.pixels}});
   }
   return per;
 }
