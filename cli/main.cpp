@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // The `crease` command: parses the subcommand, runs it, and turns errors into the exit codes of
-// the interface contract (0 done, 1 processing error, 2 bad usage or input, 75 transient).
+// docs/conventions.md, "Exit codes and errors" (0 done, 1 processing error, 2 bad usage or input,
+// 75 transient).
 #include <cstdio>
 #include <new>
 #include <optional>

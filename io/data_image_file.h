@@ -10,8 +10,9 @@
 namespace crease {
 
 /// Normal maps, difference maps and masks as files: images that hold data, not colour, so no
-/// colour transform ever touches them (interface contract). Normal and difference maps are float
-/// EXR, RGB = signed xyz (camera space: x right, y up, z toward the camera), A = validity.
+/// colour transform ever touches them (docs/conventions.md, "Vector images"). Normal and difference
+/// maps are float EXR, RGB = signed xyz (camera space: x right, y up, z toward the camera),
+/// A = validity.
 
 /// The channels a normal or difference map is read from: `channels` when given (names or layers,
 /// as ReadOptions::channels), else R,G,B (and A when present), else the channels of a file that

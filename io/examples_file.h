@@ -26,7 +26,7 @@ struct ExampleRegion {
   std::vector<std::string> markers;
 };
 
-/// An EXAMPLES.json (interface contract), read and checked:
+/// An EXAMPLES.json (docs/formats/examples.md), read and checked:
 ///
 ///     {"neutral": {"markers": "neutral.csv"},
 ///      "examples": [{"name": "brow_raise", "markers": "brow_raise.csv",

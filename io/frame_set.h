@@ -7,7 +7,8 @@
 
 namespace crease {
 
-/// The frames of a frame set (interface contract), in ascending order, each once:
+/// The frames of a frame set (docs/conventions.md, "Frame tokens and frame sets"), in
+/// ascending order, each once:
 /// `1001-1100` (a range, both ends included), `1-100x2` (every 2nd frame from the start:
 /// 1, 3, ..., 99), `1,5,10-20` (a comma-separated list of frames and ranges), `42` (one frame).
 /// Frames may be negative (`-10--1`, `-5-5`); spaces around items are allowed. Throws BadInput

@@ -15,7 +15,7 @@ struct Landmark {
   int vertex = 0;    ///< 0-based: the mesh file's first `v` line is vertex 0
 };
 
-/// Reads LANDMARKS.json (interface contract): `{"marker_name": vertex_index, ...}`, vertex
+/// Reads LANDMARKS.json (docs/formats/landmarks.md): `{"marker_name": vertex_index, ...}`, vertex
 /// indices counted from 0 in the order of the mesh's `v` lines (not OBJ's 1-based face indices).
 /// Landmarks come sorted by name.
 ///

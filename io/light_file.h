@@ -8,7 +8,7 @@
 
 namespace crease {
 
-/// Reads a photometric-stereo lights file (interface contract: `crease sfs ... --lights FILE`):
+/// Reads a photometric-stereo lights file (docs/formats/lights.md; `crease sfs ... --lights FILE`):
 /// one line per photo, in the photos' order, holding `x y z` (the direction toward the light,
 /// camera space: x right, y up, z toward the camera) and optionally `r g b` (the light's linear
 /// intensity; 1 1 1 when absent). Numbers are separated by whitespace or commas; `#` starts a

@@ -8,8 +8,8 @@
 
 namespace crease {
 
-/// Reads a markers CSV (interface contract): a header line `name,x,y` (2D: pixels of one image,
-/// x right, y down as stored) or `name,x,y,z` (3D: world units), then one row per marker.
+/// Reads a markers CSV (docs/formats/markers.md): a header line `name,x,y` (2D: pixels of one
+/// image, x right, y down as stored) or `name,x,y,z` (3D: world units), then one row per marker.
 /// Header names are matched without regard to case or surrounding spaces; fields may be
 /// double-quoted (RFC 4180, `""` for a quote inside); blank lines are skipped; a UTF-8 byte-order
 /// mark is ignored. Rows keep the file's order, but markers are matched by name, never by order.

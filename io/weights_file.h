@@ -19,7 +19,7 @@ struct WeightVector {
   std::string mask;
 };
 
-/// The contents of a WEIGHTS.json (interface contract):
+/// The contents of a WEIGHTS.json (docs/formats/weights.md):
 ///
 ///     {"weights": {"neutral": 0.2, "brow_raise": 0.8}, "residual": 0.0013}
 ///

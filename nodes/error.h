@@ -7,7 +7,7 @@
 namespace crease {
 
 /// What went wrong, as the caller must react to it. The CLI maps these to its exit codes
-/// (interface contract): BadInput 2, Processing 1, Transient 75.
+/// (docs/conventions.md, "Exit codes and errors"): BadInput 2, Processing 1, Transient 75.
 enum class ErrorKind {
   BadInput,    ///< the user's files or options are wrong; retrying the same job cannot help
   Processing,  ///< the inputs were acceptable but the computation failed

@@ -10,7 +10,7 @@ namespace crease::render {
 
 /// The random numbers of one sample, a pure function of (frame, pixel, sample): the i-th number
 /// is a hash of those four integers, so no generator is shared between samples or threads and an
-/// image is the same bits whatever the thread count or tiling (README "Determinism").
+/// image is the same bits whatever the thread count or tiling (docs/conventions.md, "Determinism").
 ///
 /// The hash is SplitMix64's finaliser (Steele, Lea & Flood, "Fast splittable pseudorandom number
 /// generators", OOPSLA 2014) applied to the key folded with the counter, a bijective 64-bit mixer

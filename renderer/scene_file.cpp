@@ -185,8 +185,8 @@ Subdivision read_subdivision(const JsonValue& value) {
   else
     value["scheme"].fail(
         fmt::format("unknown scheme \"{}\"; expected catmark, loop or none", scheme));
-  // Scheme none refines nothing, and ignores a level given with it (the interface contract's
-  // example writes one for every scheme).
+  // Scheme none refines nothing, and ignores a level or edge_px given with it
+  // (docs/formats/scene.md, "Subdivision").
   if (s.scheme != SubdivScheme::None) {
     if (value.has("level") == value.has("edge_px"))
       value.fail(

@@ -18,7 +18,7 @@ struct SceneFile {
   std::vector<std::string> aovs;
 };
 
-/// Reads SCENE.json (interface contract, README "The renderer" for every key):
+/// Reads SCENE.json (docs/formats/scene.md for every key, its type, default and range):
 ///
 ///     {"camera": {"eye": [x,y,z], "target": [x,y,z], "up": [x,y,z], "fov_deg": F,
 ///                 "width": W, "height": H}            (fov_deg: the horizontal field of view)

@@ -156,7 +156,7 @@ TEST_F(CliRender, SubdivisionNeedsOneOfLevelAndEdgeLength) {
   const std::string
       material = R"({"type": "lambert"})",
       lights = R"([{"type": "directional", "direction": [0, 1, 1], "irradiance": [1, 1, 1]}])";
-  // Scheme none takes the level the interface contract's example gives every scheme.
+  // Scheme none accepts, and ignores, a level (docs/formats/scene.md, "Subdivision").
   test::write_text(dir / "scene.json",
                    scene_json("cube.obj", material, lights, R"({"scheme": "none", "level": 0})"));
   const RunResult none = run_crease(

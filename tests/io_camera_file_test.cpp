@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
-// Camera JSON and CAMS.json (interface contract): exact round trips, and every fault a BadInput
-// naming the file and the JSON path (or the matrix) at fault.
+// Camera JSON and CAMS.json (docs/formats/cameras.md): exact round trips, and every fault a
+// BadInput naming the file and the JSON path (or the matrix) at fault.
 #include <cmath>
 #include <fstream>
 #include <numbers>

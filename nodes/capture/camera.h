@@ -7,7 +7,7 @@
 
 namespace crease {
 
-/// A calibrated pinhole camera (interface contract, "Camera" JSON): projection = K·[R|t].
+/// A calibrated pinhole camera (docs/formats/cameras.md, "Camera JSON"): projection = K·[R|t].
 ///
 /// Frames and units:
 /// - World: the mesh's and the 3D markers' units and axes.

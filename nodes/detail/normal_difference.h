@@ -19,7 +19,8 @@ struct NormalDifferenceOptions {
 /// region of interest padded by this much.
 int normal_difference_footprint(const NormalDifferenceOptions& options);
 
-/// A difference map (interface contract): D = N_expression − N_neutral over `region`.
+/// A difference map (docs/conventions.md, "Vector images"): D = N_expression − N_neutral over
+/// `region`.
 ///
 /// - `expression`, `neutral`: normal maps, RGB = xyz (camera space: x right, y up, z toward the
 ///   camera), optional A = validity (soft values allowed; 1 when the view has 3 channels). Values
