@@ -8,6 +8,7 @@ target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb
 # Image basics: views, images, channels, luminance, the gradient, sampling, the contact sheet.
 target_sources(crease_nodes PRIVATE
   image/bilinear_sample.cpp
+  image/box_reduce.cpp
   image/channel_arithmetic.cpp
   image/contact_sheet.cpp
   image/copy_channels.cpp
@@ -15,7 +16,9 @@ target_sources(crease_nodes PRIVATE
   image/gradient_stream.cpp
   image/image.cpp
   image/image_view.cpp
-  image/luminance.cpp)
+  image/luminance.cpp
+  image/mask_weight.cpp
+  image/normal_encoding.cpp)
 
 # Normals from photos: shape from shading and its refinement, photometric stereo, lights and the
 # intensity range, the bilateral filter, normal integration.

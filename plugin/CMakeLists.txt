@@ -4,7 +4,6 @@
 # (effects/) over the same libraries as the CLI.
 add_library(crease_ofx MODULE
   entry.cpp
-  support/box_reduce.cpp
   support/clip.cpp
   support/effect.cpp
   support/effect_definition.cpp

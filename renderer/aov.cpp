@@ -49,6 +49,18 @@ AovLayout::AovLayout(const std::vector<std::string>& names, const std::vector<Li
           "unknown AOV \"{}\"; the renderer writes albedo, N, Z, diffuse, specular and lights",
           name));
   }
+  // A light's layer is its name, so a light named like an AOV (or like another light) would give
+  // two channels one name, which an EXR cannot hold.
+  std::vector<std::string> names_so_far;
+  for (const Aov& a : aovs_)
+    for (const std::string& channel : a.channels) {
+      if (std::find(names_so_far.begin(), names_so_far.end(), channel) != names_so_far.end())
+        throw_bad_input(fmt::format(
+            "light \"{}\": its AOV channel {} is already another AOV's or light's; give the "
+            "light another name",
+            a.light >= 0 ? lights[std::size_t(a.light)].name : channel, channel));
+      names_so_far.push_back(channel);
+    }
 }
 
 std::vector<std::string> AovLayout::channel_names() const {

@@ -32,7 +32,9 @@ struct Aov {
 /// "albedo", "N", "Z", "diffuse", "specular", "lights" (one group per light, named after it).
 class AovLayout {
  public:
-  /// Throws BadInput for an unknown or repeated name, listing the known ones.
+  /// Throws BadInput for an unknown or repeated name, listing the known ones, and for a light
+  /// whose channels another AOV or light already has (a light named "albedo" beside the albedo
+  /// AOV, two lights of one name).
   AovLayout(const std::vector<std::string>& names, const std::vector<Light>& lights);
 
   /// albedo, N, Z, diffuse, specular.

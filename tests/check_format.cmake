@@ -1,10 +1,11 @@
 # SPDX-License-Identifier: Apache-2.0
 # Fails listing the C++ files that clang-format would change.
-file(GLOB_RECURSE sources RELATIVE ${SOURCE_DIR}
-  ${SOURCE_DIR}/nodes/*.h ${SOURCE_DIR}/nodes/*.cpp ${SOURCE_DIR}/io/*.h ${SOURCE_DIR}/io/*.cpp
-  ${SOURCE_DIR}/renderer/*.h ${SOURCE_DIR}/renderer/*.cpp ${SOURCE_DIR}/plugin/*.h
-  ${SOURCE_DIR}/plugin/*.cpp ${SOURCE_DIR}/cli/*.h ${SOURCE_DIR}/cli/*.cpp
-  ${SOURCE_DIR}/tests/*.h ${SOURCE_DIR}/tests/*.cpp ${SOURCE_DIR}/bench/*.h ${SOURCE_DIR}/bench/*.cpp)
+# Every folder of C++ sources: the modules of docs/architecture.md, the tests and the benchmarks.
+set(globs "")
+foreach(folder nodes evaluation io method renderer pipeline sample cli plugin tests bench)
+  list(APPEND globs ${SOURCE_DIR}/${folder}/*.h ${SOURCE_DIR}/${folder}/*.cpp)
+endforeach()
+file(GLOB_RECURSE sources RELATIVE ${SOURCE_DIR} ${globs})
 set(unformatted "")
 foreach(f IN LISTS sources)
   execute_process(COMMAND ${CLANG_FORMAT} --dry-run --Werror ${f}

@@ -12,10 +12,13 @@
 #include <tbb/global_control.h>
 
 #include "nodes/error.h"
+#include "nodes/image/box_reduce.h"
 #include "nodes/image/channel_arithmetic.h"
 #include "nodes/image/copy_channels.h"
 #include "nodes/image/image.h"
 #include "nodes/image/image_view.h"
+#include "nodes/image/mask_weight.h"
+#include "nodes/image/normal_encoding.h"
 #include "nodes/image/parallel.h"
 #include "nodes/image/rect.h"
 #include "tests/expect_error.h"
@@ -612,6 +615,79 @@ TEST(ChannelArithmetic, BadChannelsAndCoverageThrow) {
               divide_channel(image, image, Rect{0, 0, 3, 3});
             }),
             ErrorKind::Processing);
+}
+
+}  // namespace
+}  // namespace crease
+
+namespace crease {
+namespace {
+
+TEST(NormalEncoding, DecodesAndEncodesAsWrittenByHand) {
+  // A DirectX-style packed map: x in B, −y in R, z in G, 0–1 packed.
+  const NormalEncoding dx{{2, 0, 1}, {1, -1, 1}, true};
+  const float n[3] = {0.36f, -0.48f, 0.8f};  // unit
+  Image stored(Rect::from_size(1, 1), 3);
+  stored.at(0, 0, 2) = n[0] * 0.5f + 0.5f;
+  stored.at(0, 0, 0) = -n[1] * 0.5f + 0.5f;
+  stored.at(0, 0, 1) = n[2] * 0.5f + 0.5f;
+  Image decoded(stored.bounds(), 4);
+  decode_normals(decoded, stored, stored.bounds(), dx);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(decoded.at(0, 0, c), n[c], 1e-6f) << c;
+  EXPECT_EQ(decoded.at(0, 0, 3), 1.0f) << "an RGB map is valid everywhere";
+  Image encoded = decoded;
+  encode_normals(encoded, encoded.bounds(), dx);
+  for (int c = 0; c < 3; ++c) EXPECT_NEAR(encoded.at(0, 0, c), stored.at(0, 0, c), 1e-6f) << c;
+  EXPECT_TRUE(NormalEncoding{}.is_native());
+  EXPECT_FALSE(dx.is_native());
+}
+
+TEST(NormalEncoding, PackedNormalsAreRenormalisedAndAlphaKept) {
+  Image stored(Rect::from_size(2, 1), 4);
+  const float q[3] = {0.9f, 0.5f, 0.5f};  // (0.8, 0, 0): too short, as quantisation leaves it
+  for (int c = 0; c < 3; ++c) stored.at(0, 0, c) = q[c];
+  stored.at(0, 0, 3) = 0.25f;
+  for (int c = 0; c < 3; ++c) stored.at(1, 0, c) = 0.5f;  // the zero vector stays zero
+  Image decoded(stored.bounds(), 4);
+  decode_normals(decoded, stored, stored.bounds(), {{0, 1, 2}, {1, 1, 1}, true});
+  EXPECT_FLOAT_EQ(decoded.at(0, 0, 0), 1.0f);
+  EXPECT_EQ(decoded.at(0, 0, 3), 0.25f);
+  EXPECT_EQ(decoded.at(1, 0, 0), 0.0f);
+  EXPECT_EQ(test::error_kind_of([&] {
+              decode_normals(decoded, stored, stored.bounds(), {{0, 0, 2}, {1, 1, 1}, false});
+            }),
+            ErrorKind::Processing);
+}
+
+TEST(BoxReduce, MeansOfBlocksWithARowOffsetAndEdges) {
+  // src(x, y) = x + 10 y on 5 × 5; blocks of 2 starting at row 1.
+  Image src(Rect::from_size(5, 5), 4);
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x)
+      for (int c = 0; c < 4; ++c) src.at(x, y, c) = float(x + 10 * y + c);
+  Image dst(Rect::from_size(3, 2), 4);
+  box_reduce(dst, src, dst.bounds(), {2, 1});
+  // Output (0, 0): rows 1-2, columns 0-1: mean of 10, 11, 20, 21 = 15.5.
+  EXPECT_FLOAT_EQ(dst.at(0, 0, 0), 15.5f);
+  EXPECT_FLOAT_EQ(dst.at(1, 1, 3), (32 + 33 + 42 + 43 + 4 * 3) / 4.0f);
+  // Output (2, 1): columns 4-5 (5 is outside), rows 3-4: (34 + 44) / 4, darkened as a proxy is.
+  EXPECT_FLOAT_EQ(dst.at(2, 1, 0), (34 + 44) / 4.0f);
+  Image same(src.bounds(), 4);
+  box_reduce(same, src, src.bounds(), {1, 0});
+  for (int y = 0; y < 5; ++y)
+    for (int x = 0; x < 5; ++x) EXPECT_EQ(same.at(x, y, 2), src.at(x, y, 2));
+}
+
+TEST(MaskWeight, MixTimesClampedMaskAndZeroBeyondIt) {
+  Image mask(Rect{1, 0, 3, 1}, 1);
+  mask.at(1, 0, 0) = 2.0f;
+  mask.at(2, 0, 0) = 0.25f;
+  Image weight(Rect::from_size(4, 1), 1);
+  mask_weight(weight, mask, weight.bounds(), {0.5f});
+  const float expected[4] = {0.0f, 0.5f, 0.125f, 0.0f};
+  for (int x = 0; x < 4; ++x) EXPECT_EQ(weight.at(x, 0, 0), expected[x]) << x;
+  mask_weight(weight, ConstImageView(), weight.bounds(), {0.75f});
+  for (int x = 0; x < 4; ++x) EXPECT_EQ(weight.at(x, 0, 0), 0.75f);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "renderer/integrator.h"
 #include "renderer/subsurface.h"
+#include "tests/expect_error.h"
 #include "tests/polygon_irradiance.h"
 #include "tests/synthetic_meshes.h"
 
@@ -71,6 +72,37 @@ Stats stats(const std::vector<double>& v) {
     s.sd += (x - s.mean) * (x - s.mean) / double(std::max<std::size_t>(1, v.size() - 1));
   s.sd = std::sqrt(s.sd);
   return s;
+}
+
+// A light's AOV layer is its name: a name an AOV or another light already has would give an EXR
+// two channels of one name, so it is bad input naming the light.
+TEST(AovLayout, LightNamesMustNotClashWithOtherChannels) {
+  Light key = directional({0, 0, 1}, 1), albedo = key, again = key;
+  key.name = "key";
+  albedo.name = "albedo";
+  again.name = "key";
+  const AovLayout fine({"albedo", "lights"}, {key});
+  EXPECT_EQ(fine.channel_names(),
+            (std::vector<std::string>{"R", "G", "B", "A", "albedo.R", "albedo.G", "albedo.B",
+                                      "key.R", "key.G", "key.B"}));
+  // Without the albedo AOV a light may be called so; without "lights" any name is fine.
+  EXPECT_EQ(AovLayout({"lights"}, {albedo}).channels(), 7);
+  EXPECT_EQ(AovLayout({"albedo"}, {albedo, albedo}).channels(), 7);
+  std::string message;
+  EXPECT_EQ(test::error_kind_of(
+                [&] {
+                  AovLayout({"albedo", "lights"}, {key, albedo});
+                },
+                &message),
+            ErrorKind::BadInput);
+  EXPECT_NE(message.find("light \"albedo\""), std::string::npos) << message;
+  EXPECT_EQ(test::error_kind_of(
+                [&] {
+                  AovLayout({"lights"}, {key, again});
+                },
+                &message),
+            ErrorKind::BadInput);
+  EXPECT_NE(message.find("light \"key\""), std::string::npos) << message;
 }
 
 TEST(Integrator, WhiteFurnace) {

@@ -72,7 +72,7 @@ int method_steps();
 /// triangulate → fit for every expression, sfs → diff → bake for the examples (photometric stereo
 /// from the three front photos for the expression space; the single-light formula on the first
 /// photo beside it, for comparison), EXAMPLES.json, solve and blend for the held-out expression,
-/// nine relit renders and the contact sheet. Every
+/// twelve relit renders (three lights, four variants) and the contact sheet. Every
 /// command's output goes to log.txt and its command line to commands.txt. Calls `step` after
 /// each stage.
 void run_method(const DemoSettings& settings, const std::function<void(const std::string&)>& step);

@@ -116,9 +116,11 @@ void add_markers_command(CLI::App& app, CommandContext& context) {
                   "2D markers CSV to write (pixels, centres at +0.5); with --frames, a path with "
                   "a frame token")
       ->required();
-  sub->add_option("--color", o->colour,
-                  "Marker colour R,G,B as the photo stores it (0..1 for 8/16-bit files; pick it "
-                  "from the photo); only its hue matters")
+  sub->add_option(
+         "--color", o->colour,
+         "Marker colour R,G,B as the photo stores it (0..1 for 8/16-bit files; pick it "
+         "from the photo); its chroma (colour minus its grey level) counts, so a pixel of that "
+         "chroma scores 1 against --threshold")
       ->delimiter(',')
       ->expected(3)
       ->capture_default_str();

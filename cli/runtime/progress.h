@@ -9,7 +9,7 @@
 namespace crease {
 
 /// Progress of one subcommand, on stderr: a redrawn bar when stderr is a terminal, otherwise one
-/// line per finished unit of work ("convert 2/3 67% colour ACEScg -> sRGB - Texture 0.12s"), which
+/// line per finished unit of work ("convert 2/3 66% colour ACEScg -> sRGB - Texture 0.12s"), which
 /// is what farm logs and the pipeline runner read.
 class Progress {
  public:

@@ -19,9 +19,9 @@
 #include "method/expression_solve.h"
 #include "nodes/detail/blend_detail.h"
 #include "nodes/error.h"
+#include "nodes/image/box_reduce.h"
 #include "nodes/image/channel_arithmetic.h"
 #include "plugin/effects/effect_list.h"
-#include "plugin/support/box_reduce.h"
 #include "plugin/support/effect_support.h"
 #include "plugin/support/host_threads.h"
 
@@ -167,7 +167,8 @@ class DetailBlendEffect final : public Effect {
       Image result(full, 4);
       for_each_band(
           full, [&](const Rect& band) { blend_examples(result, blend->plan, maps, masks, band); });
-      box_reduce(out.view(), window, top, result, blend->top, k);
+      // Output row y at the render scale covers full-resolution rows k·y + blend->top − k·top on.
+      box_reduce(out.view(), result, window, {k, blend->top - k * top});
       apply_mask(a, p, out, window, top);
     }
     out.commit();

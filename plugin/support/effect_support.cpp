@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include "nodes/error.h"
+#include "nodes/image/mask_weight.h"
 
 namespace crease::ofx {
 
@@ -52,16 +53,21 @@ int scaled_pixels(double pixels, RenderScale scale) {
   return int(std::lround(pixels * std::min(scale.x, scale.y)));
 }
 
+int reduction_factor(RenderScale scale) {
+  const double inverse = 1.0 / std::min(scale.x, scale.y);
+  const int k = int(std::lround(inverse));
+  if (k < 1 || std::abs(inverse - k) > 1e-6 || std::abs(scale.x - scale.y) > 1e-9)
+    throw_bad_input(fmt::format(
+        "render scale {} x {}: this node reads its maps at full resolution and reduces them by "
+        "whole factors (scales 1, 1/2, 1/3, ...)",
+        scale.x, scale.y));
+  return k;
+}
+
 std::optional<Image> mask_times_mix(const ConstImageView& mask, double mix, const Rect& region) {
   if (mask.empty() && mix >= 1.0) return std::nullopt;
-  const float m = float(std::clamp(mix, 0.0, 1.0));
-  Image weight(region, 1, mask.empty() ? m : 0.0f);
-  if (!mask.empty()) {
-    const Rect inside = intersect(region, mask.bounds());
-    for (int y = inside.y0; y < inside.y1; ++y)
-      for (int x = inside.x0; x < inside.x1; ++x)
-        weight.at(x, y, 0) = m * std::clamp(mask.pixel(x, y)[0], 0.0f, 1.0f);
-  }
+  Image weight(region, 1);
+  mask_weight(weight, mask, region, {float(std::clamp(mix, 0.0, 1.0))});
   return weight;
 }
 

@@ -34,6 +34,11 @@ Rect covered_region(const Rect& window, std::initializer_list<const ConstImageVi
 /// A spatial parameter in full-resolution pixels, at the render scale (rounded).
 int scaled_pixels(double pixels, RenderScale scale);
 
+/// The integer factor k of a render scale 1/k (0.5 → 2): effects that compute at full resolution
+/// (from files) reduce by it (nodes/image/box_reduce.h). Throws BadInput for a scale that is not
+/// 1/k.
+int reduction_factor(RenderScale scale);
+
 /// mask × mix over `region` (mask channel 0 clamped to [0, 1]; 1 where there is no mask, 0
 /// where the mask image does not reach), or nothing when there is neither a mask nor a mix
 /// below 1: the per-pixel weight a node's mask input and mix parameter give.

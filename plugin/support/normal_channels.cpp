@@ -1,12 +1,12 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "plugin/support/normal_channels.h"
 
-#include <cmath>
 #include <string>
 
 #include <fmt/format.h>
 
 #include "nodes/error.h"
+#include "nodes/image/normal_encoding.h"
 
 namespace crease::ofx {
 namespace {
@@ -16,7 +16,7 @@ constexpr const char* kAxes[] = {"normal_x", "normal_y", "normal_z"};
 }  // namespace
 
 bool NormalChannels::is_native() const {
-  return channel == std::array<int, 3>{0, 1, 2} && sign == std::array<float, 3>{1, 1, 1} && !packed;
+  return NormalEncoding{channel, sign, packed}.is_native();
 }
 
 void NormalChannels::describe(ParamDefiner& p) {
@@ -46,23 +46,8 @@ NormalChannels NormalChannels::from(const ParamValues& p) {
 }
 
 Image NormalChannels::decode(const ConstImageView& stored) const {
-  const Rect& b = stored.bounds();
-  Image out(b, 4);
-  for (int y = b.y0; y < b.y1; ++y)
-    for (int x = b.x0; x < b.x1; ++x) {
-      const float* s = stored.pixel(x, y);
-      float* d = out.pixel(x, y);
-      for (std::size_t axis = 0; axis < 3; ++axis) {
-        const float v = s[channel[axis]];
-        d[axis] = sign[axis] * (packed ? 2 * v - 1 : v);
-      }
-      if (packed) {
-        const float length = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        if (length > 0)
-          for (int k = 0; k < 3; ++k) d[k] /= length;
-      }
-      d[3] = stored.channels() > 3 ? s[3] : 1.0f;
-    }
+  Image out(stored.bounds(), 4);
+  decode_normals(out, stored, stored.bounds(), {channel, sign, packed});
   return out;
 }
 
@@ -73,16 +58,7 @@ ConstImageView NormalChannels::native(const ConstImageView& stored, Image& stora
 }
 
 void NormalChannels::encode(const ImageView& normals, const Rect& region) const {
-  for (int y = region.y0; y < region.y1; ++y)
-    for (int x = region.x0; x < region.x1; ++x) {
-      float* p = normals.pixel(x, y);
-      float stored[3];
-      for (std::size_t axis = 0; axis < 3; ++axis) {
-        const float v = sign[axis] * p[axis];
-        stored[channel[axis]] = packed ? v * 0.5f + 0.5f : v;
-      }
-      for (int k = 0; k < 3; ++k) p[k] = stored[k];
-    }
+  encode_normals(normals, region, {channel, sign, packed});
 }
 
 }  // namespace crease::ofx
