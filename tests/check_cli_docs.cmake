@@ -1,0 +1,123 @@
+# SPDX-License-Identifier: Apache-2.0
+# Keeps docs/cli.md true to the command: runs `crease --help` and `SUB --help` for every
+# subcommand, found from the help's own "Subcommands:" lists (so `markers detect`, `farm submit`
+# and `farm status` too), and fails naming each subcommand without a section of its own
+# (a heading `## crease SUB` or `### crease SUB`) and each long option (`--foo`) missing from its
+# subcommand's section; the program's own options must be in "## Global options".
+#   cmake -DCREASE_EXE=build/cli/crease -DDOC=docs/cli.md -P tests/check_cli_docs.cmake
+if(NOT CREASE_EXE OR NOT DOC)
+  message(FATAL_ERROR "give -DCREASE_EXE=path/to/crease -DDOC=path/to/cli.md")
+endif()
+file(READ "${DOC}" doc)
+set(doc "\n${doc}\n")
+
+# The help text of `crease WORDS... --help`.
+function(help_of words out)
+  separate_arguments(args UNIX_COMMAND "${words}")
+  execute_process(COMMAND "${CREASE_EXE}" ${args} --help RESULT_VARIABLE rc
+                  OUTPUT_VARIABLE text ERROR_VARIABLE err)
+  if(NOT rc EQUAL 0)
+    message(FATAL_ERROR "`crease ${words} --help` failed (${rc}): ${err}")
+  endif()
+  set(${out} "\n${text}" PARENT_SCOPE)
+endfunction()
+
+# The text of the section whose heading is exactly `heading`, up to the next heading of the same
+# or a higher level; empty when there is no such heading.
+function(section_of heading out)
+  string(REGEX MATCH "\n(#+) ${heading}\n" found "${doc}")
+  if(NOT found)
+    set(${out} "" PARENT_SCOPE)
+    return()
+  endif()
+  string(LENGTH "${CMAKE_MATCH_1}" level)
+  string(FIND "${doc}" "${found}" start)
+  string(LENGTH "${found}" length)
+  math(EXPR start "${start} + ${length}")
+  string(SUBSTRING "${doc}" ${start} -1 rest)
+  set(ends "#")
+  set(hashes "#")
+  foreach(i RANGE 2 ${level})
+    string(APPEND hashes "#")
+    list(APPEND ends "${hashes}")
+  endforeach()
+  list(JOIN ends "|" ends)
+  string(REGEX MATCH "\n(${ends}) " next "${rest}")
+  if(next)
+    string(FIND "${rest}" "${next}" stop)
+    string(SUBSTRING "${rest}" 0 ${stop} rest)
+  endif()
+  set(${out} "\n${heading}\n${rest}" PARENT_SCOPE)
+endfunction()
+
+set(problems "")
+set(checked 0)
+set(queue "-")  # "-" is the program itself; others are subcommand words joined by '_'
+while(queue)
+  list(POP_FRONT queue item)
+  if(item STREQUAL "-")
+    set(words "")
+    set(name "crease")
+    set(heading "Global options")
+  else()
+    string(REPLACE "_" " " words "${item}")
+    set(name "crease ${words}")
+    set(heading "${name}")
+  endif()
+  help_of("${words}" help)
+
+  # Its subcommands: the lines of the "Subcommands:" list, which CLI11 prints last.
+  set(subcommands "")
+  string(FIND "${help}" "\nSubcommands:\n" at)
+  if(at GREATER -1)
+    string(SUBSTRING "${help}" ${at} -1 listing)
+    string(REGEX MATCHALL "\n  [a-z][a-z0-9-]*" lines "${listing}")
+    foreach(line IN LISTS lines)
+      string(STRIP "${line}" sub)
+      list(APPEND subcommands "${sub}")
+      if(item STREQUAL "-")
+        list(APPEND queue "${sub}")
+      else()
+        list(APPEND queue "${item}_${sub}")
+      endif()
+    endforeach()
+  endif()
+
+  section_of("${heading}" section)
+  if(section STREQUAL "")
+    # A subcommand that only groups others (`markers`, `farm`) may be documented through them.
+    if(subcommands AND NOT item STREQUAL "-")
+      string(REGEX MATCH "\n#+ ${name} " grouped "${doc}")
+      if(grouped)
+        continue()
+      endif()
+    endif()
+    list(APPEND problems "no section `#... ${heading}` for `${name}`")
+    continue()
+  endif()
+
+  # Its options: the first word of each option line ("  -o,--output TEXT REQUIRED ...").
+  string(REGEX MATCHALL "\n  -[^ \n]*" lines "${help}")
+  foreach(line IN LISTS lines)
+    string(STRIP "${line}" names)
+    string(REPLACE "," ";" names "${names}")
+    foreach(option IN LISTS names)
+      if(NOT option MATCHES "^--")
+        continue()
+      endif()
+      if(option STREQUAL "--help" AND NOT item STREQUAL "-")
+        continue()  # every subcommand has it; documented once, with the global options
+      endif()
+      math(EXPR checked "${checked} + 1")
+      if(NOT section MATCHES "${option}([^a-zA-Z0-9-]|$)")
+        list(APPEND problems "`${name}` option ${option} is not in the section \"${heading}\"")
+      endif()
+    endforeach()
+  endforeach()
+endwhile()
+
+if(problems)
+  list(JOIN problems "\n  " text)
+  message(FATAL_ERROR "${DOC} is missing what `crease --help` lists:\n  ${text}")
+endif()
+message(STATUS "${DOC}: every subcommand and all ${checked} long options are documented")
