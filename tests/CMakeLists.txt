@@ -19,6 +19,7 @@ if(CLANG_FORMAT)
   add_test(NAME clang_format COMMAND ${CMAKE_COMMAND} -DCLANG_FORMAT=${CLANG_FORMAT}
            -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -P ${CMAKE_CURRENT_SOURCE_DIR}/check_format.cmake)
 endif()
+# docs/cli.md names every subcommand and long option that `crease --help` lists.
 add_test(NAME cli_docs COMMAND ${CMAKE_COMMAND} -DCREASE_EXE=$<TARGET_FILE:crease>
          -DDOC=${PROJECT_SOURCE_DIR}/docs/cli.md -P ${CMAKE_CURRENT_SOURCE_DIR}/check_cli_docs.cmake)
 
