@@ -1,5 +1,5 @@
 // SPDX-License-Identifier: Apache-2.0
-// Accuracy of markers to 3D on synthetic data with known truth, for the closing note:
+// Accuracy of markers to 3D on synthetic data with known truth, as a table:
 // - triangulation on a stereo face rig (tests/synthetic_markers.h: 1600×1200 px, f = 2000 px,
 //   600 mm away, ±15°) against pixel noise: mean and RMS 3D error (mm), the RMS the first-order
 //   covariance σ²(JᵀJ)⁻¹ predicts, mean Mahalanobis d² (3 when the prediction holds), and the

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // `crease diff`, `apply` and `blend` as users and scripts see them: round trips on small
-// generated maps (checked against the formulas and the nodes called directly) and the issue's
+// generated maps (checked against the formulas and the nodes called directly) and the
 // bad-input cases (exit 2, a message naming the file, nothing left behind).
 #include <cmath>
 #include <filesystem>
@@ -322,7 +322,7 @@ TEST(CliBlend, AllWeightOnTheNeutralIsZeroDetail) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// The bad input: exit 2, the file named, nothing left behind.
+// Bad input: exit 2, the file named, nothing left behind.
 
 TEST(CliDetailBadInput, MarkerNamesThatDoNotMatchAreListed) {
   TempDir dir;

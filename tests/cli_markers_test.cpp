@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // `crease markers detect` and `crease triangulate` as users and scripts see them: round trips on
 // photos, markers and cameras the test writes (checked against the positions they were made
-// from), tracking over a frame sequence, and the bad input (exit 2, a message naming the
+// from), tracking over a frame sequence, and bad input (exit 2, a message naming the
 // file, nothing left behind).
 #include <cmath>
 #include <filesystem>

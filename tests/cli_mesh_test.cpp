@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // `crease fit` and `crease bake` as users and scripts see them: round trips through the files
 // (checked against the markers, against the map itself and against the nodes called directly)
-// and the bad input (exit 2, a message naming the file and the line, nothing written).
+// and bad input (exit 2, a message naming the file and the line, nothing written).
 #include <cmath>
 #include <cstring>
 #include <filesystem>

@@ -1,6 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // `crease render` as users and scripts see it: a round trip through SCENE.json, OBJ and EXR
-// files (the file holds exactly what the library renders), frame sequences, and the bad
+// files (the file holds exactly what the library renders), frame sequences, and bad
 // input (exit 2, a message naming the file and the JSON path, nothing written).
 #include <cstring>
 #include <filesystem>

@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // OBJ meshes, LANDMARKS.json and the number text they share with the markers CSV. Truth: meshes
 // built here and compared value for value after a round trip, hand-written files whose faces are
-// known, and the broken files, each of which must name the file and the line.
+// known, and broken files, each of which must name the file and the line.
 #include <bit>
 #include <cstdint>
 #include <filesystem>

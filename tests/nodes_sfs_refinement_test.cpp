@@ -333,7 +333,7 @@ TEST(SfsRefinement, ReducesTheErrorOfPerturbedNormals) {
   for (const Case& c : analytic_cases())
     for (const Vec3& light : {kFrontal, kOblique}) {
       Outcome o = refine(c.truth, perturbed(c.truth), light);
-      // Measured ratios 0.26 to 0.64 (the defaults of December 2026, 120 iterations): the
+      // Measured ratios 0.26 to 0.64 (at the default 120 iterations): the
       // perturbation's smooth part is nearly integrable, so only the brightness can see it.
       EXPECT_LT(o.after, 0.8 * o.before) << c.name << ", light z " << light.z();
     }
