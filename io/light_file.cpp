@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "nodes/error.h"
+#include "nodes/normals/light_direction.h"
 
 namespace crease {
 namespace fs = std::filesystem;
@@ -81,13 +82,8 @@ std::vector<PhotometricLight> read_light_file(const fs::path& path) {
       throw_bad_input(fmt::format("{}:{}: {} number(s); a light is x y z or x y z r g b",
                                   path.string(), row.line, row.values.size()));
     PhotometricLight light;
-    Eigen::Vector3f d(row.values[0], row.values[1], row.values[2]);
-    // The norm in double: tiny finite components would underflow to zero when squared in float.
-    double norm = d.cast<double>().norm();
-    if (!(norm > 0))
-      throw_bad_input(
-          fmt::format("{}:{}: the direction is the zero vector", path.string(), row.line));
-    light.direction = (d.cast<double>() / norm).cast<float>();
+    light.direction = unit_light({row.values[0], row.values[1], row.values[2]},
+                                 fmt::format("{}:{}", path.string(), row.line));
     if (row.values.size() == 6) light.intensity = intensity(path, row, 3);
     lights.push_back(light);
   }

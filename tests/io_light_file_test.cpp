@@ -55,7 +55,7 @@ TEST(LightFile, ErrorsNameTheFileAndLine) {
   bad("0 0 1\nnan 0 1\n", ":2: 'nan' is not a finite number");
   bad("0 0 1\n0 inf 1\n", ":2: 'inf' is not a finite number");
   bad("0 0 1\n0 1 1e99\n", ":2: '1e99' is not a finite number");
-  bad("0 0 1\n0 0 1\n0 0 0\n", ":3: the direction is the zero vector");
+  bad("0 0 1\n0 0 1\n0 0 0\n", ":3: the light (0, 0, 0) has no direction");
   bad("0 0 1 1 -1 1\n", ":1: the intensity (1, -1, 1) must be positive");
   bad("# nothing\n\n", ": holds no lights");
   bad("0 0 1\n1.5.2 0 1\n", ":2: '1.5.2' is not a number");

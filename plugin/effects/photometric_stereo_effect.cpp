@@ -12,6 +12,7 @@
 #include "nodes/error.h"
 #include "nodes/image/copy_channels.h"
 #include "nodes/normals/bilateral_normals.h"
+#include "nodes/normals/light_direction.h"
 #include "nodes/normals/photometric_stereo.h"
 #include "plugin/effects/effect_list.h"
 #include "plugin/support/effect_support.h"
@@ -98,14 +99,10 @@ class PhotometricStereoEffect final : public Effect {
       const auto d = params.get_double3d(n.direction.c_str());
       const auto e = params.get_double3d(n.intensity.c_str());
       PhotometricLight light;
-      // Normalised as a --lights file's direction is (io/light_file.cpp): the float values'
-      // norm in double, so both give the same bits.
-      const Eigen::Vector3d v =
-          Eigen::Vector3f(float(d[0]), float(d[1]), float(d[2])).cast<double>();
-      if (!(v.norm() > 0) || !std::isfinite(v.norm()))
-        throw_bad_input(
-            fmt::format("light {}: the direction is not a finite, non-zero vector", i + 1));
-      light.direction = (v / v.norm()).cast<float>();
+      // Normalised as a --lights file's direction is (io/light_file.cpp), so both give the same
+      // bits.
+      light.direction = unit_light(Eigen::Vector3f(float(d[0]), float(d[1]), float(d[2])),
+                                   fmt::format("light {}", i + 1));
       light.intensity = Eigen::Vector3f(float(e[0]), float(e[1]), float(e[2]));
       lights.push_back(light);
       images.push_back(std::move(image));
