@@ -180,7 +180,8 @@ void set_host_entry(OfxHost* host) {
 template <std::size_t... N>
 std::array<OfxPlugin, sizeof...(N)> make_plugins(std::index_sequence<N...>) {
   return {OfxPlugin{kOfxImageEffectPluginApi, kOfxImageEffectPluginApiVersion,
-                    kNodes[N]->identifier, 1, 0, &set_host_entry, &main_entry<N>}...};
+                    kNodes[N]->identifier, kNodes[N]->version_major, kNodes[N]->version_minor,
+                    &set_host_entry, &main_entry<N>}...};
 }
 
 std::array<OfxPlugin, kNodes.size()> g_plugins =

@@ -5,6 +5,7 @@
 #include "cli/runtime/command.h"
 #include "cli/runtime/progress.h"
 #include "io/data_image_file.h"
+#include "method/setting_text.h"
 #include "nodes/detail/apply_detail.h"
 
 namespace crease {
@@ -57,10 +58,8 @@ void add_apply_command(CLI::App& app, CommandContext& context) {
   sub->add_option("diff", o->diff, "Difference map (RGB = D, A = validity), the same data window")
       ->required();
   sub->add_option("-o,--output", o->output, "Normal map to write (float EXR)")->required();
-  sub->add_option("--strength", o->strength, "Detail strength s (1 = as measured)");
-  sub->add_option("--mode", o->mode,
-                  "add: normalize(N + s D), the method's own; rnm: rotate N by s times the "
-                  "neutral-to-expression rotation (angle-correct at large angles)")
+  sub->add_option("--strength", o->strength, setting_text::kStrength);
+  sub->add_option("--mode", o->mode, setting_text::kDetailMode)
       ->check(CLI::IsMember({"add", "rnm"}));
   sub->add_option("--neutral", o->neutral,
                   "rnm: the neutral normals D was measured against (default: the base itself)");

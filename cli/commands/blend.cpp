@@ -13,6 +13,7 @@
 #include "io/weights_file.h"
 #include "method/expression_blend.h"
 #include "method/expression_solve.h"
+#include "method/setting_text.h"
 
 namespace crease {
 namespace {
@@ -88,16 +89,16 @@ void add_blend_command(CLI::App& app, CommandContext& context) {
   auto o = std::make_shared<BlendOptions>();
   CLI::App* sub = app.add_subcommand(
       "blend", "Synthesize a difference map from the expression space: sum of c_i D_i");
-  sub->add_option("examples", o->examples, "EXAMPLES.json (the expression space)")->required();
+  sub->add_option("examples", o->examples, setting_text::kExamplesFile)->required();
   sub->add_option("--weights", o->weights,
                   "WEIGHTS.json: {\"weights\": {\"neutral\": c0, \"NAME\": c1, ...}} (with "
                   "\"regions\": one blend per region mask)");
-  sub->add_option("--markers", o->markers,
-                  "Markers CSV to solve the weights for (as crease solve does), instead of "
-                  "--weights")
+  sub->add_option(
+         "--markers", o->markers,
+         std::string(setting_text::kMarkersFile) + " (as crease solve does), instead of --weights")
       ->excludes("--weights");
   sub->add_flag("--similarity", o->similarity,
-                "With --markers: stabilize with rigid motion plus uniform scale")
+                std::string(setting_text::kSimilarity) + "; with --markers")
       ->needs("--markers");
   sub->add_option("-o,--output", o->output, "Difference map to write (float EXR)")->required();
   sub->add_flag("--normalize", o->normalize,

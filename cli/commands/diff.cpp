@@ -6,6 +6,7 @@
 #include "cli/runtime/number_checks.h"
 #include "cli/runtime/progress.h"
 #include "io/data_image_file.h"
+#include "method/setting_text.h"
 #include "nodes/detail/normal_difference.h"
 
 namespace crease {
@@ -56,10 +57,7 @@ void add_diff_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--mask", o->mask,
                   "Where the detail applies: the file's first channel, soft (0..1), covering the "
                   "maps");
-  sub->add_option("--highpass", o->highpass,
-                  "Remove drift broader than about R pixels (Gaussian sigma R/3): R in pixels, "
-                  "0 = off")
-      ->check(kNonNegative);
+  sub->add_option("--highpass", o->highpass, setting_text::kHighpass)->check(kNonNegative);
   sub->add_option("--channels", o->channels,
                   "Channels or layer holding the normals, e.g. 'N' or 'N.x,N.y,N.z' (default: "
                   "R,G,B[,A])");

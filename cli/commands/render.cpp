@@ -11,6 +11,7 @@
 #include "io/display_image.h"
 #include "io/frame_set.h"
 #include "io/image_file.h"
+#include "method/setting_text.h"
 #include "nodes/error.h"
 #include "nodes/image/image.h"
 #include "renderer/aov.h"
@@ -114,16 +115,17 @@ void add_render_command(CLI::App& app, CommandContext& context) {
       "render",
       "Path-traced relighting of a scene (SCENE.json) into one multi-channel EXR: beauty RGBA "
       "and AOVs, scene-linear ACEScg");
-  sub->add_option("scene", o->scene, "Scene description (SCENE.json); frame tokens with --frames")
+  sub->add_option("scene", o->scene,
+                  std::string(setting_text::kSceneFile) + "; frame tokens with --frames")
       ->required();
   sub->add_option("-o,--output", o->output, "EXR to write (beauty R,G,B,A and the AOVs)")
       ->required();
-  sub->add_option("--spp", o->samples, "Samples per pixel (default: the scene's \"samples\")")
+  sub->add_option("--spp", o->samples,
+                  std::string(setting_text::kSamples) + " (default: the scene's \"samples\")")
       ->check(kPositive);
   sub->add_option("--frames", o->frames,
                   "Frame set (1001-1100, 1-100x2, 1,5,10-20): frame tokens in the paths");
-  sub->add_flag("--preview", o->preview,
-                "Direct lighting only, 1 sample at pixel centres, no subsurface scattering");
+  sub->add_flag("--preview", o->preview, setting_text::kPreview);
   sub->add_option("--png", o->png,
                   "Also write the beauty through the OCIO config's default display view (8-bit)");
   sub->add_option("--aov", o->aovs,

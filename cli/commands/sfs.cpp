@@ -18,6 +18,7 @@
 #include "io/data_image_file.h"
 #include "io/image_file.h"
 #include "io/light_file.h"
+#include "method/setting_text.h"
 #include "method/working_photo.h"
 #include "nodes/image/luminance.h"
 #include "nodes/normals/bilateral_normals.h"
@@ -424,20 +425,18 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                   "The photo; or three or more photos with --lights (photometric stereo)")
       ->required();
   sub->add_option("-o,--output", o->output, "Output normal map (.exr)")->required();
-  sub->add_option("--light", o->light,
-                  "Direction toward the light, X,Y,Z in camera space (normalised)");
-  sub->add_flag("--estimate-light", o->estimate_light,
-                "Estimate the light from the photo and --mask (a roughly convex, matte subject); "
-                "printed and stamped as crease:light");
+  sub->add_option("--light", o->light, std::string("X,Y,Z: ") + setting_text::kLight);
+  sub->add_flag(
+      "--estimate-light", o->estimate_light,
+      std::string(setting_text::kEstimateLight) + " (--mask); printed and stamped as crease:light");
   sub->add_option("--mask", o->mask, "Subject mask (channel 0 > 0.5), covering the photo");
   sub->add_option("--range", o->range,
-                  "Imin,Imax: the intensity of shadow and of a surface facing the light "
-                  "(working-space luminance / albedo); auto: the subject's 1st and 99th "
-                  "percentiles")
+                  fmt::format("IMIN,IMAX: {}; {}; {}", setting_text::kImin, setting_text::kImax,
+                              setting_text::kAutoRange))
       ->capture_default_str();
-  sub->add_option("--calibration", o->calibration,
-                  "Photo of a calibration target under the same light: a sphere gives Imin and "
-                  "Imax, a card facing the light gives Imax");
+  sub->add_option(
+      "--calibration", o->calibration,
+      std::string("Photo of ") + setting_text::kCalibration + " (mask: --calibration-mask)");
   sub->add_option("--calibration-mask", o->calibration_mask,
                   "Mask of the calibration target (required for a sphere)")
       ->needs("--calibration");
@@ -448,16 +447,13 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--albedo", o->albedo,
                   "Albedo map (relative to the calibration), divided out before shading");
   sub->add_option("--denoise", o->denoise,
-                  "Edge-preserving filter of the normals: SPATIAL[,RANGE] sigmas in pixels and "
-                  "degrees (range default 30)");
-  sub->add_option("--gradient-sigma", o->gradient_sigma,
-                  "Derivative-of-Gaussian sigma in pixels for the image gradient; 0: central "
-                  "differences (1 is more accurate on photos and on detailed surfaces alike)")
+                  fmt::format("{}: SPATIAL[,RANGE]; {}; {} (default {:g})", setting_text::kDenoise,
+                              setting_text::kDenoiseSpatial, setting_text::kDenoiseRange,
+                              BilateralNormalsOptions{}.range_sigma_deg));
+  sub->add_option("--gradient-sigma", o->gradient_sigma, setting_text::kGradientSigma)
       ->check(kNonNegative)
       ->capture_default_str();
-  sub->add_option("--saturation", o->saturation,
-                  "Working-space value at or above which a pixel's colour channel is clipped "
-                  "(8/16-bit files: any channel at the top code always is)");
+  sub->add_option("--saturation", o->saturation, setting_text::kSaturation);
   sub->add_option("--colorspace", o->colorspace,
                   "Colour space of the photo (default: as declared; untagged float is ACEScg, "
                   "untagged 8/16-bit is sRGB texture)");
@@ -478,7 +474,7 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                   "apart from the directions (as DiLiGenT does)")
       ->needs("--lights");
   sub->add_option("--albedo-output", o->albedo_output,
-                  "Photometric stereo: also write the albedo (RGB, working space)")
+                  std::string("Photometric stereo: also write ") + setting_text::kAlbedoOutput)
       ->needs("--lights");
   sub->callback([o, &context] { run_sfs(*o, context); });
 }

@@ -13,6 +13,7 @@
 #include "io/frame_set.h"
 #include "io/marker_file.h"
 #include "method/expression_solve.h"
+#include "method/setting_text.h"
 
 namespace crease {
 namespace {
@@ -82,7 +83,7 @@ void add_solve_command(CLI::App& app, CommandContext& context) {
       "solve",
       "Expression-space weights for markers: min |G - sum c_i G_i|^2, c >= 0, sum c = 1, after "
       "removing head motion on the rigid markers");
-  sub->add_option("examples", o->examples, "EXAMPLES.json (the expression space)")->required();
+  sub->add_option("examples", o->examples, setting_text::kExamplesFile)->required();
   sub->add_option("markers", o->markers,
                   "Markers CSV of the frame to solve (name,x,y,z); with --frames, a path with a "
                   "frame token")
@@ -94,8 +95,7 @@ void add_solve_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--lambda", o->lambda,
                   "Temporal weight: adds lambda |c_t - c_{t-1}|^2, less flicker for more residual")
       ->check(kNonNegative);
-  sub->add_flag("--similarity", o->similarity,
-                "Stabilize with rigid motion plus uniform scale (default: rigid motion only)");
+  sub->add_flag("--similarity", o->similarity, setting_text::kSimilarity);
   sub->callback([o, &context] { run_solve(*o, context); });
 }
 

@@ -3,6 +3,7 @@
 // (nodes/detail/apply_detail.h: add or rnm, strength, optional neutral). Mask × Mix scales the
 // detail's weight per pixel (w = strength · A_detail · mask · mix), so a soft mask fades the detail
 // in.
+#include "method/setting_text.h"
 #include "nodes/detail/apply_detail.h"
 #include "nodes/error.h"
 #include "plugin/effects/effect_list.h"
@@ -19,20 +20,23 @@ constexpr const char* kNeutral = "Neutral";
 constexpr const char* kMask = "Mask";
 constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 
+// The parameters (then NormalChannels').
+enum Mode { kAdd = 0, kRnm = 1 };
+const ChoiceParam kMode{"mode", "Mode", setting_text::kDetailMode, {"add", "rnm"}, kAdd};
+const DoubleParam kStrength{
+    "strength", "Strength", setting_text::kStrength, 1.0, {-100, 100, 0, 2}};
+const DoubleParam kMix{"mix", "Mix", "Scales the detail's weight with the mask", 1.0, {0, 1, 0, 1}};
+
 void describe(const EffectDescriptor& d) {
   d.add_clip(kBase, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, false);
   d.add_clip(kDetail, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, false);
   d.add_clip(kNeutral, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, true);
   d.add_mask_clip(kMask);
   d.add_output_clip();
-  ParamDefiner p = d.params();
-  p.add_choice("mode", "Mode",
-               "add: normalize(N + s D), the method's own; rnm: rotate N by s times the "
-               "neutral-to-expression rotation (angle-correct at large angles)",
-               {"add", "rnm"}, 0);
-  p.add_double("strength", "Strength", "Detail strength s (1 = as measured, 0 = the base)", 1.0,
-               {-100, 100, 0, 2});
-  p.add_double("mix", "Mix", "Scales the detail's weight with the mask", 1.0, {0, 1, 0, 1});
+  const ParamDefiner p = d.params();
+  p.add(kMode);
+  p.add(kStrength);
+  p.add(kMix);
   NormalChannels::describe(p);
 }
 
@@ -49,15 +53,15 @@ class ApplyDetailEffect final : public Effect {
 
   std::optional<Identity> is_identity(const RenderArgs& a) override {
     const ParamValues p = params(a.time);
-    if (p.get_double("strength") == 0 || p.get_double("mix") == 0) return Identity{kBase, a.time};
+    if (p.get(kStrength) == 0 || p.get(kMix) == 0) return Identity{kBase, a.time};
     return std::nullopt;
   }
 
   void render(const RenderArgs& a) override {
     const ParamValues params = this->params(a.time);
     ApplyDetailOptions options;
-    options.strength = float(params.get_double("strength"));
-    options.mode = params.get_choice("mode") == 1 ? DetailMode::Rnm : DetailMode::Add;
+    options.strength = float(params.get(kStrength));
+    options.mode = params.get(kMode) == kRnm ? DetailMode::Rnm : DetailMode::Add;
     const ClipImage base = fetch_image(*this, kBase, a, a.window, true);
     const ClipImage detail = fetch_image(*this, kDetail, a, a.window, true);
     const ClipImage neutral = fetch_image(*this, kNeutral, a, a.window, false);
@@ -77,8 +81,7 @@ class ApplyDetailEffect final : public Effect {
 
     const Rect window = to_rows(a.window, 0);
     const Rect region = covered_region(window, {&b_view, &d.view(), &n_view});
-    const std::optional<Image> weight =
-        mask_times_mix(m.mask_channel(), params.get_double("mix"), region);
+    const std::optional<Image> weight = mask_times_mix(m.mask_channel(), params.get(kMix), region);
     const Image weighted = weight ? weighted_detail(d.view(), *weight, region) : Image();
     const ConstImageView detail_view = weight ? weighted.view() : d.view();
     const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
@@ -116,6 +119,8 @@ class ApplyDetailEffect final : public Effect {
 const EffectDefinition kApplyDetailDefinition{
     "ApplyDetail",
     "org.crease.ApplyDetail",
+    1,  // version 1.0
+    0,
     "Puts a difference map (RGB = D, A = validity) onto a base normal map, add or rnm, as "
     "`crease apply`; Mask x Mix fades the detail per pixel. Strength 0 or Mix 0 passes the "
     "base through. Vectors in camera space, never premultiplied.",

@@ -17,6 +17,7 @@
 #include "io/marker_file.h"
 #include "method/expression_blend.h"
 #include "method/expression_solve.h"
+#include "method/setting_text.h"
 #include "nodes/detail/blend_detail.h"
 #include "nodes/error.h"
 #include "plugin/effects/effect_list.h"
@@ -32,55 +33,78 @@ constexpr const char* kMask = "Mask";
 constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 enum Source { kInputs = 0, kMarkers = 1 };
 
-struct Names {
-  std::array<std::string, kExamples> clips, weights;
-  std::array<std::string, kOffsets> marker_names, marker_offsets;
+// The parameters, in the order hosts show them: the source, then a weight per Example input
+// (described with its clip), the files, the marker offsets, the mix. The generated ones are
+// kept alive for the host (it may hold the pointers).
+const ChoiceParam kSource{"source",
+                          "Weights from",
+                          "inputs: the Example inputs, each with its weight; markers: solved from "
+                          "a markers file over EXAMPLES.json, whose maps are read from its files",
+                          {"inputs", "markers"},
+                          kInputs};
+struct ExampleInput {
+  std::string clip;
+  DoubleParam weight;
 };
-const Names& names() {
-  static const Names n = [] {
-    Names m;
-    for (int i = 0; i < kExamples; ++i) {
-      m.clips[std::size_t(i)] = fmt::format("Example{}", i + 1);
-      m.weights[std::size_t(i)] = fmt::format("weight{}", i + 1);
-    }
-    for (int i = 0; i < kOffsets; ++i) {
-      m.marker_names[std::size_t(i)] = fmt::format("marker{}_name", i + 1);
-      m.marker_offsets[std::size_t(i)] = fmt::format("marker{}_offset", i + 1);
-    }
+const std::array<ExampleInput, kExamples>& example_inputs() {
+  static const std::array<ExampleInput, kExamples> inputs = [] {
+    std::array<ExampleInput, kExamples> e;
+    for (int i = 0; i < kExamples; ++i)
+      e[std::size_t(i)] = {fmt::format("Example{}", i + 1),
+                           {fmt::format("weight{}", i + 1),
+                            fmt::format("Weight {}", i + 1),
+                            "c_i of this Example input's difference map",
+                            0.0,
+                            {-100, 100, 0, 1}}};
+    return e;
+  }();
+  return inputs;
+}
+const StringParam kExamplesFile{"examples_file", "EXAMPLES.json",
+                                std::string(setting_text::kExamplesFile) + ", in markers mode",
+                                true};
+const StringParam kMarkersFile{"markers_file", "Markers",
+                               std::string(setting_text::kMarkersFile) + " (markers mode)", true};
+const BoolParam kSimilarity{"similarity", "Similarity", setting_text::kSimilarity, false};
+struct MarkerOffset {
+  StringParam name;
+  Double2DParam offset;
+};
+const std::array<MarkerOffset, kOffsets>& marker_offsets() {
+  static const std::array<MarkerOffset, kOffsets> offsets = [] {
+    std::array<MarkerOffset, kOffsets> m;
+    for (int i = 0; i < kOffsets; ++i)
+      m[std::size_t(i)] = {
+          {fmt::format("marker{}_name", i + 1), fmt::format("Marker {} name", i + 1),
+           "A 2D marker of the markers file to move", false},
+          {fmt::format("marker{}_offset", i + 1),
+           fmt::format("Marker {} offset", i + 1),
+           "How far that marker moves (canonical pixels, y up), before the solve",
+           {0, 0},
+           kOfxParamDoubleTypeXY}};
     return m;
   }();
-  return n;
+  return offsets;
 }
+const DoubleParam kMix{"mix", "Mix", "Scales the validity (A) with the mask", 1.0, {0, 1, 0, 1}};
 
 void describe(const EffectDescriptor& d) {
-  ParamDefiner p = d.params();
-  p.add_choice("source", "Weights from",
-               "inputs: the Example inputs, each with its weight; markers: solved from a markers "
-               "file over EXAMPLES.json, whose maps are read from its files",
-               {"inputs", "markers"}, kInputs);
-  for (int i = 0; i < kExamples; ++i) {
-    d.add_clip(names().clips[std::size_t(i)].c_str(),
-               {kOfxImageComponentRGBA, kOfxImageComponentRGB}, true);
-    const std::string label = fmt::format("Weight {}", i + 1);
-    p.add_double(names().weights[std::size_t(i)].c_str(), label.c_str(),
-                 "c_i of this Example input's difference map", 0.0, {-100, 100, 0, 1});
+  const ParamDefiner p = d.params();
+  p.add(kSource);
+  for (const ExampleInput& e : example_inputs()) {
+    d.add_clip(e.clip.c_str(), {kOfxImageComponentRGBA, kOfxImageComponentRGB}, true);
+    p.add(e.weight);
   }
   d.add_mask_clip(kMask);
   d.add_output_clip();
-  p.add_string("examples_file", "EXAMPLES.json", "The expression space (markers mode)", true);
-  p.add_string("markers_file", "Markers", "Markers CSV to solve the weights for (markers mode)",
-               true);
-  p.add_bool("similarity", "Similarity", "Stabilize with rigid motion plus uniform scale", false);
-  for (int i = 0; i < kOffsets; ++i) {
-    const std::string name = fmt::format("Marker {} name", i + 1);
-    const std::string offset = fmt::format("Marker {} offset", i + 1);
-    p.add_string(names().marker_names[std::size_t(i)].c_str(), name.c_str(),
-                 "A 2D marker of the markers file to move", false);
-    p.add_double2d(names().marker_offsets[std::size_t(i)].c_str(), offset.c_str(),
-                   "How far that marker moves (canonical pixels, y up), before the solve", {0, 0},
-                   kOfxParamDoubleTypeXY);
+  p.add(kExamplesFile);
+  p.add(kMarkersFile);
+  p.add(kSimilarity);
+  for (const MarkerOffset& m : marker_offsets()) {
+    p.add(m.name);
+    p.add(m.offset);
   }
-  p.add_double("mix", "Mix", "Scales the validity (A) with the mask", 1.0, {0, 1, 0, 1});
+  p.add(kMix);
 }
 
 /// What markers mode reads and solves, kept while its parameters stay the same.
@@ -99,7 +123,7 @@ class DetailBlendEffect final : public Effect {
 
   std::optional<OfxRectD> region_of_definition(const FrameArgs& a) override {
     const ParamValues p = params(a.time);
-    if (p.get_choice("source") == kMarkers) {
+    if (p.get(kSource) == kMarkers) {
       try {
         const std::shared_ptr<const FileBlend> blend = file_blend(p);
         const OfxRectI r = from_rows(blend->set.data_window, blend->top);
@@ -109,20 +133,21 @@ class DetailBlendEffect final : public Effect {
       }
     }
     std::optional<OfxRectD> rod;
-    for (const std::string& clip : names().clips)
-      if (auto r = connected_rod(*this, clip.c_str(), a.time))
+    for (const ExampleInput& e : example_inputs())
+      if (auto r = connected_rod(*this, e.clip.c_str(), a.time))
         rod = rod ? intersection(*rod, *r) : *r;
     return rod;
   }
 
   void render(const RenderArgs& a) override {
     const ParamValues p = params(a.time);
-    if (p.get_choice("source") == kMarkers) return render_from_files(a, p);
+    if (p.get(kSource) == kMarkers) return render_from_files(a, p);
     std::vector<ClipImage> images;
     std::vector<float> weights;
     for (int i = 0; i < kExamples; ++i) {
-      const float w = float(p.get_double(names().weights[std::size_t(i)].c_str()));
-      const char* clip = names().clips[std::size_t(i)].c_str();
+      const ExampleInput& e = example_inputs()[std::size_t(i)];
+      const float w = float(p.get(e.weight));
+      const char* clip = e.clip.c_str();
       if (w == 0 || !this->clip(clip).connected()) continue;  // unread, as the CLI's blend
       images.push_back(fetch_image(*this, clip, a, a.window, true));
       weights.push_back(w);
@@ -179,8 +204,7 @@ class DetailBlendEffect final : public Effect {
                   const Rect& region, int top) const {
     const ClipImage mask_image = fetch_image(*this, kMask, a, a.window, false);
     const InputPixels mask(mask_image, top);
-    const std::optional<Image> weight =
-        mask_times_mix(mask.mask_channel(), p.get_double("mix"), region);
+    const std::optional<Image> weight = mask_times_mix(mask.mask_channel(), p.get(kMix), region);
     if (!weight) return;
     for (int y = region.y0; y < region.y1; ++y)
       for (int x = region.x0; x < region.x1; ++x) out.view().pixel(x, y)[3] *= weight->at(x, y, 0);
@@ -191,8 +215,9 @@ class DetailBlendEffect final : public Effect {
   static Markers offset_markers(const ParamValues& p, const std::string& file) {
     Markers markers = read_marker_file(file);
     for (int i = 0; i < kOffsets; ++i) {
-      const std::string name = p.get_string(names().marker_names[std::size_t(i)].c_str());
-      const auto offset = p.get_double2d(names().marker_offsets[std::size_t(i)].c_str());
+      const MarkerOffset& m = marker_offsets()[std::size_t(i)];
+      const std::string name = p.get(m.name);
+      const auto offset = p.get(m.offset);
       if (name.empty() || (offset[0] == 0 && offset[1] == 0)) continue;
       if (markers.dimensions() != 2)
         throw_bad_input(
@@ -209,11 +234,11 @@ class DetailBlendEffect final : public Effect {
   }
 
   std::shared_ptr<const FileBlend> file_blend(const ParamValues& p) const {
-    const std::string examples = p.get_string("examples_file");
-    const std::string markers_file = p.get_string("markers_file");
+    const std::string examples = p.get(kExamplesFile);
+    const std::string markers_file = p.get(kMarkersFile);
     if (examples.empty() || markers_file.empty())
       throw_bad_input("markers mode needs the EXAMPLES.json and the markers file");
-    const bool similarity = p.get_bool("similarity");
+    const bool similarity = p.get(kSimilarity);
     const Markers markers = offset_markers(p, markers_file);
     std::string key = fmt::format("{}\n{}\n{}", examples, markers_file, similarity);
     for (int r = 0; r < markers.positions.rows(); ++r)
@@ -248,7 +273,7 @@ class DetailBlendEffect final : public Effect {
 
   std::vector<const char*> clip_names() const override {
     std::vector<const char*> clips;
-    for (const std::string& c : names().clips) clips.push_back(c.c_str());
+    for (const ExampleInput& e : example_inputs()) clips.push_back(e.clip.c_str());
     clips.push_back(kMask);
     clips.push_back(kOutput);
     return clips;
@@ -263,6 +288,8 @@ class DetailBlendEffect final : public Effect {
 const EffectDefinition kDetailBlendDefinition{
     "DetailBlend",
     "org.crease.DetailBlend",
+    1,  // version 1.0
+    0,
     "A synthesized difference map, sum of c_i D_i: from the Example inputs and their weights, or "
     "as `crease blend EXAMPLES.json --markers M.csv` (weights solved from the markers, maps and "
     "region masks read from EXAMPLES.json's files), with up to four 2D marker offsets to drag. "

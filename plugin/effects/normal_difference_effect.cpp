@@ -2,6 +2,7 @@
 // NormalDifference: the difference map D = N_expression − N_neutral, as `crease diff` makes it
 // (nodes/detail/normal_difference.h), with the optional high-pass; Mask × Mix is `crease diff
 // --mask`.
+#include "method/setting_text.h"
 #include "nodes/detail/normal_difference.h"
 #include "plugin/effects/effect_list.h"
 #include "plugin/support/effect_support.h"
@@ -16,18 +17,22 @@ constexpr const char* kNeutral = "Neutral";
 constexpr const char* kMask = "Mask";
 constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 
+// The parameters (then NormalChannels').
+const IntParam kHighpass{"highpass", "High-pass radius", setting_text::kHighpass, 0, 0, 10000, 100};
+const DoubleParam kMix{"mix",
+                       "Mix",
+                       "Scales the validity (A) with the mask: where the detail applies",
+                       1.0,
+                       {0, 1, 0, 1}};
+
 void describe(const EffectDescriptor& d) {
   d.add_clip(kExpression, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, false);
   d.add_clip(kNeutral, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, false);
   d.add_mask_clip(kMask);
   d.add_output_clip();
-  ParamDefiner p = d.params();
-  p.add_int("highpass", "High-pass radius",
-            "Remove drift broader than about R pixels (Gaussian sigma R/3, full-resolution "
-            "pixels); 0 = off",
-            0, 0, 10000, 100);
-  p.add_double("mix", "Mix", "Scales the validity (A) with the mask: where the detail applies", 1.0,
-               {0, 1, 0, 1});
+  const ParamDefiner p = d.params();
+  p.add(kHighpass);
+  p.add(kMix);
   NormalChannels::describe(p);
 }
 
@@ -72,8 +77,7 @@ class NormalDifferenceEffect final : public Effect {
 
     const Rect window = to_rows(a.window, 0);
     const Rect region = covered_region(window, {&e_view, &n_view});
-    const std::optional<Image> weight =
-        mask_times_mix(m.mask_channel(), params.get_double("mix"), region);
+    const std::optional<Image> weight = mask_times_mix(m.mask_channel(), params.get(kMix), region);
     const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
     const OutputPixels out(output, window, 0);
     for_each_band(region, [&](const Rect& band) {
@@ -85,7 +89,7 @@ class NormalDifferenceEffect final : public Effect {
 
  private:
   int footprint(OfxTime time, RenderScale scale) const {
-    return scaled_pixels(params(time).get_int("highpass"), scale);
+    return scaled_pixels(params(time).get(kHighpass), scale);
   }
   std::vector<const char*> clip_names() const override {
     return {kExpression, kNeutral, kMask, kOutput};
@@ -97,6 +101,8 @@ class NormalDifferenceEffect final : public Effect {
 const EffectDefinition kNormalDifferenceDefinition{
     "NormalDifference",
     "org.crease.NormalDifference",
+    1,  // version 1.0
+    0,
     "Difference map D = N_expression - N_neutral (RGB = D, A = validity x mask x mix), as "
     "`crease diff`. Normal maps: RGB = unit xyz in camera space (x right, y up, z toward the "
     "camera; other channel orders, signs and 0-1 packing by parameters), A = validity; never "

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "method/setting_text.h"
 #include "nodes/error.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/photometric_stereo.h"
@@ -24,48 +25,70 @@ constexpr int kLights = 8, kRequired = 3;
 constexpr const char* kMask = "Mask";
 constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 
-// Clip and parameter names per light, kept alive for the host (it may hold the pointers).
-struct LightNames {
-  std::string clip, direction, intensity;
+// Per light: its clip and its parameters (the parameters' table, with the ones below), kept
+// alive for the host (it may hold the pointers).
+struct LightInput {
+  std::string clip;
+  Double3DParam direction;
+  RgbParam intensity;
 };
-const std::array<LightNames, kLights>& light_names() {
-  static const std::array<LightNames, kLights> names = [] {
-    std::array<LightNames, kLights> n;
+const std::array<LightInput, kLights>& light_inputs() {
+  static const std::array<LightInput, kLights> inputs = [] {
+    std::array<LightInput, kLights> n;
     for (int i = 0; i < kLights; ++i)
-      n[std::size_t(i)] = {fmt::format("Light{}", i + 1), fmt::format("light{}_direction", i + 1),
-                           fmt::format("light{}_intensity", i + 1)};
+      n[std::size_t(i)] = {
+          fmt::format("Light{}", i + 1),
+          {fmt::format("light{}_direction", i + 1),
+           fmt::format("Light {} direction", i + 1),
+           "Toward the light of this input's photo, camera space (x right, y up, z toward the "
+           "camera); normalised",
+           {0, 0, 1},
+           {-1e6, 1e6, -1, 1}},
+          {fmt::format("light{}_intensity", i + 1),
+           fmt::format("Light {} intensity", i + 1),
+           "The light's RGB brightness (linear): each photo is divided by it",
+           {1, 1, 1}}};
     return n;
   }();
-  return names;
+  return inputs;
 }
 
+enum Output { kNormals = 0, kAlbedo = 1 };
+const ChoiceParam kOutputParam{
+    "output",
+    "Output",
+    std::string("normals: RGB = unit xyz, A = validity; albedo: RGB = ") +
+        setting_text::kAlbedoOutput + ", A = 1",
+    {"normals", "albedo"},
+    kNormals};
+const BoolParam kDenoise{"denoise", "Denoise", setting_text::kDenoise, false};
+const DoubleParam kDenoiseSpatial{"denoise_spatial",
+                                  "Denoise spatial sigma",
+                                  setting_text::kDenoiseSpatial,
+                                  BilateralNormalsOptions{}.spatial_sigma,
+                                  {0.01, 1000, 0.5, 10}};
+const DoubleParam kDenoiseRange{"denoise_range",
+                                "Denoise range sigma",
+                                setting_text::kDenoiseRange,
+                                BilateralNormalsOptions{}.range_sigma_deg,
+                                {0, 180, 0, 90}};
+
 void describe(const EffectDescriptor& d) {
-  ParamDefiner p = d.params();
+  const ParamDefiner p = d.params();
   for (int i = 0; i < kLights; ++i) {
-    const LightNames& n = light_names()[std::size_t(i)];
+    const LightInput& n = light_inputs()[std::size_t(i)];
     d.add_clip(n.clip.c_str(),
                {kOfxImageComponentRGBA, kOfxImageComponentRGB, kOfxImageComponentAlpha},
                i >= kRequired);
-    const std::string label = fmt::format("Light {} direction", i + 1);
-    p.add_double3d(n.direction.c_str(), label.c_str(),
-                   "Toward the light of this input's photo, camera space (x right, y up, z "
-                   "toward the camera); normalised",
-                   {0, 0, 1}, {-1e6, 1e6, -1, 1});
-    const std::string intensity = fmt::format("Light {} intensity", i + 1);
-    p.add_rgb(n.intensity.c_str(), intensity.c_str(),
-              "The light's RGB brightness (linear): each photo is divided by it", {1, 1, 1});
+    p.add(n.direction);
+    p.add(n.intensity);
   }
   d.add_mask_clip(kMask);
   d.add_output_clip();
-  p.add_choice("output", "Output",
-               "normals: RGB = unit xyz, A = validity; albedo: RGB = the fitted albedo (working "
-               "space), A = 1",
-               {"normals", "albedo"}, 0);
-  p.add_bool("denoise", "Denoise", "Edge-preserving (bilateral) filter of the normals", false);
-  p.add_double("denoise_spatial", "Denoise spatial sigma", "Full-resolution pixels", 2.0,
-               {0.01, 1000, 0.5, 10});
-  p.add_double("denoise_range", "Denoise range sigma", "Degrees between normals", 30.0,
-               {0, 180, 0, 90});
+  p.add(kOutputParam);
+  p.add(kDenoise);
+  p.add(kDenoiseSpatial);
+  p.add(kDenoiseRange);
   NormalChannels::describe(p);
 }
 
@@ -74,13 +97,13 @@ class PhotometricStereoEffect final : public Effect {
   using Effect::Effect;
 
   std::optional<OfxRectD> region_of_definition(const FrameArgs& a) override {
-    return connected_rod(*this, light_names()[0].clip.c_str(), a.time);
+    return connected_rod(*this, light_inputs()[0].clip.c_str(), a.time);
   }
 
   void regions_of_interest(const FrameArgs& a, const OfxRectD& roi,
                            const RegionsOfInterest& out) override {
     const double r = footprint(a.time, a.scale) / std::min(a.scale.x, a.scale.y);
-    for (const LightNames& n : light_names()) out.set(n.clip, grown(roi, r, r));
+    for (const LightInput& n : light_inputs()) out.set(n.clip, grown(roi, r, r));
     out.set(kMask, grown(roi, r, r));
   }
 
@@ -91,11 +114,11 @@ class PhotometricStereoEffect final : public Effect {
     std::vector<ClipImage> images;
     std::vector<PhotometricLight> lights;
     for (int i = 0; i < kLights; ++i) {
-      const LightNames& n = light_names()[std::size_t(i)];
+      const LightInput& n = light_inputs()[std::size_t(i)];
       ClipImage image = fetch_image(*this, n.clip.c_str(), a, need, i < kRequired);
       if (image.empty()) continue;
-      const auto d = params.get_double3d(n.direction.c_str());
-      const auto e = params.get_double3d(n.intensity.c_str());
+      const auto d = params.get(n.direction);
+      const auto e = params.get(n.intensity);
       PhotometricLight light;
       // Normalised as a --lights file's direction is (io/light_file.cpp): the float values'
       // norm in double, so both give the same bits.
@@ -122,8 +145,8 @@ class PhotometricStereoEffect final : public Effect {
     const Rect frame = views.front().bounds();
     const std::optional<Image> mask = mask_times_mix(mask_pixels.mask_channel(), 1.0, frame);
 
-    const bool albedo_out = params.get_choice("output") == 1;
-    const bool denoise = params.get_bool("denoise") && !albedo_out;
+    const bool albedo_out = params.get(kOutputParam) == kAlbedo;
+    const bool denoise = params.get(kDenoise) && !albedo_out;
     const Rect window = to_rows(a.window, 0);
     const Rect fit = intersect(denoise ? window.padded(fp) : window, frame);
     Image normals(fit, 4), albedo(albedo_out ? fit : Rect{}, 3);
@@ -161,18 +184,18 @@ class PhotometricStereoEffect final : public Effect {
  private:
   static BilateralNormalsOptions denoise_options(const ParamValues& p, RenderScale scale) {
     BilateralNormalsOptions b;
-    b.spatial_sigma = float(p.get_double("denoise_spatial") * std::min(scale.x, scale.y));
-    b.range_sigma_deg = float(p.get_double("denoise_range"));
+    b.spatial_sigma = float(p.get(kDenoiseSpatial) * std::min(scale.x, scale.y));
+    b.range_sigma_deg = float(p.get(kDenoiseRange));
     return b;
   }
   int footprint(OfxTime time, RenderScale scale) const {
     const ParamValues p = params(time);
-    if (!p.get_bool("denoise") || p.get_choice("output") == 1) return 0;
+    if (!p.get(kDenoise) || p.get(kOutputParam) == kAlbedo) return 0;
     return bilateral_normals_footprint(denoise_options(p, scale));
   }
   std::vector<const char*> clip_names() const override {
     std::vector<const char*> names;
-    for (const LightNames& n : light_names()) names.push_back(n.clip.c_str());
+    for (const LightInput& n : light_inputs()) names.push_back(n.clip.c_str());
     names.push_back(kMask);
     names.push_back(kOutput);
     return names;
@@ -184,6 +207,8 @@ class PhotometricStereoEffect final : public Effect {
 const EffectDefinition kPhotometricStereoDefinition{
     "PhotometricStereo",
     "org.crease.PhotometricStereo",
+    1,  // version 1.0
+    0,
     "Normals (RGB = unit xyz in camera space, A = validity) or albedo from 3 to 8 photos of one "
     "viewpoint, each under its own distant light (direction and RGB intensity per input), as "
     "`crease sfs IMG1 IMG2 IMG3 ... --lights FILE`: robust per-pixel least squares. Photos are "

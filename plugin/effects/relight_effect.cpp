@@ -6,6 +6,7 @@
 // Interactive renders use the renderer's preview (direct light, one sample); the host's abort
 // is checked after every sample pass. The subdivided geometry and its BVH are built once per
 // scene file and shared by every render of the instance.
+#include <array>
 #include <cmath>
 #include <memory>
 #include <mutex>
@@ -15,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "io/frame_set.h"
+#include "method/setting_text.h"
 #include "nodes/error.h"
 #include "plugin/effects/effect_list.h"
 #include "plugin/support/effect_support.h"
@@ -44,66 +46,126 @@ constexpr OutputAov kOutputAovs[] = {
     {"diffuse", renderer::AovKind::Diffuse}, {"specular", renderer::AovKind::Specular},
     {"lights", renderer::AovKind::Light}};
 
-// The parameter of light slot `slot` (1-based) named `what`: "light2_type".
-std::string slot_param(int slot, const char* what) {
-  return fmt::format("light{}{}{}", slot, *what ? "_" : "", what);
+// The parameters, in the order hosts show them. The light slots' are generated (light2_type)
+// and kept alive for the host (it may hold the pointers).
+namespace text = setting_text;
+const StringParam kSceneFile{
+    "scene_file", "SCENE.json",
+    std::string(text::kSceneFile) + "; frame tokens (####, %04d, $F4, @) take the host's frame",
+    true};
+const IntParam kSamples{
+    "samples", "Samples", std::string(text::kSamples) + " (0: the scene's)", 0, 0, 1 << 20, 256};
+const DoubleParam kDetailStrength{"detail_strength",
+                                  "Detail strength",
+                                  "Weight of the Detail input (1 = as measured)",
+                                  1.0,
+                                  {-100, 100, 0, 2}};
+enum Mode { kAdd = 0, kRnm = 1 };
+const ChoiceParam kDetailMode{
+    "detail_mode", "Detail mode", "How the detail bends the shading normal", {"add", "rnm"}, kAdd};
+const StringParam kDetailMaterial{"detail_material", "Detail material",
+                                  "The material the Detail input goes on (empty: every material)",
+                                  false};
+const BoolParam kSceneLights{"scene_lights", "Scene lights", "Keep the lights the SCENE.json has",
+                             true};
+const DoubleParam kSceneLightGain{"scene_light_gain",
+                                  "Scene light gain",
+                                  "Multiplies every scene light (irradiance or radiance)",
+                                  1.0,
+                                  {0, 1e9, 0, 4}};
+
+enum SlotType { kDirectional = 0, kSphere = 1, kEnvironment = 2 };
+struct LightSlot {
+  BoolParam enabled;
+  ChoiceParam type;
+  Double3DParam direction, position;
+  DoubleParam radius;
+  RgbParam colour;
+  DoubleParam intensity;
+};
+const std::array<LightSlot, kLightSlots>& light_slots() {
+  static const std::array<LightSlot, kLightSlots> slots = [] {
+    std::array<LightSlot, kLightSlots> s;
+    for (int i = 1; i <= kLightSlots; ++i) {
+      const std::string name = fmt::format("light{}", i), label = fmt::format("Light {}", i);
+      s[std::size_t(i - 1)] = {
+          {name, label,
+           "Add this light to the scene's (named slot1, slot2, slot3 for the light AOV)", false},
+          {name + "_type",
+           label + " type",
+           "directional: parallel light from a direction; sphere: an area light at a position; "
+           "environment: uniform light from every direction",
+           {"directional", "sphere", "environment"},
+           kDirectional},
+          {name + "_direction",
+           label + " direction",
+           "Toward a directional light, world space (normalised)",
+           {0, 0, 1},
+           {-1e6, 1e6, -1, 1}},
+          {name + "_position",
+           label + " position",
+           "A sphere light's centre, world space (scene units)",
+           {0, 0, 5},
+           {-1e9, 1e9, -10, 10}},
+          {name + "_radius",
+           label + " radius",
+           "A sphere light's radius (scene units)",
+           0.5,
+           {1e-6, 1e9, 0.01, 5}},
+          {name + "_color", label + " colour", "ACEScg, linear", {1, 1, 1}},
+          {name + "_intensity",
+           label + " intensity",
+           "Times the colour: the irradiance on a surface facing a directional light, the "
+           "radiance of a sphere's surface or of the environment",
+           1.0,
+           {0, 1e9, 0, 10}}};
+    }
+    return s;
+  }();
+  return slots;
 }
+
+// Not animated: clip preferences (which read it without a time) depend on it.
+const ChoiceParam kOutputParam{
+    "output",
+    "Output",
+    "beauty, or one AOV of `crease render`: albedo, N (world-space shading normal), Z (camera "
+    "depth), diffuse, specular, or the light named below",
+    {"beauty", "albedo", "N", "Z", "diffuse", "specular", "light"},
+    0};
+const StringParam kOutputLight{
+    "output_light", "Output light",
+    "The light whose contribution `light` outputs: a scene light's name or slot1-3", false};
+const BoolParam kInteractivePreview{
+    "interactive_preview", "Preview when interactive",
+    std::string(text::kPreview) + ", while the host renders for a viewer", true};
 
 void describe(const EffectDescriptor& d) {
   // A texture is looked up anywhere: the whole image, never tiles.
   d.add_clip(kDetail, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, true, false);
   d.add_output_clip();
-  ParamDefiner p = d.params();
-  p.add_string("scene_file", "SCENE.json",
-               "The scene (camera, meshes, materials, lights); frame tokens (####, %04d, $F4, @) "
-               "take the host's frame",
-               true);
-  p.add_int("samples", "Samples", "Samples per pixel (0: the scene's)", 0, 0, 1 << 20, 256);
-  p.add_double("detail_strength", "Detail strength", "Weight of the Detail input (1 = as measured)",
-               1.0, {-100, 100, 0, 2});
-  p.add_choice("detail_mode", "Detail mode", "How the detail bends the shading normal",
-               {"add", "rnm"}, 0);
-  p.add_string("detail_material", "Detail material",
-               "The material the Detail input goes on (empty: every material)", false);
-  p.add_bool("scene_lights", "Scene lights", "Keep the lights the SCENE.json has", true);
-  p.add_double("scene_light_gain", "Scene light gain",
-               "Multiplies every scene light (irradiance or radiance)", 1.0, {0, 1e9, 0, 4});
-  for (int i = 1; i <= kLightSlots; ++i) {
-    const std::string label = fmt::format("Light {}", i);
-    p.add_bool(slot_param(i, "").c_str(), label.c_str(),
-               "Add this light to the scene's (named slot1, slot2, slot3 for the light AOV)",
-               false);
-    p.add_choice(slot_param(i, "type").c_str(), (label + " type").c_str(),
-                 "directional: parallel light from a direction; sphere: an area light at a "
-                 "position; environment: uniform light from every direction",
-                 {"directional", "sphere", "environment"}, 0);
-    p.add_double3d(slot_param(i, "direction").c_str(), (label + " direction").c_str(),
-                   "Toward a directional light, world space (normalised)", {0, 0, 1},
-                   {-1e6, 1e6, -1, 1});
-    p.add_double3d(slot_param(i, "position").c_str(), (label + " position").c_str(),
-                   "A sphere light's centre, world space (scene units)", {0, 0, 5},
-                   {-1e9, 1e9, -10, 10});
-    p.add_double(slot_param(i, "radius").c_str(), (label + " radius").c_str(),
-                 "A sphere light's radius (scene units)", 0.5, {1e-6, 1e9, 0.01, 5});
-    p.add_rgb(slot_param(i, "color").c_str(), (label + " colour").c_str(), "ACEScg, linear",
-              {1, 1, 1});
-    p.add_double(slot_param(i, "intensity").c_str(), (label + " intensity").c_str(),
-                 "Times the colour: the irradiance on a surface facing a directional light, the "
-                 "radiance of a sphere's surface or of the environment",
-                 1.0, {0, 1e9, 0, 10});
+  const ParamDefiner p = d.params();
+  p.add(kSceneFile);
+  p.add(kSamples);
+  p.add(kDetailStrength);
+  p.add(kDetailMode);
+  p.add(kDetailMaterial);
+  p.add(kSceneLights);
+  p.add(kSceneLightGain);
+  for (const LightSlot& slot : light_slots()) {
+    p.add(slot.enabled);
+    p.add(slot.type);
+    p.add(slot.direction);
+    p.add(slot.position);
+    p.add(slot.radius);
+    p.add(slot.colour);
+    p.add(slot.intensity);
   }
-  // Not animated: clip preferences (which read it without a time) depend on it.
-  p.add_choice("output", "Output",
-               "beauty, or one AOV of `crease render`: albedo, N (world-space shading normal), "
-               "Z (camera depth), diffuse, specular, or the light named below",
-               {"beauty", "albedo", "N", "Z", "diffuse", "specular", "light"}, 0)
-      .set_int(kOfxParamPropAnimates, 0);
-  p.add_string("output_light", "Output light",
-               "The light whose contribution `light` outputs: a scene light's name or slot1-3",
-               false);
-  d.properties().set_strings(kOfxImageEffectPropClipPreferencesSlaveParam, {"output"});
-  p.add_bool("interactive_preview", "Preview when interactive",
-             "Direct light at one sample while the host renders for a viewer", true);
+  p.add(kOutputParam).set_int(kOfxParamPropAnimates, 0);
+  p.add(kOutputLight);
+  d.properties().set_strings(kOfxImageEffectPropClipPreferencesSlaveParam,
+                             {kOutputParam.name.c_str()});
+  p.add(kInteractivePreview);
 }
 
 /// A scene file read once, with its geometry built: relighting reuses both.
@@ -140,7 +202,7 @@ class RelightEffect final : public Effect {
     const ClipImage detail = fetch_image(*this, kDetail, a, std::nullopt, false);
     if (!detail.empty()) put_detail(p, detail, scene);
     const renderer::RenderScene ready(scene, loaded->geometry);
-    const auto output = Output(p.get_choice("output"));
+    const auto output = Output(p.get(kOutputParam));
     const renderer::AovLayout layout(output == Output::Beauty
                                          ? std::vector<std::string>{}
                                          : std::vector<std::string>{kOutputAovs[int(output)].name},
@@ -149,8 +211,8 @@ class RelightEffect final : public Effect {
 
     renderer::RenderOptions options;
     options.frame = loaded->frame.value_or(0);
-    options.samples = p.get_int("samples");
-    options.preview = a.interactive && p.get_bool("interactive_preview");
+    options.samples = p.get(kSamples);
+    options.preview = a.interactive && p.get(kInteractivePreview);
     const int top = scene.camera.height;
     const Rect window = to_rows(a.window, top);
     const Rect region = intersect(window, Rect::from_size(scene.camera.width, top));
@@ -179,7 +241,7 @@ class RelightEffect final : public Effect {
 
  private:
   std::shared_ptr<const LoadedScene> scene(const ParamValues& p, OfxTime time) const {
-    const std::string path = p.get_string("scene_file");
+    const std::string path = p.get(kSceneFile);
     if (path.empty()) throw_bad_input("no SCENE.json: set the scene file");
     std::optional<int> frame;
     if (has_frame_token(path)) frame = int(std::lround(time));
@@ -206,7 +268,7 @@ class RelightEffect final : public Effect {
     std::vector<renderer::Light> added;
     int environment = 0;  // the slot that has one
     for (int i = 1; i <= kLightSlots; ++i) {
-      if (!p.get_bool(slot_param(i, "").c_str())) continue;
+      if (!p.get(light_slots()[std::size_t(i - 1)].enabled)) continue;
       added.push_back(slot_light(p, i));
       if (added.back().type != renderer::LightType::Environment) continue;
       if (environment)
@@ -216,8 +278,8 @@ class RelightEffect final : public Effect {
             i, i, environment, environment));
       environment = i;
     }
-    if (p.get_bool("scene_lights")) {
-      const float gain = float(p.get_double("scene_light_gain"));
+    if (p.get(kSceneLights)) {
+      const float gain = float(p.get(kSceneLightGain));
       for (renderer::Light light : from.lights) {
         if (environment && light.type == renderer::LightType::Environment) continue;
         light.irradiance *= gain;
@@ -230,17 +292,17 @@ class RelightEffect final : public Effect {
   }
 
   static renderer::Light slot_light(const ParamValues& p, int slot) {
-    const auto vector = [&](const char* what) {
-      const auto v = p.get_double3d(slot_param(slot, what).c_str());
+    const LightSlot& params = light_slots()[std::size_t(slot - 1)];
+    const auto vector = [&](const auto& param) {
+      const auto v = p.get(param);
       return Eigen::Vector3d(v[0], v[1], v[2]);
     };
-    const Eigen::Vector3d colour =
-        vector("color") * p.get_double(slot_param(slot, "intensity").c_str());
+    const Eigen::Vector3d colour = vector(params.colour) * p.get(params.intensity);
     renderer::Light light;
     light.name = fmt::format("slot{}", slot);  // not light<i>, the scene's unnamed lights' names
-    switch (p.get_choice(slot_param(slot, "type").c_str())) {
-      case 0: {
-        const Eigen::Vector3d d = vector("direction");
+    switch (p.get(params.type)) {
+      case kDirectional: {
+        const Eigen::Vector3d d = vector(params.direction);
         if (!(d.norm() > 0) || !std::isfinite(d.norm()))
           throw_bad_input(fmt::format("Light {} direction: not a finite, non-zero vector", slot));
         light.type = renderer::LightType::Directional;
@@ -248,10 +310,10 @@ class RelightEffect final : public Effect {
         light.irradiance = colour.cast<float>().array();
         break;
       }
-      case 1:
+      case kSphere:
         light.type = renderer::LightType::Sphere;
-        light.centre = vector("position").cast<float>();
-        light.radius = float(p.get_double(slot_param(slot, "radius").c_str()));
+        light.centre = vector(params.position).cast<float>();
+        light.radius = float(p.get(params.radius));
         light.radiance = colour.cast<float>().array();
         break;
       default:
@@ -267,7 +329,7 @@ class RelightEffect final : public Effect {
   static int aov_offset(const ParamValues& p, Output output, const renderer::AovLayout& layout,
                         const std::vector<renderer::Light>& lights) {
     if (output != Output::Light) return layout.offset(kOutputAovs[int(output)].kind);
-    const std::string name = p.get_string("output_light");
+    const std::string name = p.get(kOutputLight);
     std::string known;
     for (std::size_t i = 0; i < lights.size(); ++i) {
       if (lights[i].name == name) return layout.offset(renderer::AovKind::Light, int(i));
@@ -298,14 +360,14 @@ class RelightEffect final : public Effect {
         for (int c = 0; c < 3; ++c) d[c] = s[c];
         d[3] = v.channels() > 3 ? s[3] : 1.0f;
       }
-    const std::string material = p.get_string("detail_material");
+    const std::string material = p.get(kDetailMaterial);
     bool found = material.empty();
     for (renderer::Material& m : scene.materials) {
       if (!material.empty() && m.name != material) continue;
       found = true;
       m.detail.map.image = texture;
-      m.detail.strength = float(p.get_double("detail_strength"));
-      m.detail.mode = p.get_choice("detail_mode") == 1 ? DetailMode::Rnm : DetailMode::Add;
+      m.detail.strength = float(p.get(kDetailStrength));
+      m.detail.mode = p.get(kDetailMode) == kRnm ? DetailMode::Rnm : DetailMode::Add;
     }
     if (!found)
       throw_bad_input(
@@ -324,7 +386,7 @@ class RelightEffect final : public Effect {
     // The beauty and the light-transport AOVs are radiance summed over each pixel's samples:
     // the mesh's share is coverage-weighted, i.e. premultiplied by A. N and Z are not: a unit
     // normal and a nearest depth, data beside the coverage.
-    const auto output = Output(params(0).get_choice("output"));
+    const auto output = Output(params(0).get(kOutputParam));
     const bool data = output == Output::Normal || output == Output::Depth;
     out.set_string(kOfxImageEffectPropPreMultiplication,
                    data ? kOfxImageUnPreMultiplied : kOfxImagePreMultiplied);
@@ -339,6 +401,8 @@ class RelightEffect final : public Effect {
 const EffectDefinition kRelightDefinition{
     "Relight",
     "org.crease.Relight",
+    1,  // version 1.0
+    0,
     "Path-traced relighting of a SCENE.json (as `crease render`): the Detail input (UV-space "
     "difference map) on the materials, the scene's lights and up to three more, the beauty or one "
     "AOV as RGBA in ACEScg. "

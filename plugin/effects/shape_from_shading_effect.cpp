@@ -11,6 +11,7 @@
 #include <fmt/format.h>
 
 #include "io/colour.h"
+#include "method/setting_text.h"
 #include "nodes/error.h"
 #include "nodes/image/luminance.h"
 #include "nodes/normals/bilateral_normals.h"
@@ -36,6 +37,45 @@ constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 enum RangeMode { kAuto = 0, kManual = 1 };
 enum Calibration { kNone = 0, kSphere = 1, kCard = 2 };
 
+// The parameters (then NormalChannels'), in the order hosts show them.
+namespace text = setting_text;
+const Double3DParam kLight{"light", "Light direction", text::kLight, {0, 0, 1}, {-1e6, 1e6, -1, 1}};
+const BoolParam kEstimateLight{"estimate_light", "Estimate light",
+                               std::string(text::kEstimateLight) +
+                                   ", as `crease sfs --estimate-light`; the light direction above "
+                                   "is then not used",
+                               false};
+const ChoiceParam kRange{"range",
+                         "Intensity range",
+                         std::string(text::kAutoRange) + "; manual: the numbers below",
+                         {"auto", "manual"},
+                         kAuto};
+const DoubleParam kImin{
+    "imin", "Imin", std::string(text::kImin) + " (manual range)", 0.0, {-1e6, 1e6, 0, 1}};
+const DoubleParam kImax{
+    "imax", "Imax", std::string(text::kImax) + " (manual range)", 1.0, {-1e6, 1e6, 0, 1}};
+const ChoiceParam kCalibrationParam{
+    "calibration",
+    "Calibration",
+    std::string("The Calibration input shows ") + text::kCalibration + " (mask: CalibrationMask)",
+    {"none", "sphere", "card"},
+    kNone};
+const DoubleParam kGradientSigma{
+    "gradient_sigma", "Gradient sigma", text::kGradientSigma, 1.0, {0, 100, 0, 5}};
+const BoolParam kDenoise{"denoise", "Denoise", text::kDenoise, false};
+const DoubleParam kDenoiseSpatial{"denoise_spatial",
+                                  "Denoise spatial sigma",
+                                  text::kDenoiseSpatial,
+                                  BilateralNormalsOptions{}.spatial_sigma,
+                                  {0.01, 1000, 0.5, 10}};
+const DoubleParam kDenoiseRange{"denoise_range",
+                                "Denoise range sigma",
+                                text::kDenoiseRange,
+                                BilateralNormalsOptions{}.range_sigma_deg,
+                                {0, 180, 0, 90}};
+const DoubleParam kSaturation{
+    "saturation", "Saturation", std::string(text::kSaturation) + "; 0: none", 0.0, {0, 1e6, 0, 2}};
+
 void describe(const EffectDescriptor& d) {
   const auto colour = {kOfxImageComponentRGBA, kOfxImageComponentRGB, kOfxImageComponentAlpha};
   d.add_clip(kSource, colour, false);
@@ -45,40 +85,18 @@ void describe(const EffectDescriptor& d) {
   d.add_clip(kCalibration, colour, true, false);
   d.add_mask_clip(kCalibrationMask).set_int(kOfxImageEffectPropSupportsTiles, 0);
   d.add_output_clip();
-  ParamDefiner p = d.params();
-  p.add_double3d("light", "Light direction",
-                 "Toward the light, camera space (x right, y up, z toward the camera); "
-                 "normalised; z must be positive",
-                 {0, 0, 1}, {-1e6, 1e6, -1, 1});
-  p.add_bool("estimate_light", "Estimate light",
-             "Fit the light to the Mask's silhouette and the shading inside it (a roughly convex "
-             "Lambertian subject), as `crease sfs --estimate-light`; the light direction above "
-             "is then not used",
-             false);
-  p.add_choice("range", "Intensity range",
-               "auto: Imin, Imax from the subject's 1st and 99th percentiles (inside the mask); "
-               "manual: the numbers below",
-               {"auto", "manual"}, kAuto);
-  p.add_double("imin", "Imin", "Intensity of shadow (manual range)", 0.0, {-1e6, 1e6, 0, 1});
-  p.add_double("imax", "Imax", "Intensity of a surface facing the light (manual range)", 1.0,
-               {-1e6, 1e6, 0, 1});
-  p.add_choice("calibration", "Calibration",
-               "The Calibration input shows a target under the same light: a sphere (with its "
-               "CalibrationMask) gives Imin and Imax, a card facing the light gives Imax",
-               {"none", "sphere", "card"}, kNone);
-  p.add_double("gradient_sigma", "Gradient sigma",
-               "Derivative-of-Gaussian sigma for the image gradient, full-resolution pixels; 0: "
-               "central differences",
-               1.0, {0, 100, 0, 5});
-  p.add_bool("denoise", "Denoise", "Edge-preserving (bilateral) filter of the normals", false);
-  p.add_double("denoise_spatial", "Denoise spatial sigma", "Full-resolution pixels", 2.0,
-               {0.01, 1000, 0.5, 10});
-  p.add_double("denoise_range", "Denoise range sigma", "Degrees between normals", 30.0,
-               {0, 180, 0, 90});
-  p.add_double("saturation", "Saturation",
-               "Working-space value at or above which a colour channel is clipped (0: none; "
-               "byte and short images clip at their top code always)",
-               0.0, {0, 1e6, 0, 2});
+  const ParamDefiner p = d.params();
+  p.add(kLight);
+  p.add(kEstimateLight);
+  p.add(kRange);
+  p.add(kImin);
+  p.add(kImax);
+  p.add(kCalibrationParam);
+  p.add(kGradientSigma);
+  p.add(kDenoise);
+  p.add(kDenoiseSpatial);
+  p.add(kDenoiseRange);
+  p.add(kSaturation);
   NormalChannels::describe(p);
 }
 
@@ -212,21 +230,21 @@ class ShapeFromShadingEffect final : public Effect {
   Settings settings(OfxTime time, RenderScale scale) const {
     const ParamValues p = params(time);
     Settings s;
-    const auto light = p.get_double3d("light");
+    const auto light = p.get(kLight);
     // Normalised once, as `crease sfs --light` does before every node call.
     s.light = unit_light(Eigen::Vector3f(float(light[0]), float(light[1]), float(light[2])),
                          "the light parameter");
-    s.estimate_light = p.get_bool("estimate_light");
-    s.range = p.get_choice("range");
-    s.calibration = p.get_choice("calibration");
-    s.imin = float(p.get_double("imin"));
-    s.imax = float(p.get_double("imax"));
+    s.estimate_light = p.get(kEstimateLight);
+    s.range = p.get(kRange);
+    s.calibration = p.get(kCalibrationParam);
+    s.imin = float(p.get(kImin));
+    s.imax = float(p.get(kImax));
     const double k = std::min(scale.x, scale.y);
-    s.gradient_sigma = float(p.get_double("gradient_sigma") * k);
-    s.saturation = float(p.get_double("saturation"));
-    s.denoise = p.get_bool("denoise");
-    s.bilateral.spatial_sigma = float(p.get_double("denoise_spatial") * k);
-    s.bilateral.range_sigma_deg = float(p.get_double("denoise_range"));
+    s.gradient_sigma = float(p.get(kGradientSigma) * k);
+    s.saturation = float(p.get(kSaturation));
+    s.denoise = p.get(kDenoise);
+    s.bilateral.spatial_sigma = float(p.get(kDenoiseSpatial) * k);
+    s.bilateral.range_sigma_deg = float(p.get(kDenoiseRange));
     ShapeFromShadingOptions sfs;
     sfs.gradient.sigma = s.gradient_sigma;
     s.source_footprint = shape_from_shading_footprint(sfs) +
@@ -310,6 +328,8 @@ class ShapeFromShadingEffect final : public Effect {
 const EffectDefinition kShapeFromShadingDefinition{
     "ShapeFromShading",
     "org.crease.ShapeFromShading",
+    1,  // version 1.0
+    0,
     "Normals (RGB = unit xyz in camera space: x right, y up, z toward the camera; A = validity) "
     "from one photo under one directional light, as `crease sfs --light`. The Source is "
     "scene-linear colour in the working space (ACEScg); a premultiplied Source is "

@@ -38,6 +38,10 @@ class EffectDescriptor {
 struct EffectDefinition {
   const char* name;
   const char* identifier;
+  /// The plug-in's version, major.minor (OfxPlugin's pluginVersionMajor and pluginVersionMinor,
+  /// which hosts read before loading): each node has its own, set in its file.
+  unsigned int version_major;
+  unsigned int version_minor;
   const char* description;
   /// Truthful: every node's render is re-entrant (no state but mutex-guarded caches).
   const char* thread_safety;

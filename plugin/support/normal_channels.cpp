@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -11,7 +12,20 @@
 namespace crease::ofx {
 namespace {
 
-constexpr const char* kAxes[] = {"normal_x", "normal_y", "normal_z"};
+// The parameters' table: one choice per axis, then whether the values are packed.
+const std::vector<std::string> kChannelOptions{"R", "G", "B", "-R", "-G", "-B"};
+const ChoiceParam kAxes[] = {
+    {"normal_x", "Normal x",
+     "The channel holding the normal's x (camera right) in normal inputs and outputs",
+     kChannelOptions, 0},
+    {"normal_y", "Normal y",
+     "The channel holding the normal's y (camera up); -G for maps with y down (DirectX)",
+     kChannelOptions, 1},
+    {"normal_z", "Normal z", "The channel holding the normal's z (toward the camera)",
+     kChannelOptions, 2}};
+const BoolParam kPacked{
+    "normal_packed", "Normals packed 0-1",
+    "Normal inputs and outputs hold n*0.5 + 0.5 (as 8- and 16-bit normal maps do)", false};
 
 }  // namespace
 
@@ -19,29 +33,22 @@ bool NormalChannels::is_native() const {
   return channel == std::array<int, 3>{0, 1, 2} && sign == std::array<float, 3>{1, 1, 1} && !packed;
 }
 
-void NormalChannels::describe(ParamDefiner& p) {
-  const char* labels[] = {"Normal x", "Normal y", "Normal z"};
-  const char* hints[] = {
-      "The channel holding the normal's x (camera right) in normal inputs and outputs",
-      "The channel holding the normal's y (camera up); -G for maps with y down (DirectX)",
-      "The channel holding the normal's z (toward the camera)"};
-  for (int axis = 0; axis < 3; ++axis)
-    p.add_choice(kAxes[axis], labels[axis], hints[axis], {"R", "G", "B", "-R", "-G", "-B"}, axis);
-  p.add_bool("normal_packed", "Normals packed 0-1",
-             "Normal inputs and outputs hold n*0.5 + 0.5 (as 8- and 16-bit normal maps do)", false);
+void NormalChannels::describe(const ParamDefiner& p) {
+  for (const ChoiceParam& axis : kAxes) p.add(axis);
+  p.add(kPacked);
 }
 
 NormalChannels NormalChannels::from(const ParamValues& p) {
   NormalChannels n;
   for (int axis = 0; axis < 3; ++axis) {
-    const int choice = p.get_choice(kAxes[axis]);
+    const int choice = p.get(kAxes[axis]);
     n.channel[std::size_t(axis)] = choice % 3;
     n.sign[std::size_t(axis)] = choice < 3 ? 1.0f : -1.0f;
   }
   if (n.channel[0] == n.channel[1] || n.channel[0] == n.channel[2] || n.channel[1] == n.channel[2])
     throw_bad_input(
         "normal x, y and z: each must come from a different channel (R, G, B in some order)");
-  n.packed = p.get_bool("normal_packed");
+  n.packed = p.get(kPacked);
   return n;
 }
 

@@ -24,7 +24,7 @@ struct NormalChannels {
   bool is_native() const;
 
   /// The parameters: normal_x, normal_y, normal_z (R, G, B, −R, −G, −B) and normal_packed.
-  static void describe(ParamDefiner& p);
+  static void describe(const ParamDefiner& p);
   /// Throws BadInput unless the three axes take three different channels.
   static NormalChannels from(const ParamValues& p);
 

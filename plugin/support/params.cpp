@@ -17,10 +17,10 @@ ParamDefiner::ParamDefiner(OfxParamSetHandle set) : set_(set) {
   if (!set) throw HostError(kOfxStatErrBadHandle, "the host gave a null parameter set");
 }
 
-PropertySet ParamDefiner::define(const char* type, const char* name, const char* label,
-                                 const char* hint) {
+PropertySet ParamDefiner::define(const char* type, const std::string& name,
+                                 const std::string& label, const std::string& hint) const {
   OfxPropertySetHandle props = nullptr;
-  check(param_suite().paramDefine(set_, type, name, &props), "paramDefine", name);
+  check(param_suite().paramDefine(set_, type, name.c_str(), &props), "paramDefine", name);
   PropertySet p(props);
   p.set_string(kOfxPropLabel, label);
   p.set_string(kOfxParamPropHint, hint);
@@ -28,80 +28,72 @@ PropertySet ParamDefiner::define(const char* type, const char* name, const char*
   return p;
 }
 
-PropertySet ParamDefiner::add_double(const char* name, const char* label, const char* hint,
-                                     double value, const DoubleRange& range,
-                                     const char* double_type) {
-  PropertySet p = define(kOfxParamTypeDouble, name, label, hint);
-  p.set_string(kOfxParamPropDoubleType, double_type);
-  p.set_double(kOfxParamPropDefault, value);
-  p.set_double(kOfxParamPropMin, range.min);
-  p.set_double(kOfxParamPropMax, range.max);
-  p.set_double(kOfxParamPropDisplayMin, range.display_min);
-  p.set_double(kOfxParamPropDisplayMax, range.display_max);
+PropertySet ParamDefiner::add(const DoubleParam& d) const {
+  PropertySet p = define(kOfxParamTypeDouble, d.name, d.label, d.hint);
+  p.set_string(kOfxParamPropDoubleType, kOfxParamDoubleTypePlain);
+  p.set_double(kOfxParamPropDefault, d.value);
+  p.set_double(kOfxParamPropMin, d.range.min);
+  p.set_double(kOfxParamPropMax, d.range.max);
+  p.set_double(kOfxParamPropDisplayMin, d.range.display_min);
+  p.set_double(kOfxParamPropDisplayMax, d.range.display_max);
   return p;
 }
 
-PropertySet ParamDefiner::add_int(const char* name, const char* label, const char* hint, int value,
-                                  int min, int max, int display_max) {
-  PropertySet p = define(kOfxParamTypeInteger, name, label, hint);
-  p.set_int(kOfxParamPropDefault, value);
-  p.set_int(kOfxParamPropMin, min);
-  p.set_int(kOfxParamPropMax, max);
-  p.set_int(kOfxParamPropDisplayMin, min);
-  p.set_int(kOfxParamPropDisplayMax, display_max);
+PropertySet ParamDefiner::add(const IntParam& d) const {
+  PropertySet p = define(kOfxParamTypeInteger, d.name, d.label, d.hint);
+  p.set_int(kOfxParamPropDefault, d.value);
+  p.set_int(kOfxParamPropMin, d.min);
+  p.set_int(kOfxParamPropMax, d.max);
+  p.set_int(kOfxParamPropDisplayMin, d.min);
+  p.set_int(kOfxParamPropDisplayMax, d.display_max);
   return p;
 }
 
-PropertySet ParamDefiner::add_bool(const char* name, const char* label, const char* hint,
-                                   bool value) {
-  PropertySet p = define(kOfxParamTypeBoolean, name, label, hint);
-  p.set_int(kOfxParamPropDefault, value ? 1 : 0);
+PropertySet ParamDefiner::add(const BoolParam& d) const {
+  PropertySet p = define(kOfxParamTypeBoolean, d.name, d.label, d.hint);
+  p.set_int(kOfxParamPropDefault, d.value ? 1 : 0);
   return p;
 }
 
-PropertySet ParamDefiner::add_choice(const char* name, const char* label, const char* hint,
-                                     std::initializer_list<const char*> options, int value) {
-  PropertySet p = define(kOfxParamTypeChoice, name, label, hint);
-  p.set_strings(kOfxParamPropChoiceOption, options);
-  p.set_int(kOfxParamPropDefault, value);
+PropertySet ParamDefiner::add(const ChoiceParam& d) const {
+  PropertySet p = define(kOfxParamTypeChoice, d.name, d.label, d.hint);
+  p.set_strings(kOfxParamPropChoiceOption, d.options);
+  p.set_int(kOfxParamPropDefault, d.value);
   return p;
 }
 
-PropertySet ParamDefiner::add_string(const char* name, const char* label, const char* hint,
-                                     bool file_path) {
-  PropertySet p = define(kOfxParamTypeString, name, label, hint);
+PropertySet ParamDefiner::add(const StringParam& d) const {
+  PropertySet p = define(kOfxParamTypeString, d.name, d.label, d.hint);
   p.set_string(kOfxParamPropStringMode,
-               file_path ? kOfxParamStringIsFilePath : kOfxParamStringIsSingleLine);
-  if (file_path) p.set_int(kOfxParamPropStringFilePathExists, 1);
+               d.file_path ? kOfxParamStringIsFilePath : kOfxParamStringIsSingleLine);
+  if (d.file_path) p.set_int(kOfxParamPropStringFilePathExists, 1);
   p.set_string(kOfxParamPropDefault, "");
   return p;
 }
 
-PropertySet ParamDefiner::add_double2d(const char* name, const char* label, const char* hint,
-                                       std::array<double, 2> value, const char* double_type) {
-  PropertySet p = define(kOfxParamTypeDouble2D, name, label, hint);
-  p.set_string(kOfxParamPropDoubleType, double_type);
+PropertySet ParamDefiner::add(const Double2DParam& d) const {
+  PropertySet p = define(kOfxParamTypeDouble2D, d.name, d.label, d.hint);
+  p.set_string(kOfxParamPropDoubleType, d.double_type);
   p.set_string(kOfxParamPropDefaultCoordinateSystem, kOfxParamCoordinatesCanonical);
-  p.set_doubles(kOfxParamPropDefault, {value[0], value[1]});
+  p.set_doubles(kOfxParamPropDefault, {d.value[0], d.value[1]});
   return p;
 }
 
-PropertySet ParamDefiner::add_double3d(const char* name, const char* label, const char* hint,
-                                       std::array<double, 3> value, const DoubleRange& range) {
-  PropertySet p = define(kOfxParamTypeDouble3D, name, label, hint);
-  p.set_doubles(kOfxParamPropDefault, {value[0], value[1], value[2]});
-  p.set_doubles(kOfxParamPropMin, {range.min, range.min, range.min});
-  p.set_doubles(kOfxParamPropMax, {range.max, range.max, range.max});
-  p.set_doubles(kOfxParamPropDisplayMin, {range.display_min, range.display_min, range.display_min});
-  p.set_doubles(kOfxParamPropDisplayMax, {range.display_max, range.display_max, range.display_max});
+PropertySet ParamDefiner::add(const Double3DParam& d) const {
+  PropertySet p = define(kOfxParamTypeDouble3D, d.name, d.label, d.hint);
+  const DoubleRange& r = d.range;
+  p.set_doubles(kOfxParamPropDefault, {d.value[0], d.value[1], d.value[2]});
+  p.set_doubles(kOfxParamPropMin, {r.min, r.min, r.min});
+  p.set_doubles(kOfxParamPropMax, {r.max, r.max, r.max});
+  p.set_doubles(kOfxParamPropDisplayMin, {r.display_min, r.display_min, r.display_min});
+  p.set_doubles(kOfxParamPropDisplayMax, {r.display_max, r.display_max, r.display_max});
   p.set_strings(kOfxParamPropDimensionLabel, {"x", "y", "z"});
   return p;
 }
 
-PropertySet ParamDefiner::add_rgb(const char* name, const char* label, const char* hint,
-                                  std::array<double, 3> value) {
-  PropertySet p = define(kOfxParamTypeRGB, name, label, hint);
-  p.set_doubles(kOfxParamPropDefault, {value[0], value[1], value[2]});
+PropertySet ParamDefiner::add(const RgbParam& d) const {
+  PropertySet p = define(kOfxParamTypeRGB, d.name, d.label, d.hint);
+  p.set_doubles(kOfxParamPropDefault, {d.value[0], d.value[1], d.value[2]});
   return p;
 }
 
@@ -109,50 +101,65 @@ ParamValues::ParamValues(OfxParamSetHandle set, OfxTime time) : set_(set), time_
   if (!set) throw HostError(kOfxStatErrBadHandle, "the host gave a null parameter set");
 }
 
-OfxParamHandle ParamValues::handle(const char* name) const {
+OfxParamHandle ParamValues::handle(const std::string& name) const {
   OfxParamHandle h = nullptr;
-  check(param_suite().paramGetHandle(set_, name, &h, nullptr), "paramGetHandle", name);
-  if (!h) throw HostError(kOfxStatErrBadHandle, std::string("parameter ") + name + ": null handle");
+  check(param_suite().paramGetHandle(set_, name.c_str(), &h, nullptr), "paramGetHandle", name);
+  if (!h) throw HostError(kOfxStatErrBadHandle, "parameter " + name + ": null handle");
   return h;
 }
 
-double ParamValues::get_double(const char* name) const {
-  double v = 0;
-  check(param_suite().paramGetValueAtTime(handle(name), time_, &v), "paramGetValueAtTime", name);
-  return v;
-}
-
-int ParamValues::get_int(const char* name) const {
+int ParamValues::get_int(const std::string& name) const {
   int v = 0;
   check(param_suite().paramGetValueAtTime(handle(name), time_, &v), "paramGetValueAtTime", name);
   return v;
 }
 
-bool ParamValues::get_bool(const char* name) const {
-  return get_int(name) != 0;
-}
-int ParamValues::get_choice(const char* name) const {
-  return get_int(name);
-}
-
-std::string ParamValues::get_string(const char* name) const {
-  char* v = nullptr;
-  check(param_suite().paramGetValueAtTime(handle(name), time_, &v), "paramGetValueAtTime", name);
-  return v ? std::string(v) : std::string();
-}
-
-std::array<double, 2> ParamValues::get_double2d(const char* name) const {
-  std::array<double, 2> v{};
-  check(param_suite().paramGetValueAtTime(handle(name), time_, &v[0], &v[1]), "paramGetValueAtTime",
-        name);
-  return v;
-}
-
-std::array<double, 3> ParamValues::get_double3d(const char* name) const {
+std::array<double, 3> ParamValues::get_double3(const std::string& name) const {
   std::array<double, 3> v{};
   check(param_suite().paramGetValueAtTime(handle(name), time_, &v[0], &v[1], &v[2]),
         "paramGetValueAtTime", name);
   return v;
+}
+
+double ParamValues::get(const DoubleParam& p) const {
+  double v = 0;
+  check(param_suite().paramGetValueAtTime(handle(p.name), time_, &v), "paramGetValueAtTime",
+        p.name);
+  return v;
+}
+
+int ParamValues::get(const IntParam& p) const {
+  return get_int(p.name);
+}
+
+bool ParamValues::get(const BoolParam& p) const {
+  return get_int(p.name) != 0;
+}
+
+int ParamValues::get(const ChoiceParam& p) const {
+  return get_int(p.name);
+}
+
+std::string ParamValues::get(const StringParam& p) const {
+  char* v = nullptr;
+  check(param_suite().paramGetValueAtTime(handle(p.name), time_, &v), "paramGetValueAtTime",
+        p.name);
+  return v ? std::string(v) : std::string();
+}
+
+std::array<double, 2> ParamValues::get(const Double2DParam& p) const {
+  std::array<double, 2> v{};
+  check(param_suite().paramGetValueAtTime(handle(p.name), time_, &v[0], &v[1]),
+        "paramGetValueAtTime", p.name);
+  return v;
+}
+
+std::array<double, 3> ParamValues::get(const Double3DParam& p) const {
+  return get_double3(p.name);
+}
+
+std::array<double, 3> ParamValues::get(const RgbParam& p) const {
+  return get_double3(p.name);
 }
 
 }  // namespace crease::ofx

@@ -3,8 +3,8 @@
 
 #include <array>
 #include <cfloat>
-#include <initializer_list>
 #include <string>
+#include <vector>
 
 #include "plugin/abi/ofx_param.h"
 #include "plugin/support/properties.h"
@@ -17,34 +17,84 @@ struct DoubleRange {
   double display_min = 0, display_max = 1;
 };
 
-/// Defines parameters on an effect descriptor (Describe/DescribeInContext). Each call returns
-/// the new parameter's property set for anything further; every host call is checked.
+// One declaration per parameter: its script name (`name`, also what the effect reads it by),
+// label, hint, default and bounds. An effect keeps its parameters as constants of these types
+// (its parameter table), defines them with ParamDefiner::add and reads them with
+// ParamValues::get, which returns the parameter type's value. The strings live as long as the
+// declaration: the host may keep the pointers, so tables are namespace-scope constants or
+// function-local statics.
+
+/// A plain double (kOfxParamTypeDouble, kOfxParamDoubleTypePlain).
+struct DoubleParam {
+  std::string name, label, hint;
+  double value;
+  DoubleRange range;
+};
+
+/// An integer; its slider runs from `min` to `display_max`.
+struct IntParam {
+  std::string name, label, hint;
+  int value, min, max, display_max;
+};
+
+struct BoolParam {
+  std::string name, label, hint;
+  bool value;
+};
+
+/// A menu; its value is the chosen option's index (0-based).
+struct ChoiceParam {
+  std::string name, label, hint;
+  std::vector<std::string> options;
+  int value;
+};
+
+/// A text field, or a file chooser (`file_path`: the file must exist); empty by default.
+struct StringParam {
+  std::string name, label, hint;
+  bool file_path;
+};
+
+/// A 2D value; kOfxParamDoubleTypeXY makes it an offset in canonical coordinates that hosts
+/// scale and let the user drag in the viewer.
+struct Double2DParam {
+  std::string name, label, hint;
+  std::array<double, 2> value;
+  const char* double_type;
+};
+
+/// A 3D vector (dimension labels x, y, z), each component bounded by `range`.
+struct Double3DParam {
+  std::string name, label, hint;
+  std::array<double, 3> value;
+  DoubleRange range;
+};
+
+/// An RGB colour.
+struct RgbParam {
+  std::string name, label, hint;
+  std::array<double, 3> value;
+};
+
+/// Defines parameters on an effect descriptor (Describe/DescribeInContext), in the order of the
+/// calls (hosts show them so). Each call returns the new parameter's property set for anything
+/// further; every host call is checked.
 class ParamDefiner {
  public:
   explicit ParamDefiner(OfxParamSetHandle set);
 
-  PropertySet add_double(const char* name, const char* label, const char* hint, double value,
-                         const DoubleRange& range,
-                         const char* double_type = kOfxParamDoubleTypePlain);
-  PropertySet add_int(const char* name, const char* label, const char* hint, int value, int min,
-                      int max, int display_max);
-  PropertySet add_bool(const char* name, const char* label, const char* hint, bool value);
-  /// A menu; its value is the chosen option's index (0-based).
-  PropertySet add_choice(const char* name, const char* label, const char* hint,
-                         std::initializer_list<const char*> options, int value);
-  /// A text field, or a file chooser (`file_path`).
-  PropertySet add_string(const char* name, const char* label, const char* hint, bool file_path);
-  /// A 2D value; kOfxParamDoubleTypeXY makes it an offset in canonical coordinates that hosts
-  /// scale and let the user drag in the viewer.
-  PropertySet add_double2d(const char* name, const char* label, const char* hint,
-                           std::array<double, 2> value, const char* double_type);
-  PropertySet add_double3d(const char* name, const char* label, const char* hint,
-                           std::array<double, 3> value, const DoubleRange& range);
-  PropertySet add_rgb(const char* name, const char* label, const char* hint,
-                      std::array<double, 3> value);
+  PropertySet add(const DoubleParam& p) const;
+  PropertySet add(const IntParam& p) const;
+  PropertySet add(const BoolParam& p) const;
+  PropertySet add(const ChoiceParam& p) const;
+  PropertySet add(const StringParam& p) const;
+  PropertySet add(const Double2DParam& p) const;
+  PropertySet add(const Double3DParam& p) const;
+  PropertySet add(const RgbParam& p) const;
 
  private:
-  PropertySet define(const char* type, const char* name, const char* label, const char* hint);
+  PropertySet define(const char* type, const std::string& name, const std::string& label,
+                     const std::string& hint) const;
   OfxParamSetHandle set_;
 };
 
@@ -54,17 +104,20 @@ class ParamValues {
  public:
   ParamValues(OfxParamSetHandle set, OfxTime time);
 
-  double get_double(const char* name) const;
-  int get_int(const char* name) const;
-  bool get_bool(const char* name) const;
-  int get_choice(const char* name) const;
-  std::string get_string(const char* name) const;
-  std::array<double, 2> get_double2d(const char* name) const;
-  /// A Double3D or an RGB parameter.
-  std::array<double, 3> get_double3d(const char* name) const;
+  double get(const DoubleParam& p) const;
+  int get(const IntParam& p) const;
+  bool get(const BoolParam& p) const;
+  /// The chosen option's index.
+  int get(const ChoiceParam& p) const;
+  std::string get(const StringParam& p) const;
+  std::array<double, 2> get(const Double2DParam& p) const;
+  std::array<double, 3> get(const Double3DParam& p) const;
+  std::array<double, 3> get(const RgbParam& p) const;
 
  private:
-  OfxParamHandle handle(const char* name) const;
+  OfxParamHandle handle(const std::string& name) const;
+  int get_int(const std::string& name) const;
+  std::array<double, 3> get_double3(const std::string& name) const;
   OfxParamSetHandle set_;
   OfxTime time_;
 };

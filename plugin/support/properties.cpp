@@ -109,6 +109,12 @@ void PropertySet::set_strings(const char* name, std::initializer_list<const char
     check(props().propSetString(handle_, name, i++, v), "propSetString", name);
 }
 
+void PropertySet::set_strings(const char* name, const std::vector<std::string>& values) const {
+  int i = 0;
+  for (const std::string& v : values)
+    check(props().propSetString(handle_, name, i++, v.c_str()), "propSetString", name);
+}
+
 void PropertySet::set_doubles(const char* name, std::initializer_list<double> values) const {
   int i = 0;
   for (double v : values)

@@ -46,6 +46,7 @@ class PropertySet {
   void set_string(const char* name, const std::string& value, int index = 0) const;
   void set_pointer(const char* name, void* value, int index = 0) const;
   void set_strings(const char* name, std::initializer_list<const char*> values) const;
+  void set_strings(const char* name, const std::vector<std::string>& values) const;
   void set_doubles(const char* name, std::initializer_list<double> values) const;
 
  private:
