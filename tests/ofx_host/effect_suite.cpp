@@ -48,6 +48,7 @@ OfxStatus clip_define(OfxImageEffectHandle e, const char* name, OfxPropertySetHa
   c->props.set_strings(kOfxPropName, {name});
   if (p) *p = c->props.handle();
   clips[name] = std::move(c);
+  HostEffect::from(e)->clip_order.emplace_back(name);
   return kOfxStatOK;
 }
 

@@ -34,6 +34,7 @@ struct HostEffect {
   PropertyStore props;
   ParamStore params;
   std::map<std::string, std::unique_ptr<HostClip>> clips;
+  std::vector<std::string> clip_order;  ///< the clips' names in the order they were defined
   OfxImageEffectHandle handle() { return reinterpret_cast<OfxImageEffectHandle>(this); }
   static HostEffect* from(OfxImageEffectHandle h) { return reinterpret_cast<HostEffect*>(h); }
 };

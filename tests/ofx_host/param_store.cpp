@@ -21,6 +21,7 @@ OfxStatus ParamStore::define(const char* type, const char* name, OfxPropertySetH
   p->props.set_strings(kOfxPropName, {name});
   if (props) *props = p->props.handle();
   params_[name] = std::move(p);
+  order_.emplace_back(name);
   return kOfxStatOK;
 }
 

@@ -33,10 +33,13 @@ class ParamStore {
   /// A copy of `descriptor`'s parameters with their default values.
   void instantiate(ParamStore& descriptor);
   const std::map<std::string, std::unique_ptr<Param>>& params() const { return params_; }
+  /// The names in the order the plug-in defined them.
+  const std::vector<std::string>& order() const { return order_; }
   PropertyStore& properties() { return props_; }
 
  private:
   std::map<std::string, std::unique_ptr<Param>> params_;
+  std::vector<std::string> order_;
   PropertyStore props_;
 };
 

@@ -46,6 +46,14 @@ int PropertyStore::get_int(const std::string& name, int index) const {
              ? it->second.ints[std::size_t(index)]
              : 0;
 }
+std::vector<double> PropertyStore::get_numbers(const std::string& name) const {
+  const std::lock_guard lock(mutex_);
+  auto it = props_.find(name);
+  if (it == props_.end()) return {};
+  if (it->second.type == Type::Int) return {it->second.ints.begin(), it->second.ints.end()};
+  return it->second.doubles;
+}
+
 double PropertyStore::get_double(const std::string& name, int index) const {
   const std::lock_guard lock(mutex_);
   auto it = props_.find(name);

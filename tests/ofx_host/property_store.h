@@ -34,6 +34,8 @@ class PropertyStore {
   double get_double(const std::string& name, int index = 0) const;
   std::string get_string(const std::string& name, int index = 0) const;
   std::vector<std::string> get_strings(const std::string& name) const;
+  /// A numeric property's values, int or double, as doubles (empty when absent).
+  std::vector<double> get_numbers(const std::string& name) const;
   void* get_pointer(const std::string& name) const;
 
   // The suite's side.

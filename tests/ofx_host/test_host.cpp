@@ -23,13 +23,14 @@ struct Bundle {
   OfxPlugin* (*get)(int) = nullptr;
 };
 
-// Loaded once and kept (RTLD_LOCAL, as hosts load plug-ins): the bundle holds TBB's and
-// OpenImageIO's process-wide state, which unloading mid-process would tear down under them.
+// Loaded once from bundle_binary() and kept (RTLD_LOCAL, as hosts load plug-ins): the bundle holds
+// TBB's and OpenImageIO's process-wide state, which unloading mid-process would tear down under
+// them.
 const Bundle& bundle() {
   static const Bundle b = [] {
-    void* so = ::dlopen(CREASE_OFX_BINARY, RTLD_LAZY | RTLD_LOCAL);
-    if (!so)
-      throw std::runtime_error(std::string("dlopen ") + CREASE_OFX_BINARY + ": " + ::dlerror());
+    const std::string binary = bundle_binary();
+    void* so = ::dlopen(binary.c_str(), RTLD_LAZY | RTLD_LOCAL);
+    if (!so) throw std::runtime_error("dlopen " + binary + ": " + ::dlerror());
     Bundle r;
     r.count = reinterpret_cast<int (*)()>(::dlsym(so, "OfxGetNumberOfPlugins"));
     r.get = reinterpret_cast<OfxPlugin* (*)(int)>(::dlsym(so, "OfxGetPlugin"));
@@ -343,6 +344,80 @@ std::vector<std::string> bundle_plugins() {
   for (int i = 0; i < b.count(); ++i)
     if (OfxPlugin* p = b.get(i)) ids.push_back(p->pluginIdentifier);
   return ids;
+}
+
+PluginDeclaration declare_plugin(const std::string& id) {
+  PluginDeclaration d;
+  HostState& st = host_state();
+  {
+    const std::lock_guard lock(st.mutex);
+    st.images.clear();
+    st.messages.clear();
+  }
+  st.missing_suites.clear();
+  st.abort = false;
+  describe_host(st.host_props);
+  const Bundle& b = bundle();
+  OfxPlugin* plugin = nullptr;
+  for (int i = 0; i < b.count(); ++i)
+    if (OfxPlugin* p = b.get(i); p && id == p->pluginIdentifier) plugin = p;
+  if (!plugin || !plugin->mainEntry || !plugin->setHost) {
+    d.status = -1;
+    d.failed_action = "no image effect plug-in " + id;
+    return d;
+  }
+  d.identifier = plugin->pluginIdentifier;
+  d.version_major = plugin->pluginVersionMajor;
+  d.version_minor = plugin->pluginVersionMinor;
+  plugin->setHost(&ofx_host());
+  RunResult result;
+  Runner runner(plugin, result);
+  if (runner.send(kOfxActionLoad, nullptr, nullptr, nullptr)) {
+    HostEffect descriptor, context;
+    descriptor.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
+    context.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
+    PropertyStore context_in;
+    context_in.set_strings(kOfxImageEffectPropContext, {kOfxImageEffectContextGeneral});
+    if (runner.send(kOfxActionDescribe, &descriptor, nullptr, nullptr) &&
+        runner.send(kOfxImageEffectActionDescribeInContext, &context, &context_in, nullptr)) {
+      d.label = descriptor.props.get_string(kOfxPropLabel);
+      d.description = descriptor.props.get_string(kOfxPropPluginDescription);
+      d.grouping = descriptor.props.get_string(kOfxImageEffectPluginPropGrouping);
+      d.contexts = descriptor.props.get_strings(kOfxImageEffectPropSupportedContexts);
+      d.depths = descriptor.props.get_strings(kOfxImageEffectPropSupportedPixelDepths);
+      for (const std::string& name : context.clip_order) {
+        const PropertyStore& c = context.clips.at(name)->props;
+        d.clips.push_back({name, c.get_strings(kOfxImageEffectPropSupportedComponents),
+                           c.get_int(kOfxImageClipPropOptional) != 0,
+                           c.get_int(kOfxImageClipPropIsMask) != 0,
+                           c.get_int(kOfxImageEffectPropSupportsTiles) != 0});
+      }
+      for (const std::string& name : context.params.order()) {
+        const Param& p = *context.params.params().at(name);
+        DeclaredParam q;
+        q.name = name;
+        q.type = p.type;
+        q.label = p.props.get_string(kOfxPropLabel);
+        q.hint = p.props.get_string(kOfxParamPropHint);
+        if (p.type == kOfxParamTypeString)
+          q.text = p.props.get_string(kOfxParamPropDefault);
+        else
+          q.value = p.props.get_numbers(kOfxParamPropDefault);
+        q.min = p.props.get_numbers(kOfxParamPropMin);
+        q.max = p.props.get_numbers(kOfxParamPropMax);
+        q.display_min = p.props.get_numbers(kOfxParamPropDisplayMin);
+        q.display_max = p.props.get_numbers(kOfxParamPropDisplayMax);
+        q.options = p.props.get_strings(kOfxParamPropChoiceOption);
+        q.double_type = p.props.get_string(kOfxParamPropDoubleType);
+        q.string_mode = p.props.get_string(kOfxParamPropStringMode);
+        d.params.push_back(std::move(q));
+      }
+    }
+    runner.send(kOfxActionUnload, nullptr, nullptr, nullptr);
+  }
+  d.status = result.status;
+  d.failed_action = result.failed_action;
+  return d;
 }
 
 RunResult run_node(const NodeRun& run, const RenderMode& mode) {

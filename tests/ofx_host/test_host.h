@@ -82,4 +82,38 @@ std::string bundle_binary();
 /// The identifiers of every plug-in the bundle exports.
 std::vector<std::string> bundle_plugins();
 
+/// A parameter as a plug-in defines it (its descriptor's properties in the General context).
+struct DeclaredParam {
+  std::string name, type, label, hint;
+  std::vector<double> value;  ///< the default: one number per dimension (a choice's index)
+  std::string text;           ///< a string parameter's default
+  std::vector<double> min, max, display_min, display_max;  ///< empty when not set
+  std::vector<std::string> options;                        ///< a choice's
+  std::string double_type, string_mode;
+};
+
+/// A clip as a plug-in defines it.
+struct DeclaredClip {
+  std::string name;
+  std::vector<std::string> components;
+  bool optional = false, mask = false, tiles = false;
+};
+
+/// What a plug-in declares to a host: the OfxPlugin struct's identifier and version, the
+/// descriptor's properties (Describe), and its clips and parameters in the General context
+/// (DescribeInContext), both in the order it defined them.
+struct PluginDeclaration {
+  std::string identifier;
+  unsigned int version_major = 0, version_minor = 0;
+  std::string label, description, grouping;
+  std::vector<std::string> contexts, depths;
+  std::vector<DeclaredClip> clips;
+  std::vector<DeclaredParam> params;
+  int status = 0;  ///< the first failing action's status (0: Load, both describes, Unload ran)
+  std::string failed_action;
+};
+
+/// Loads `plugin` (an identifier) and sends Load, Describe, DescribeInContext (General), Unload.
+PluginDeclaration declare_plugin(const std::string& plugin);
+
 }  // namespace crease::test::ofx_host
