@@ -7,7 +7,7 @@
 
 #include "nodes/error.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 std::vector<std::string> colour_channels(const std::string& layer) {
@@ -63,4 +63,4 @@ int AovLayout::offset(AovKind kind, int light) const {
   return -1;
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

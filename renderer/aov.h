@@ -6,7 +6,7 @@
 
 #include "renderer/scene.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// What a render writes, one group of channels after another in one interleaved image.
 enum class AovKind {
@@ -49,4 +49,4 @@ class AovLayout {
   int channels_ = 0;
 };
 
-}  // namespace crease::render
+}  // namespace crease::renderer

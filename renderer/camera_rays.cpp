@@ -7,7 +7,7 @@
 
 #include <Eigen/LU>
 
-namespace crease::render {
+namespace crease::renderer {
 
 CameraRays::CameraRays(const Camera& camera, int frame, bool centred)
     : world_from_pixel_((camera.R.transpose() * camera.K.inverse()).cast<float>()),
@@ -41,4 +41,4 @@ void CameraRays::trace(const EmbreeScene& scene, int sample, const Rect& rows,
   }
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -11,7 +11,7 @@
 #include "renderer/embree_scene.h"
 #include "renderer/sampling.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// One camera sample: its pixel (x right, y down, as nodes/capture/camera.h), its random numbers
 /// (the pixel jitter already drawn), its ray in world space (unit direction) and the closest hit.
@@ -53,4 +53,4 @@ class CameraRays {
   bool centred_;
 };
 
-}  // namespace crease::render
+}  // namespace crease::renderer

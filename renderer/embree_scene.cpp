@@ -11,7 +11,7 @@
 
 #include "nodes/error.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 void check(RTCDevice device, const char* step) {
@@ -181,4 +181,4 @@ DenormalsFlushed::~DenormalsFlushed() {
   _mm_setcsr(previous_);
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

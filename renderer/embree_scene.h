@@ -14,7 +14,7 @@
 struct RTCDeviceTy;
 struct RTCSceneTy;
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// A ray in world space: points origin + t · direction for t in [t_min, t_max]. `direction`
 /// need not be unit; t is in units of its length.
@@ -92,4 +92,4 @@ class DenormalsFlushed {
   unsigned previous_;
 };
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -16,7 +16,7 @@
 #include "renderer/sampling.h"
 #include "renderer/subsurface.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 constexpr float kInfinity = std::numeric_limits<float>::infinity();
@@ -374,4 +374,4 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
   }
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -7,7 +7,7 @@
 #include "renderer/aov.h"
 #include "renderer/render_scene.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// How direct light is found at each shading point. Mis is the renderer's; the other two exist
 /// so that tests can check that all three agree in expectation.
@@ -45,4 +45,4 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
             const Rect& region, const ImageView& out,
             const std::function<void(int done, int total)>& on_pass = {});
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -8,7 +8,7 @@
 
 #include <Eigen/Geometry>
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
@@ -188,4 +188,4 @@ std::optional<LightHit> SceneLights::environment(const Eigen::Vector3f& directio
                   environment_pdf(direction)};
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -11,7 +11,7 @@
 #include "renderer/sampling.h"
 #include "renderer/scene.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// A direction toward a light, drawn for next-event estimation from a shading point.
 struct LightSample {
@@ -84,4 +84,4 @@ class SceneLights {
   std::optional<Distribution2D> environment_distribution_;
 };
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -11,7 +11,7 @@
 #include "renderer/sampling.h"
 #include "renderer/texture.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 constexpr float kInvPi = std::numbers::inv_pi_v<float>;
@@ -145,4 +145,4 @@ std::optional<Bsdf::Sample> Bsdf::sample(float u_lobe, const Eigen::Vector2f& u)
   return s;
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -10,7 +10,7 @@
 #include "renderer/rgb.h"
 #include "renderer/scene.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// Skin's fixed parameters (Material's roughness and specular scale them):
 /// - specular reflectance at normal incidence F0 = 0.028, that of a dielectric of index 1.4
@@ -97,4 +97,4 @@ class Bsdf {
   float p_specular_ = 0;  ///< probability that sample() picks a specular lobe
 };
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -7,7 +7,7 @@
 
 #include <Eigen/Geometry>
 
-namespace crease::render {
+namespace crease::renderer {
 
 float Ggx::lambda(const Eigen::Vector3f& w) const {
   const float c2 = w.z() * w.z(), s2 = std::max(0.0f, 1 - c2);
@@ -47,4 +47,4 @@ Ggx::Reflection Ggx::reflection(const Eigen::Vector3f& wo, float lambda_o,
   return r;
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// The GGX (Trowbridge-Reitz) microfacet distribution, isotropic with width α, in a local frame
 /// whose +z is the (shading) normal. Directions are unit and point away from the surface.
@@ -39,4 +39,4 @@ inline float schlick_fresnel(float f0, float cos_theta) {
   return f0 + (1 - f0) * c2 * c2 * c;
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -6,7 +6,7 @@
 #include "nodes/error.h"
 #include "renderer/subdivision.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 SceneGeometry::SceneGeometry(const std::vector<SceneMesh>& meshes) {
   meshes_.reserve(meshes.size());
@@ -58,4 +58,4 @@ RenderScene::RenderScene(const Scene& scene, std::shared_ptr<const SceneGeometry
   }
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -10,7 +10,7 @@
 #include "renderer/lights.h"
 #include "renderer/scene.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// The expensive, light-independent part of a scene: each mesh subdivided
 /// (renderer/subdivision.h) into its smooth shading fields (nodes/mesh/mesh_shading.h, whose
@@ -71,4 +71,4 @@ class RenderScene {
   int samples_ = 1, max_depth_ = 1;
 };
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -3,7 +3,7 @@
 
 #include <Eigen/Core>
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// A colour triple: radiance (W·sr⁻¹·m⁻² up to the scene's own scale), irradiance or reflectance,
 /// always in the working space, scene-linear ACEScg (AP1 primaries, D60 white). Textures and
@@ -15,4 +15,4 @@ inline float luminance(const Rgb& c) {
   return 0.2722287f * c[0] + 0.6740818f * c[1] + 0.0536895f * c[2];
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

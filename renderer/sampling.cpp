@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 constexpr float kPi = std::numbers::pi_v<float>;
@@ -106,4 +106,4 @@ float Distribution2D::pdf(const Eigen::Vector2f& p) const {
   return marginal_.pdf(y) * rows_[std::size_t(y)].pdf(x);
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -6,7 +6,7 @@
 
 #include <Eigen/Core>
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// The random numbers of one sample, a pure function of (frame, pixel, sample): the i-th number
 /// is a hash of those four integers, so no generator is shared between samples or threads and an
@@ -97,4 +97,4 @@ class Distribution2D {
   Distribution1D marginal_;
 };
 
-}  // namespace crease::render
+}  // namespace crease::renderer

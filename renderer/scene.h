@@ -13,7 +13,7 @@
 #include "nodes/mesh/mesh.h"
 #include "renderer/rgb.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// The scene the renderer draws, as plain data: what SCENE.json describes (renderer/scene_file.h
 /// reads one) and what a host such as the OpenFX Relight node builds from its own inputs.
@@ -121,4 +121,4 @@ struct Scene {
   int max_depth = 8;  ///< scattering events per path (1: direct lighting only)
 };
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -21,7 +21,7 @@
 #include "renderer/subdivision.h"
 #include "renderer/subdivision_level.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace fs = std::filesystem;
 namespace {
 
@@ -403,4 +403,4 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
   return result;
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -8,7 +8,7 @@
 
 #include "renderer/scene.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// A scene as read from SCENE.json, with the files it names (the output must be none of them).
 struct SceneFile {
@@ -56,4 +56,4 @@ struct SceneFile {
 /// not 2:1 or has a pixel that is not finite.
 SceneFile read_scene_file(const std::filesystem::path& path, std::optional<int> frame = {});
 
-}  // namespace crease::render
+}  // namespace crease::renderer

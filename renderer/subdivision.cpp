@@ -12,7 +12,7 @@
 
 #include "nodes/error.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 namespace Far = OpenSubdiv::Far;
@@ -172,4 +172,4 @@ Mesh subdivide(const Mesh& mesh, const Subdivision& subdivision, const std::stri
   return out;
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -6,7 +6,7 @@
 #include "nodes/mesh/mesh.h"
 #include "renderer/scene.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// The most triangles a refined mesh may have: 2^25, ~13 GiB of renderer data at the ~400 bytes
 /// a triangle takes (shading records, BVH, the refinement's own), so that a level too high for
@@ -35,4 +35,4 @@ std::string subdivision_problem(const Mesh& mesh, const Subdivision& subdivision
 /// Throws BadInput prefixed by `what` when subdivision_problem() finds a fault.
 Mesh subdivide(const Mesh& mesh, const Subdivision& subdivision, const std::string& what);
 
-}  // namespace crease::render
+}  // namespace crease::renderer

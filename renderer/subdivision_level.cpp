@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace crease::render {
+namespace crease::renderer {
 
 int level_for_edge_length(const Mesh& mesh, const Camera& camera, double edge_px) {
   double longest = 0;
@@ -21,4 +21,4 @@ int level_for_edge_length(const Mesh& mesh, const Camera& camera, double edge_px
   return std::clamp(int(std::ceil(std::log2(longest / edge_px))), 1, kMaxSubdivisionLevel);
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

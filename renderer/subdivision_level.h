@@ -4,7 +4,7 @@
 #include "nodes/capture/camera.h"
 #include "nodes/mesh/mesh.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// The most uniform refinement levels a scene may ask for (each multiplies the faces by 4).
 inline constexpr int kMaxSubdivisionLevel = 8;
@@ -18,4 +18,4 @@ inline constexpr int kMaxSubdivisionLevel = 8;
 /// is refined everywhere as finely as its largest visible edges need.
 int level_for_edge_length(const Mesh& mesh, const Camera& camera, double edge_px);
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 constexpr int kMaxEvents = 256;
 }
@@ -43,4 +43,4 @@ std::optional<Hit> subsurface_walk(const EmbreeScene& scene, Eigen::Vector3f ori
   return std::nullopt;
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -9,7 +9,7 @@
 #include "renderer/rgb.h"
 #include "renderer/sampling.h"
 
-namespace crease::render {
+namespace crease::renderer {
 
 /// Skin's subsurface scattering: a volumetric random walk inside the mesh (the approach of
 /// Chiang, Kutz & Burley, "Practical and controllable subsurface scattering for production path
@@ -46,4 +46,4 @@ std::optional<Hit> subsurface_walk(const EmbreeScene& scene, Eigen::Vector3f ori
                                    Eigen::Vector3f& direction, const Rgb& sigma_t, const Rgb& alpha,
                                    SampleStream& random, Rgb& throughput);
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -3,7 +3,7 @@
 
 #include <algorithm>
 
-namespace crease::render {
+namespace crease::renderer {
 
 BilinearSample sample_texture(const TextureMap& map, const Eigen::Vector2d& uv) {
   const Rect& b = map.image->bounds();
@@ -11,4 +11,4 @@ BilinearSample sample_texture(const TextureMap& map, const Eigen::Vector2d& uv) 
   return sample_bilinear(map.image->view(), {b.x0 + u * b.width(), b.y0 + (1 - v) * b.height()});
 }
 
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -18,7 +18,7 @@
 #include "tests/polygon_irradiance.h"
 #include "tests/synthetic_meshes.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -565,4 +565,4 @@ TEST(Subsurface, ChromaticWalkGivesEachChannelItsOwnMediumsWalk) {
 }
 
 }  // namespace
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -11,7 +11,7 @@
 #include "renderer/lights.h"
 #include "tests/polygon_irradiance.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
@@ -116,4 +116,4 @@ TEST(Lights, EnvironmentMapDensityIntegratesToOne) {
 }
 
 }  // namespace
-}  // namespace crease::render
+}  // namespace crease::renderer

@@ -11,7 +11,7 @@
 #include "renderer/subdivision_level.h"
 #include "tests/synthetic_meshes.h"
 
-namespace crease::render {
+namespace crease::renderer {
 namespace {
 
 Subdivision catmark(int level) {
@@ -217,4 +217,4 @@ TEST(SubdivisionLevel, FewestLevelsForTheEdgeLengthInView) {
 }
 
 }  // namespace
-}  // namespace crease::render
+}  // namespace crease::renderer
