@@ -13,8 +13,10 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
+#include "plugin/abi/ofx_param.h"
 #include "tests/ofx_host/test_host.h"
 
 namespace crease {
@@ -57,10 +59,10 @@ std::vector<std::string> param_row(const DeclaredParam& p) {
       std::size_t(p.value[0]) < p.options.size())
     value = p.options[std::size_t(p.value[0])];
   if (p.type == kOfxParamTypeString) {
-    type = p.string_mode == kOfxParamStringIsFilePath ? "file" : "text";
+    if (p.string_mode == kOfxParamStringIsFilePath) type += " (file path)";
     value = p.text.empty() ? "(empty)" : p.text;
   }
-  if (p.type == kOfxParamTypeDouble2D && p.double_type == kOfxParamDoubleTypeXY) type = "XY offset";
+  if (p.type == kOfxParamTypeDouble2D && p.double_type == kOfxParamDoubleTypeXY) type += " (XY)";
   std::string range;
   if (!p.min.empty() && !p.max.empty()) {
     range = number(p.min[0]) + " to " + number(p.max[0]);
@@ -85,7 +87,7 @@ std::string table_line(const std::vector<std::string>& cells) {
 
 const std::vector<std::string> kParamHeader{"parameter", "label",   "type", "default",
                                             "range",     "choices", "hint"};
-const std::vector<std::string> kClipHeader{"input", "components", "optional", "mask", "tiles"};
+const std::vector<std::string> kClipHeader{"clip", "components", "optional", "mask", "tiles"};
 
 std::string version(const PluginDeclaration& d) {
   return std::to_string(d.version_major) + "." + std::to_string(d.version_minor);
