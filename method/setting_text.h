@@ -18,15 +18,14 @@ inline constexpr const char* kLight =
 inline constexpr const char* kEstimateLight =
     "Estimate the light from the subject's silhouette (the mask) and the shading inside it (a "
     "roughly convex, matte subject)";
-inline constexpr const char* kImin =
-    "Imin: the intensity of shadow (working-space luminance / albedo)";
-inline constexpr const char* kImax =
-    "Imax: the intensity of a surface facing the light (working-space luminance / albedo)";
+inline constexpr const char* kImin = "the intensity of shadow";
+inline constexpr const char* kImax = "the intensity of a surface facing the light";
+inline constexpr const char* kIntensity = "working-space luminance / albedo";
 inline constexpr const char* kAutoRange =
     "auto: Imin, Imax from the subject's 1st and 99th percentiles (inside the mask)";
 inline constexpr const char* kCalibration =
-    "a calibration target under the same light: a sphere (with its mask) gives Imin and Imax, a "
-    "card facing the light gives Imax";
+    "a calibration target under the same light: a sphere gives Imin and Imax (its mask is "
+    "required), a card facing the light gives Imax";
 inline constexpr const char* kGradientSigma =
     "Derivative-of-Gaussian sigma for the image gradient, full-resolution pixels; 0: central "
     "differences (1 is more accurate on photos and on detailed surfaces alike)";
@@ -35,8 +34,9 @@ inline constexpr const char* kSaturation =
     "images clip at their top code always)";
 inline constexpr const char* kDenoise = "Edge-preserving (bilateral) filter of the normals";
 inline constexpr const char* kDenoiseSpatial =
-    "Spatial sigma of the filter, full-resolution pixels";
-inline constexpr const char* kDenoiseRange = "Range sigma of the filter, degrees between normals";
+    "spatial sigma of the filter, in full-resolution pixels";
+inline constexpr const char* kDenoiseRange =
+    "range sigma of the filter, in degrees between normals";
 inline constexpr const char* kAlbedoOutput = "the fitted albedo (RGB, working space)";
 
 // Detail maps: `crease diff` / NormalDifference, `crease apply` / ApplyDetail.

@@ -425,18 +425,19 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                   "The photo; or three or more photos with --lights (photometric stereo)")
       ->required();
   sub->add_option("-o,--output", o->output, "Output normal map (.exr)")->required();
-  sub->add_option("--light", o->light, std::string("X,Y,Z: ") + setting_text::kLight);
-  sub->add_flag(
-      "--estimate-light", o->estimate_light,
-      std::string(setting_text::kEstimateLight) + " (--mask); printed and stamped as crease:light");
+  sub->add_option("--light", o->light, std::string(setting_text::kLight) + "; given as X,Y,Z");
+  sub->add_flag("--estimate-light", o->estimate_light,
+                std::string(setting_text::kEstimateLight) +
+                    "; the mask is --mask; printed and stamped as crease:light");
   sub->add_option("--mask", o->mask, "Subject mask (channel 0 > 0.5), covering the photo");
-  sub->add_option("--range", o->range,
-                  fmt::format("IMIN,IMAX: {}; {}; {}", setting_text::kImin, setting_text::kImax,
-                              setting_text::kAutoRange))
+  sub->add_option(
+         "--range", o->range,
+         fmt::format("IMIN,IMAX: {} and {} ({}); {}", setting_text::kImin, setting_text::kImax,
+                     setting_text::kIntensity, setting_text::kAutoRange))
       ->capture_default_str();
   sub->add_option(
       "--calibration", o->calibration,
-      std::string("Photo of ") + setting_text::kCalibration + " (mask: --calibration-mask)");
+      std::string("Photo of ") + setting_text::kCalibration + "; the mask is --calibration-mask");
   sub->add_option("--calibration-mask", o->calibration_mask,
                   "Mask of the calibration target (required for a sphere)")
       ->needs("--calibration");
@@ -447,7 +448,7 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--albedo", o->albedo,
                   "Albedo map (relative to the calibration), divided out before shading");
   sub->add_option("--denoise", o->denoise,
-                  fmt::format("{}: SPATIAL[,RANGE]; {}; {} (default {:g})", setting_text::kDenoise,
+                  fmt::format("{}: SPATIAL[,RANGE] ({}; {}, default {:g})", setting_text::kDenoise,
                               setting_text::kDenoiseSpatial, setting_text::kDenoiseRange,
                               BilateralNormalsOptions{}.range_sigma_deg));
   sub->add_option("--gradient-sigma", o->gradient_sigma, setting_text::kGradientSigma)

@@ -50,16 +50,22 @@ const ChoiceParam kRange{"range",
                          std::string(text::kAutoRange) + "; manual: the numbers below",
                          {"auto", "manual"},
                          kAuto};
-const DoubleParam kImin{
-    "imin", "Imin", std::string(text::kImin) + " (manual range)", 0.0, {-1e6, 1e6, 0, 1}};
-const DoubleParam kImax{
-    "imax", "Imax", std::string(text::kImax) + " (manual range)", 1.0, {-1e6, 1e6, 0, 1}};
-const ChoiceParam kCalibrationParam{
-    "calibration",
-    "Calibration",
-    std::string("The Calibration input shows ") + text::kCalibration + " (mask: CalibrationMask)",
-    {"none", "sphere", "card"},
-    kNone};
+const DoubleParam kImin{"imin",
+                        "Imin",
+                        std::string("Manual range: ") + text::kImin + " (" + text::kIntensity + ")",
+                        0.0,
+                        {-1e6, 1e6, 0, 1}};
+const DoubleParam kImax{"imax",
+                        "Imax",
+                        std::string("Manual range: ") + text::kImax + " (" + text::kIntensity + ")",
+                        1.0,
+                        {-1e6, 1e6, 0, 1}};
+const ChoiceParam kCalibrationParam{"calibration",
+                                    "Calibration",
+                                    std::string("The Calibration input: ") + text::kCalibration +
+                                        "; the mask is the CalibrationMask input",
+                                    {"none", "sphere", "card"},
+                                    kNone};
 const DoubleParam kGradientSigma{
     "gradient_sigma", "Gradient sigma", text::kGradientSigma, 1.0, {0, 100, 0, 5}};
 const BoolParam kDenoise{"denoise", "Denoise", text::kDenoise, false};
