@@ -16,6 +16,7 @@
 #include <gtest/gtest-spi.h>
 #include <gtest/gtest.h>
 
+#include "plugin/abi/ofx_image_effect.h"
 #include "plugin/abi/ofx_param.h"
 #include "tests/ofx_host/test_host.h"
 
@@ -202,6 +203,26 @@ TEST(OpenFxDoc, EveryEffectHasASectionWithItsIdentifierVersionAndDescription) {
     EXPECT_NE(s.text.find(id), std::string::npos) << d.label << ": expected '" << id << "'";
     EXPECT_NE(s.text.find("> " + d.description), std::string::npos)
         << d.label << ": expected the description quoted:\n> " << d.description;
+  }
+}
+
+// The section "What every effect declares" holds for every effect.
+TEST(OpenFxDoc, WhatEveryEffectDeclaresHoldsForEach) {
+  const std::string doc = read_doc();
+  for (const char* row :
+       {"| label, short label | `<Name>`; long label `Crease <Name>`; grouping `Crease` |",
+        "| contexts | General only", "| pixel depths | byte, short, half, float"})
+    EXPECT_NE(doc.find(row), std::string::npos) << kDoc << " lacks the row " << row;
+  for (const PluginDeclaration& d : declarations()) {
+    EXPECT_EQ(d.identifier, "org.crease." + d.label);
+    EXPECT_EQ(d.grouping, "Crease") << d.label;
+    EXPECT_EQ(d.contexts, std::vector<std::string>{kOfxImageEffectContextGeneral}) << d.label;
+    EXPECT_EQ(d.depths, (std::vector<std::string>{kOfxBitDepthByte, kOfxBitDepthShort,
+                                                  kOfxBitDepthHalf, kOfxBitDepthFloat}))
+        << d.label;
+    ASSERT_FALSE(d.clips.empty()) << d.label;
+    EXPECT_EQ(d.clips.back().name, kOfxImageEffectOutputClipName) << d.label;
+    EXPECT_EQ(d.clips.back().components, std::vector<std::string>{kOfxImageComponentRGBA});
   }
 }
 
