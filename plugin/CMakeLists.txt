@@ -6,6 +6,7 @@ add_library(crease_ofx MODULE
   entry.cpp
   support/clip.cpp
   support/effect.cpp
+  support/denoise_params.cpp
   support/effect_definition.cpp
   support/effect_support.cpp
   support/host.cpp

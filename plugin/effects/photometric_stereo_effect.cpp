@@ -16,6 +16,7 @@
 #include "nodes/normals/light_direction.h"
 #include "nodes/normals/photometric_stereo.h"
 #include "plugin/effects/effect_list.h"
+#include "plugin/support/denoise_params.h"
 #include "plugin/support/effect_support.h"
 #include "plugin/support/host_threads.h"
 #include "plugin/support/normal_channels.h"
@@ -63,17 +64,6 @@ const ChoiceParam kOutputParam{
         setting_text::kAlbedoOutput + ", A = 1",
     {"normals", "albedo"},
     kNormals};
-const BoolParam kDenoise{"denoise", "Denoise", setting_text::kDenoise, false};
-const DoubleParam kDenoiseSpatial{"denoise_spatial",
-                                  "Denoise spatial sigma",
-                                  setting_text::kDenoiseSpatial,
-                                  BilateralNormalsOptions{}.spatial_sigma,
-                                  {0.01, 1000, 0.5, 10}};
-const DoubleParam kDenoiseRange{"denoise_range",
-                                "Denoise range sigma",
-                                setting_text::kDenoiseRange,
-                                BilateralNormalsOptions{}.range_sigma_deg,
-                                {0, 180, 0, 90}};
 
 void describe(const EffectDescriptor& d) {
   const ParamDefiner p = d.params();
@@ -88,9 +78,7 @@ void describe(const EffectDescriptor& d) {
   d.add_mask_clip(kMask);
   d.add_output_clip();
   p.add(kOutputParam);
-  p.add(kDenoise);
-  p.add(kDenoiseSpatial);
-  p.add(kDenoiseRange);
+  DenoiseParams::describe(p);
   NormalChannels::describe(p);
 }
 
@@ -144,7 +132,7 @@ class PhotometricStereoEffect final : public Effect {
     const std::optional<Image> mask = mask_times_mix(mask_pixels.mask_channel(), 1.0, frame);
 
     const bool albedo_out = params.get(kOutputParam) == kAlbedo;
-    const bool denoise = params.get(kDenoise) && !albedo_out;
+    const bool denoise = DenoiseParams::enabled(params) && !albedo_out;
     const Rect window = to_rows(a.window, 0);
     const Rect fit = intersect(denoise ? window.padded(fp) : window, frame);
     Image normals(fit, 4), albedo(albedo_out ? fit : Rect{}, 3);
@@ -158,7 +146,7 @@ class PhotometricStereoEffect final : public Effect {
     const OutputPixels out(output, window, 0);
     const Rect region = intersect(window, frame);
     if (denoise) {
-      const BilateralNormalsOptions bilateral = denoise_options(params, a.scale);
+      const BilateralNormalsOptions bilateral = DenoiseParams::options(params, a.scale);
       for_each_band(region, [&](const Rect& band) {
         bilateral_normals(out.view(), normals, band, bilateral);
       });
@@ -173,16 +161,10 @@ class PhotometricStereoEffect final : public Effect {
   }
 
  private:
-  static BilateralNormalsOptions denoise_options(const ParamValues& p, RenderScale scale) {
-    BilateralNormalsOptions b;
-    b.spatial_sigma = float(p.get(kDenoiseSpatial) * std::min(scale.x, scale.y));
-    b.range_sigma_deg = float(p.get(kDenoiseRange));
-    return b;
-  }
   int footprint(OfxTime time, RenderScale scale) const {
     const ParamValues p = params(time);
-    if (!p.get(kDenoise) || p.get(kOutputParam) == kAlbedo) return 0;
-    return bilateral_normals_footprint(denoise_options(p, scale));
+    if (!DenoiseParams::enabled(p) || p.get(kOutputParam) == kAlbedo) return 0;
+    return bilateral_normals_footprint(DenoiseParams::options(p, scale));
   }
   std::vector<const char*> clip_names() const override {
     std::vector<const char*> names;

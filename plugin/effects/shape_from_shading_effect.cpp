@@ -15,6 +15,7 @@
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/shape_from_shading.h"
 #include "plugin/effects/effect_list.h"
+#include "plugin/support/denoise_params.h"
 #include "plugin/support/effect_support.h"
 #include "plugin/support/host_threads.h"
 #include "plugin/support/normal_channels.h"
@@ -63,17 +64,6 @@ const ChoiceParam kCalibrationParam{"calibration",
                                     kNone};
 const DoubleParam kGradientSigma{
     "gradient_sigma", "Gradient sigma", text::kGradientSigma, 1.0, {0, 100, 0, 5}};
-const BoolParam kDenoise{"denoise", "Denoise", text::kDenoise, false};
-const DoubleParam kDenoiseSpatial{"denoise_spatial",
-                                  "Denoise spatial sigma",
-                                  text::kDenoiseSpatial,
-                                  BilateralNormalsOptions{}.spatial_sigma,
-                                  {0.01, 1000, 0.5, 10}};
-const DoubleParam kDenoiseRange{"denoise_range",
-                                "Denoise range sigma",
-                                text::kDenoiseRange,
-                                BilateralNormalsOptions{}.range_sigma_deg,
-                                {0, 180, 0, 90}};
 const DoubleParam kSaturation{
     "saturation", "Saturation", std::string(text::kSaturation) + "; 0: none", 0.0, {0, 1e6, 0, 2}};
 
@@ -94,9 +84,7 @@ void describe(const EffectDescriptor& d) {
   p.add(kImax);
   p.add(kCalibrationParam);
   p.add(kGradientSigma);
-  p.add(kDenoise);
-  p.add(kDenoiseSpatial);
-  p.add(kDenoiseRange);
+  DenoiseParams::describe(p);
   p.add(kSaturation);
   NormalChannels::describe(p);
 }
@@ -217,9 +205,8 @@ class ShapeFromShadingEffect final : public Effect {
     const double k = std::min(scale.x, scale.y);
     s.gradient_sigma = float(p.get(kGradientSigma) * k);
     s.saturation = float(p.get(kSaturation));
-    s.denoise = p.get(kDenoise);
-    s.bilateral.spatial_sigma = float(p.get(kDenoiseSpatial) * k);
-    s.bilateral.range_sigma_deg = float(p.get(kDenoiseRange));
+    s.denoise = DenoiseParams::enabled(p);
+    s.bilateral = DenoiseParams::options(p, scale);
     ShapeFromShadingOptions sfs;
     sfs.gradient.sigma = s.gradient_sigma;
     s.source_footprint = shape_from_shading_footprint(sfs) +
