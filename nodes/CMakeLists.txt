@@ -5,16 +5,19 @@
 add_library(crease_nodes STATIC)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
 
-# Image basics: views, images, channels, luminance, the gradient, sampling, the contact sheet.
+# Image basics: views, images, channels, luminance, the gradient, sampling, the contact sheet,
+# image differences (ꟻLIP, relative RMSE, PSNR).
 target_sources(crease_nodes PRIVATE
   image/bilinear_sample.cpp
   image/box_reduce.cpp
   image/channel_arithmetic.cpp
   image/contact_sheet.cpp
   image/copy_channels.cpp
+  image/flip.cpp
   image/gradient.cpp
   image/gradient_stream.cpp
   image/image.cpp
+  image/image_error.cpp
   image/image_view.cpp
   image/luminance.cpp
   image/mask_weight.cpp
