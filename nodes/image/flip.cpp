@@ -30,8 +30,9 @@ constexpr double kA_b1 = 0.0047;
 constexpr double kRG_b1 = 0.0053;
 constexpr double kBY_a1 = 34.1, kBY_b1 = 0.04;
 constexpr double kBY_a2 = 13.5, kBY_b2 = 0.025;
-// The filter radius: three standard deviations of the widest Gaussian (b = 0.04; the spatial
-// Gaussian exp(−π²x²/b) has standard deviation sqrt(b / (2π²)) degrees), as the paper sets it.
+// The filter radius, shared by the three channels: three standard deviations of the widest of the
+// Gaussians above (b = 0.04; the spatial Gaussian exp(−π²x²/b) has standard deviation
+// sqrt(b / (2π²)) degrees), the rule of the paper's colour pipeline.
 constexpr double kWidestB = 0.04;
 
 // The colour difference's compression exponent q_c, and the remapping to [0, 1]: differences

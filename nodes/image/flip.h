@@ -9,7 +9,8 @@ namespace crease {
 
 /// The pixels per degree of visual angle of the viewing condition ꟻLIP assumes by default: a
 /// monitor 0.7 m wide showing 3840 pixels across, seen from 0.7 m, so one degree holds
-/// 0.7 m · (3840 px / 0.7 m) · π / 180 ≈ 67.02 pixels (Andersson et al. 2020, Section 5).
+/// 0.7 m · (3840 px / 0.7 m) · π / 180 ≈ 67.02 pixels (the default viewing condition of Andersson
+/// et al. 2020 and of the authors' documentation).
 inline constexpr double kFlipDefaultPixelsPerDegree =
     0.7 * (3840.0 / 0.7) * (std::numbers::pi / 180.0);
 
