@@ -173,6 +173,16 @@ TEST(Flip, UniformPairsMatchTheClosedFormColourTerm) {
   }
 }
 
+TEST(Flip, ClosedFormAgreesWithAHandEvaluation) {
+  // The same formulas evaluated separately (a short Python session, not this code): grey 0.5
+  // against 0.6 differs in lightness only, with ΔL*^0.7 = 4.95336; green against blue gives
+  // HyAB 203.3119, so c_max = 203.3119^0.7 = 41.27755; ΔEc = 0.95 · 4.95336 / (0.4 · 41.27755).
+  const double grey5[3] = {0.5, 0.5, 0.5}, grey6[3] = {0.6, 0.6, 0.6};
+  EXPECT_NEAR(std::pow(hyab(hunt_lab_of_linear(0, 1, 0), hunt_lab_of_linear(0, 0, 1)), 0.7),
+              41.27755, 1e-4);
+  EXPECT_NEAR(expected_uniform_flip(grey5, grey6), 0.285003, 1e-6);
+}
+
 TEST(Flip, GreenAgainstBlueIsTheLargestColourDifference) {
   // c_max is defined as the distance from green to blue, which the remapping sends to 1.
   const double green[3] = {0, 1, 0}, blue[3] = {0, 0, 1};
