@@ -24,7 +24,8 @@ struct FlipOptions {
 /// How many pixels beyond a region's edge flip() reads: the larger of the colour filter's radius
 /// ceil(3 · sqrt(0.04 / (2π²)) · ppd) and the feature filters' radius ceil(3 · 0.5 · 0.082 · ppd)
 /// (10 and 9 at the default 67 ppd). A host computing a tile must supply both images over the tile
-/// grown by this much (clamped to the image) for the tile to match the whole image.
+/// grown by this much (clamped to the image) for the tile to match the whole image. Throws bad
+/// input for a pixels_per_degree outside (0, 1000].
 int flip_footprint(const FlipOptions& options = {});
 
 /// LDR-ꟻLIP, the perceptual difference of Andersson, Nilsson, Akenine-Möller, Oskarsson, Åström
