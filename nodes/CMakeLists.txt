@@ -5,9 +5,10 @@
 add_library(crease_nodes STATIC)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
 
-# Image basics: views, images, channels, luminance, the gradient, sampling, the contact sheet.
+# Image basics: views, images, channels, luminance, the gradient, sampling, text, the contact sheet.
 target_sources(crease_nodes PRIVATE
   image/bilinear_sample.cpp
+  image/bitmap_text.cpp
   image/box_reduce.cpp
   image/channel_arithmetic.cpp
   image/contact_sheet.cpp
