@@ -54,9 +54,11 @@ TEST_F(Demo, WritesTheContactSheetAndSaysWhere) {
                            "log.txt", "expression_space/EXAMPLES.json", "held_out/weights.json",
                            "held_out/detail_uv.exr", "capture/CAPTURE.json"})
     EXPECT_TRUE(fs::is_regular_file(folder() / file)) << file;
-  // Three lights by three versions of 256² renders, 4 px apart and around.
+  // Three lights by three versions of 256² renders, 4 px apart and around, after the label
+  // strips at scale 2: the column header one 18-pixel line of text and the gap; the row header
+  // "grazing_top" (11 glyphs, 2 × 65 pixels) and the gap.
   const ImageFile sheet = read_image(folder() / "contact_sheet.exr");
-  EXPECT_EQ(sheet.pixels.bounds(), Rect::from_size(4 + 3 * 260, 4 + 3 * 260));
+  EXPECT_EQ(sheet.pixels.bounds(), Rect::from_size(134 + 4 + 3 * 260, 22 + 4 + 3 * 260));
   EXPECT_EQ(read_image(folder() / "contact_sheet.png").pixels.bounds(), sheet.pixels.bounds());
   EXPECT_NE(run_output().find(folder().string()), std::string::npos);
   EXPECT_NE(run_output().find("synthesized detail"), std::string::npos);

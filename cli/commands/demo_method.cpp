@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "cli/commands/demo_method.h"
 
+#include <algorithm>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -309,6 +310,10 @@ class MethodRun {
     ContactSheetOptions options;
     options.columns = kSheetColumns;
     const Rect& tile = tiles.front().bounds();
+    options.column_labels = {"no detail", "synthesized", "truth"};
+    options.row_labels.assign(kLights.begin(), kLights.end());
+    // Text about 1/128 of a tile wide per font pixel: 2 on the quick demo's 256² renders.
+    options.label_scale = std::clamp(tile.width() / 128, 1, 64);
     const Rect bounds =
         contact_sheet_bounds(int(tiles.size()), tile.width(), tile.height(), options);
     Image sheet(bounds, 3);
