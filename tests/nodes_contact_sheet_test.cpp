@@ -4,6 +4,7 @@
 // says and cut with "…" when too long, and no labels giving the sheet without them. Truth:
 // positions worked out by hand.
 #include <gtest/gtest.h>
+#include <tbb/global_control.h>
 
 #include "nodes/error.h"
 #include "nodes/image/bitmap_text.h"
@@ -141,6 +142,16 @@ TEST(ContactSheet, LabelStripsHoldTheLabelsWhereTheLayoutSays) {
   EXPECT_EQ(sheet.at(64, 8, 1), 8.0f);
   EXPECT_EQ(sheet.at(27, 27, 0), 2.0f);
   EXPECT_EQ(sheet.at(27, 27, 1), 0.0f);
+
+  // One thread gives the same pixels as all of them.
+  Image serial(layout.bounds, 3);
+  {
+    const tbb::global_control one(tbb::global_control::max_allowed_parallelism, 1);
+    contact_sheet(serial, views, layout.bounds, options);
+  }
+  for (int y = 0; y < 41; ++y)
+    for (int x = 0; x < 71; ++x)
+      for (int c = 0; c < 3; ++c) EXPECT_EQ(serial.at(x, y, c), sheet.at(x, y, c));
 
   // Any region split gives the same pixels, labels included.
   Image parts(layout.bounds, 3);

@@ -39,10 +39,10 @@ struct ContactSheetOptions {
 ///   row i: its top at the row's top + (height − th) / 2 (rounded down); it is cut to the box
 ///   [gap, W) × [row's top, row's top + height).
 struct ContactSheetLayout {
-  Rect bounds;
-  int column_header_height = 0;
-  int row_header_width = 0;
-  int rows = 0;
+  Rect bounds;                   ///< the whole sheet, from (0, 0)
+  int column_header_height = 0;  ///< H, pixels
+  int row_header_width = 0;      ///< W, pixels
+  int rows = 0;                  ///< rows of tiles: count / columns, rounded up
 };
 
 /// The layout above. Throws Error (Processing) for fewer than one column, a negative gap, a label
