@@ -312,7 +312,8 @@ class MethodRun {
     const Rect& tile = tiles.front().bounds();
     options.column_labels = {"no detail", "synthesized", "truth"};
     options.row_labels.assign(kLights.begin(), kLights.end());
-    // Text about 1/128 of a tile wide per font pixel: 2 on the quick demo's 256² renders.
+    // One font pixel per 128 pixels of tile width: scale 2 on the quick demo's 256² renders, 4 on
+    // the full demo's 512².
     options.label_scale = std::clamp(tile.width() / 128, 1, 64);
     const Rect bounds =
         contact_sheet_bounds(int(tiles.size()), tile.width(), tile.height(), options);
