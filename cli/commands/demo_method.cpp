@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "cli/commands/demo_method.h"
 
+#include <algorithm>
 #include <fstream>
 
 #include <fmt/format.h>
@@ -309,6 +310,11 @@ class MethodRun {
     ContactSheetOptions options;
     options.columns = kSheetColumns;
     const Rect& tile = tiles.front().bounds();
+    options.column_labels = {"no detail", "synthesized", "truth"};
+    options.row_labels.assign(kLights.begin(), kLights.end());
+    // One font pixel per 128 pixels of tile width: scale 2 on the quick demo's 256² renders, 4 on
+    // the full demo's 512².
+    options.label_scale = std::clamp(tile.width() / 128, 1, 64);
     const Rect bounds =
         contact_sheet_bounds(int(tiles.size()), tile.width(), tile.height(), options);
     Image sheet(bounds, 3);
