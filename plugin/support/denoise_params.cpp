@@ -22,7 +22,7 @@ const DoubleParam kDenoiseRange{"denoise_range",
 
 }  // namespace
 
-void DenoiseParams::describe(ParamDefiner& p) {
+void DenoiseParams::describe(const ParamDefiner& p) {
   p.add(kDenoise);
   p.add(kDenoiseSpatial);
   p.add(kDenoiseRange);

@@ -12,7 +12,7 @@ namespace crease::ofx {
 /// compositor: the parameters denoise, denoise_spatial (full-resolution pixels) and denoise_range
 /// (degrees), declared in that order.
 struct DenoiseParams {
-  static void describe(ParamDefiner& p);
+  static void describe(const ParamDefiner& p);
   static bool enabled(const ParamValues& p);
   /// The filter's options at the render scale: the spatial sigma scaled by it, as the command's
   /// sigma is in the image's own pixels.
