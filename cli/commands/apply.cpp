@@ -58,9 +58,10 @@ void add_apply_command(CLI::App& app, CommandContext& context) {
   sub->add_option("diff", o->diff, "Difference map (RGB = D, A = validity), the same data window")
       ->required();
   sub->add_option("-o,--output", o->output, "Normal map to write (float EXR)")->required();
-  sub->add_option("--strength", o->strength, setting_text::kStrength);
+  sub->add_option("--strength", o->strength, setting_text::kStrength)->capture_default_str();
   sub->add_option("--mode", o->mode, setting_text::kDetailMode)
-      ->check(CLI::IsMember({"add", "rnm"}));
+      ->check(CLI::IsMember({"add", "rnm"}))
+      ->capture_default_str();
   sub->add_option("--neutral", o->neutral,
                   "rnm: the neutral normals D was measured against (default: the base itself)");
   sub->add_option("--channels", o->channels,

@@ -115,13 +115,16 @@ void add_bake_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--padding", o->padding,
                   "Texels of padding around what was seen (RGB extrapolated, A = 0); 0 = none")
       ->check(kNonNegative)
+      ->capture_default_str()
       ->excludes(inverse);
   sub->add_option("--min-facing", o->bake.min_facing,
                   "Seen only where N.V exceeds this (N normal, V toward the camera)")
-      ->check(CLI::Range(-1.0, 1.0));
+      ->check(CLI::Range(-1.0, 1.0))
+      ->capture_default_str();
   sub->add_option("--depth-tolerance", o->bake.depth_tolerance,
                   "Occlusion test tolerance, relative to the depth")
-      ->check(kNonNegative);
+      ->check(kNonNegative)
+      ->capture_default_str();
   sub->add_option("--channels", o->channels,
                   "Channels or layer holding the vectors, e.g. 'N' (default: R,G,B[,A])");
   sub->callback([o, &context] { run_bake(*o, context); });

@@ -57,7 +57,9 @@ void add_diff_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--mask", o->mask,
                   "Where the detail applies: the file's first channel, soft (0..1), covering the "
                   "maps");
-  sub->add_option("--highpass", o->highpass, setting_text::kHighpass)->check(kNonNegative);
+  sub->add_option("--highpass", o->highpass, setting_text::kHighpass)
+      ->check(kNonNegative)
+      ->capture_default_str();
   sub->add_option("--channels", o->channels,
                   "Channels or layer holding the normals, e.g. 'N' or 'N.x,N.y,N.z' (default: "
                   "R,G,B[,A])");

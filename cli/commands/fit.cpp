@@ -94,7 +94,8 @@ void add_fit_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--lambda", o->lambda,
                   "Regularisation in world units: 0 puts every landmark on its marker; more "
                   "bends less and misses the markers more")
-      ->check(kNonNegative);
+      ->check(kNonNegative)
+      ->capture_default_str();
   sub->callback([o, &context] { run_fit(*o, context); });
 }
 

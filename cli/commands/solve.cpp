@@ -94,7 +94,8 @@ void add_solve_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--frames", o->frames, "Frame set, e.g. 1001-1100, 1-100x2, 1,5,10-20");
   sub->add_option("--lambda", o->lambda,
                   "Temporal weight: adds lambda |c_t - c_{t-1}|^2, less flicker for more residual")
-      ->check(kNonNegative);
+      ->check(kNonNegative)
+      ->capture_default_str();
   sub->add_flag("--similarity", o->similarity, setting_text::kSimilarity);
   sub->callback([o, &context] { run_solve(*o, context); });
 }
