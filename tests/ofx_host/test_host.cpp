@@ -304,6 +304,31 @@ void render_tile(Runner& runner, HostEffect& instance, Tile& tile, const NodeRun
   output.read_into(result.output.view(), run.output_top, tile.window);
 }
 
+// The bundle's image effect plug-in `id` (API and version checked, entry points present), or
+// nullptr.
+OfxPlugin* image_effect_plugin(const std::string& id) {
+  const Bundle& b = bundle();
+  for (int i = 0; i < b.count(); ++i)
+    if (OfxPlugin* p = b.get(i); p && id == p->pluginIdentifier) {
+      if (std::string(p->pluginApi) != kOfxImageEffectPluginApi || p->apiVersion != 1 ||
+          !p->mainEntry || !p->setHost)
+        return nullptr;
+      return p;
+    }
+  return nullptr;
+}
+
+// Describe and DescribeInContext (General) as a host sends them after Load; false when either
+// fails (the runner's result says which).
+bool describe_general(Runner& runner, HostEffect& descriptor, HostEffect& context) {
+  descriptor.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
+  context.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
+  PropertyStore context_in;
+  context_in.set_strings(kOfxImageEffectPropContext, {kOfxImageEffectContextGeneral});
+  return runner.send(kOfxActionDescribe, &descriptor, nullptr, nullptr) &&
+         runner.send(kOfxImageEffectActionDescribeInContext, &context, &context_in, nullptr);
+}
+
 }  // namespace
 
 std::vector<RenderMode> standard_modes() {
@@ -357,11 +382,8 @@ PluginDeclaration declare_plugin(const std::string& id) {
   st.missing_suites.clear();
   st.abort = false;
   describe_host(st.host_props);
-  const Bundle& b = bundle();
-  OfxPlugin* plugin = nullptr;
-  for (int i = 0; i < b.count(); ++i)
-    if (OfxPlugin* p = b.get(i); p && id == p->pluginIdentifier) plugin = p;
-  if (!plugin || !plugin->mainEntry || !plugin->setHost) {
+  OfxPlugin* plugin = image_effect_plugin(id);
+  if (!plugin) {
     d.status = -1;
     d.failed_action = "no image effect plug-in " + id;
     return d;
@@ -374,12 +396,7 @@ PluginDeclaration declare_plugin(const std::string& id) {
   Runner runner(plugin, result);
   if (runner.send(kOfxActionLoad, nullptr, nullptr, nullptr)) {
     HostEffect descriptor, context;
-    descriptor.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
-    context.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
-    PropertyStore context_in;
-    context_in.set_strings(kOfxImageEffectPropContext, {kOfxImageEffectContextGeneral});
-    if (runner.send(kOfxActionDescribe, &descriptor, nullptr, nullptr) &&
-        runner.send(kOfxImageEffectActionDescribeInContext, &context, &context_in, nullptr)) {
+    if (describe_general(runner, descriptor, context)) {
       d.label = descriptor.props.get_string(kOfxPropLabel);
       d.description = descriptor.props.get_string(kOfxPropPluginDescription);
       d.grouping = descriptor.props.get_string(kOfxImageEffectPluginPropGrouping);
@@ -434,12 +451,8 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
   st.scale = mode.scale;
   describe_host(st.host_props);
 
-  const Bundle& b = bundle();
-  OfxPlugin* plugin = nullptr;
-  for (int i = 0; i < b.count(); ++i)
-    if (OfxPlugin* p = b.get(i); p && run.plugin == p->pluginIdentifier) plugin = p;
-  if (!plugin || std::string(plugin->pluginApi) != kOfxImageEffectPluginApi ||
-      plugin->apiVersion != 1 || !plugin->mainEntry || !plugin->setHost) {
+  OfxPlugin* plugin = image_effect_plugin(run.plugin);
+  if (!plugin) {
     result.status = -1;
     result.failed_action = "no image effect plug-in " + run.plugin;
     return result;
@@ -449,14 +462,9 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
 
   if (runner.send(kOfxActionLoad, nullptr, nullptr, nullptr)) {
     HostEffect descriptor, context;
-    descriptor.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
-    context.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
-    PropertyStore context_in;
-    context_in.set_strings(kOfxImageEffectPropContext, {kOfxImageEffectContextGeneral});
     HostEffect instance;
     bool created = false;
-    if (runner.send(kOfxActionDescribe, &descriptor, nullptr, nullptr) &&
-        runner.send(kOfxImageEffectActionDescribeInContext, &context, &context_in, nullptr)) {
+    if (describe_general(runner, descriptor, context)) {
       result.thread_safety = descriptor.props.get_string(kOfxImageEffectPluginRenderThreadSafety);
       for (auto& [name, c] : context.clips)
         result.clip_components[name] = c->props.get_strings(kOfxImageEffectPropSupportedComponents);
