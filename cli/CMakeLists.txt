@@ -25,6 +25,7 @@ add_executable(crease
   commands/farm.cpp
   commands/fit.cpp
   commands/info.cpp
+  commands/lookdev.cpp
   commands/markers.cpp
   commands/render.cpp
   commands/run.cpp
@@ -33,6 +34,6 @@ add_executable(crease
   commands/solve.cpp
   commands/triangulate.cpp)
 target_link_libraries(crease PRIVATE
-  crease_method crease_renderer crease_pipeline crease_program crease_sample crease_evaluation
+  crease_method crease_lookdev crease_renderer crease_pipeline crease_program crease_sample crease_evaluation
   crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
 install(TARGETS crease RUNTIME DESTINATION bin)

@@ -10,6 +10,7 @@ add_library(crease_renderer STATIC
   lights.cpp
   materials.cpp
   microfacet.cpp
+  render_output.cpp
   render_scene.cpp
   sampling.cpp
   scene_file.cpp

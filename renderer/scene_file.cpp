@@ -18,6 +18,7 @@
 #include "io/mesh_file.h"
 #include "nodes/error.h"
 #include "renderer/aov.h"
+#include "renderer/lookdev_file.h"
 #include "renderer/subdivision.h"
 #include "renderer/subdivision_level.h"
 
@@ -208,19 +209,14 @@ Subdivision read_subdivision(const JsonValue& value) {
   return s;
 }
 
-Material read_material(const std::string& name, const JsonValue& value, const Reader& reader) {
-  value.require_object({"type", "albedo", "roughness", "specular", "mean_free_path", "maps"});
-  Material m;
-  m.name = name;
-  const std::string type = value["type"].string();
-  if (type == "lambert")
-    m.type = MaterialType::Lambert;
-  else if (type == "skin")
-    m.type = MaterialType::Skin;
-  else
-    value["type"].fail(fmt::format("unknown material type \"{}\"; expected lambert or skin", type));
-  if (m.type == MaterialType::Lambert)
-    value.require_object({"type", "albedo", "maps"});  // the skin-only keys are errors here
+TextureMap texture(const JsonValue& at, bool colour_map, const Reader& reader) {
+  const fs::path path = reader.file(at);
+  return at.reading([&] { return read_texture(path, colour_map); });
+}
+
+/// The numbers of a material (albedo, roughness, specular, mean_free_path) that `value` has,
+/// onto `m`: SCENE.json's materials and LOOKDEV.json's overrides share them.
+void read_material_parameters(const JsonValue& value, Material& m) {
   if (value.has("albedo")) m.albedo = albedo(value["albedo"]);
   if (value.has("roughness"))
     m.roughness = float(number_in(value["roughness"], 0.01, 10, "a roughness scale in [0.01, 10]"));
@@ -234,36 +230,54 @@ Material read_material(const std::string& name, const JsonValue& value, const Re
     if ((m.mean_free_path > 0).any() && !(m.mean_free_path > 0).all())
       mfp.fail("a mean free path is positive in every channel, or 0 for no subsurface");
   }
+}
+
+/// {"file", "strength", "mode"} onto `d`; without "file" (allowed when `file_required` is false)
+/// the map `d` has is kept, and there must be one.
+void read_detail(const JsonValue& detail, DetailMap& d, const Reader& reader, bool file_required) {
+  detail.require_object({"file", "strength", "mode"});
+  if (file_required || detail.has("file"))
+    d.map = texture(detail["file"], false, reader);
+  else if (!d.map)
+    detail.fail("the material has no detail map to change; give its \"file\"");
+  if (detail.has("strength"))
+    d.strength = float(number_in(detail["strength"], -100, 100, "a strength in ±100"));
+  if (detail.has("mode")) {
+    const std::string mode = detail["mode"].string();
+    if (mode == "add")
+      d.mode = DetailMode::Add;
+    else if (mode == "rnm")
+      d.mode = DetailMode::Rnm;
+    else
+      detail["mode"].fail(fmt::format("unknown mode \"{}\"; expected add or rnm", mode));
+  }
+}
+
+Material read_material(const std::string& name, const JsonValue& value, const Reader& reader) {
+  value.require_object({"type", "albedo", "roughness", "specular", "mean_free_path", "maps"});
+  Material m;
+  m.name = name;
+  const std::string type = value["type"].string();
+  if (type == "lambert")
+    m.type = MaterialType::Lambert;
+  else if (type == "skin")
+    m.type = MaterialType::Skin;
+  else
+    value["type"].fail(fmt::format("unknown material type \"{}\"; expected lambert or skin", type));
+  if (m.type == MaterialType::Lambert)
+    value.require_object({"type", "albedo", "maps"});  // the skin-only keys are errors here
+  read_material_parameters(value, m);
   if (!value.has("maps")) return m;
   const JsonValue maps = value["maps"];
   if (m.type == MaterialType::Lambert)
     maps.require_object({"albedo", "normal", "detail"});
   else
     maps.require_object({"albedo", "specular", "roughness", "normal", "detail"});
-  auto texture = [&](const JsonValue& at, bool colour_map) {
-    const fs::path path = reader.file(at);
-    return at.reading([&] { return read_texture(path, colour_map); });
-  };
-  if (maps.has("albedo")) m.albedo_map = texture(maps["albedo"], true);
-  if (maps.has("specular")) m.specular_map = texture(maps["specular"], false);
-  if (maps.has("roughness")) m.roughness_map = texture(maps["roughness"], false);
-  if (maps.has("normal")) m.normal_map = texture(maps["normal"], false);
-  if (maps.has("detail")) {
-    const JsonValue detail = maps["detail"];
-    detail.require_object({"file", "strength", "mode"});
-    m.detail.map = texture(detail["file"], false);
-    if (detail.has("strength"))
-      m.detail.strength = float(number_in(detail["strength"], -100, 100, "a strength in ±100"));
-    if (detail.has("mode")) {
-      const std::string mode = detail["mode"].string();
-      if (mode == "add")
-        m.detail.mode = DetailMode::Add;
-      else if (mode == "rnm")
-        m.detail.mode = DetailMode::Rnm;
-      else
-        detail["mode"].fail(fmt::format("unknown mode \"{}\"; expected add or rnm", mode));
-    }
-  }
+  if (maps.has("albedo")) m.albedo_map = texture(maps["albedo"], true, reader);
+  if (maps.has("specular")) m.specular_map = texture(maps["specular"], false, reader);
+  if (maps.has("roughness")) m.roughness_map = texture(maps["roughness"], false, reader);
+  if (maps.has("normal")) m.normal_map = texture(maps["normal"], false, reader);
+  if (maps.has("detail")) read_detail(maps["detail"], m.detail, reader, true);
   return m;
 }
 
@@ -323,6 +337,42 @@ Light read_light(const JsonValue& value, std::size_t index, const Reader& reader
   return l;
 }
 
+/// A name that names output files: 1 to 64 of [A-Za-z0-9_.-], not starting with '.'.
+std::string file_name_part(const JsonValue& value) {
+  const std::string name = value.string("a name (a string)");
+  const bool plain =
+      name.size() <= 64 && name[0] != '.' && std::all_of(name.begin(), name.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+               c == '_' || c == '-' || c == '.';
+      });
+  if (!plain)
+    value.fail(fmt::format(
+        "\"{}\" cannot name output files: use 1 to 64 letters, digits, '_', '-' or '.', not "
+        "starting with '.'",
+        name));
+  return name;
+}
+
+/// A non-empty array of lights with unique names and at most one environment.
+std::vector<Light> read_lights(const JsonValue& array, const Reader& reader) {
+  const std::vector<JsonValue> lights = array.array();
+  if (lights.empty()) array.fail("the scene holds no lights; it would render black");
+  std::vector<Light> result;
+  int environments = 0;
+  for (std::size_t i = 0; i < lights.size(); ++i) {
+    result.push_back(read_light(lights[i], i, reader));
+    for (std::size_t j = 0; j < i; ++j)
+      if (result[j].name == result.back().name)
+        lights[i].fail(
+            fmt::format("lights[{}] has the same name, \"{}\"; each light's AOV needs "
+                        "its own",
+                        j, result[j].name));
+    if (result.back().type == LightType::Environment && ++environments > 1)
+      lights[i].fail("a scene has at most one environment");
+  }
+  return result;
+}
+
 }  // namespace
 
 SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
@@ -374,20 +424,7 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
     scene.meshes.push_back(std::move(mesh));
   }
 
-  const std::vector<JsonValue> lights = root["lights"].array();
-  if (lights.empty()) root["lights"].fail("the scene holds no lights; it would render black");
-  int environments = 0;
-  for (std::size_t i = 0; i < lights.size(); ++i) {
-    scene.lights.push_back(read_light(lights[i], i, reader));
-    for (std::size_t j = 0; j < i; ++j)
-      if (scene.lights[j].name == scene.lights.back().name)
-        lights[i].fail(
-            fmt::format("lights[{}] has the same name, \"{}\"; each light's AOV needs "
-                        "its own",
-                        j, scene.lights[j].name));
-    if (scene.lights.back().type == LightType::Environment && ++environments > 1)
-      lights[i].fail("a scene has at most one environment");
-  }
+  scene.lights = read_lights(root["lights"], reader);
 
   result.aovs = AovLayout::default_names();
   if (root.has("aovs")) {
@@ -399,6 +436,89 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
     } catch (const Error& e) {
       root["aovs"].fail(e.what());
     }
+  }
+  return result;
+}
+
+LookdevFile read_lookdev_file(const fs::path& path) {
+  LookdevFile result;
+  result.inputs.push_back(path);
+  const nlohmann::json document = read_json_file(path);
+  const JsonValue root(path, document, "");
+  root.require_object({"scene", "variants", "lights", "reference"});
+  const Reader reader{path.parent_path(), std::nullopt, &result.inputs};
+  const fs::path scene_path = reader.file(root["scene"]);
+  result.scene = root["scene"].reading([&] { return read_scene_file(scene_path); });
+  result.inputs.insert(result.inputs.end(), result.scene.inputs.begin(), result.scene.inputs.end());
+  const Scene& scene = result.scene.scene;
+
+  const std::vector<JsonValue> variants = root["variants"].array();
+  if (variants.empty()) root["variants"].fail("give at least one variant");
+  for (std::size_t i = 0; i < variants.size(); ++i) {
+    const JsonValue& v = variants[i];
+    v.require_object({"name", "materials"});
+    LookdevVariant variant{file_name_part(v["name"]), scene.materials};
+    for (std::size_t j = 0; j < i; ++j)
+      if (result.variants[j].name == variant.name)
+        v["name"].fail(fmt::format("variants[{}] has the same name, \"{}\"", j, variant.name));
+    if (v.has("materials")) {
+      const JsonValue overrides = v["materials"];
+      if (!overrides.json().is_object())
+        overrides.fail("expected an object of material names and their overrides");
+      for (const auto& [name, json] : overrides.json().items()) {
+        const JsonValue o = overrides[name];
+        auto it = std::find_if(variant.materials.begin(), variant.materials.end(),
+                               [&](const Material& m) { return m.name == name; });
+        if (it == variant.materials.end())
+          o.fail(fmt::format("the scene has no material called \"{}\"", name));
+        Material& m = *it;
+        if (m.type == MaterialType::Lambert)
+          o.require_object({"albedo", "detail"});  // the skin-only keys are errors here
+        else
+          o.require_object({"albedo", "roughness", "specular", "mean_free_path", "detail"});
+        read_material_parameters(o, m);
+        if (o.has("detail")) {
+          if (o["detail"].json().is_null())
+            m.detail = {};
+          else
+            read_detail(o["detail"], m.detail, reader, false);
+        }
+        if (m.needs_uvs())
+          for (const SceneMesh& mesh : scene.meshes)
+            if (scene.materials[std::size_t(mesh.material)].name == name && !mesh.mesh.has_uvs())
+              o.fail(
+                  fmt::format("{}: the mesh has no texture coordinates (vt), which material "
+                              "\"{}\"'s maps need",
+                              mesh.name, name));
+      }
+    }
+    result.variants.push_back(std::move(variant));
+  }
+
+  const std::vector<JsonValue> rig = root["lights"].array();
+  if (rig.empty()) root["lights"].fail("give at least one lighting condition");
+  for (std::size_t i = 0; i < rig.size(); ++i) {
+    const JsonValue& r = rig[i];
+    r.require_object({"name", "lights"});
+    LookdevLighting lighting{file_name_part(r["name"]), read_lights(r["lights"], reader)};
+    for (std::size_t j = 0; j < i; ++j)
+      if (result.rig[j].name == lighting.name)
+        r["name"].fail(fmt::format("lights[{}] has the same name, \"{}\"", j, lighting.name));
+    try {
+      (void)AovLayout(result.scene.aovs, lighting.lights);  // the scene's AOVs with these lights
+    } catch (const Error& e) {
+      r["lights"].fail(fmt::format("with the scene's AOVs: {}", e.what()));
+    }
+    result.rig.push_back(std::move(lighting));
+  }
+
+  if (root.has("reference")) {
+    const std::string name = root["reference"].string("a variant's name (a string)");
+    auto it = std::find_if(result.variants.begin(), result.variants.end(),
+                           [&](const LookdevVariant& v) { return v.name == name; });
+    if (it == result.variants.end())
+      root["reference"].fail(fmt::format("no variant is called \"{}\"", name));
+    result.reference = int(it - result.variants.begin());
   }
   return result;
 }

@@ -17,6 +17,7 @@
 #include "nodes/image/image.h"
 #include "renderer/aov.h"
 #include "renderer/integrator.h"
+#include "renderer/render_output.h"
 #include "renderer/render_scene.h"
 #include "renderer/scene_file.h"
 
@@ -70,20 +71,10 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
   options.frame = frame.value_or(0);
   options.samples = o.samples;
   options.preview = o.preview;
-  const Rect image = Rect::from_size(scene.camera().width, scene.camera().height);
-  Image pixels(image, layout.channels());
-  renderer::render(scene, layout, options, image, pixels, [&](int done, int total) {
+  const Image pixels = renderer::render_image(scene, layout, options, [&](int done, int total) {
     progress.step(fmt::format("{}sample pass {}/{}", label, done, total));
   });
-
-  ImageHeader header;
-  header.data_window = header.display_window = image;
-  header.channel_names = layout.channel_names();
-  header.colorspace = ColourConfig::current().working_space();
-  WriteOptions write;
-  write.compression = "zip";
-  write.command = context.command_line;
-  write_image(out, pixels, header, write);
+  renderer::write_render(out, pixels, layout, context.command_line);
   if (!png.empty()) {
     AtomicOutput png_out(png, {scene_path});
     write_display_image(png_out, pixels, context.command_line);

@@ -31,6 +31,7 @@ void add_fit_command(CLI::App& app, CommandContext& context);
 void add_bake_command(CLI::App& app, CommandContext& context);
 // The renderer.
 void add_render_command(CLI::App& app, CommandContext& context);
+void add_lookdev_command(CLI::App& app, CommandContext& context);
 // Pipelines and the farm.
 void add_run_command(CLI::App& app, CommandContext& context);
 void add_farm_command(CLI::App& app, CommandContext& context);

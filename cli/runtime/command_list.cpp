@@ -18,6 +18,7 @@ void add_operation_commands(CLI::App& app, CommandContext& context) {
   add_fit_command(app, context);
   add_bake_command(app, context);
   add_render_command(app, context);
+  add_lookdev_command(app, context);
   add_sample_capture_command(app, context);
 }
 

@@ -1,0 +1,55 @@
+// SPDX-License-Identifier: Apache-2.0
+// `crease lookdev LOOKDEV.json -o DIR [--spp N] [--preview]`: a scene's material variants under a
+// rig of lighting conditions, a labelled contact sheet and the differences from a reference
+// variant, into one folder (lookdev/lookdev.h does the work).
+#include "lookdev/lookdev.h"
+
+#include <fmt/format.h>
+
+#include "cli/runtime/command.h"
+#include "cli/runtime/number_checks.h"
+#include "cli/runtime/progress.h"
+#include "method/setting_text.h"
+#include "renderer/lookdev_file.h"
+
+namespace crease {
+namespace {
+
+struct LookdevCommandOptions {
+  std::string file, out;
+  lookdev::LookdevOptions run;
+};
+
+void run_lookdev_command(LookdevCommandOptions o, const CommandContext& context) {
+  const renderer::LookdevFile file = renderer::read_lookdev_file(o.file);
+  o.run.command = context.command_line;
+  Progress progress("lookdev", 1 + lookdev::lookdev_steps(file, o.run), context.quiet);
+  progress.step(fmt::format("read {} ({} variants, {} lighting conditions, {} meshes)", o.file,
+                            file.variants.size(), file.rig.size(), file.scene.scene.meshes.size()));
+  lookdev::run_lookdev(file, o.out, o.run, [&](const std::string& what) { progress.step(what); });
+  if (!file.reference)
+    fmt::print(stderr, "lookdev: {} names no \"reference\" variant, so there is no metrics.json\n",
+               o.file);
+}
+
+}  // namespace
+
+void add_lookdev_command(CLI::App& app, CommandContext& context) {
+  auto o = std::make_shared<LookdevCommandOptions>();
+  CLI::App* sub = app.add_subcommand(
+      "lookdev",
+      "Render a scene's material variants under a rig of lighting conditions (LOOKDEV.json) into "
+      "one folder: an EXR per pair, a labelled contact sheet and metrics against a reference");
+  sub->add_option("lookdev", o->file, "LOOKDEV.json: the scene, its variants, the light rig")
+      ->required();
+  sub->add_option("-o,--output", o->out,
+                  "Folder to write (new, empty, or a previous lookdev output, which is replaced)")
+      ->required();
+  sub->add_option("--spp", o->run.samples,
+                  std::string(setting_text::kSamples) + " (default: the scene's \"samples\")")
+      ->check(kPositive);
+  sub->add_flag("--preview", o->run.preview, setting_text::kPreview);
+  sub->callback([o, &context] { run_lookdev_command(*o, context); });
+}
+
+}  // namespace crease
