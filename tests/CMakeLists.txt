@@ -88,6 +88,8 @@ crease_test(renderer_integrator_test SOURCES renderer_integrator_test.cpp synthe
             LIBS crease_renderer)
 crease_test(cli_render_test SOURCES cli_render_test.cpp synthetic_meshes.cpp LIBS crease_program crease_renderer)
 add_dependencies(cli_render_test crease)
+crease_test(cli_lookdev_test SOURCES cli_lookdev_test.cpp synthetic_meshes.cpp LIBS crease_program crease_io)
+add_dependencies(cli_lookdev_test crease)
 crease_test(cli_relight_face_test SOURCES cli_relight_face_test.cpp LIBS crease_program crease_sample)
 add_dependencies(cli_relight_face_test crease)
 crease_test(renderer_lights_test SOURCES renderer_lights_test.cpp LIBS crease_renderer)

@@ -1,0 +1,308 @@
+// SPDX-License-Identifier: Apache-2.0
+// `crease lookdev` as users and scripts see it: a LOOKDEV.json of variants under a light rig
+// gives one EXR per pair equal to `crease render` of the equivalent SCENE.json, a labelled
+// contact sheet of those renders, metrics.json equal to the measures computed here from the
+// written EXRs, and bad input (exit 2, the file and JSON path named, no folder).
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include "io/display_image.h"
+#include "io/image_file.h"
+#include "nodes/image/contact_sheet.h"
+#include "nodes/image/flip.h"
+#include "nodes/image/image.h"
+#include "tests/cli_run.h"
+#include "tests/synthetic_meshes.h"
+#include "tests/test_files.h"
+#include "tests/test_support.h"
+
+namespace crease {
+namespace {
+namespace fs = std::filesystem;
+using test::run_crease;
+using test::RunResult;
+using test::TempDir;
+
+constexpr int kWidth = 16, kHeight = 12;
+
+const char* kSkin = R"({"type": "skin", "albedo": [0.7, 0.6, 0.5], "roughness": 1.2})";
+const char* kKey = R"([{"type": "directional", "name": "key", "direction": [1, 2, 3],
+                        "irradiance": [2, 2, 2]},
+                       {"type": "sphere", "name": "fill", "center": [-3, 1, 3], "radius": 0.5,
+                        "radiance": [1, 1, 1]}])";
+const char* kSky = R"([{"type": "environment", "color": [0.4, 0.5, 0.6]}])";
+
+/// A subdivided cube (material "m") and a plain floor-less sky: `material` and `lights` as JSON.
+std::string scene_json(const std::string& material, const std::string& lights) {
+  return fmt::format(R"({{"camera": {{"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
+                                      "fov_deg": 40, "width": {}, "height": {}}},
+      "meshes": [{{"obj": "cube.obj", "subdiv": {{"scheme": "catmark", "level": 1}},
+                   "material": "m"}}],
+      "materials": {{"m": {}}}, "lights": {}, "samples": 2, "max_depth": 3}})",
+                     kWidth, kHeight, material, lights);
+}
+
+/// The variants as LOOKDEV.json overrides and as the SCENE.json material they amount to.
+struct Variant {
+  std::string name, overrides, material;
+};
+const std::vector<Variant> kVariants{
+    {"base", "", kSkin},
+    {"glossy", R"({"m": {"roughness": 0.4, "specular": 2, "albedo": [0.5, 0.3, 0.2]}})",
+     R"({"type": "skin", "albedo": [0.5, 0.3, 0.2], "roughness": 0.4, "specular": 2})"},
+    {"detail", R"({"m": {"detail": {"file": "detail.exr", "strength": 2, "mode": "rnm"}}})",
+     R"({"type": "skin", "albedo": [0.7, 0.6, 0.5], "roughness": 1.2,
+         "maps": {"detail": {"file": "detail.exr", "strength": 2, "mode": "rnm"}}})"}};
+struct Lighting {
+  std::string name, lights;
+};
+const std::vector<Lighting> kRig{{"key_fill", kKey}, {"sky", kSky}};
+
+std::string lookdev_json(const std::string& reference = "\"base\"") {
+  nlohmann::ordered_json j;
+  j["scene"] = "scene.json";
+  j["variants"] = nlohmann::ordered_json::array();
+  for (const Variant& v : kVariants) {
+    nlohmann::ordered_json e{{"name", v.name}};
+    if (!v.overrides.empty()) e["materials"] = nlohmann::ordered_json::parse(v.overrides);
+    j["variants"].push_back(e);
+  }
+  j["lights"] = nlohmann::ordered_json::array();
+  for (const Lighting& l : kRig)
+    j["lights"].push_back({{"name", l.name}, {"lights", nlohmann::ordered_json::parse(l.lights)}});
+  if (!reference.empty()) j["reference"] = nlohmann::ordered_json::parse(reference);
+  return j.dump(2);
+}
+
+int channel(const ImageFile& f, const std::string& name) {
+  const auto& n = f.header.channel_names;
+  const auto it = std::find(n.begin(), n.end(), name);
+  EXPECT_NE(it, n.end()) << name;
+  return int(it - n.begin());
+}
+
+/// The beauty's RGB of a written render.
+Image beauty(const ImageFile& f) {
+  Image rgb(f.pixels.bounds(), 3);
+  const int c[3] = {channel(f, "R"), channel(f, "G"), channel(f, "B")};
+  for (int y = rgb.bounds().y0; y < rgb.bounds().y1; ++y)
+    for (int x = rgb.bounds().x0; x < rgb.bounds().x1; ++x)
+      for (int k = 0; k < 3; ++k) rgb.at(x, y, k) = f.pixels.at(x, y, c[k]);
+  return rgb;
+}
+
+Image clamped_display(const Image& rgb) {
+  Image d = display_image(rgb);
+  for (int y = d.bounds().y0; y < d.bounds().y1; ++y)
+    for (int x = d.bounds().x0; x < d.bounds().x1; ++x)
+      for (int k = 0; k < 3; ++k) d.at(x, y, k) = std::clamp(d.at(x, y, k), 0.0f, 1.0f);
+  return d;
+}
+
+class CliLookdev : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    test::write_mesh(dir / "cube.obj", test::cube_mesh(1));
+    Image detail(Rect::from_size(8, 8), 4);
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 8; ++x) {
+        detail.at(x, y, 0) = 0.3f * std::sin(float(x));
+        detail.at(x, y, 1) = 0.2f * std::cos(float(y));
+        detail.at(x, y, 2) = 0;
+        detail.at(x, y, 3) = 1;
+      }
+    test::write_rgba_exr(dir / "detail.exr", detail);
+    test::write_text(dir / "scene.json", scene_json(kSkin, kKey));
+  }
+  RunResult lookdev(const std::string& json,
+                    const std::vector<std::string>& extra = {"--spp", "1"}) {
+    test::write_text(dir / "look.json", json);
+    std::vector<std::string> args{"lookdev", (dir / "look.json").string(), "-o",
+                                  (dir / "out").string()};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return run_crease(args);
+  }
+  void expect_bad(const std::string& json, const std::vector<std::string>& needles) {
+    const RunResult r = lookdev(json);
+    EXPECT_EQ(r.code, 2) << r;
+    EXPECT_NE(r.err.find("look.json"), std::string::npos) << r;
+    for (const std::string& n : needles)
+      EXPECT_NE(r.err.find(n), std::string::npos) << "'" << n << "' not in\n" << r;
+    EXPECT_FALSE(fs::exists(dir / "out")) << r;
+    EXPECT_FALSE(test::has_temporary(dir.path())) << r;
+  }
+  TempDir dir;
+};
+
+TEST_F(CliLookdev, RendersSheetAndMetricsHoldWhatTheyShould) {
+  const RunResult r = lookdev(lookdev_json());
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("key_fill/detail sample pass 1/1"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("built the scene once for 6 renders"), std::string::npos) << r;
+
+  // Each render equals `crease render` of the equivalent scene, bit for bit, in every channel.
+  std::vector<ImageFile> renders;
+  for (const Lighting& l : kRig)
+    for (const Variant& v : kVariants) {
+      const fs::path file = dir / "out" / "renders" / l.name / (v.name + ".exr");
+      ASSERT_TRUE(fs::exists(file)) << file;
+      renders.push_back(read_image(file));
+      test::write_text(dir / "equivalent.json", scene_json(v.material, l.lights));
+      const RunResult e = run_crease({"render", (dir / "equivalent.json").string(), "-o",
+                                      (dir / "equivalent.exr").string(), "--spp", "1"});
+      ASSERT_EQ(e.code, 0) << e;
+      const ImageFile expected = read_image(dir / "equivalent.exr");
+      const ImageFile& got = renders.back();
+      EXPECT_EQ(got.header.colorspace, "ACEScg");
+      ASSERT_EQ(got.header.channel_names, expected.header.channel_names) << l.name << v.name;
+      ASSERT_EQ(got.pixels.bounds(), expected.pixels.bounds());
+      ASSERT_EQ(got.pixels.channels(), expected.pixels.channels());
+      bool equal = true;
+      for (int y = 0; y < kHeight; ++y)
+        for (int x = 0; x < kWidth; ++x)
+          for (int c = 0; c < got.pixels.channels(); ++c)
+            equal = equal && got.pixels.at(x, y, c) == expected.pixels.at(x, y, c);
+      EXPECT_TRUE(equal) << l.name << "/" << v.name << " differs from crease render";
+    }
+  // The variants differ from one another (the overrides reached the renderer).
+  EXPECT_NE(renders[0].pixels.at(8, 6, 0), renders[1].pixels.at(8, 6, 0));
+  EXPECT_NE(renders[0].pixels.at(8, 6, 0), renders[2].pixels.at(8, 6, 0));
+
+  // The sheet: rows the rig, columns the variants, each tile the render's RGB; labelled strips.
+  const ImageFile sheet = read_image(dir / "out" / "contact_sheet.exr");
+  EXPECT_EQ(sheet.header.colorspace, "ACEScg");
+  ContactSheetOptions options;
+  options.columns = int(kVariants.size());
+  for (const Variant& v : kVariants) options.column_labels.push_back(v.name);
+  for (const Lighting& l : kRig) options.row_labels.push_back(l.name);
+  options.label_scale = 1;
+  const ContactSheetLayout layout =
+      contact_sheet_layout(int(renders.size()), kWidth, kHeight, options);
+  ASSERT_EQ(sheet.pixels.bounds(), layout.bounds);
+  for (std::size_t k = 0; k < renders.size(); ++k) {
+    const int row = int(k) / options.columns, column = int(k) % options.columns;
+    const int x0 = layout.row_header_width + options.gap + column * (kWidth + options.gap);
+    const int y0 = layout.column_header_height + options.gap + row * (kHeight + options.gap);
+    const Image rgb = beauty(renders[k]);
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x)
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(sheet.pixels.at(x0 + x, y0 + y, c), rgb.at(x, y, c))
+              << k << " " << x << "," << y;
+  }
+  auto strip_has_text = [&](const Rect& strip) {
+    for (int y = strip.y0; y < strip.y1; ++y)
+      for (int x = strip.x0; x < strip.x1; ++x)
+        if (sheet.pixels.at(x, y, 0) != options.background[0]) return true;
+    return false;
+  };
+  ASSERT_GT(layout.column_header_height, 0);
+  ASSERT_GT(layout.row_header_width, 0);
+  EXPECT_TRUE(strip_has_text({0, 0, layout.bounds.x1, layout.column_header_height}));
+  EXPECT_TRUE(
+      strip_has_text({0, layout.column_header_height, layout.row_header_width, layout.bounds.y1}));
+  const ImageFile png = read_image(dir / "out" / "contact_sheet.png");
+  EXPECT_EQ(png.pixels.bounds(), layout.bounds);
+
+  // metrics.json: each render against the reference variant under the same lights, computed here
+  // by plain loops from the written EXRs (ꟻLIP through nodes/image/flip.h).
+  std::ifstream in(dir / "out" / "metrics.json");
+  const nlohmann::json metrics = nlohmann::json::parse(in);
+  EXPECT_NE(metrics["command"].get<std::string>().find("lookdev"), std::string::npos);
+  EXPECT_EQ(metrics["reference"], "base");
+  EXPECT_EQ(metrics["display"], default_display_view().display);
+  EXPECT_EQ(metrics["view"], default_display_view().view);
+  ASSERT_EQ(metrics["renders"].size(), renders.size());
+  for (std::size_t k = 0; k < renders.size(); ++k) {
+    const nlohmann::json& m = metrics["renders"][k];
+    const std::size_t l = k / kVariants.size(), v = k % kVariants.size();
+    EXPECT_EQ(m["lights"], kRig[l].name);
+    EXPECT_EQ(m["variant"], kVariants[v].name);
+    EXPECT_EQ(m["file"], fmt::format("renders/{}/{}.exr", kRig[l].name, kVariants[v].name));
+    const Image ref = beauty(renders[l * kVariants.size()]), test = beauty(renders[k]);
+    double err = 0, sig = 0;
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x)
+        for (int c = 0; c < 3; ++c) {
+          err += std::pow(double(test.at(x, y, c)) - ref.at(x, y, c), 2);
+          sig += std::pow(double(ref.at(x, y, c)), 2);
+        }
+    const Image dr = clamped_display(ref), dt = clamped_display(test);
+    double mse = 0;
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x)
+        for (int c = 0; c < 3; ++c) mse += std::pow(double(dt.at(x, y, c)) - dr.at(x, y, c), 2);
+    mse /= 3.0 * kWidth * kHeight;
+    Image map(ref.bounds(), 1);
+    flip(map, dr, dt, ref.bounds());
+    double flip_sum = 0;
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x) flip_sum += map.at(x, y, 0);
+    if (v == 0) {  // the reference itself
+      EXPECT_EQ(m["relative_rmse"], 0.0);
+      EXPECT_EQ(m["psnr_db"], "inf");
+      EXPECT_EQ(m["flip_mean"], 0.0);
+      continue;
+    }
+    const double rmse = std::sqrt(err / sig), psnr = 10 * std::log10(1 / mse);
+    EXPECT_GT(rmse, 0);
+    EXPECT_NEAR(m["relative_rmse"].get<double>(), rmse, 1e-9 * rmse) << k;
+    EXPECT_NEAR(m["psnr_db"].get<double>(), psnr, 1e-9 * psnr) << k;
+    EXPECT_NEAR(m["flip_mean"].get<double>(), flip_sum / (kWidth * kHeight), 1e-9) << k;
+    EXPECT_GT(m["flip_mean"].get<double>(), 0) << k;
+  }
+}
+
+TEST_F(CliLookdev, WithoutReferenceNoMetricsAndAPreviousOutputIsReplaced) {
+  ASSERT_EQ(lookdev(lookdev_json()).code, 0);
+  ASSERT_TRUE(fs::exists(dir / "out" / "metrics.json"));
+  const RunResult r = lookdev(lookdev_json(""), {"--preview"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("no metrics.json"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(dir / "out" / "metrics.json"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "contact_sheet.exr"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "renders" / "sky" / "detail.exr"));
+  EXPECT_FALSE(test::has_temporary(dir.path()));
+}
+
+TEST_F(CliLookdev, BadInputExitsTwoNamingFileAndPathAndWritesNothing) {
+  nlohmann::ordered_json good = nlohmann::ordered_json::parse(lookdev_json());
+  auto with = [&](auto change) {
+    nlohmann::ordered_json j = good;
+    change(j);
+    return j.dump();
+  };
+  expect_bad(with([](auto& j) { j["reference"] = "nope"; }), {"reference", "nope"});
+  expect_bad(with([](auto& j) { j["variants"][2]["name"] = "base"; }),
+             {"variants[2].name", "same name"});
+  expect_bad(with([](auto& j) { j["lights"][1]["name"] = "key_fill"; }),
+             {"lights[1].name", "same name"});
+  expect_bad(with([](auto& j) {
+               j["variants"][1]["materials"] = {{"skin", {{"specular", 1}}}};
+             }),
+             {"variants[1].materials", "skin"});
+  expect_bad(with([](auto& j) { j["variants"][1]["name"] = "a/b"; }), {"variants[1].name"});
+  expect_bad(with([](auto& j) { j["variants"][1]["materials"]["m"]["roughness"] = 100; }),
+             {"variants[1].materials", "roughness"});
+  expect_bad(with([](auto& j) { j["variants"][2]["materials"]["m"]["detail"]["file"] = "no.exr"; }),
+             {"variants[2].materials", "detail", "no.exr"});
+  expect_bad(with([](auto& j) { j["variants"][0]["subdiv"] = 2; }), {"variants[0]", "subdiv"});
+  expect_bad(with([](auto& j) { j["lights"][0]["lights"] = nlohmann::ordered_json::array(); }),
+             {"lights[0].lights"});
+  expect_bad(with([](auto& j) { j["scene"] = "missing.json"; }), {"scene", "missing.json"});
+  expect_bad(with([](auto& j) { j.erase("lights"); }), {"lights"});
+  // A problem of the scene is named in the scene's words, after the LOOKDEV.json key.
+  test::write_text(dir / "scene.json", scene_json(R"({"type": "plastic"})", kKey));
+  expect_bad(lookdev_json(), {"scene", "scene.json", "materials.m.type"});
+}
+
+}  // namespace
+}  // namespace crease
