@@ -78,8 +78,8 @@ struct Include {
 std::vector<Include> repository_includes() {
   std::vector<Include> includes;
   const std::regex quoted(R"(^\s*#\s*include\s+"([^"]+)\")");
-  for (const char* top : {"nodes", "evaluation", "io", "method", "renderer", "pipeline", "sample",
-                          "cli", "plugin", "tests", "bench"}) {
+  for (const char* top : {"nodes", "evaluation", "io", "method", "renderer", "lookdev", "pipeline",
+                          "sample", "cli", "plugin", "tests", "bench"}) {
     if (!fs::exists(kSource / top)) continue;
     for (const auto& entry : fs::recursive_directory_iterator(kSource / top)) {
       const std::string ext = entry.path().extension().string();
