@@ -5,6 +5,7 @@
 // written EXRs, and bad input (exit 2, the file and JSON path named, no folder).
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <string>
@@ -273,6 +274,43 @@ TEST_F(CliLookdev, WithoutReferenceNoMetricsAndAPreviousOutputIsReplaced) {
   EXPECT_FALSE(test::has_temporary(dir.path()));
 }
 
+TEST_F(CliLookdev, DetailOverridesChangeOrRemoveTheScenesMap) {
+  const std::string with_map =
+      R"({"type": "lambert", "albedo": [0.6, 0.6, 0.6],
+          "maps": {"detail": {"file": "detail.exr", "strength": 0.5, "mode": "rnm"}}})";
+  test::write_text(dir / "scene.json", scene_json(with_map, kKey));
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(lookdev_json(""));
+  j["variants"] = nlohmann::ordered_json::parse(
+      R"([{"name": "stronger", "materials": {"m": {"detail": {"strength": 3}}}},
+          {"name": "none", "materials": {"m": {"detail": null}}}])");
+  j["lights"] =
+      nlohmann::ordered_json::parse(fmt::format(R"([{{"name": "key", "lights": {}}}])", kKey));
+  ASSERT_EQ(lookdev(j.dump(), {"--preview"}).code, 0);
+  const std::vector<std::pair<std::string, std::string>> equivalents{
+      {"stronger", R"({"type": "lambert", "albedo": [0.6, 0.6, 0.6],
+          "maps": {"detail": {"file": "detail.exr", "strength": 3, "mode": "rnm"}}})"},
+      {"none", R"({"type": "lambert", "albedo": [0.6, 0.6, 0.6]})"}};
+  for (const auto& [name, material] : equivalents) {
+    test::write_text(dir / "equivalent.json", scene_json(material, kKey));
+    ASSERT_EQ(run_crease({"render", (dir / "equivalent.json").string(), "-o",
+                          (dir / "equivalent.exr").string(), "--preview"})
+                  .code,
+              0);
+    const ImageFile expected = read_image(dir / "equivalent.exr");
+    const ImageFile got = read_image(dir / "out" / "renders" / "key" / (name + ".exr"));
+    ASSERT_EQ(got.pixels.size(), expected.pixels.size());
+    EXPECT_EQ(
+        std::memcmp(got.pixels.data(), expected.pixels.data(), got.pixels.size() * sizeof(float)),
+        0)
+        << name;
+  }
+  const ImageFile stronger = read_image(dir / "out" / "renders" / "key" / "stronger.exr");
+  const ImageFile none = read_image(dir / "out" / "renders" / "key" / "none.exr");
+  EXPECT_NE(
+      std::memcmp(stronger.pixels.data(), none.pixels.data(), none.pixels.size() * sizeof(float)),
+      0);
+}
+
 TEST_F(CliLookdev, BadInputExitsTwoNamingFileAndPathAndWritesNothing) {
   nlohmann::ordered_json good = nlohmann::ordered_json::parse(lookdev_json());
   auto with = [&](auto change) {
@@ -299,6 +337,17 @@ TEST_F(CliLookdev, BadInputExitsTwoNamingFileAndPathAndWritesNothing) {
              {"lights[0].lights"});
   expect_bad(with([](auto& j) { j["scene"] = "missing.json"; }), {"scene", "missing.json"});
   expect_bad(with([](auto& j) { j.erase("lights"); }), {"lights"});
+  expect_bad(with([](auto& j) {
+               j["variants"][0]["materials"] = {{"m", {{"detail", {{"strength", 2}}}}}};
+             }),
+             {"variants[0].materials.m.detail", "no detail map"});
+  // A folder of other things is refused and kept as it was.
+  test::write_text(dir / "out" / "mine.txt", "mine");
+  const RunResult foreign = lookdev(lookdev_json());
+  EXPECT_EQ(foreign.code, 2) << foreign;
+  EXPECT_TRUE(fs::exists(dir / "out" / "mine.txt"));
+  EXPECT_FALSE(fs::exists(dir / "out" / "contact_sheet.exr"));
+  fs::remove_all(dir / "out");
   // A problem of the scene is named in the scene's words, after the LOOKDEV.json key.
   test::write_text(dir / "scene.json", scene_json(R"({"type": "plastic"})", kKey));
   expect_bad(lookdev_json(), {"scene", "scene.json", "materials.m.type"});

@@ -142,7 +142,7 @@ TEST(CliUsage, HelpListsExactlyTheSubcommands) {
   }
   EXPECT_EQ(subcommands,
             (std::vector<std::string>{"info", "convert", "sfs", "diff", "apply", "blend", "solve",
-                                      "markers", "triangulate", "fit", "bake", "render",
+                                      "markers", "triangulate", "fit", "bake", "render", "lookdev",
                                       "sample-capture", "run", "farm", "demo"}))
       << r;
   EXPECT_NE(r.out.find("--threads"), std::string::npos) << r;
