@@ -75,11 +75,15 @@ struct Include {
   int line;
 };
 
-std::vector<Include> repository_includes() {
+// Every #include "…" of the top-level folders the table's modules are in, and of tests/ and
+// bench/.
+std::vector<Include> repository_includes(
+    const std::map<std::string, std::set<std::string>>& table) {
   std::vector<Include> includes;
   const std::regex quoted(R"(^\s*#\s*include\s+"([^"]+)\")");
-  for (const char* top : {"nodes", "evaluation", "io", "method", "renderer", "lookdev", "pipeline",
-                          "sample", "cli", "plugin", "tests", "bench"}) {
+  std::set<std::string> tops{"tests", "bench"};
+  for (const auto& [module, may] : table) tops.insert(module.substr(0, module.find('/')));
+  for (const std::string& top : tops) {
     if (!fs::exists(kSource / top)) continue;
     for (const auto& entry : fs::recursive_directory_iterator(kSource / top)) {
       const std::string ext = entry.path().extension().string();
@@ -107,10 +111,25 @@ TEST(Architecture, TableNamesEachSourceFolder) {
   }
 }
 
+TEST(Architecture, EveryFolderOfSourcesIsInTheTable) {
+  const auto table = allowed_table();
+  for (const auto& top : fs::directory_iterator(kSource)) {
+    const std::string name = top.path().filename().string();
+    if (!top.is_directory() || name.rfind("build", 0) == 0 || name[0] == '.') continue;
+    for (const auto& entry : fs::recursive_directory_iterator(top.path())) {
+      const std::string ext = entry.path().extension().string();
+      if (!entry.is_regular_file() || (ext != ".h" && ext != ".cpp")) continue;
+      const std::string file = fs::relative(entry.path(), kSource).generic_string();
+      EXPECT_FALSE(module_of(file, table).empty())
+          << file << " is in no module of docs/architecture.md, so its includes go unchecked";
+    }
+  }
+}
+
 TEST(Architecture, EveryIncludeIsAllowedAndEveryAllowedDirectionIsUsed) {
   const auto table = allowed_table();
   std::set<std::pair<std::string, std::string>> used;
-  const std::vector<Include> includes = repository_includes();
+  const std::vector<Include> includes = repository_includes(table);
   ASSERT_GT(includes.size(), 500u);
   for (const Include& i : includes) {
     const std::string from = module_of(i.file, table), to = module_of(i.target, table);

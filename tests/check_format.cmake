@@ -1,11 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 # Fails listing the C++ files that clang-format would change.
-# Every folder of C++ sources: the modules of docs/architecture.md, the tests and the benchmarks.
-set(globs "")
-foreach(folder nodes evaluation io method renderer pipeline sample cli plugin tests bench)
-  list(APPEND globs ${SOURCE_DIR}/${folder}/*.h ${SOURCE_DIR}/${folder}/*.cpp)
-endforeach()
-file(GLOB_RECURSE sources RELATIVE ${SOURCE_DIR} ${globs})
+# Every C++ file of the tree, whatever folder a new module takes; build folders inside the source
+# tree (build/, build-asan/) hold CMake's generated sources and are not Crease's.
+file(GLOB_RECURSE sources RELATIVE ${SOURCE_DIR} ${SOURCE_DIR}/*.h ${SOURCE_DIR}/*.cpp)
+list(FILTER sources EXCLUDE REGEX "^(build[^/]*|\\.git)/")
 set(unformatted "")
 foreach(f IN LISTS sources)
   execute_process(COMMAND ${CLANG_FORMAT} --dry-run --Werror ${f}
