@@ -48,4 +48,17 @@ void write_display_image(AtomicOutput& out, const ConstImageView& pixels,
   write_image(out, display, header, write);
 }
 
+void write_working_and_display(AtomicOutput& exr, AtomicOutput& png, const ConstImageView& pixels,
+                               const std::string& command) {
+  ImageHeader header;
+  header.data_window = header.display_window = pixels.bounds();
+  header.channel_names = {"R", "G", "B"};
+  header.colorspace = ColourConfig::current().working_space();
+  WriteOptions write;
+  write.compression = "zip";
+  write.command = command;
+  write_image(exr, pixels.channel_range(0, 3), header, write);
+  write_display_image(png, pixels, command);
+}
+
 }  // namespace crease

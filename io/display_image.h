@@ -30,4 +30,10 @@ Image display_image(const ConstImageView& pixels);
 void write_display_image(AtomicOutput& out, const ConstImageView& pixels,
                          const std::string& command);
 
+/// A picture made of renders (a contact sheet) written twice, each stamped with `command`: the
+/// first three channels of `pixels` as a zip-compressed float EXR in the working space (ACEScg)
+/// through `exr`, and through `png` as write_display_image writes it.
+void write_working_and_display(AtomicOutput& exr, AtomicOutput& png, const ConstImageView& pixels,
+                               const std::string& command);
+
 }  // namespace crease

@@ -122,17 +122,8 @@ void run_lookdev(const renderer::LookdevFile& file, const fs::path& dir,
   Image sheet(bounds, 3);
   contact_sheet(sheet, tiles, bounds, sheet_options);
   {
-    AtomicOutput exr(out / paths::kSheet, {});
-    ImageHeader header;
-    header.data_window = header.display_window = bounds;
-    header.channel_names = {"R", "G", "B"};
-    header.colorspace = ColourConfig::current().working_space();
-    WriteOptions write;
-    write.compression = "zip";
-    write.command = options.command;
-    write_image(exr, sheet, header, write);
-    AtomicOutput png(out / paths::kSheetPng, {});
-    write_display_image(png, sheet, options.command);
+    AtomicOutput exr(out / paths::kSheet, {}), png(out / paths::kSheetPng, {});
+    write_working_and_display(exr, png, sheet, options.command);
   }
   step(fmt::format("wrote {} and {} ({} rows, {} columns)", paths::kSheet, paths::kSheetPng,
                    file.rig.size(), file.variants.size()));

@@ -322,17 +322,8 @@ class MethodRun {
     const std::string command =
         "crease demo (contact sheet: rows key_left, grazing_top, "
         "soft_right; columns no detail, synthesized, truth)";
-    AtomicOutput exr(paths::kSheet, {});
-    ImageHeader header;
-    header.data_window = header.display_window = bounds;
-    header.channel_names = {"R", "G", "B"};
-    header.colorspace = ColourConfig::current().working_space();
-    WriteOptions write;
-    write.compression = "zip";
-    write.command = command;
-    write_image(exr, sheet, header, write);
-    AtomicOutput png(paths::kSheetPng, {});
-    write_display_image(png, sheet, command);
+    AtomicOutput exr(paths::kSheet, {}), png(paths::kSheetPng, {});
+    write_working_and_display(exr, png, sheet, command);
     note(fmt::format("# the demo wrote {} and {}", paths::kSheet, paths::kSheetPng));
   }
 
