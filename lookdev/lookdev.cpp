@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <memory>
 
 #include <fmt/format.h>
@@ -52,12 +53,16 @@ nlohmann::ordered_json number(double v) {
 
 }  // namespace
 
-LookdevDifference compare_renders(const ConstImageView& reference, const ConstImageView& test) {
-  const Rect region = intersect(reference.bounds(), test.bounds());
+LookdevReference::LookdevReference(const ConstImageView& beauty)
+    : beauty_(beauty), display_(clamped_display(beauty, beauty.bounds())) {}
+
+LookdevDifference LookdevReference::compare(const ConstImageView& test) const {
+  const Rect region = intersect(beauty_.bounds(), test.bounds());
   if (region.empty()) throw_processing("lookdev: the two renders cover no common pixel");
   LookdevDifference d;
-  d.relative_rmse = relative_rmse(reference, test, region);
-  const Image r = clamped_display(reference, region), t = clamped_display(test, region);
+  d.relative_rmse = relative_rmse(beauty_, test, region);
+  const ConstImageView r = ConstImageView(display_).cropped(region);
+  const Image t = clamped_display(test, region);
   d.psnr_db = psnr(r, t, region);
   Image map(region, 1);
   flip(map, r, t, region);
@@ -142,10 +147,14 @@ void run_lookdev(const renderer::LookdevFile& file, const fs::path& dir,
     metrics["pixels_per_degree"] = kFlipDefaultPixelsPerDegree;
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
     const std::size_t columns = file.variants.size();
-    for (std::size_t l = 0; l < file.rig.size(); ++l)
+    const std::size_t reference = std::size_t(*file.reference);
+    for (std::size_t l = 0; l < file.rig.size(); ++l) {
+      const LookdevReference against(renders[l * columns + reference]);
       for (std::size_t v = 0; v < columns; ++v) {
-        const LookdevDifference d = compare_renders(
-            renders[l * columns + std::size_t(*file.reference)], renders[l * columns + v]);
+        // The reference against itself is exactly 0, +inf and 0 (identical images): not measured.
+        const LookdevDifference d =
+            v == reference ? LookdevDifference{0, std::numeric_limits<double>::infinity(), 0}
+                           : against.compare(renders[l * columns + v]);
         rows.push_back({{"lights", file.rig[l].name},
                         {"variant", file.variants[v].name},
                         {"file", paths::render(file.rig[l].name, file.variants[v].name)},
@@ -153,6 +162,7 @@ void run_lookdev(const renderer::LookdevFile& file, const fs::path& dir,
                         {"psnr_db", number(d.psnr_db)},
                         {"flip_mean", number(d.flip_mean)}});
       }
+    }
     metrics["renders"] = rows;
     AtomicOutput json(out / paths::kMetrics, {});
     write_json_text(json.temporary(), paths::kMetrics, metrics);

@@ -34,9 +34,20 @@ struct LookdevDifference {
   double psnr_db = 0, flip_mean = 0;
 };
 
-/// The difference above between two beauty renders (≥ 3 channels, RGB first). Throws Processing
-/// when they cover no common pixel.
-LookdevDifference compare_renders(const ConstImageView& reference, const ConstImageView& test);
+/// A reference beauty render (≥ 3 channels, RGB first) made ready to compare against: its
+/// display-referred image is computed once, for every variant compared with it. The render must
+/// outlive this.
+class LookdevReference {
+ public:
+  explicit LookdevReference(const ConstImageView& beauty);
+  /// The difference above between `test` and the reference. Throws Processing when they cover
+  /// no common pixel.
+  LookdevDifference compare(const ConstImageView& test) const;
+
+ private:
+  ConstImageView beauty_;
+  Image display_;  ///< clamped display-referred RGB over the beauty's bounds
+};
 
 /// The number of steps run_lookdev() reports through `step`.
 int lookdev_steps(const renderer::LookdevFile& file, const LookdevOptions& options);
