@@ -14,16 +14,22 @@
 namespace crease {
 namespace {
 
-// A 3 × 2 tile (any origin) whose pixel (x, y) holds (k, x − x0, y − y0).
-Image tile(int k, int x0, int y0) {
-  Image t({x0, y0, x0 + 3, y0 + 2}, 4);
-  for (int y = y0; y < y0 + 2; ++y)
-    for (int x = x0; x < x0 + 3; ++x) {
+// A width × height tile of `channels` channels (any origin) whose pixel (x, y) holds
+// (k, x − x0, y − y0).
+Image numbered_tile(int k, int x0, int y0, int width, int height, int channels) {
+  Image t({x0, y0, x0 + width, y0 + height}, channels);
+  for (int y = y0; y < y0 + height; ++y)
+    for (int x = x0; x < x0 + width; ++x) {
       t.at(x, y, 0) = float(k);
       t.at(x, y, 1) = float(x - x0);
       t.at(x, y, 2) = float(y - y0);
     }
   return t;
+}
+
+// A 3 × 2 RGBA tile.
+Image tile(int k, int x0, int y0) {
+  return numbered_tile(k, x0, y0, 3, 2, 4);
 }
 
 TEST(ContactSheet, PlacesTilesRowByRowWithGaps) {
@@ -65,16 +71,9 @@ TEST(ContactSheet, TilesOfDifferentSizesAreAnError) {
   EXPECT_THROW(contact_sheet(sheet, {a, b}, sheet.bounds(), {}), Error);
 }
 
-// A 20 × 12 tile (any origin) whose pixel (x, y) holds (k, x − x0, y − y0).
+// A 20 × 12 RGB tile.
 Image big_tile(int k, int x0, int y0) {
-  Image t({x0, y0, x0 + 20, y0 + 12}, 3);
-  for (int y = y0; y < y0 + 12; ++y)
-    for (int x = x0; x < x0 + 20; ++x) {
-      t.at(x, y, 0) = float(k);
-      t.at(x, y, 1) = float(x - x0);
-      t.at(x, y, 2) = float(y - y0);
-    }
-  return t;
+  return numbered_tile(k, x0, y0, 20, 12, 3);
 }
 
 ContactSheetOptions labelled() {
