@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -15,20 +16,20 @@
 #include "io/display_image.h"
 #include "io/image_file.h"
 #include "io/json_file.h"
+#include "lookdev/paths.h"
+#include "lookdev/reference.h"
+#include "lookdev/report.h"
 #include "nodes/error.h"
 #include "nodes/image/contact_sheet.h"
 #include "nodes/image/flip.h"
+#include "nodes/image/heat_map.h"
 #include "nodes/image/image.h"
-#include "nodes/image/image_error.h"
 #include "renderer/render_output.h"
 #include "renderer/render_scene.h"
+#include "renderer/scene_json.h"
 
 namespace crease::lookdev {
 namespace fs = std::filesystem;
-
-std::string paths::render(const std::string& lighting, const std::string& variant) {
-  return fmt::format("renders/{}/{}.exr", lighting, variant);
-}
 
 namespace {
 
@@ -36,13 +37,12 @@ int passes(const renderer::LookdevFile& file, const LookdevOptions& options) {
   return options.preview ? 1 : (options.samples > 0 ? options.samples : file.scene.scene.samples);
 }
 
-/// The display-referred RGB of `pixels` over `region`, clamped to [0, 1]: what a monitor is sent.
-Image clamped_display(const ConstImageView& pixels, const Rect& region) {
-  Image display = display_image(pixels.cropped(region));
-  for (int y = region.y0; y < region.y1; ++y)
-    for (int x = region.x0; x < region.x1; ++x)
-      for (int c = 0; c < 3; ++c) display.at(x, y, c) = std::clamp(display.at(x, y, c), 0.0f, 1.0f);
-  return display;
+std::size_t cell_count(const renderer::LookdevFile& file) {
+  return file.cameras.size() * file.rig.size() * file.variants.size();
+}
+
+bool has_reference(const renderer::LookdevFile& file) {
+  return file.reference || file.reference_images;
 }
 
 /// A number for JSON: +inf (a PSNR of identical images) as the string "inf".
@@ -51,93 +51,135 @@ nlohmann::ordered_json number(double v) {
   return v;
 }
 
-}  // namespace
-
-LookdevReference::LookdevReference(const ConstImageView& beauty)
-    : beauty_(beauty), display_(clamped_display(beauty, beauty.bounds())) {}
-
-LookdevDifference LookdevReference::compare(const ConstImageView& test) const {
-  const Rect region = intersect(beauty_.bounds(), test.bounds());
-  if (region.empty()) throw_processing("lookdev: the two renders cover no common pixel");
-  LookdevDifference d;
-  d.relative_rmse = relative_rmse(beauty_, test, region);
-  const ConstImageView r = ConstImageView(display_).cropped(region);
-  const Image t = clamped_display(test, region);
-  d.psnr_db = psnr(r, t, region);
-  Image map(region, 1);
-  flip(map, r, t, region);
-  d.flip_mean = flip_mean(map, region);
-  return d;
-}
-
-int lookdev_steps(const renderer::LookdevFile& file, const LookdevOptions& options) {
-  const int renders = int(file.rig.size() * file.variants.size());
-  return 1 + renders * (passes(file, options) + 1) + 1 + (file.reference ? 1 : 0);
-}
-
-void run_lookdev(const renderer::LookdevFile& file, const fs::path& dir,
-                 const LookdevOptions& options,
-                 const std::function<void(const std::string&)>& step) {
-  AtomicDirectory folder(dir, paths::kSheet);
-  const fs::path out = folder.temporary();
-  const renderer::Scene& scene = file.scene.scene;
-  const auto geometry = std::make_shared<const renderer::SceneGeometry>(scene.meshes);
-  step(fmt::format("built the scene once for {} renders ({} triangles)",
-                   file.rig.size() * file.variants.size(), geometry->triangle_count()));
-
-  renderer::RenderOptions render_options;
-  render_options.frame = 0;
-  render_options.samples = options.samples;
-  render_options.preview = options.preview;
-  std::vector<Image> renders;  // row by row: rig entry, then variant
-  for (const renderer::LookdevLighting& lighting : file.rig) {
-    const renderer::AovLayout layout(file.scene.aovs, lighting.lights);
-    fs::create_directories(out / fs::path(paths::render(lighting.name, "x")).parent_path());
-    for (const renderer::LookdevVariant& variant : file.variants) {
-      renderer::Scene s;  // the meshes are in `geometry`
-      s.camera = scene.camera;
-      s.materials = variant.materials;
-      s.lights = lighting.lights;
-      s.samples = scene.samples;
-      s.max_depth = scene.max_depth;
-      const renderer::RenderScene render_scene(s, geometry);
-      const std::string label = lighting.name + "/" + variant.name;
-      renders.push_back(
-          renderer::render_image(render_scene, layout, render_options, [&](int done, int total) {
-            step(fmt::format("{} sample pass {}/{}", label, done, total));
-          }));
-      const std::string name = paths::render(lighting.name, variant.name);
-      AtomicOutput exr(out / name, {});
-      renderer::write_render(exr, renders.back(), layout, options.command);
-      step(fmt::format("wrote {}", name));
+/// The lookdev folder being written: the cells in ReportInput's order (camera, lighting,
+/// variant) and the files made from them.
+class LookdevRun {
+ public:
+  LookdevRun(const renderer::LookdevFile& file, const fs::path& out, const LookdevOptions& options,
+             const std::function<void(const std::string&)>& step)
+      : file_(file), out_(out), options_(options), step_(step) {
+    report_.title = file.inputs.front().filename().string();
+    report_.command = options.command;
+    for (const renderer::LookdevCamera& c : file.cameras) report_.cameras.push_back(c.name);
+    for (const renderer::LookdevVariant& v : file.variants) report_.variants.push_back(v.name);
+    for (const renderer::LookdevLighting& l : file.rig)
+      report_.lightings.push_back({l.name, l.sweep, l.step});
+    if (file.reference) {
+      report_.reference = *file.reference;
+      report_.reference_label = "variant " + file.variants[std::size_t(*file.reference)].name;
+    } else if (file.reference_images) {
+      report_.reference_label = "images " + file.reference_images->pattern;
     }
   }
 
-  ContactSheetOptions sheet_options;
-  sheet_options.columns = int(file.variants.size());
-  for (const renderer::LookdevVariant& v : file.variants)
-    sheet_options.column_labels.push_back(v.name);
-  for (const renderer::LookdevLighting& l : file.rig) sheet_options.row_labels.push_back(l.name);
-  const Rect& tile = renders.front().bounds();
-  // One font pixel per 128 pixels of tile width, as the demo's sheet.
-  sheet_options.label_scale = std::clamp(tile.width() / 128, 1, 64);
-  const std::vector<ConstImageView> tiles(renders.begin(), renders.end());
-  const Rect bounds =
-      contact_sheet_bounds(int(tiles.size()), tile.width(), tile.height(), sheet_options);
-  Image sheet(bounds, 3);
-  contact_sheet(sheet, tiles, bounds, sheet_options);
-  {
-    AtomicOutput exr(out / paths::kSheet, {}), png(out / paths::kSheetPng, {});
-    write_working_and_display(exr, png, sheet, options.command);
+  /// Checks the reference images there are (their size), before anything is rendered.
+  void check_reference_images() {
+    if (!file_.reference_images) return;
+    const Camera& camera = file_.cameras.front().camera;
+    for (const renderer::LookdevCamera& c : file_.cameras)
+      for (const renderer::LookdevLighting& l : file_.rig) {
+        const fs::path path = file_.reference_images->file(c.name, l.name);
+        if (!fs::exists(path)) continue;  // noted when the metrics are made
+        const Rect b = read_headers(path).at(0).data_window;
+        if (b != Rect::from_size(camera.width, camera.height))
+          throw_bad_input(fmt::format(
+              "{}: the reference image is {}x{} from ({}, {}); the cameras' images are {}x{} "
+              "from (0, 0)",
+              path.string(), b.width(), b.height(), b.x0, b.y0, camera.width, camera.height));
+      }
   }
-  step(fmt::format("wrote {} and {} ({} rows, {} columns)", paths::kSheet, paths::kSheetPng,
-                   file.rig.size(), file.variants.size()));
 
-  if (file.reference) {
+  void render_all() {
+    std::vector<std::shared_ptr<const renderer::SceneGeometry>> geometries(file_.geometries.size());
+    const renderer::Scene& scene = file_.scene.scene;
+    renderer::RenderOptions render_options;
+    render_options.frame = 0;
+    render_options.samples = options_.samples;
+    render_options.preview = options_.preview;
+    for (std::size_t c = 0; c < file_.cameras.size(); ++c)
+      for (std::size_t l = 0; l < file_.rig.size(); ++l) {
+        const renderer::LookdevLighting& lighting = file_.rig[l];
+        const renderer::AovLayout layout(file_.scene.aovs, lighting.lights);
+        for (std::size_t v = 0; v < file_.variants.size(); ++v) {
+          const renderer::LookdevVariant& variant = file_.variants[v];
+          ReportCell cell;
+          cell.camera = int(c), cell.lighting = int(l), cell.variant = int(v);
+          cell.exr = paths::render(file_.cameras[c].name, lighting.name, variant.name);
+          const std::string label =
+              fmt::format("{}/{}/{}", file_.cameras[c].name, lighting.name, variant.name);
+          try {
+            auto& geometry = geometries[std::size_t(variant.geometry)];
+            if (!geometry) {
+              geometry = std::make_shared<const renderer::SceneGeometry>(
+                  file_.geometries[std::size_t(variant.geometry)].meshes);
+              step_(fmt::format("built {} ({} triangles)",
+                                file_.geometries[std::size_t(variant.geometry)].description,
+                                geometry->triangle_count()));
+            }
+            renderer::Scene s;  // the meshes are in `geometry`
+            s.camera = file_.cameras[c].camera;
+            s.materials = variant.materials;
+            s.lights = lighting.lights;
+            s.samples = scene.samples;
+            s.max_depth = scene.max_depth;
+            const renderer::RenderScene render_scene(s, geometry);
+            const Image render = renderer::render_image(
+                render_scene, layout, render_options, [&](int done, int total) {
+                  step_(fmt::format("{} sample pass {}/{}", label, done, total));
+                });
+            fs::create_directories((out_ / cell.exr).parent_path());
+            AtomicOutput exr(out_ / cell.exr, {});
+            renderer::write_render(exr, render, layout, options_.command);
+            cell.beauty = Image(render.bounds(), 4);
+            copy_beauty(cell.beauty, render);
+            step_(fmt::format("wrote {}", cell.exr));
+          } catch (const std::exception& e) {
+            cell.error = e.what();
+            cell.exr.clear();
+            ++summary_.failed;
+            step_(fmt::format("{} failed: {}", label, e.what()));
+          }
+          report_.cells.push_back(std::move(cell));
+        }
+      }
+    summary_.renders = int(report_.cells.size());
+  }
+
+  void contact_sheet() {
+    ContactSheetOptions sheet_options;
+    sheet_options.columns = int(file_.variants.size());
+    sheet_options.column_labels = report_.variants;
+    for (const renderer::LookdevCamera& c : file_.cameras)
+      for (const renderer::LookdevLighting& l : file_.rig)
+        sheet_options.row_labels.push_back(file_.cameras.size() > 1 ? c.name + " " + l.name
+                                                                    : l.name);
+    const Camera& camera = file_.cameras.front().camera;
+    const Rect tile = Rect::from_size(camera.width, camera.height);
+    const Image black(tile, 3);  // a failed render's tile
+    std::vector<ConstImageView> tiles;
+    for (const ReportCell& cell : report_.cells)
+      tiles.push_back(cell.error.empty() ? ConstImageView(cell.beauty) : ConstImageView(black));
+    // One font pixel per 128 pixels of tile width, as the demo's sheet.
+    sheet_options.label_scale = std::clamp(tile.width() / 128, 1, 64);
+    const Rect bounds =
+        contact_sheet_bounds(int(tiles.size()), tile.width(), tile.height(), sheet_options);
+    Image sheet(bounds, 3);
+    crease::contact_sheet(sheet, tiles, bounds, sheet_options);
+    AtomicOutput exr(out_ / paths::kSheet, {}), png(out_ / paths::kSheetPng, {});
+    write_working_and_display(exr, png, sheet, options_.command);
+    step_(fmt::format("wrote {} and {} ({} rows, {} columns)", paths::kSheet, paths::kSheetPng,
+                      sheet_options.row_labels.size(), file_.variants.size()));
+  }
+
+  void metrics() {
+    if (!has_reference(file_)) return;
     const DisplayView view = default_display_view();
     nlohmann::ordered_json metrics;
-    metrics["command"] = options.command;
-    metrics["reference"] = file.variants[std::size_t(*file.reference)].name;
+    metrics["command"] = options_.command;
+    if (file_.reference)
+      metrics["reference"] = file_.variants[std::size_t(*file_.reference)].name;
+    else
+      metrics["reference_images"] = file_.reference_images->pattern;
     metrics["relative_rmse"] =
         "beauty RGB, scene-linear " + ColourConfig::current().working_space();
     metrics["display"] = view.display;
@@ -146,31 +188,150 @@ void run_lookdev(const renderer::LookdevFile& file, const fs::path& dir,
     metrics["flip"] = "LDR-FLIP mean, display-referred RGB clamped to [0, 1]";
     metrics["pixels_per_degree"] = kFlipDefaultPixelsPerDegree;
     nlohmann::ordered_json rows = nlohmann::ordered_json::array();
-    const std::size_t columns = file.variants.size();
-    const std::size_t reference = std::size_t(*file.reference);
-    for (std::size_t l = 0; l < file.rig.size(); ++l) {
-      const LookdevReference against(renders[l * columns + reference]);
+    const std::size_t columns = file_.variants.size();
+    for (std::size_t row = 0; row * columns < report_.cells.size(); ++row) {
+      const ReportCell& first = report_.cells[row * columns];
+      const std::string& camera = file_.cameras[std::size_t(first.camera)].name;
+      const std::string& lighting = file_.rig[std::size_t(first.lighting)].name;
+      const std::optional<Image> given = reference_image(camera, lighting);
+      const Image* reference =
+          file_.reference ? &report_.cells[row * columns + std::size_t(*file_.reference)].beauty
+                          : (given ? &*given : nullptr);
+      const bool usable = reference && reference->channels() > 0;
+      if (!usable && file_.reference)
+        summary_.notes.push_back(
+            fmt::format("{} {}: the reference variant's render failed, so its row has no metrics",
+                        camera, lighting));
+      std::optional<LookdevReference> against;
+      if (usable) against.emplace(*reference);
       for (std::size_t v = 0; v < columns; ++v) {
-        // The reference against itself is exactly 0, +inf and 0 (identical images): not measured.
-        const LookdevDifference d =
-            v == reference ? LookdevDifference{0, std::numeric_limits<double>::infinity(), 0}
-                           : against.compare(renders[l * columns + v]);
-        rows.push_back({{"lights", file.rig[l].name},
-                        {"variant", file.variants[v].name},
-                        {"file", paths::render(file.rig[l].name, file.variants[v].name)},
-                        {"relative_rmse", number(d.relative_rmse)},
-                        {"psnr_db", number(d.psnr_db)},
-                        {"flip_mean", number(d.flip_mean)}});
+        ReportCell& cell = report_.cells[row * columns + v];
+        nlohmann::ordered_json entry{
+            {"camera", camera}, {"lights", lighting}, {"variant", file_.variants[v].name}};
+        if (!cell.error.empty()) {
+          entry["status"] = "failed";
+          entry["error"] = cell.error;
+        } else {
+          entry["status"] = "ok";
+          entry["file"] = cell.exr;
+          if (against && file_.reference && v == std::size_t(*file_.reference)) {
+            // The reference against itself is exactly 0, +inf and 0: not measured.
+            entry["relative_rmse"] = 0.0;
+            entry["psnr_db"] = number(std::numeric_limits<double>::infinity());
+            entry["flip_mean"] = 0.0;
+          } else if (against) {
+            LookdevDifferenceImages images;
+            const LookdevDifference d = against->compare(cell.beauty, &images);
+            cell.metrics = ReportMetrics{d.relative_rmse, d.psnr_db, d.flip_mean};
+            entry["relative_rmse"] = number(d.relative_rmse);
+            entry["psnr_db"] = number(d.psnr_db);
+            entry["flip_mean"] = number(d.flip_mean);
+            write_differences(cell, camera, lighting, file_.variants[v].name, images);
+            nlohmann::ordered_json files;
+            for (const auto& [kind, name] : cell.differences) files[kind] = name;
+            entry["differences"] = files;
+          }
+        }
+        rows.push_back(entry);
       }
     }
     metrics["renders"] = rows;
-    AtomicOutput json(out / paths::kMetrics, {});
+    AtomicOutput json(out_ / paths::kMetrics, {});
     write_json_text(json.temporary(), paths::kMetrics, metrics);
     json.commit();
-    step(fmt::format("wrote {} (against variant {})", paths::kMetrics,
-                     file.variants[std::size_t(*file.reference)].name));
+    step_(fmt::format("wrote {} and the differences (against {})", paths::kMetrics,
+                      report_.reference_label));
   }
+
+  void report() {
+    write_report(out_, report_);
+    step_(fmt::format("wrote {}", paths::kReport));
+  }
+
+  LookdevSummary summary() const { return summary_; }
+
+ private:
+  static void copy_beauty(Image& dst, const Image& render) {
+    for (int y = render.bounds().y0; y < render.bounds().y1; ++y)
+      for (int x = render.bounds().x0; x < render.bounds().x1; ++x)
+        std::copy_n(render.pixel(x, y), 4, dst.pixel(x, y));
+  }
+
+  /// The given reference image for a camera and condition, or none (with a note) when it is not
+  /// there.
+  std::optional<Image> reference_image(const std::string& camera, const std::string& lighting) {
+    if (!file_.reference_images) return std::nullopt;
+    const fs::path path = file_.reference_images->file(camera, lighting);
+    if (!fs::exists(path)) {
+      summary_.notes.push_back(
+          fmt::format("{} {}: no reference image {}, so its row has no metrics", camera, lighting,
+                      path.string()));
+      return std::nullopt;
+    }
+    return *renderer::scene_json::read_texture(path, true).image;
+  }
+
+  void write_differences(ReportCell& cell, const std::string& camera, const std::string& lighting,
+                         const std::string& variant, const LookdevDifferenceImages& images) {
+    auto name = [&](const char* kind) {
+      return paths::difference(camera, lighting, variant, kind);
+    };
+    fs::create_directories((out_ / name("flip")).parent_path());
+    for (const auto& [kind, image] :
+         {std::pair<const char*, const Image*>{"absolute", &images.absolute},
+          {"relative", &images.relative}}) {
+      ImageHeader header;
+      header.data_window = header.display_window = image->bounds();
+      header.channel_names = {"R", "G", "B"};
+      header.colorspace = ColourConfig::current().working_space();
+      WriteOptions write;
+      write.compression = "zip";
+      write.command = options_.command;
+      AtomicOutput exr(out_ / name(kind), {});
+      write_image(exr, *image, header, write);
+      cell.differences[kind] = name(kind);
+    }
+    const Image heat = heat_map_with_scale(images.flip, "LDR-FLIP");
+    ImageHeader header;
+    header.data_window = header.display_window = heat.bounds();
+    header.channel_names = {"R", "G", "B"};
+    header.colorspace = "sRGB - Display";
+    WriteOptions write;
+    write.type = PixelType::UInt8;
+    write.command = options_.command;
+    AtomicOutput png(out_ / name("flip"), {});
+    write_image(png, heat, header, write);
+    cell.differences["flip"] = name("flip");
+  }
+
+  const renderer::LookdevFile& file_;
+  fs::path out_;
+  const LookdevOptions& options_;
+  const std::function<void(const std::string&)>& step_;
+  ReportInput report_;
+  LookdevSummary summary_;
+};
+
+}  // namespace
+
+int lookdev_steps(const renderer::LookdevFile& file, const LookdevOptions& options) {
+  const int renders = int(cell_count(file));
+  return int(file.geometries.size()) + renders * (passes(file, options) + 1) + 1 +
+         (has_reference(file) ? 1 : 0) + 1;
+}
+
+LookdevSummary run_lookdev(const renderer::LookdevFile& file, const fs::path& dir,
+                           const LookdevOptions& options,
+                           const std::function<void(const std::string&)>& step) {
+  AtomicDirectory folder(dir, paths::kReport);
+  LookdevRun run(file, folder.temporary(), options, step);
+  run.check_reference_images();
+  run.render_all();
+  run.contact_sheet();
+  run.metrics();
+  run.report();
   folder.commit();
+  return run.summary();
 }
 
 }  // namespace crease::lookdev

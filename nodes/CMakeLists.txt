@@ -16,13 +16,15 @@ target_sources(crease_nodes PRIVATE
   image/copy_channels.cpp
   image/flip.cpp
   image/gradient.cpp
+  image/heat_map.cpp
   image/gradient_stream.cpp
   image/image.cpp
   image/image_error.cpp
   image/image_view.cpp
   image/luminance.cpp
   image/mask_weight.cpp
-  image/normal_encoding.cpp)
+  image/normal_encoding.cpp
+  image/pixel_difference.cpp)
 
 # Normals from photos: shape from shading and its refinement, photometric stereo, lights and the
 # intensity range, the bilateral filter, normal integration.

@@ -14,7 +14,9 @@ add_library(crease_renderer STATIC
   render_output.cpp
   render_scene.cpp
   sampling.cpp
+  lookdev_file.cpp
   scene_file.cpp
+  scene_json.cpp
   subdivision.cpp
   subdivision_level.cpp
   subsurface.cpp

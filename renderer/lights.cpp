@@ -58,13 +58,14 @@ SceneLights::SceneLights(const std::vector<Light>& lights) : lights_(lights) {
 Rgb SceneLights::environment_radiance(const Eigen::Vector3f& d) const {
   const Light& env = lights_[std::size_t(environment_)];
   if (!env.map) return env.radiance;
-  const float* p = texel(*env.map, lat_long_position(d));
+  const float* p = texel(*env.map, lat_long_position(env.orientation.transpose() * d));
   return env.radiance * Rgb(p[0], p[1], p[2]).max(0.0f);
 }
 
 float SceneLights::environment_pdf(const Eigen::Vector3f& d) const {
   if (!environment_distribution_) return 1 / (4 * kPi);
-  const Eigen::Vector2f xy = lat_long_position(d);
+  const Light& env = lights_[std::size_t(environment_)];
+  const Eigen::Vector2f xy = lat_long_position(env.orientation.transpose() * d);
   const float sin_theta = std::sin(kPi * xy.y());
   return sin_theta > 0 ? environment_distribution_->pdf(xy) / (2 * kPi * kPi * sin_theta) : 0.0f;
 }
@@ -121,7 +122,7 @@ LightSample SceneLights::sample(int i, const Eigen::Vector3f& p, const Eigen::Ve
         const Eigen::Vector2f xy = environment_distribution_->sample(u, pdf_xy);
         const float sin_theta = std::sin(kPi * xy.y());
         if (!(sin_theta > 0) || !(pdf_xy > 0)) return s;
-        s.wi = lat_long_direction(xy);
+        s.wi = l.orientation * lat_long_direction(xy);
         s.pdf = pdf_xy / (2 * kPi * kPi * sin_theta);
       } else {
         s.wi = uniform_sphere(u);

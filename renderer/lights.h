@@ -44,7 +44,8 @@ struct LightHit {
 ///
 /// The lat-long axes: world +y is up (the map's top row), and the direction of map position
 /// (x, y) ∈ [0, 1)², x right and y down, is (sin θ sin φ, cos θ, sin θ cos φ) with θ = π y and
-/// φ = 2π (x − 1/2): the map's centre looks toward +z, its quarter width toward −x.
+/// φ = 2π (x − 1/2): the map's centre looks toward +z, its quarter width toward −x. These are
+/// the map's own axes; Light::orientation turns them into the world's.
 ///
 /// Lights are not geometry: they cast no shadows on each other and the meshes' BVH does not
 /// hold them; sphere and rect lights are intersected here, analytically.

@@ -110,6 +110,9 @@ struct Light {
   /// Environment map: RGB radiance in ACEScg, lat-long over the sphere of directions (see
   /// renderer/lights.h for the axes), width = 2 × height.
   std::shared_ptr<const Image> map;
+  /// Environment: world-from-map rotation. The radiance seen along world direction d is the
+  /// map's along orientation⁻¹ d, so turning the environment turns its map, not the subject.
+  Eigen::Matrix3f orientation = Eigen::Matrix3f::Identity();
 };
 
 struct Scene {

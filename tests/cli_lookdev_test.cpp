@@ -147,13 +147,13 @@ TEST_F(CliLookdev, RendersSheetAndMetricsHoldWhatTheyShould) {
   const RunResult r = lookdev(lookdev_json());
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_NE(r.err.find("key_fill/detail sample pass 1/1"), std::string::npos) << r;
-  EXPECT_NE(r.err.find("built the scene once for 6 renders"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("built the scene's meshes"), std::string::npos) << r;
 
   // Each render equals `crease render` of the equivalent scene, bit for bit, in every channel.
   std::vector<ImageFile> renders;
   for (const Lighting& l : kRig)
     for (const Variant& v : kVariants) {
-      const fs::path file = dir / "out" / "renders" / l.name / (v.name + ".exr");
+      const fs::path file = dir / "out" / "renders" / "camera" / l.name / (v.name + ".exr");
       ASSERT_TRUE(fs::exists(file)) << file;
       renders.push_back(read_image(file));
       test::write_text(dir / "equivalent.json", scene_json(v.material, l.lights));
@@ -227,7 +227,9 @@ TEST_F(CliLookdev, RendersSheetAndMetricsHoldWhatTheyShould) {
     const std::size_t l = k / kVariants.size(), v = k % kVariants.size();
     EXPECT_EQ(m["lights"], kRig[l].name);
     EXPECT_EQ(m["variant"], kVariants[v].name);
-    EXPECT_EQ(m["file"], fmt::format("renders/{}/{}.exr", kRig[l].name, kVariants[v].name));
+    EXPECT_EQ(m["camera"], "camera");
+    EXPECT_EQ(m["status"], "ok");
+    EXPECT_EQ(m["file"], fmt::format("renders/camera/{}/{}.exr", kRig[l].name, kVariants[v].name));
     const Image ref = beauty(renders[l * kVariants.size()]), test = beauty(renders[k]);
     double err = 0, sig = 0;
     for (int y = 0; y < kHeight; ++y)
@@ -270,7 +272,7 @@ TEST_F(CliLookdev, WithoutReferenceNoMetricsAndAPreviousOutputIsReplaced) {
   EXPECT_NE(r.err.find("no metrics.json"), std::string::npos) << r;
   EXPECT_FALSE(fs::exists(dir / "out" / "metrics.json"));
   EXPECT_TRUE(fs::exists(dir / "out" / "contact_sheet.exr"));
-  EXPECT_TRUE(fs::exists(dir / "out" / "renders" / "sky" / "detail.exr"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "renders" / "camera" / "sky" / "detail.exr"));
   EXPECT_FALSE(test::has_temporary(dir.path()));
 }
 
@@ -297,15 +299,16 @@ TEST_F(CliLookdev, DetailOverridesChangeOrRemoveTheScenesMap) {
                   .code,
               0);
     const ImageFile expected = read_image(dir / "equivalent.exr");
-    const ImageFile got = read_image(dir / "out" / "renders" / "key" / (name + ".exr"));
+    const ImageFile got = read_image(dir / "out" / "renders" / "camera" / "key" / (name + ".exr"));
     ASSERT_EQ(got.pixels.size(), expected.pixels.size());
     EXPECT_EQ(
         std::memcmp(got.pixels.data(), expected.pixels.data(), got.pixels.size() * sizeof(float)),
         0)
         << name;
   }
-  const ImageFile stronger = read_image(dir / "out" / "renders" / "key" / "stronger.exr");
-  const ImageFile none = read_image(dir / "out" / "renders" / "key" / "none.exr");
+  const ImageFile stronger =
+      read_image(dir / "out" / "renders" / "camera" / "key" / "stronger.exr");
+  const ImageFile none = read_image(dir / "out" / "renders" / "camera" / "key" / "none.exr");
   EXPECT_NE(
       std::memcmp(stronger.pixels.data(), none.pixels.data(), none.pixels.size() * sizeof(float)),
       0);
@@ -351,6 +354,166 @@ TEST_F(CliLookdev, BadInputExitsTwoNamingFileAndPathAndWritesNothing) {
   // A problem of the scene is named in the scene's words, after the LOOKDEV.json key.
   test::write_text(dir / "scene.json", scene_json(R"({"type": "plastic"})", kKey));
   expect_bad(lookdev_json(), {"scene", "scene.json", "materials.m.type"});
+}
+
+/// The largest |a − b| over every channel of two images of one layout.
+float max_difference(const ImageFile& a, const ImageFile& b) {
+  EXPECT_EQ(a.pixels.size(), b.pixels.size());
+  float d = 0;
+  for (std::size_t i = 0; i < std::min(a.pixels.size(), b.pixels.size()); ++i)
+    d = std::max(d, std::abs(a.pixels.data()[i] - b.pixels.data()[i]));
+  return d;
+}
+
+TEST_F(CliLookdev, SweepsCamerasAndMeshOverridesEqualTheScenesTheyAmountTo) {
+  // A key light orbiting in 4 steps about +y, an environment map turned in 4 steps, two cameras
+  // and a variant at subdivision level 2.
+  Image sky(Rect::from_size(16, 8), 4);
+  for (int y = 0; y < 8; ++y)
+    for (int x = 0; x < 16; ++x) {
+      for (int c = 0; c < 3; ++c) sky.at(x, y, c) = float((x * 7 + y * 3 + c) % 5) * 0.3f;
+      sky.at(x, y, 3) = 1;
+    }
+  test::write_rgba_exr(dir / "sky.exr", sky);
+  nlohmann::ordered_json j;
+  j["scene"] = "scene.json";
+  j["cameras"] = nlohmann::ordered_json::parse(fmt::format(
+      R"([{{"name": "front", "camera": {{"eye": [0, 1, 4], "target": [0, 0, 0], "up": [0, 1, 0],
+                                         "fov_deg": 40, "width": {0}, "height": {1}}}}},
+          {{"name": "side", "camera": {{"eye": [4, 1, 0], "target": [0, 0, 0], "up": [0, 1, 0],
+                                        "fov_deg": 40, "width": {0}, "height": {1}}}}}])",
+      kWidth, kHeight));
+  j["variants"] = nlohmann::ordered_json::parse(
+      R"([{"name": "base"},
+          {"name": "fine", "meshes": [{"subdiv": {"scheme": "catmark", "level": 2}}]}])");
+  j["lights"] = nlohmann::ordered_json::parse(
+      R"([{"name": "orbit", "lights": [{"type": "directional", "name": "key",
+                                          "direction": [1, 2, 3], "irradiance": [2, 2, 2]}],
+           "sweep": {"light": "key", "steps": 4}},
+          {"name": "turn", "lights": [{"type": "environment", "name": "sky", "map": "sky.exr"}],
+           "sweep": {"light": "sky", "steps": 4}}])");
+  const RunResult r = lookdev(j.dump(), {"--preview"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("built the scene's meshes"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("built variant fine's meshes"), std::string::npos) << r;
+
+  // Step k turns the key by k · 90° about +y: (x, z) → (x cos + z sin, −x sin + z cos), worked
+  // out by hand for (1, 2, 3).
+  const char* directions[4] = {"[1, 2, 3]", "[3, 2, -1]", "[-1, 2, -3]", "[-3, 2, 1]"};
+  const char* eyes[2] = {"[0, 1, 4]", "[4, 1, 0]"};
+  const char* cameras[2] = {"front", "side"};
+  for (int c = 0; c < 2; ++c)
+    for (int k = 0; k < 4; ++k)
+      for (int level : {1, 2}) {
+        std::string scene = scene_json(
+            kSkin, fmt::format(R"([{{"type": "directional", "name": "key", "direction": {},
+                                     "irradiance": [2, 2, 2]}}])",
+                               directions[k]));
+        nlohmann::ordered_json s = nlohmann::ordered_json::parse(scene);
+        s["camera"]["eye"] = nlohmann::ordered_json::parse(eyes[c]);
+        s["meshes"][0]["subdiv"]["level"] = level;
+        test::write_text(dir / "equivalent.json", s.dump());
+        ASSERT_EQ(run_crease({"render", (dir / "equivalent.json").string(), "-o",
+                              (dir / "equivalent.exr").string(), "--preview"})
+                      .code,
+                  0);
+        const ImageFile got =
+            read_image(dir / "out" / "renders" / cameras[c] / fmt::format("orbit.{:02}", k) /
+                       (level == 1 ? "base.exr" : "fine.exr"));
+        // The turned direction is the hand-computed one to float rounding (sin π = −8.7e-8).
+        EXPECT_LT(max_difference(got, read_image(dir / "equivalent.exr")), 1e-4f)
+            << cameras[c] << " step " << k << " level " << level;
+      }
+
+  // Turning the environment by 90° about +y is shifting its lat-long map a quarter of its
+  // width (4 texels): toward −x, as a direction's φ grows.
+  for (int k = 0; k < 4; ++k) {
+    Image shifted(sky.bounds(), 4);
+    for (int y = 0; y < 8; ++y)
+      for (int x = 0; x < 16; ++x)
+        for (int c = 0; c < 4; ++c) shifted.at(x, y, c) = sky.at((x - 4 * k + 16) % 16, y, c);
+    test::write_rgba_exr(dir / "shifted.exr", shifted);
+    test::write_text(
+        dir / "equivalent.json",
+        scene_json(kSkin, R"([{"type": "environment", "name": "sky", "map": "shifted.exr"}])"));
+    ASSERT_EQ(run_crease({"render", (dir / "equivalent.json").string(), "-o",
+                          (dir / "equivalent.exr").string(), "--preview"})
+                  .code,
+              0);
+    const ImageFile got =
+        read_image(dir / "out" / "renders" / "front" / fmt::format("turn.{:02}", k) / "base.exr");
+    const ImageFile expected = read_image(dir / "equivalent.exr");
+    // Where the environment is seen directly (A = 0) the pixel is the map's value along the
+    // ray: the same texel of the turned and of the shifted map, to within rounding at a texel's
+    // edge. (Lit pixels differ by noise: the same random numbers pick other texels of the two.)
+    const int a = channel(got, "A");
+    int background = 0, differing = 0;
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x) {
+        if (expected.pixels.at(x, y, a) != 0) continue;
+        ++background;
+        for (int c = 0; c < 3; ++c)
+          differing += std::abs(got.pixels.at(x, y, c) - expected.pixels.at(x, y, c)) > 1e-5f;
+      }
+    EXPECT_GT(background, kWidth * kHeight / 4) << "step " << k;
+    EXPECT_LE(differing, 3 * background / 20) << "step " << k;
+  }
+
+  // The sheet: a row per (camera, step), labelled with both.
+  const ImageFile sheet = read_image(dir / "out" / "contact_sheet.exr");
+  ContactSheetOptions options;
+  options.columns = 2;
+  options.column_labels = {"base", "fine"};
+  options.label_scale = 1;
+  for (const char* c : cameras)
+    for (const char* l : {"orbit", "turn"})
+      for (int k = 0; k < 4; ++k) options.row_labels.push_back(fmt::format("{} {}.{:02}", c, l, k));
+  EXPECT_EQ(sheet.pixels.bounds(), contact_sheet_layout(32, kWidth, kHeight, options).bounds);
+}
+
+TEST_F(CliLookdev, ReferenceImagesGiveMetricsAndDifferencesWhereTheyExist) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(lookdev_json(""));
+  ASSERT_EQ(lookdev(j.dump(), {"--preview"}).code, 0);
+  fs::create_directories(dir / "ref");
+  // The glossy render under key_fill as the reference photo of key_fill; none for sky.
+  fs::copy_file(dir / "out" / "renders" / "camera" / "key_fill" / "glossy.exr",
+                dir / "ref" / "key_fill.exr");
+  j["reference"] = {{"images", "ref/{lights}.exr"}};
+  const RunResult r = lookdev(j.dump(), {"--preview"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("no reference image"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("sky"), std::string::npos) << r;
+  std::ifstream in(dir / "out" / "metrics.json");
+  const nlohmann::json metrics = nlohmann::json::parse(in);
+  ASSERT_EQ(metrics["renders"].size(), 6u);
+  for (const nlohmann::json& m : metrics["renders"]) {
+    if (m["lights"] == "sky") {
+      EXPECT_FALSE(m.contains("relative_rmse")) << m;
+      continue;
+    }
+    if (m["variant"] == "glossy") {  // identical to its reference
+      EXPECT_EQ(m["relative_rmse"], 0.0);
+      EXPECT_EQ(m["psnr_db"], "inf");
+    } else {
+      EXPECT_GT(m["relative_rmse"].get<double>(), 0);
+    }
+    // The absolute difference image is |test − reference| of the EXRs, pixel by pixel.
+    const ImageFile abs = read_image(dir / "out" / m["differences"]["absolute"].get<std::string>());
+    const Image test = beauty(read_image(dir / "out" / m["file"].get<std::string>()));
+    const Image ref = beauty(read_image(dir / "ref" / "key_fill.exr"));
+    for (int y = 0; y < kHeight; ++y)
+      for (int x = 0; x < kWidth; ++x)
+        for (int c = 0; c < 3; ++c)
+          ASSERT_EQ(abs.pixels.at(x, y, c), std::abs(test.at(x, y, c) - ref.at(x, y, c)));
+    // The ꟻLIP heat map: the render's size and its colour scale's strip below.
+    const ImageFile heat = read_image(dir / "out" / m["differences"]["flip"].get<std::string>());
+    EXPECT_EQ(heat.pixels.bounds().width(), kWidth);
+    EXPECT_EQ(heat.pixels.bounds().height(), kHeight + 21);
+  }
+  // A reference image of another size is refused before anything is rendered.
+  test::write_rgba_exr(dir / "ref" / "sky.exr", Image(Rect::from_size(4, 4), 4));
+  fs::remove_all(dir / "out");
+  expect_bad(j.dump(), {"sky.exr", "4x4"});
 }
 
 }  // namespace

@@ -4,12 +4,16 @@
 // variant, into one folder (lookdev/lookdev.h does the work).
 #include "lookdev/lookdev.h"
 
+#include <filesystem>
+
 #include <fmt/format.h>
 
 #include "cli/runtime/command.h"
 #include "cli/runtime/number_checks.h"
 #include "cli/runtime/progress.h"
+#include "lookdev/paths.h"
 #include "method/setting_text.h"
+#include "nodes/error.h"
 #include "renderer/lookdev_file.h"
 
 namespace crease {
@@ -24,12 +28,17 @@ void run_lookdev_command(LookdevCommandOptions o, const CommandContext& context)
   const renderer::LookdevFile file = renderer::read_lookdev_file(o.file);
   o.run.command = context.command_line;
   Progress progress("lookdev", 1 + lookdev::lookdev_steps(file, o.run), context.quiet);
-  progress.step(fmt::format("read {} ({} variants, {} lighting conditions, {} meshes)", o.file,
-                            file.variants.size(), file.rig.size(), file.scene.scene.meshes.size()));
-  lookdev::run_lookdev(file, o.out, o.run, [&](const std::string& what) { progress.step(what); });
-  if (!file.reference)
-    fmt::print(stderr, "lookdev: {} names no \"reference\" variant, so there is no metrics.json\n",
-               o.file);
+  progress.step(fmt::format("read {} ({} cameras, {} variants, {} lighting conditions)", o.file,
+                            file.cameras.size(), file.variants.size(), file.rig.size()));
+  const lookdev::LookdevSummary summary = lookdev::run_lookdev(
+      file, o.out, o.run, [&](const std::string& what) { progress.step(what); });
+  if (!file.reference && !file.reference_images)
+    fmt::print(stderr, "lookdev: {} names no \"reference\", so there is no metrics.json\n", o.file);
+  for (const std::string& note : summary.notes) fmt::print(stderr, "lookdev: {}\n", note);
+  if (summary.failed > 0)
+    throw_processing(fmt::format(
+        "lookdev: {} of {} renders failed; {} shows which and why", summary.failed, summary.renders,
+        (std::filesystem::path(o.out) / lookdev::paths::kReport).string()));
 }
 
 }  // namespace
