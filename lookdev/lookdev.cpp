@@ -16,6 +16,7 @@
 #include "io/display_image.h"
 #include "io/image_file.h"
 #include "io/json_file.h"
+#include "lookdev/graph.h"
 #include "lookdev/paths.h"
 #include "lookdev/reference.h"
 #include "lookdev/report.h"
@@ -102,9 +103,7 @@ class LookdevRun {
         const renderer::AovLayout layout(file_.scene.aovs, lighting.lights);
         for (std::size_t v = 0; v < file_.variants.size(); ++v) {
           const renderer::LookdevVariant& variant = file_.variants[v];
-          ReportCell cell;
-          cell.camera = int(c), cell.lighting = int(l), cell.variant = int(v);
-          cell.exr = paths::render(file_.cameras[c].name, lighting.name, variant.name);
+          ReportCell cell = new_cell(c, l, v);
           const std::string label =
               fmt::format("{}/{}/{}", file_.cameras[c].name, lighting.name, variant.name);
           try {
@@ -134,14 +133,38 @@ class LookdevRun {
             copy_beauty(cell.beauty, render);
             step_(fmt::format("wrote {}", cell.exr));
           } catch (const std::exception& e) {
-            cell.error = e.what();
-            cell.exr.clear();
-            ++summary_.failed;
-            step_(fmt::format("{} failed: {}", label, e.what()));
+            fail(cell, e.what());
           }
           report_.cells.push_back(std::move(cell));
         }
       }
+    summary_.renders = int(report_.cells.size());
+  }
+
+  /// Each cell's render from the graph's frames, copied into the folder.
+  void load_all(const fs::path& graph) {
+    const LookdevGraphPaths frames(graph);
+    for (std::size_t c = 0; c < file_.cameras.size(); ++c)
+      for (std::size_t l = 0; l < file_.rig.size(); ++l)
+        for (std::size_t v = 0; v < file_.variants.size(); ++v) {
+          ReportCell cell = new_cell(c, l, v);
+          const fs::path source = frames.render(lookdev_frame(file_, int(c), int(l), int(v)));
+          try {
+            if (!fs::exists(source))
+              throw_processing(
+                  fmt::format("{}: no such render (frame {} of {} has not run)", source.string(),
+                              lookdev_frame(file_, int(c), int(l), int(v)), graph.string()));
+            const ImageFile render = read_image(source, {"R,G,B,A", ""});
+            cell.beauty = Image(render.pixels.bounds(), 4);
+            copy_beauty(cell.beauty, render.pixels);
+            fs::create_directories((out_ / cell.exr).parent_path());
+            fs::copy_file(source, out_ / cell.exr);
+            step_(fmt::format("read {}", source.string()));
+          } catch (const std::exception& e) {
+            fail(cell, e.what());
+          }
+          report_.cells.push_back(std::move(cell));
+        }
     summary_.renders = int(report_.cells.size());
   }
 
@@ -251,7 +274,21 @@ class LookdevRun {
   LookdevSummary summary() const { return summary_; }
 
  private:
-  static void copy_beauty(Image& dst, const Image& render) {
+  ReportCell new_cell(std::size_t c, std::size_t l, std::size_t v) const {
+    ReportCell cell;
+    cell.camera = int(c), cell.lighting = int(l), cell.variant = int(v);
+    cell.exr = paths::render(file_.cameras[c].name, file_.rig[l].name, file_.variants[v].name);
+    return cell;
+  }
+
+  void fail(ReportCell& cell, const std::string& error) {
+    step_(fmt::format("{} failed: {}", cell.exr, error));
+    cell.error = error;
+    cell.exr.clear();
+    ++summary_.failed;
+  }
+
+  static void copy_beauty(Image& dst, const ConstImageView& render) {
     for (int y = render.bounds().y0; y < render.bounds().y1; ++y)
       for (int x = render.bounds().x0; x < render.bounds().x1; ++x)
         std::copy_n(render.pixel(x, y), 4, dst.pixel(x, y));
@@ -316,8 +353,10 @@ class LookdevRun {
 
 int lookdev_steps(const renderer::LookdevFile& file, const LookdevOptions& options) {
   const int renders = int(cell_count(file));
-  return int(file.geometries.size()) + renders * (passes(file, options) + 1) + 1 +
-         (has_reference(file) ? 1 : 0) + 1;
+  const int making = options.renders_from_graph.empty()
+                         ? int(file.geometries.size()) + renders * (passes(file, options) + 1)
+                         : renders;
+  return making + 1 + (has_reference(file) ? 1 : 0) + 1;
 }
 
 LookdevSummary run_lookdev(const renderer::LookdevFile& file, const fs::path& dir,
@@ -326,7 +365,10 @@ LookdevSummary run_lookdev(const renderer::LookdevFile& file, const fs::path& di
   AtomicDirectory folder(dir, paths::kReport);
   LookdevRun run(file, folder.temporary(), options, step);
   run.check_reference_images();
-  run.render_all();
+  if (options.renders_from_graph.empty())
+    run.render_all();
+  else
+    run.load_all(options.renders_from_graph);
   run.contact_sheet();
   run.metrics();
   run.report();

@@ -14,6 +14,10 @@ struct LookdevOptions {
   int samples = 0;       ///< per pixel; 0: the scene's "samples"
   bool preview = false;  ///< one direct-lighting pass (RenderOptions::preview)
   std::string command;   ///< the command line, stamped into every file and metrics.json
+  /// Not empty: render nothing, but take each cell's render from this lookdev graph's frames
+  /// (lookdev/graph.h: frame lookdev_frame()'s EXR, as `crease run GRAPH.json` wrote it); a
+  /// frame that is missing or unreadable is a failed render.
+  std::filesystem::path renders_from_graph;
 };
 
 /// What a run did: every render (camera, lighting condition, variant) and how many failed, and
@@ -35,6 +39,9 @@ int lookdev_steps(const renderer::LookdevFile& file, const LookdevOptions& optio
 /// camera and lighting condition, columns: variants) as paths::kSheet and paths::kSheetPng; with
 /// a reference (a variant, or images per camera and condition) the differences
 /// (paths::difference) and paths::kMetrics; and the report, index.html (lookdev/report.h).
+///
+/// With options.renders_from_graph, the renders are read from the graph's frames (and copied into
+/// `dir`) instead of rendered: the report assembled after a farm rendered the graph.
 ///
 /// A render that throws is recorded as failed (its cell in the report shows the error, the sheet's
 /// tile is black, metrics.json lists it as failed) and the others go on; the folder is written

@@ -143,6 +143,8 @@ LookdevFile read_lookdev_file(const fs::path& path) {
   root.require_object({"scene", "cameras", "variants", "lights", "reference"});
   const Reader reader{path.parent_path(), std::nullopt, &result.inputs};
   const fs::path scene_path = reader.file(root["scene"]);
+  result.path = path;
+  result.scene_path = scene_path;
   result.scene = root["scene"].reading([&] { return read_scene_file(scene_path); });
   result.inputs.insert(result.inputs.end(), result.scene.inputs.begin(), result.scene.inputs.end());
   const Scene& scene = result.scene.scene;

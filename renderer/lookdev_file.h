@@ -51,6 +51,7 @@ struct LookdevReferenceImages {
 
 /// A lookdev set-up as read from LOOKDEV.json.
 struct LookdevFile {
+  std::filesystem::path path, scene_path;  ///< LOOKDEV.json and the SCENE.json it names
   SceneFile scene;  ///< the scene it names; scene.scene.lights are not used (the rig replaces them)
   std::vector<LookdevCamera> cameras;       ///< ≥ 1, names unique, every one of the same size
   std::vector<LookdevGeometry> geometries;  ///< ≥ 1; [0] is the scene's meshes

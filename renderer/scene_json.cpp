@@ -293,15 +293,19 @@ Light read_light(const JsonValue& value, std::size_t index, const Reader& reader
       value["edge_v"].fail("the rectangle's edges are parallel: it has no area");
     l.radiance = colour(value["radiance"]);
   } else if (type == "environment") {
-    value.require_object({"type", "name", "color", "map", "rotation_deg"});
+    value.require_object({"type", "name", "color", "map", "rotation_deg", "rotation_axis"});
     l.type = LightType::Environment;
     if (value.has("color")) l.radiance = colour(value["color"]);
-    if (value.has("rotation_deg"))
-      l.orientation = Eigen::AngleAxisf(
-                          float(number_in(value["rotation_deg"], -1e6, 1e6, "an angle in degrees") *
-                                std::numbers::pi / 180),
-                          Eigen::Vector3f::UnitY())
-                          .toRotationMatrix();
+    if (value.has("rotation_axis") && !value.has("rotation_deg"))
+      value["rotation_axis"].fail("an axis without \"rotation_deg\" turns nothing");
+    if (value.has("rotation_deg")) {
+      const Eigen::Vector3d axis =
+          value.has("rotation_axis") ? direction(value["rotation_axis"]) : Eigen::Vector3d::UnitY();
+      const double degrees = number_in(value["rotation_deg"], -1e6, 1e6, "an angle in degrees");
+      l.orientation = Eigen::AngleAxisd(degrees * std::numbers::pi / 180, axis)
+                          .toRotationMatrix()
+                          .cast<float>();
+    }
     if (value.has("map")) {
       const fs::path path = reader.file(value["map"]);
       TextureMap map = value["map"].reading([&] { return read_texture(path, true); });

@@ -516,5 +516,61 @@ TEST_F(CliLookdev, ReferenceImagesGiveMetricsAndDifferencesWhereTheyExist) {
   expect_bad(j.dump(), {"sky.exr", "4x4"});
 }
 
+TEST_F(CliLookdev, AGraphRendersTheCellsAndReportOnlyAssemblesThem) {
+  // The same set-up run in one process and through a graph: the frames equal the renders.
+  nlohmann::ordered_json j = nlohmann::ordered_json::parse(lookdev_json());
+  j["lights"].push_back(nlohmann::ordered_json::parse(
+      R"({"name": "orbit", "lights": [{"type": "sphere", "name": "lamp", "center": [3, 1, 2],
+                                        "radius": 0.5, "radiance": [4, 4, 4]}],
+          "sweep": {"light": "lamp", "steps": 3}})"));
+  ASSERT_EQ(lookdev(j.dump(), {"--preview"}).code, 0);
+  fs::rename(dir / "out", dir / "direct");
+  const fs::path graph = dir / "farm" / "look graph.json";  // a space: quoted where it is shown
+  fs::create_directories(graph.parent_path());
+  const RunResult g = lookdev(j.dump(), {"--preview", "--graph", graph.string()});
+  ASSERT_EQ(g.code, 0) << g;
+  EXPECT_FALSE(fs::exists(dir / "out")) << g;
+  const int frames = 1 * 5 * 3;
+  EXPECT_NE(g.err.find(fmt::format("--frames 1-{}", frames)), std::string::npos) << g;
+  EXPECT_NE(g.err.find("'"), std::string::npos) << g;
+  const RunResult run =
+      run_crease({"run", graph.string(), "--frames", fmt::format("1-{}", frames), "--quiet"});
+  ASSERT_EQ(run.code, 0) << run;
+  const RunResult report = lookdev(j.dump(), {"--report-only", "--graph", graph.string()});
+  ASSERT_EQ(report.code, 0) << report;
+  for (const char* l : {"key_fill", "sky", "orbit.00", "orbit.01", "orbit.02"})
+    for (const Variant& v : kVariants) {
+      const fs::path name = fs::path("renders") / "camera" / l / (v.name + ".exr");
+      // Equal but for float rounding of the turned lamp's centre written as text.
+      EXPECT_LT(max_difference(read_image(dir / "out" / name), read_image(dir / "direct" / name)),
+                1e-4f)
+          << name;
+    }
+  std::ifstream a(dir / "out" / "metrics.json"), b(dir / "direct" / "metrics.json");
+  const nlohmann::json ma = nlohmann::json::parse(a), mb = nlohmann::json::parse(b);
+  ASSERT_EQ(ma["renders"].size(), mb["renders"].size());
+  for (std::size_t k = 0; k < ma["renders"].size(); ++k) {
+    if (ma["renders"][k]["relative_rmse"].is_number()) {
+      EXPECT_NEAR(ma["renders"][k]["relative_rmse"].get<double>(),
+                  mb["renders"][k]["relative_rmse"].get<double>(), 1e-4);
+    }
+  }
+
+  // A frame that did not run is a failed cell: shown, listed, exit 1, the folder still whole.
+  fs::remove(graph.parent_path() / "look graph.frames" / "0005.exr");
+  const RunResult partial = lookdev(j.dump(), {"--report-only", "--graph", graph.string()});
+  EXPECT_EQ(partial.code, 1) << partial;
+  EXPECT_NE(partial.err.find("1 of 15 renders failed"), std::string::npos) << partial;
+  std::ifstream c(dir / "out" / "metrics.json");
+  const nlohmann::json mc = nlohmann::json::parse(c);
+  EXPECT_EQ(mc["renders"][4]["status"], "failed");
+  EXPECT_NE(mc["renders"][4]["error"].get<std::string>().find("0005.exr"), std::string::npos);
+  EXPECT_FALSE(fs::exists(dir / "out" / "renders" / "camera" / "sky" / "glossy.exr"));
+  EXPECT_TRUE(fs::exists(dir / "out" / "index.html"));
+  EXPECT_FALSE(test::has_temporary(dir.path()));
+  // --report-only needs the graph.
+  EXPECT_EQ(lookdev(j.dump(), {"--report-only"}).code, 2);
+}
+
 }  // namespace
 }  // namespace crease
