@@ -2,9 +2,11 @@
 // `crease demo --quick` end to end: the method on the sample capture must recover what the
 // capture's truth says, within bounds set by what the truth allows (below), and its output folder
 // appears whole or not at all.
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
@@ -63,6 +65,37 @@ TEST_F(Demo, WritesTheContactSheetAndSaysWhere) {
   EXPECT_NE(run_output().find(folder().string()), std::string::npos);
   EXPECT_NE(run_output().find("synthesized detail"), std::string::npos);
   EXPECT_FALSE(test::has_temporary(folder().parent_path()));
+}
+
+// The lookdev of the relit face: every (light, variant) and the 12-step key orbit, measured
+// against the truth; each render as `crease render` of its relit view (the same SCENE.json, as
+// the demo wrote it for the relit images) would make it.
+TEST_F(Demo, WritesTheLookdevOfTheRelitFace) {
+  const fs::path lookdev = folder() / "lookdev";
+  EXPECT_TRUE(fs::is_regular_file(lookdev / "index.html"));
+  std::ifstream in(lookdev / "metrics.json");
+  const json metrics = json::parse(in);
+  EXPECT_EQ(metrics["reference"], "truth");
+  ASSERT_EQ(metrics["renders"].size(), (3u + 12u) * 3u);
+  for (const json& r : metrics["renders"]) {
+    EXPECT_EQ(r["status"], "ok") << r;
+    if (r["variant"] == "truth") continue;
+    EXPECT_GT(r["relative_rmse"].get<double>(), 0) << r;
+    EXPECT_TRUE(fs::is_regular_file(lookdev / r["differences"]["flip"].get<std::string>()));
+  }
+  // The lookdev's key_left renders are the relit images: the same scene, lights and samples.
+  for (const char* variant : {"no_detail", "synthesized", "truth"}) {
+    const ImageFile relit =
+        read_image(folder() / "relight" / fmt::format("key_left_{}.exr", variant), {"R,G,B", ""});
+    const ImageFile look =
+        read_image(lookdev / "renders" / "camera" / "key_left" / fmt::format("{}.exr", variant),
+                   {"R,G,B", ""});
+    ASSERT_EQ(relit.pixels.size(), look.pixels.size());
+    EXPECT_EQ(
+        std::memcmp(relit.pixels.data(), look.pixels.data(), relit.pixels.size() * sizeof(float)),
+        0)
+        << variant;
+  }
 }
 
 // Markers are ~0.43 mm per pixel in the side photos; a marker triangulated half a pixel's width

@@ -96,13 +96,15 @@ void run_demo(const DemoOptions& o, const CommandContext& context) {
       "  {:<28} rows: lights key_left, grazing_top, soft_right;\n"
       "  {:<28} columns: no detail, synthesized detail, ground truth\n"
       "  {:<28} the relit renders (EXR with N, PNG) and their SCENE.json files\n"
+      "  {:<28} the lookdev report: the three columns under the three lights and a key light\n"
+      "  {:<28} turned round the face in 12 steps, compared with the truth\n"
       "  {:<28} the sample capture (photos, cameras, lights, generic face, landmarks; truth/)\n"
       "  markers/ meshes/ normals/ detail/ expression_space/ held_out/: each step's outputs\n"
       "  {:<28} every step's command line (run from {}) and what it printed\n"
       "  {:<28} the errors below\n"
       "errors against the capture's truth:\n{}",
       summary["seconds"].get<double>(), dir.string(), "contact_sheet.png, .exr", "", "relight/",
-      "capture/", "commands.txt, log.txt", dir.string(), "summary.json",
+      "lookdev/index.html", "", "capture/", "commands.txt, log.txt", dir.string(), "summary.json",
       demo::summary_text(summary));
 }
 

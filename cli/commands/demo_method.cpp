@@ -84,9 +84,9 @@ CaptureExpressions read_capture_expressions(const fs::path& manifest) {
 
 int method_steps() {
   // The capture; markers and fit per expression; SFS for all but the held-out one; detail per
-  // example; EXAMPLES.json; solve and blend; the relit views; the contact sheet.
+  // example; EXAMPLES.json; solve and blend; the relit views; the contact sheet; the lookdev.
   const int n = int(sample::sample_expressions().size());
-  return 1 + n + (n - 1) + (n - 2) + 1 + 1 + int(kLights.size() * kVariants.size()) + 1;
+  return 1 + n + (n - 1) + (n - 2) + 1 + 1 + int(kLights.size() * kVariants.size()) + 1 + 1;
 }
 
 namespace {
@@ -157,6 +157,8 @@ class MethodRun {
       }
     contact_sheet();
     step_(paths::kSheet);
+    lookdev();
+    step_(fmt::format("{}/{}", paths::kLookdev, "index.html"));
   }
 
  private:
@@ -325,6 +327,40 @@ class MethodRun {
     AtomicOutput exr(paths::kSheet, {}), png(paths::kSheetPng, {});
     write_working_and_display(exr, png, sheet, command);
     note(fmt::format("# the demo wrote {} and {}", paths::kSheet, paths::kSheetPng));
+  }
+
+  // LOOKDEV.json of the relit face: the sheet's three columns as variants (the truth on its own
+  // mesh), its three lights and the key light turned round the face in 12 steps, the truth as
+  // the reference; the scene is a relit view's SCENE.json (the rig replaces its lights).
+  void lookdev() {
+    nlohmann::ordered_json look;
+    look["scene"] = fs::path(paths::relit(kLights[0], "no_detail", "json")).filename().string();
+    const std::string truth_mesh =
+        "../" + paths::capture(sample::files::truth_mesh(expressions_.held_out));
+    const std::string truth_detail =
+        "../" + paths::capture(sample::files::truth_detail(expressions_.held_out));
+    auto detail = [](const std::string& file) {
+      return nlohmann::ordered_json{{"skin", {{"detail", {{"file", file}, {"mode", "add"}}}}}};
+    };
+    look["variants"] = {
+        {{"name", "no_detail"}},
+        {{"name", "synthesized"}, {"materials", detail("../" + std::string(paths::kSynthesized))}},
+        {{"name", "truth"},
+         {"meshes", {{{"obj", truth_mesh}}}},
+         {"materials", detail(truth_detail)}}};
+    look["lights"] = nlohmann::ordered_json::array();
+    for (const char* light : kLights) {
+      const nlohmann::json scene = read_json_file(paths::relit(light, "no_detail", "json"));
+      look["lights"].push_back({{"name", light}, {"lights", scene["lights"]}});
+    }
+    nlohmann::ordered_json orbit = look["lights"][0];
+    orbit["name"] = "key_orbit";
+    orbit["sweep"] = {{"light", "light0"}, {"steps", 12}};  // key_left's key, unnamed
+    look["lights"].push_back(orbit);
+    look["reference"] = "truth";
+    write_json(paths::kLookdevJson, look);
+    note(fmt::format("# the demo wrote {}", paths::kLookdevJson));
+    run({"lookdev", paths::kLookdevJson, "-o", paths::kLookdev});
   }
 
   const DemoSettings& settings_;

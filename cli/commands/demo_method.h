@@ -43,6 +43,10 @@ inline constexpr char kWeights[] = "held_out/weights.json";
 inline constexpr char kSynthesized[] = "held_out/detail_uv.exr";
 inline constexpr char kSheet[] = "contact_sheet.exr";
 inline constexpr char kSheetPng[] = "contact_sheet.png";
+/// The lookdev of the relit face: its LOOKDEV.json (beside the relit views' SCENE.json files) and
+/// the folder `crease lookdev` makes of it.
+inline constexpr char kLookdevJson[] = "relight/lookdev.json";
+inline constexpr char kLookdev[] = "lookdev";
 inline constexpr char kSummary[] = "summary.json";
 inline constexpr char kLog[] = "log.txt";
 inline constexpr char kCommands[] = "commands.txt";
