@@ -49,3 +49,6 @@ crease_bench(bench_bake LIBS crease_nodes SOURCES ../tests/synthetic_meshes.cpp)
 
 # The renderer: ray rates, path-tracing and preview speed on a ~1M-triangle face.
 crease_bench(bench_render LIBS crease_renderer embree SOURCES raw_embree.cpp ../tests/synthetic_meshes.cpp)
+
+# Lookdev: 3 lights x 3 variants at 960 x 540 with --preview, the geometry built once.
+crease_bench(bench_lookdev LIBS crease_lookdev crease_sample)

@@ -5,10 +5,12 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <mutex>
 #include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
+#include <tbb/task_group.h>
 
 #include "io/atomic_directory.h"
 #include "io/atomic_output.h"
@@ -91,6 +93,7 @@ class LookdevRun {
   }
 
   void render_all() {
+    write_errors_.assign(cell_count(file_), std::string());
     std::vector<std::shared_ptr<const renderer::SceneGeometry>> geometries(file_.geometries.size());
     const renderer::Scene& scene = file_.scene.scene;
     renderer::RenderOptions render_options;
@@ -111,9 +114,9 @@ class LookdevRun {
             if (!geometry) {
               geometry = std::make_shared<const renderer::SceneGeometry>(
                   file_.geometries[std::size_t(variant.geometry)].meshes);
-              step_(fmt::format("built {} ({} triangles)",
-                                file_.geometries[std::size_t(variant.geometry)].description,
-                                geometry->triangle_count()));
+              say(fmt::format("built {} ({} triangles)",
+                              file_.geometries[std::size_t(variant.geometry)].description,
+                              geometry->triangle_count()));
             }
             renderer::Scene s;  // the meshes are in `geometry`
             s.camera = file_.cameras[c].camera;
@@ -122,22 +125,22 @@ class LookdevRun {
             s.samples = scene.samples;
             s.max_depth = scene.max_depth;
             const renderer::RenderScene render_scene(s, geometry);
-            const Image render = renderer::render_image(
+            Image render = renderer::render_image(
                 render_scene, layout, render_options, [&](int done, int total) {
-                  step_(fmt::format("{} sample pass {}/{}", label, done, total));
+                  say(fmt::format("{} sample pass {}/{}", label, done, total));
                 });
-            fs::create_directories((out_ / cell.exr).parent_path());
-            AtomicOutput exr(out_ / cell.exr, {});
-            renderer::write_render(exr, render, layout, options_.command);
             cell.beauty = Image(render.bounds(), 4);
             copy_beauty(cell.beauty, render);
-            step_(fmt::format("wrote {}", cell.exr));
+            write_later(std::move(render), layout, cell.exr, report_.cells.size());
           } catch (const std::exception& e) {
             fail(cell, e.what());
           }
           report_.cells.push_back(std::move(cell));
         }
       }
+    writes_.wait();
+    for (std::size_t i = 0; i < write_errors_.size(); ++i)
+      if (!write_errors_[i].empty()) fail(report_.cells[i], write_errors_[i]);
     summary_.renders = int(report_.cells.size());
   }
 
@@ -159,7 +162,7 @@ class LookdevRun {
             copy_beauty(cell.beauty, render.pixels);
             fs::create_directories((out_ / cell.exr).parent_path());
             fs::copy_file(source, out_ / cell.exr);
-            step_(fmt::format("read {}", source.string()));
+            say(fmt::format("read {}", source.string()));
           } catch (const std::exception& e) {
             fail(cell, e.what());
           }
@@ -190,8 +193,8 @@ class LookdevRun {
     crease::contact_sheet(sheet, tiles, bounds, sheet_options);
     AtomicOutput exr(out_ / paths::kSheet, {}), png(out_ / paths::kSheetPng, {});
     write_working_and_display(exr, png, sheet, options_.command);
-    step_(fmt::format("wrote {} and {} ({} rows, {} columns)", paths::kSheet, paths::kSheetPng,
-                      sheet_options.row_labels.size(), file_.variants.size()));
+    say(fmt::format("wrote {} and {} ({} rows, {} columns)", paths::kSheet, paths::kSheetPng,
+                    sheet_options.row_labels.size(), file_.variants.size()));
   }
 
   void metrics() {
@@ -262,18 +265,42 @@ class LookdevRun {
     AtomicOutput json(out_ / paths::kMetrics, {});
     write_json_text(json.temporary(), paths::kMetrics, metrics);
     json.commit();
-    step_(fmt::format("wrote {} and the differences (against {})", paths::kMetrics,
-                      report_.reference_label));
+    say(fmt::format("wrote {} and the differences (against {})", paths::kMetrics,
+                    report_.reference_label));
   }
 
   void report() {
     write_report(out_, report_);
-    step_(fmt::format("wrote {}", paths::kReport));
+    say(fmt::format("wrote {}", paths::kReport));
   }
 
   LookdevSummary summary() const { return summary_; }
 
  private:
+  /// step_, from whichever thread: the writes report from theirs.
+  void say(const std::string& what) {
+    const std::lock_guard lock(mutex_);
+    step_(what);
+  }
+
+  /// Writes cell `index`'s render while the next ones render: zip-compressing an EXR of every
+  /// AOV takes about as long as a preview render, and runs beside it on the same threads.
+  void write_later(Image render, const renderer::AovLayout& layout, const std::string& name,
+                   std::size_t index) {
+    writes_.run(
+        [this, render = std::make_shared<const Image>(std::move(render)), layout, name, index] {
+          try {
+            fs::create_directories((out_ / name).parent_path());
+            AtomicOutput exr(out_ / name, {});
+            renderer::write_render(exr, *render, layout, options_.command);
+            say(fmt::format("wrote {}", name));
+          } catch (const std::exception& e) {
+            const std::lock_guard lock(mutex_);
+            write_errors_[index] = e.what();
+          }
+        });
+  }
+
   ReportCell new_cell(std::size_t c, std::size_t l, std::size_t v) const {
     ReportCell cell;
     cell.camera = int(c), cell.lighting = int(l), cell.variant = int(v);
@@ -282,7 +309,7 @@ class LookdevRun {
   }
 
   void fail(ReportCell& cell, const std::string& error) {
-    step_(fmt::format("{} failed: {}", cell.exr, error));
+    say(fmt::format("{} failed: {}", cell.exr, error));
     cell.error = error;
     cell.exr.clear();
     ++summary_.failed;
@@ -347,6 +374,9 @@ class LookdevRun {
   const std::function<void(const std::string&)>& step_;
   ReportInput report_;
   LookdevSummary summary_;
+  tbb::task_group writes_;
+  std::mutex mutex_;                       ///< serialises step_ between the writes and the rest
+  std::vector<std::string> write_errors_;  ///< by cell (sized before the writes start)
 };
 
 }  // namespace

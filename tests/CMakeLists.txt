@@ -31,6 +31,7 @@ crease_test(method_test SOURCES method_test.cpp LIBS crease_method)
 
 crease_test(nodes_image_view_test SOURCES nodes_image_view_test.cpp LIBS crease_nodes)
 crease_test(nodes_image_difference_test SOURCES nodes_image_difference_test.cpp LIBS crease_nodes)
+crease_test(nodes_heat_map_test SOURCES nodes_heat_map_test.cpp LIBS crease_nodes)
 crease_test(nodes_bitmap_text_test SOURCES nodes_bitmap_text_test.cpp LIBS crease_nodes)
 crease_test(io_image_file_test SOURCES io_image_file_test.cpp LIBS crease_io)
 crease_test(io_colour_test SOURCES io_colour_test.cpp LIBS crease_io)
