@@ -1,8 +1,9 @@
 # SPDX-License-Identifier: Apache-2.0
 # The relighting renderer: scene description, OpenSubdiv refinement, the Embree scene,
-# lights, materials, the path tracer and its AOVs. Reads files only in scene_file.cpp (SCENE.json,
-# LOOKDEV.json) and writes them only in render_output.cpp (the render's EXR), through io/;
-# the integrator works on plain pixel views, as the OpenFX Relight effect calls it.
+# lights, materials, the path tracer and its AOVs. Reads files only in scene_file.cpp and
+# scene_json.cpp (SCENE.json) and lookdev_file.cpp (LOOKDEV.json), and writes them only in
+# render_output.cpp (the render's EXR), through io/; the integrator works on plain pixel views,
+# as the OpenFX Relight effect calls it.
 add_library(crease_renderer STATIC
   aov.cpp
   camera_rays.cpp
