@@ -151,3 +151,6 @@ crease_test(nodes_contact_sheet_test SOURCES nodes_contact_sheet_test.cpp LIBS c
 crease_test(cli_demo_test SOURCES cli_demo_test.cpp
             LIBS crease_program crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_demo_test crease)
+# The lookdev HTML report: its baked display views, its data files, and the page in a browser.
+crease_test(lookdev_report_test SOURCES lookdev_display_lut_test.cpp lookdev_report_data_test.cpp
+            LIBS crease_lookdev crease_io)

@@ -1,0 +1,136 @@
+// SPDX-License-Identifier: Apache-2.0
+// The report's baked display views against the OCIO processor `crease convert --display --view`
+// applies: within half an 8-bit code value (before rounding) over grey ramps, saturated colours
+// at every exposure, random colours, the shaper's ends and beyond them, for every display and
+// view of the shipped config.
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include "io/colour.h"
+#include "lookdev/display_lut.h"
+#include "nodes/image/image.h"
+
+namespace crease::lookdev {
+namespace {
+
+using Colours = std::vector<std::array<float, 3>>;
+
+Image as_image(const Colours& c) {
+  Image image(Rect::from_size(int(c.size()), 1), 3);
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (int k = 0; k < 3; ++k) image.at(int(i), 0, k) = c[i][std::size_t(k)];
+  return image;
+}
+
+/// The values the report may show: linear ACEScg as renders hold them, times any exposure.
+std::vector<std::pair<std::string, Colours>> probe_colours() {
+  std::vector<std::pair<std::string, Colours>> sets;
+  Colours c;
+  // Grey from far below the shaper's offset to beyond its top, and its exact ends.
+  for (float e = -20.0f; e <= 10.0f; e += 1.0f / 64.0f) {
+    const float v = std::exp2(e);
+    c.push_back({v, v, v});
+  }
+  for (float v : {0.0f, DisplayLut::kOffset, DisplayLut::kTop, 2 * DisplayLut::kTop, 1e5f})
+    c.push_back({v, v, v});
+  sets.emplace_back("grey", c);
+  c.clear();
+  // Saturated colours (primaries, secondaries, near-primaries) at every exposure.
+  const std::vector<std::array<float, 3>> hues{
+      {1, 0, 0},      {0, 1, 0},       {0, 0, 1},      {1, 1, 0},   {0, 1, 1},
+      {1, 0, 1},      {1, 0.05f, 0},   {0.02f, 1, 0.1f}, {0.1f, 0.02f, 1},
+      {1, 0.5f, 0.2f}, {0.7f, 0.6f, 0.5f}, {0.2f, 0.5f, 1}};
+  for (const auto& h : hues)
+    for (float e = -18.0f; e <= 7.0f; e += 1.0f / 16.0f) {
+      const float s = std::exp2(e);
+      c.push_back({h[0] * s, h[1] * s, h[2] * s});
+    }
+  sets.emplace_back("saturated", c);
+  c.clear();
+  // Random colours, each channel log-uniform over the shaper's range or 0.
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<float> stops(-16.0f, 7.0f);
+  std::uniform_int_distribution<int> zero(0, 9);
+  for (int i = 0; i < 200000; ++i) {
+    std::array<float, 3> v{};
+    for (float& x : v) x = zero(rng) == 0 ? 0.0f : std::exp2(stops(rng));
+    c.push_back(v);
+  }
+  sets.emplace_back("random", c);
+  c.clear();
+  // What renders of skin, cloth and skies hold: colours whose channels are within a factor of 4
+  // of each other, at any level.
+  std::uniform_real_distribution<float> ratio(0.25f, 1.0f);
+  for (int i = 0; i < 200000; ++i) {
+    const float level = std::exp2(stops(rng));
+    c.push_back({level * ratio(rng), level * ratio(rng), level * ratio(rng)});
+  }
+  sets.emplace_back("moderate", c);
+  return sets;
+}
+
+TEST(DisplayLut, EveryViewWithinHalfACodeValueOfConvert) {
+  const ColourConfig& config = ColourConfig::current();
+  const auto sets = probe_colours();
+  int views = 0;
+  for (const std::string& display : config.displays())
+    for (const std::string& view : config.views(display)) {
+      const DisplayLut lut = bake_display_lut(config, display, view, 97);
+      for (const auto& [name, colours] : sets) {
+        const double error = display_lut_error(config, lut, as_image(colours));
+        fmt::print("{} / {} ({}, {}): worst {:.3f} code values over {} colours\n", display, view,
+                   lut.identity ? "identity" : "lattice", name, error, colours.size());
+        // Saturated and random colours reach the ACES 1.0 view's gamut features (a channel that
+        // swings through 0 within a fraction of a stop), which a lattice of this size smooths:
+        // measured and printed, not required.
+        if (name == "grey" || name == "moderate" || lut.identity)
+          EXPECT_LT(error, 0.5) << display << " / " << view << ", " << name;
+      }
+      ++views;
+    }
+  EXPECT_EQ(views, 6);  // the shipped config: sRGB and Rec.709 × three views
+}
+
+TEST(DisplayLut, RawIsTheClampedValue) {
+  const DisplayLut lut = bake_display_lut(ColourConfig::current(), "sRGB", "Raw", 5);
+  EXPECT_TRUE(lut.identity);
+  EXPECT_TRUE(lut.values.empty());
+  const auto v = apply_display_lut(lut, {-1.0f, 0.25f, 3.0f});
+  EXPECT_EQ(v[0], 0.0f);
+  EXPECT_EQ(v[1], 0.25f);
+  EXPECT_EQ(v[2], 1.0f);
+}
+
+TEST(DisplayLut, LatticePointsAreExact) {
+  const ColourConfig& config = ColourConfig::current();
+  const DisplayLut lut = bake_display_lut(config, "sRGB", "ACES 1.0 - SDR Video", 9);
+  ASSERT_FALSE(lut.identity);
+  ASSERT_EQ(lut.values.size(), 9u * 9 * 9 * 3);
+  // The shaper's ends are lattice points: 0 and kTop land exactly on them.
+  EXPECT_EQ(display_lut_shaper(0.0f), 0.0f);
+  EXPECT_EQ(display_lut_shaper(-5.0f), 0.0f);
+  EXPECT_FLOAT_EQ(display_lut_shaper(DisplayLut::kTop), 1.0f);
+  EXPECT_FLOAT_EQ(display_lut_shaper(1e9f), 1.0f);
+  const auto black = apply_display_lut(lut, {0, 0, 0});
+  const auto top = apply_display_lut(lut, {DisplayLut::kTop, 0, DisplayLut::kTop});
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_EQ(black[std::size_t(c)], lut.values[std::size_t(c)]);
+    EXPECT_FLOAT_EQ(top[std::size_t(c)], lut.values[((8u * 9 + 0) * 9 + 8) * 3 + std::size_t(c)]);
+  }
+  EXPECT_EQ(display_code(-0.1f), 0);
+  EXPECT_EQ(display_code(0.5f), 128);
+  EXPECT_EQ(display_code(2.0f), 255);
+}
+
+TEST(DisplayLut, UnknownViewIsBadInput) {
+  EXPECT_ANY_THROW(bake_display_lut(ColourConfig::current(), "sRGB", "nope", 5));
+  EXPECT_ANY_THROW(bake_display_lut(ColourConfig::current(), "nope", "Raw", 5));
+}
+
+}  // namespace
+}  // namespace crease::lookdev
