@@ -5,6 +5,7 @@
 #include <cmath>
 #include <limits>
 #include <memory>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
@@ -15,6 +16,7 @@
 #include "io/display_image.h"
 #include "io/image_file.h"
 #include "io/json_file.h"
+#include "lookdev/report.h"
 #include "nodes/error.h"
 #include "nodes/image/contact_sheet.h"
 #include "nodes/image/flip.h"
@@ -49,6 +51,42 @@ Image clamped_display(const ConstImageView& pixels, const Rect& region) {
 nlohmann::ordered_json number(double v) {
   if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
   return v;
+}
+
+/// What index.html shows of a run: one camera, the rig's entries as lightings (no sweeps), the
+/// variants, each render's beauty RGB and, with a reference, its measures against it.
+ReportInput report_input(const renderer::LookdevFile& file, const LookdevOptions& options,
+                         const std::vector<Image>& renders) {
+  ReportInput in;
+  in.title = file.inputs.empty() ? "lookdev" : file.inputs.front().filename().string();
+  in.command = options.command;
+  in.cameras = {"camera"};
+  for (const renderer::LookdevVariant& v : file.variants) in.variants.push_back(v.name);
+  for (const renderer::LookdevLighting& l : file.rig) in.lightings.push_back({l.name, "", 0});
+  in.reference = file.reference;
+  if (file.reference) in.reference_label = "variant " + in.variants[std::size_t(*file.reference)];
+  const std::size_t columns = file.variants.size();
+  for (std::size_t l = 0; l < file.rig.size(); ++l) {
+    std::optional<LookdevReference> against;
+    if (file.reference) against.emplace(renders[l * columns + std::size_t(*file.reference)]);
+    for (std::size_t v = 0; v < columns; ++v) {
+      const Image& render = renders[l * columns + v];
+      ReportCell cell;
+      cell.lighting = int(l);
+      cell.variant = int(v);
+      cell.exr = paths::render(file.rig[l].name, file.variants[v].name);
+      cell.beauty = Image(render.bounds(), 3);
+      for (int y = render.bounds().y0; y < render.bounds().y1; ++y)
+        for (int x = render.bounds().x0; x < render.bounds().x1; ++x)
+          for (int c = 0; c < 3; ++c) cell.beauty.at(x, y, c) = render.at(x, y, c);
+      if (against && int(v) != *file.reference) {
+        const LookdevDifference d = against->compare(render);
+        cell.metrics = ReportMetrics{d.relative_rmse, d.psnr_db, d.flip_mean};
+      }
+      in.cells.push_back(std::move(cell));
+    }
+  }
+  return in;
 }
 
 }  // namespace
@@ -170,6 +208,7 @@ void run_lookdev(const renderer::LookdevFile& file, const fs::path& dir,
     step(fmt::format("wrote {} (against variant {})", paths::kMetrics,
                      file.variants[std::size_t(*file.reference)].name));
   }
+  write_report(out, report_input(file, options, renders));
   folder.commit();
 }
 
