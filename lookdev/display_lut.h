@@ -10,41 +10,48 @@
 
 namespace crease::lookdev {
 
-/// One display/view transform of a colour configuration baked for the HTML report: a per-channel
-/// shaper followed by a 3D lattice, interpolated tetrahedrally. The report's JavaScript applies
-/// exactly apply_display_lut() below; both approximate the OCIO processor that
-/// `crease convert --display D --view V` applies (convert_colour()) on scene-linear working-space
+/// One display/view transform of a colour configuration baked for the HTML report: a 3×3
+/// matrix, a per-channel shaper and a 3D lattice interpolated tetrahedrally. The report's
+/// JavaScript applies exactly apply_display_lut() below; both approximate the OCIO processor that
+/// `crease convert --display D --view V` applies (convert_colour()) to scene-linear working-space
 /// RGB (ACEScg in the shipped config).
 ///
-/// The shaper maps a linear value x to a lattice coordinate in [0, 1]:
-///   s(x) = (log2(min(max(x, 0), kTop) + kOffset) − log2(kOffset)) / (log2(kTop + kOffset) − log2(kOffset))
-/// so that 0 is the lattice's first point and kTop its last; between them the points are spaced
-/// evenly in log2(x + kOffset): nearly evenly in stops above kOffset, nearly linearly below it.
-/// Its ends: a negative value is taken as 0, and a value above kTop as kTop (every view of the
-/// shipped config shows a channel above kTop as it shows kTop, to within the accuracy below).
-/// The lattice holds the transform's output unclamped (an 8-bit display clamps after
-/// interpolating, so a clip inside a cell is interpolated as the smooth curve it clips).
+/// 1. y = axes · rgb: the lattice's axes are the view's own linear primaries (for a view that is
+///    a matrix and a per-channel encoding, the matrix; see bake_display_lut()), so that a colour
+///    whose display channel crosses 0 (out of the display's gamut) lies along a lattice axis
+///    rather than across cells.
+/// 2. Each y_c to a lattice coordinate in [0, 1], with g(y) = sign(y) · log2(1 + |y| / kOffset):
+///      u(y) = (g(clamp(y, −kBottom, kTop)) − g(−kBottom)) / (g(kTop) − g(−kBottom))
+///    evenly spaced in stops for |y| well above kOffset, nearly linear through 0. Its ends: a
+///    value below −kBottom is taken as −kBottom, one above kTop as kTop.
+/// 3. The lattice holds the view's outputs at the points, display-referred and unclamped (an
+///    8-bit display clamps after interpolating, so a clip inside a cell is interpolated as the
+///    smooth curve it clips), each rounded to float16 as the report stores them.
 ///
 /// A view whose transform is a copy (a data space such as Raw) is `identity`: no lattice, the
 /// shown value is the input clamped to [0, 1], exactly as convert's 8-bit output.
 struct DisplayLut {
-  static constexpr float kOffset = 1.0f / 16384.0f;  ///< the shaper's offset (linear units)
+  static constexpr float kOffset = 1.0f / 16384.0f;  ///< the shaper's linear part (linear units)
   static constexpr float kTop = 128.0f;             ///< the shaper's top (linear units)
+  static constexpr float kBottom = 1.0f;            ///< the shaper's bottom is −kBottom
   std::string display, view;
   bool identity = false;
+  std::array<float, 9> axes{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< row-major: y_r = axes[0..2] · rgb
   int size = 0;  ///< lattice points per axis
-  /// size³ RGB outputs, display-referred, unclamped, each rounded to the nearest float16 (as the
-  /// report stores them); red's index varies slowest:
-  /// values[((r · size + g) · size + b) · 3 + c].
+  /// size³ RGB outputs; the first axis's index varies slowest:
+  /// values[((i · size + j) · size + k) · 3 + c].
   std::vector<float> values;
 };
 
-/// The lattice coordinate s(x) above, in [0, 1].
-float display_lut_shaper(float x);
+/// The lattice coordinate u(y) above, in [0, 1].
+float display_lut_shaper(float y);
 
 /// Bakes `display`/`view` of `config` with `size` points per axis (≥ 2) by running the lattice
-/// points' linear values through convert_colour(), from the working space. Throws BadInput for an
-/// unknown display or view, as ColourConfig::display_colourspace() does.
+/// points through convert_colour() from the working space. The axes are measured from the view:
+/// its neutral response n(t) (the mean output of grey t) is tabulated, and column k of the axes
+/// is n⁻¹(output of 0.18 · e_k) / 0.18 per output channel, e_k the working space's k-th primary
+/// (for a matrix followed by a per-channel encoding that maps grey to grey, exactly the matrix).
+/// Throws BadInput for an unknown display or view, as ColourConfig::display_colourspace() does.
 DisplayLut bake_display_lut(const ColourConfig& config, const std::string& display,
                             const std::string& view, int size);
 

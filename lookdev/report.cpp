@@ -20,7 +20,7 @@ namespace fs = std::filesystem;
 namespace {
 
 /// Lattice points per axis of every baked view (tests/lookdev_display_lut_test.cpp measures it).
-constexpr int kLutSize = 65;
+constexpr int kLutSize = 97;
 /// At most this many pixels of the renders measure each view's baked error.
 constexpr long long kErrorPixels = 1 << 18;
 
@@ -83,6 +83,7 @@ void write_report(const fs::path& dir, const ReportInput& input) {
                                {"view", view},
                                {"identity", lut.identity},
                                {"size", lut.size},
+                               {"axes", lut.axes},
                                {"file", nullptr},
                                {"error", render_error(config, lut, input.cells)}};
       if (!lut.identity) {
@@ -131,7 +132,8 @@ void write_report(const fs::path& dir, const ReportInput& input) {
       {"reference", input.reference ? nlohmann::ordered_json(*input.reference) : nullptr},
       {"reference_label", input.reference_label},
       {"working_space", config.working_space()},
-      {"shaper", {{"offset", DisplayLut::kOffset}, {"top", DisplayLut::kTop}}},
+      {"shaper",
+       {{"offset", DisplayLut::kOffset}, {"top", DisplayLut::kTop}, {"bottom", DisplayLut::kBottom}}},
       {"views", views},
       {"cells", cells}};
   write_text(report / "data.js", script_call("data", script_json(data)));

@@ -294,7 +294,7 @@ def main():
         finally:
             driver.quit()
     finally:
-        shutil.rmtree(root, ignore_errors=True)
+            shutil.rmtree(root, ignore_errors=True)
     print(f"lookdev_report_test: {len(failures)} failure(s), {time.time() - start:.1f} s")
     return 1 if failures else 0
 

@@ -96,12 +96,14 @@ const creaseReport = (() => {
     }
     const lut = state.luts.get(state.view);
     const n = view.size, plane = n * n * n;
-    const {offset, top} = state.data.shaper;
-    const lo = Math.log2(offset), range = Math.log2(top + offset) - lo;
+    // y = axes · rgb, then each y_c to its lattice coordinate through the signed log2 shaper.
+    const {offset, top, bottom} = state.data.shaper;
+    const g = (y) => Math.sign(y) * Math.log2(1 + Math.abs(y) / offset);
+    const lo = g(-bottom), range = g(top) - lo, axes = view.axes;
     const idx = [0, 0, 0], f = [0, 0, 0];
     for (let c = 0; c < 3; ++c) {
-      const v = Math.min(Math.max(rgb[c], 0), top);
-      let s = (Math.log2(v + offset) - lo) / range;
+      const y = axes[3 * c] * rgb[0] + axes[3 * c + 1] * rgb[1] + axes[3 * c + 2] * rgb[2];
+      let s = (g(Math.min(Math.max(y, -bottom), top)) - lo) / range;
       s = Math.min(Math.max(s, 0), 1) * (n - 1);
       idx[c] = Math.min(Math.floor(s), n - 2);
       f[c] = s - idx[c];
