@@ -153,4 +153,15 @@ crease_test(cli_demo_test SOURCES cli_demo_test.cpp
 add_dependencies(cli_demo_test crease)
 # The lookdev HTML report: its baked display views, its data files, and the page in a browser.
 crease_test(lookdev_report_test SOURCES lookdev_display_lut_test.cpp lookdev_report_data_test.cpp
-            LIBS crease_lookdev crease_io)
+            LIBS crease_lookdev crease_io ZLIB::ZLIB Imath::Imath nlohmann_json::nlohmann_json)
+# The page in headless Chromium (selenium + chromedriver), against `crease convert`; skipped
+# (77) when the browser, its driver, selenium, PIL or oiiotool are missing. Debian's python3
+# first: selenium and PIL are Debian packages (scripts/setup).
+find_program(CREASE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(CREASE_SYSTEM_PYTHON3 python3)
+if(CREASE_SYSTEM_PYTHON3)
+  add_test(NAME lookdev_report_browser_test
+           COMMAND ${CREASE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/lookdev_report_test.py
+                   $<TARGET_FILE:crease>)
+  set_tests_properties(lookdev_report_browser_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+endif()

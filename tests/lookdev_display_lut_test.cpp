@@ -111,22 +111,24 @@ TEST(DisplayLut, RawIsTheClampedValue) {
   EXPECT_EQ(v[2], 1.0f);
 }
 
-TEST(DisplayLut, LatticePointsAreExact) {
-  const ColourConfig& config = ColourConfig::current();
-  const DisplayLut lut = bake_display_lut(config, "sRGB", "ACES 1.0 - SDR Video", 9);
+TEST(DisplayLut, AxesAreTheDisplayPrimaries) {
+  // Un-tone-mapped is a matrix (ACEScg to linear Rec.709) and the display's encoding: the
+  // measured axes are that matrix.
+  const DisplayLut lut = bake_display_lut(ColourConfig::current(), "sRGB", "Un-tone-mapped", 5);
   ASSERT_FALSE(lut.identity);
-  ASSERT_EQ(lut.values.size(), 9u * 9 * 9 * 3);
-  // The shaper's ends are lattice points: 0 and kTop land exactly on them.
-  EXPECT_EQ(display_lut_shaper(0.0f), 0.0f);
-  EXPECT_EQ(display_lut_shaper(-5.0f), 0.0f);
+  ASSERT_EQ(lut.values.size(), 5u * 5 * 5 * 3);
+  const float ap1_to_rec709[9] = {1.70505f,  -0.62179f, -0.08326f, -0.13026f, 1.14080f,
+                                  -0.01055f, -0.02400f, -0.12897f, 1.15297f};
+  for (int i = 0; i < 9; ++i) EXPECT_NEAR(lut.axes[std::size_t(i)], ap1_to_rec709[i], 2e-3) << i;
+}
+
+TEST(DisplayLut, ShaperEnds) {
+  EXPECT_EQ(display_lut_shaper(-DisplayLut::kBottom), 0.0f);
+  EXPECT_EQ(display_lut_shaper(-1e9f), 0.0f);
   EXPECT_FLOAT_EQ(display_lut_shaper(DisplayLut::kTop), 1.0f);
   EXPECT_FLOAT_EQ(display_lut_shaper(1e9f), 1.0f);
-  const auto black = apply_display_lut(lut, {0, 0, 0});
-  const auto top = apply_display_lut(lut, {DisplayLut::kTop, 0, DisplayLut::kTop});
-  for (int c = 0; c < 3; ++c) {
-    EXPECT_EQ(black[std::size_t(c)], lut.values[std::size_t(c)]);
-    EXPECT_FLOAT_EQ(top[std::size_t(c)], lut.values[((8u * 9 + 0) * 9 + 8) * 3 + std::size_t(c)]);
-  }
+  EXPECT_LT(display_lut_shaper(-1e-6f), display_lut_shaper(0.0f));
+  EXPECT_LT(display_lut_shaper(0.0f), display_lut_shaper(1e-6f));
   EXPECT_EQ(display_code(-0.1f), 0);
   EXPECT_EQ(display_code(0.5f), 128);
   EXPECT_EQ(display_code(2.0f), 255);
