@@ -14,7 +14,9 @@ namespace crease::lookdev {
 
 namespace {
 
-float g(float y) { return std::copysign(std::log2(1.0f + std::abs(y) / DisplayLut::kOffset), y); }
+float g(float y) {
+  return std::copysign(std::log2(1.0f + std::abs(y) / DisplayLut::kOffset), y);
+}
 float g_inverse(float v) {
   return std::copysign((std::exp2(std::abs(v)) - 1.0f) * DisplayLut::kOffset, v);
 }
@@ -160,10 +162,10 @@ std::array<float, 3> apply_display_lut(const DisplayLut& lut, const std::array<f
     f[c] = s - float(i[c]);
   }
   const auto at = [&](int di, int dj, int dk) {
-    return lut.values.data() + ((std::size_t(i[0] + di) * std::size_t(n) + std::size_t(i[1] + dj)) *
-                                    std::size_t(n) +
-                                std::size_t(i[2] + dk)) *
-                                   3;
+    return lut.values.data() +
+           ((std::size_t(i[0] + di) * std::size_t(n) + std::size_t(i[1] + dj)) * std::size_t(n) +
+            std::size_t(i[2] + dk)) *
+               3;
   };
   // The tetrahedron holding (f0, f1, f2): its corners walk from (0,0,0) to (1,1,1) one axis at a
   // time, the axes in decreasing order of their fraction.
@@ -182,7 +184,9 @@ std::array<float, 3> apply_display_lut(const DisplayLut& lut, const std::array<f
   return out;
 }
 
-int display_code(float v) { return int(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f); }
+int display_code(float v) {
+  return int(std::clamp(v, 0.0f, 1.0f) * 255.0f + 0.5f);
+}
 
 double display_lut_error(const ColourConfig& config, const DisplayLut& lut,
                          const ConstImageView& pixels, int step, float scale) {
@@ -200,12 +204,13 @@ double display_lut_error(const ColourConfig& config, const DisplayLut& lut,
   double worst = 0;
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const std::array<float, 3> shown = apply_display_lut(
-          lut, {half_rounded(in.at(x, y, 0)), half_rounded(in.at(x, y, 1)),
-                half_rounded(in.at(x, y, 2))});
+      const std::array<float, 3> shown =
+          apply_display_lut(lut, {half_rounded(in.at(x, y, 0)), half_rounded(in.at(x, y, 1)),
+                                  half_rounded(in.at(x, y, 2))});
       for (int c = 0; c < 3; ++c)
-        worst = std::max(worst, 255.0 * std::abs(double(std::clamp(shown[std::size_t(c)], 0.0f, 1.0f)) -
-                                                 double(std::clamp(exact.at(x, y, c), 0.0f, 1.0f))));
+        worst =
+            std::max(worst, 255.0 * std::abs(double(std::clamp(shown[std::size_t(c)], 0.0f, 1.0f)) -
+                                             double(std::clamp(exact.at(x, y, c), 0.0f, 1.0f))));
     }
   return worst;
 }

@@ -32,12 +32,12 @@ namespace crease::lookdev {
 /// shown value is the input clamped to [0, 1], exactly as convert's 8-bit output.
 struct DisplayLut {
   static constexpr float kOffset = 1.0f / 16384.0f;  ///< the shaper's linear part (linear units)
-  static constexpr float kTop = 128.0f;             ///< the shaper's top (linear units)
-  static constexpr float kBottom = 1.0f;            ///< the shaper's bottom is −kBottom
+  static constexpr float kTop = 128.0f;              ///< the shaper's top (linear units)
+  static constexpr float kBottom = 1.0f;             ///< the shaper's bottom is −kBottom
   std::string display, view;
   bool identity = false;
   std::array<float, 9> axes{1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< row-major: y_r = axes[0..2] · rgb
-  int size = 0;  ///< lattice points per axis
+  int size = 0;                                          ///< lattice points per axis
   /// size³ RGB outputs; the first axis's index varies slowest:
   /// values[((i · size + j) · size + k) · 3 + c].
   std::vector<float> values;
@@ -64,11 +64,11 @@ std::array<float, 3> apply_display_lut(const DisplayLut& lut, const std::array<f
 /// What an 8-bit display shows for a display-referred value: round(clamp(v, 0, 1) · 255).
 int display_code(float v);
 
-/// The worst difference, in 8-bit code values before rounding (|255 · (clamp(lut) − clamp(exact))|),
-/// between apply_display_lut() and convert_colour() over the first three channels of every
-/// `step`-th pixel of `pixels` (rows and columns), each multiplied by `scale` first. The LUT side
-/// sees each value rounded to float16, as the report stores a render's pixels; convert_colour()
-/// sees it as it is.
+/// The worst difference, in 8-bit code values before rounding (|255 · (clamp(lut) −
+/// clamp(exact))|), between apply_display_lut() and convert_colour() over the first three channels
+/// of every `step`-th pixel of `pixels` (rows and columns), each multiplied by `scale` first. The
+/// LUT side sees each value rounded to float16, as the report stores a render's pixels;
+/// convert_colour() sees it as it is.
 double display_lut_error(const ColourConfig& config, const DisplayLut& lut,
                          const ConstImageView& pixels, int step = 1, float scale = 1.0f);
 

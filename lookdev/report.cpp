@@ -38,7 +38,8 @@ void write_text(const fs::path& path, const std::string& text) {
 void make_folder(const fs::path& path) {
   std::error_code ec;
   fs::create_directories(path, ec);
-  if (ec) throw_bad_input(fmt::format("{}: cannot make the folder: {}", path.string(), ec.message()));
+  if (ec)
+    throw_bad_input(fmt::format("{}: cannot make the folder: {}", path.string(), ec.message()));
 }
 
 nlohmann::ordered_json metrics_json(const ReportMetrics& m) {
@@ -98,17 +99,18 @@ void write_report(const fs::path& dir, const ReportInput& input) {
   std::vector<std::string> encoded(input.cells.size());
   tbb::parallel_for(0, int(input.cells.size()), [&](int i) {
     const ReportCell& c = input.cells[std::size_t(i)];
-    if (c.beauty.channels() >= 3 && !c.beauty.empty()) encoded[std::size_t(i)] = encode_rgb(c.beauty);
+    if (c.beauty.channels() >= 3 && !c.beauty.empty())
+      encoded[std::size_t(i)] = encode_rgb(c.beauty);
   });
 
   nlohmann::ordered_json cells = nlohmann::ordered_json::array();
   for (std::size_t i = 0; i < input.cells.size(); ++i) {
     const ReportCell& c = input.cells[i];
-    nlohmann::ordered_json j{{"camera", c.camera},     {"lighting", c.lighting},
-                             {"variant", c.variant},   {"exr", c.exr},
-                             {"error", c.error},       {"width", 0},
-                             {"height", 0},            {"pixels", nullptr},
-                             {"metrics", nullptr},     {"differences", c.differences}};
+    nlohmann::ordered_json j{{"camera", c.camera},   {"lighting", c.lighting},
+                             {"variant", c.variant}, {"exr", c.exr},
+                             {"error", c.error},     {"width", 0},
+                             {"height", 0},          {"pixels", nullptr},
+                             {"metrics", nullptr},   {"differences", c.differences}};
     if (!encoded[i].empty()) {
       const std::string file = fmt::format("report/cells/{}.js", i);
       write_text(dir / file, script_call("pixels", fmt::format("{}, \"{}\"", i, encoded[i])));
@@ -133,7 +135,9 @@ void write_report(const fs::path& dir, const ReportInput& input) {
       {"reference_label", input.reference_label},
       {"working_space", config.working_space()},
       {"shaper",
-       {{"offset", DisplayLut::kOffset}, {"top", DisplayLut::kTop}, {"bottom", DisplayLut::kBottom}}},
+       {{"offset", DisplayLut::kOffset},
+        {"top", DisplayLut::kTop},
+        {"bottom", DisplayLut::kBottom}}},
       {"views", views},
       {"cells", cells}};
   write_text(report / "data.js", script_call("data", script_json(data)));

@@ -42,9 +42,9 @@ std::vector<std::pair<std::string, Colours>> probe_colours() {
   c.clear();
   // Saturated colours (primaries, secondaries, near-primaries) at every exposure.
   const std::vector<std::array<float, 3>> hues{
-      {1, 0, 0},      {0, 1, 0},       {0, 0, 1},      {1, 1, 0},   {0, 1, 1},
-      {1, 0, 1},      {1, 0.05f, 0},   {0.02f, 1, 0.1f}, {0.1f, 0.02f, 1},
-      {1, 0.5f, 0.2f}, {0.7f, 0.6f, 0.5f}, {0.2f, 0.5f, 1}, {0.2f, 0.35f, 0.9f}};
+      {1, 0, 0},          {0, 1, 0},       {0, 0, 1},          {1, 1, 0},        {0, 1, 1},
+      {1, 0, 1},          {1, 0.05f, 0},   {0.02f, 1, 0.1f},   {0.1f, 0.02f, 1}, {1, 0.5f, 0.2f},
+      {0.7f, 0.6f, 0.5f}, {0.2f, 0.5f, 1}, {0.2f, 0.35f, 0.9f}};
   for (const auto& h : hues)
     for (float e = -18.0f; e <= 7.0f; e += 1.0f / 16.0f) {
       const float s = std::exp2(e);

@@ -87,7 +87,8 @@ def make_lookdev(crease, root):
     look = {
         "scene": "scene.json",
         "variants": [{"name": "base"},
-                     {"name": "blue", "materials": {"m": {"albedo": [0.2, 0.35, 0.9]}}}],
+                     {"name": "pale", "materials": {"m": {"albedo": [0.45, 0.42, 0.5],
+                                                          "roughness": 0.4, "specular": 2}}}],
         "lights": [
             {"name": "key", "lights": [
                 {"type": "directional", "name": "key", "direction": [1, 2, 3],
@@ -184,7 +185,7 @@ def main():
         data = json.loads(text[text.index("(") + 1:text.rindex(")")])
         cells = data["cells"]
         views = data["views"]
-        # Cells: key/base, key/blue, bright/base, bright/blue.
+        # Cells: key/base, key/pale, bright/base, bright/pale.
         exr = [os.path.join(out, c["exr"]) for c in cells]
 
         driver = browser()
@@ -192,7 +193,7 @@ def main():
             driver.get("file://" + os.path.join(out, "index.html"))
             wait_ready(driver)
 
-            # Wipe: A = key/base, B = key/blue (they differ on the cube), split dragged with the
+            # Wipe: A = key/base, B = key/pale (they differ on the cube), split dragged with the
             # mouse across the canvas.
             choose(driver, 0, "a")
             choose(driver, 1, "b")
@@ -205,12 +206,12 @@ def main():
             for y in range(HEIGHT // 4, 3 * HEIGHT // 4):
                 for x in range(WIDTH // 3, 2 * WIDTH // 3):
                     a, b = truth0.getpixel((x, y)), truth1.getpixel((x, y))
-                    if sum(abs(p - q) for p, q in zip(a, b)) > 60:
+                    if sum(abs(p - q) for p, q in zip(a, b)) > 30:
                         px, py = x, y
                         break
                 if px is not None:
                     break
-            check(px is not None, "no pixel where key/base and key/blue differ")
+            check(px is not None, "no pixel where key/base and key/pale differ")
             canvas = driver.find_element(By.ID, "compare-a")
             box = canvas.rect
 
