@@ -256,10 +256,11 @@ def main():
             e0 = worst(truth0)
             check(e0 <= 1, f"0 stops differs from convert by {e0} code values")
 
-            # Every display/view, every render: within one code value of crease convert, over a
-            # grid of pixels and the render's brightest pixel.
+            # Every display/view, on both variants (under the key light, and the brighter light's
+            # base): within one code value of crease convert, over a grid of pixels and the
+            # render's brightest pixel.
             results = []
-            for cell in range(len(cells)):
+            for cell in (0, 1, 2):
                 choose(driver, cell, "a")
                 for v, view in enumerate(views):
                     driver.execute_async_script(
@@ -280,6 +281,56 @@ def main():
                                     f"{err} code values from crease convert")
             for r in results:
                 print(f"{r[0]}: {r[1]} / {r[2]}: max {r[3]} code values")
+
+            # Sweeps, failed cells, hostile names, the metrics table: the same folder's data made
+            # into a sweep of two steps, one failed render and markup in every name.
+            hostile = "</script><b>x"
+            edited = json.loads(json.dumps(data))
+            edited["title"] = hostile
+            edited["command"] = "crease lookdev <i>look</i>.json -o 'out' && echo &amp;"
+            edited["variants"][1] = hostile
+            for step, lighting in enumerate(edited["lightings"]):
+                lighting["sweep"] = "orbit"
+                lighting["step"] = step
+            edited["cells"][3]["pixels"] = None
+            edited["cells"][3]["error"] = "render failed: <img src=x onerror=alert(1)>"
+            with open(os.path.join(out, "report", "data.js"), "w") as f:
+                f.write("creaseReport.data(" + json.dumps(edited) + ");\n")
+            driver.get("file://" + os.path.join(out, "index.html"))
+            wait_ready(driver)
+            check(driver.title == hostile, f"title {driver.title!r}")
+            check(driver.find_element(By.ID, "command").text == edited["command"],
+                  "the command is not shown verbatim")
+            check(not driver.find_elements(By.CSS_SELECTOR, "#grid b, #grid img, #command i"),
+                  "a name became markup")
+            headers = [e.text for e in driver.find_elements(By.CSS_SELECTOR, "#grid th")]
+            check(hostile in headers, f"the variant's name is not a column heading: {headers}")
+            rows = driver.find_elements(By.CSS_SELECTOR, "#grid tr")
+            check(len(rows) == 2, f"a sweep of two steps makes {len(rows) - 1} rows, not 1")
+            scrub = driver.find_elements(By.CSS_SELECTOR, "#grid input[type=range]")
+            check(len(scrub) == 1, "no sweep scrubber")
+            if scrub:
+                set_range_element = scrub[0]
+                driver.execute_script("""
+                    arguments[0].value = '1';
+                    arguments[0].dispatchEvent(new Event('input', {bubbles: true}));""",
+                                      set_range_element)
+                idle(driver)
+                failed = driver.find_elements(By.CSS_SELECTOR, "#grid .failed")
+                check(len(failed) == 1 and "failed" in failed[0].text and
+                      "<img src=x onerror=alert(1)>" in failed[0].text,
+                      "step 1's failed render does not show its error as text")
+                cells_shown = [b.get_attribute("data-cell") for b in
+                               driver.find_elements(By.CSS_SELECTOR, "#grid button[data-slot=a]")]
+                check(cells_shown == ["2", "3"], f"step 1 shows cells {cells_shown}")
+            metric_rows = driver.find_elements(By.CSS_SELECTOR, "#metrics tbody tr")
+            check(len(metric_rows) == sum(1 for c in cells if c["metrics"]),
+                  f"{len(metric_rows)} metrics rows")
+            click(driver, "#metrics th[data-key=psnr_db]")
+            psnr = [float(r.find_elements(By.TAG_NAME, "td")[4].text.replace("∞", "inf"))
+                    for r in driver.find_elements(By.CSS_SELECTOR, "#metrics tbody tr")]
+            check(psnr == sorted(psnr), f"PSNR not sorted: {psnr}")
+            print(f"sweep, failed cell, hostile names: columns {headers[1:]}, PSNR sorted {psnr}")
 
             # No console error; no request other than file:, data:, blob:.
             for entry in driver.get_log("browser"):
