@@ -47,11 +47,14 @@ struct DisplayLut {
 float display_lut_shaper(float y);
 
 /// Bakes `display`/`view` of `config` with `size` points per axis (≥ 2) by running the lattice
-/// points through convert_colour() from the working space. The axes are measured from the view:
-/// its neutral response n(t) (the mean output of grey t) is tabulated, and column k of the axes
-/// is n⁻¹(output of 0.18 · e_k) / 0.18 per output channel, e_k the working space's k-th primary
-/// (for a matrix followed by a per-channel encoding that maps grey to grey, exactly the matrix).
-/// Throws BadInput for an unknown display or view, as ColourConfig::display_colourspace() does.
+/// points through convert_colour() from the working space. A copy is recognised by its output
+/// equalling its input. The axes are measured from the view: its neutral response n(t) (the
+/// mean output of grey t, tabulated for t in [2^−5, 4]) is inverted, and column k of the axes is
+/// (n⁻¹(output of grey 0.18 + 0.02 · e_k) − n⁻¹(output of grey 0.18)) / 0.02 per output channel,
+/// e_k the working space's k-th primary: for a matrix followed by a per-channel encoding that
+/// maps grey to grey, exactly the matrix. When n is not increasing there or the measured matrix
+/// is singular, the axes are the identity. Throws BadInput for an unknown display or view, as
+/// ColourConfig::display_colourspace() does.
 DisplayLut bake_display_lut(const ColourConfig& config, const std::string& display,
                             const std::string& view, int size);
 
