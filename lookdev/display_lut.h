@@ -43,6 +43,10 @@ struct DisplayLut {
   std::vector<float> values;
 };
 
+/// Lattice points per axis of the report's views (the measured errors in
+/// docs/formats/lookdev.md are for this size).
+inline constexpr int kReportLatticeSize = 129;
+
 /// The lattice coordinate u(y) above, in [0, 1].
 float display_lut_shaper(float y);
 

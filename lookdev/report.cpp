@@ -19,8 +19,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// Lattice points per axis of every baked view (tests/lookdev_display_lut_test.cpp measures it).
-constexpr int kLutSize = 97;
 /// At most this many pixels of the renders measure each view's baked error.
 constexpr long long kErrorPixels = 1 << 18;
 
@@ -78,7 +76,7 @@ void write_report(const fs::path& dir, const ReportInput& input) {
   nlohmann::ordered_json views = nlohmann::ordered_json::array();
   for (const std::string& display : config.displays())
     for (const std::string& view : config.views(display)) {
-      const DisplayLut lut = bake_display_lut(config, display, view, kLutSize);
+      const DisplayLut lut = bake_display_lut(config, display, view, kReportLatticeSize);
       const int index = int(views.size());
       nlohmann::ordered_json v{{"display", display},
                                {"view", view},

@@ -80,7 +80,7 @@ TEST(DisplayLut, GreyWithinOneCodeValueOfConvert) {
   int views = 0;
   for (const std::string& display : config.displays())
     for (const std::string& view : config.views(display)) {
-      const DisplayLut lut = bake_display_lut(config, display, view, 97);
+      const DisplayLut lut = bake_display_lut(config, display, view, kReportLatticeSize);
       for (const auto& [name, colours] : sets) {
         const double error = display_lut_error(config, lut, as_image(colours));
         fmt::print("{} / {} ({}, {}): worst {:.3f} code values over {} colours\n", display, view,
