@@ -57,8 +57,9 @@ int lookdev_steps(const renderer::LookdevFile& file, const LookdevOptions& optio
 /// options.preview} so that it equals `crease render` of the scene with that variant's materials
 /// and that entry's lights; then writes into `dir`, all at once through an AtomicDirectory whose
 /// stamp is contact_sheet.exr: each render (paths::render), the contact sheet (rows: rig entries,
-/// columns: variants, labelled with their names) as paths::kSheet and paths::kSheetPng, and with
-/// a reference variant paths::kMetrics (docs/formats/lookdev.md). Every render is held in memory
+/// columns: variants, labelled with their names) as paths::kSheet and paths::kSheetPng, with
+/// a reference variant paths::kMetrics (docs/formats/lookdev.md), and the report index.html with
+/// report/ (write_report(), lookdev/report.h). Every render is held in memory
 /// until the sheet is made. `step` is called once per step (lookdev_steps()) with what was done.
 /// Throws BadInput when `dir` cannot be written (AtomicDirectory's checks, made before any
 /// rendering), and as the renderer and the writers do; nothing is left in `dir` then.
