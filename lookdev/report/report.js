@@ -448,6 +448,9 @@ const creaseReport = (() => {
       buildGrid();
     });
 
+    // A configuration without displays: values are shown clamped, as a copy would show them.
+    if (d.views.length === 0)
+      d.views.push({display: 'none', view: 'clamped', identity: true, size: 0, error: 0});
     const view = document.getElementById('view');
     d.views.forEach((v, i) => {
       const o = element('option', v.display + ' / ' + v.view);
