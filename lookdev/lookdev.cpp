@@ -349,6 +349,7 @@ class LookdevRun {
       header.channel_names = {"R", "G", "B"};
       header.colorspace = ColourConfig::current().working_space();
       WriteOptions write;
+      write.type = PixelType::Half;  // for looking at: half the size, 3 significant digits
       write.compression = "zip";
       write.command = options_.command;
       AtomicOutput exr(out_ / name(kind), {});

@@ -497,14 +497,16 @@ TEST_F(CliLookdev, ReferenceImagesGiveMetricsAndDifferencesWhereTheyExist) {
     } else {
       EXPECT_GT(m["relative_rmse"].get<double>(), 0);
     }
-    // The absolute difference image is |test − reference| of the EXRs, pixel by pixel.
+    // The absolute difference image is |test − reference| of the EXRs, pixel by pixel, stored
+    // as half floats.
     const ImageFile abs = read_image(dir / "out" / m["differences"]["absolute"].get<std::string>());
     const Image test = beauty(read_image(dir / "out" / m["file"].get<std::string>()));
     const Image ref = beauty(read_image(dir / "ref" / "key_fill.exr"));
     for (int y = 0; y < kHeight; ++y)
       for (int x = 0; x < kWidth; ++x)
         for (int c = 0; c < 3; ++c)
-          ASSERT_EQ(abs.pixels.at(x, y, c), std::abs(test.at(x, y, c) - ref.at(x, y, c)));
+          ASSERT_NEAR(abs.pixels.at(x, y, c), std::abs(test.at(x, y, c) - ref.at(x, y, c)),
+                      1e-3f * std::abs(test.at(x, y, c) - ref.at(x, y, c)) + 1e-7f);  // half
     // The ꟻLIP heat map: the render's size and its colour scale's strip below.
     const ImageFile heat = read_image(dir / "out" / m["differences"]["flip"].get<std::string>());
     EXPECT_EQ(heat.pixels.bounds().width(), kWidth);

@@ -333,8 +333,14 @@ class MethodRun {
   // mesh), its three lights and the key light turned round the face in 12 steps, the truth as
   // the reference; the scene is a relit view's SCENE.json (the rig replaces its lights).
   void lookdev() {
+    // The scene: a relit view's, with the one AOV its render has (--aov N), so that the lookdev's
+    // renders are the relit images, channel for channel.
+    nlohmann::json scene = read_json_file(paths::relit(kLights[0], "no_detail", "json"));
+    scene["aovs"] = {"N"};
+    write_json(paths::kLookdevScene, scene);
     nlohmann::ordered_json look;
-    look["scene"] = fs::path(paths::relit(kLights[0], "no_detail", "json")).filename().string();
+    look["scene"] = fs::path(paths::kLookdevScene).filename().string();
+    note(fmt::format("# the demo wrote {}", paths::kLookdevScene));
     const std::string truth_mesh =
         "../" + paths::capture(sample::files::truth_mesh(expressions_.held_out));
     const std::string truth_detail =
@@ -350,8 +356,8 @@ class MethodRun {
          {"materials", detail(truth_detail)}}};
     look["lights"] = nlohmann::ordered_json::array();
     for (const char* light : kLights) {
-      const nlohmann::json scene = read_json_file(paths::relit(light, "no_detail", "json"));
-      look["lights"].push_back({{"name", light}, {"lights", scene["lights"]}});
+      const nlohmann::json relit = read_json_file(paths::relit(light, "no_detail", "json"));
+      look["lights"].push_back({{"name", light}, {"lights", relit["lights"]}});
     }
     nlohmann::ordered_json orbit = look["lights"][0];
     orbit["name"] = "key_orbit";

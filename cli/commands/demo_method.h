@@ -46,6 +46,7 @@ inline constexpr char kSheetPng[] = "contact_sheet.png";
 /// The lookdev of the relit face: its LOOKDEV.json (beside the relit views' SCENE.json files) and
 /// the folder `crease lookdev` makes of it.
 inline constexpr char kLookdevJson[] = "relight/lookdev.json";
+inline constexpr char kLookdevScene[] = "relight/lookdev_scene.json";
 inline constexpr char kLookdev[] = "lookdev";
 inline constexpr char kSummary[] = "summary.json";
 inline constexpr char kLog[] = "log.txt";
