@@ -73,26 +73,29 @@ void write_report(const fs::path& dir, const ReportInput& input) {
   }
 
   const ColourConfig& config = ColourConfig::current();
-  nlohmann::ordered_json views = nlohmann::ordered_json::array();
+  std::vector<std::pair<std::string, std::string>> display_views;
   for (const std::string& display : config.displays())
-    for (const std::string& view : config.views(display)) {
-      const DisplayLut lut = bake_display_lut(config, display, view, kReportLatticeSize);
-      const int index = int(views.size());
-      nlohmann::ordered_json v{{"display", display},
-                               {"view", view},
-                               {"identity", lut.identity},
-                               {"size", lut.size},
-                               {"axes", lut.axes},
-                               {"file", nullptr},
-                               {"error", render_error(config, lut, input.cells)}};
-      if (!lut.identity) {
-        const std::string file = fmt::format("report/luts/{}.js", index);
-        write_text(dir / file,
-                   script_call("lut", fmt::format("{}, \"{}\"", index, encode_lut(lut))));
-        v["file"] = file;
-      }
-      views.push_back(v);
+    for (const std::string& view : config.views(display)) display_views.emplace_back(display, view);
+  // Each view's lattice is a few million OCIO evaluations: the views are baked side by side.
+  std::vector<nlohmann::ordered_json> baked(display_views.size());
+  tbb::parallel_for(0, int(display_views.size()), [&](int index) {
+    const auto& [display, view] = display_views[std::size_t(index)];
+    const DisplayLut lut = bake_display_lut(config, display, view, kReportLatticeSize);
+    nlohmann::ordered_json v{{"display", display},
+                             {"view", view},
+                             {"identity", lut.identity},
+                             {"size", lut.size},
+                             {"axes", lut.axes},
+                             {"file", nullptr},
+                             {"error", render_error(config, lut, input.cells)}};
+    if (!lut.identity) {
+      const std::string file = fmt::format("report/luts/{}.js", index);
+      write_text(dir / file, script_call("lut", fmt::format("{}, \"{}\"", index, encode_lut(lut))));
+      v["file"] = file;
     }
+    baked[std::size_t(index)] = std::move(v);
+  });
+  const nlohmann::ordered_json views = baked;
 
   std::vector<std::string> encoded(input.cells.size());
   tbb::parallel_for(0, int(input.cells.size()), [&](int i) {
