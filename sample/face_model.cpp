@@ -14,9 +14,23 @@ namespace crease::sample {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
-// The head's ellipsoid (half-width, half-height, depth) and the angles the sheet spans.
+// The head's ellipsoid (half-width, half-height, depth), the longitude the sheet reaches round
+// it and the heights of the sheet's top and bottom rows (mm): the sheet runs from the top of the
+// forehead down past the chin and jaw to the neck.
 constexpr double kHalfWidth = 78, kHalfHeight = 112, kDepth = 90;
-constexpr double kLongitude = 70 * kPi / 180, kLatitude = 60 * kPi / 180;
+constexpr double kLongitude = 70 * kPi / 180;
+constexpr double kTop = 104, kBottom = -130;
+
+double smoothstep(double edge0, double edge1, double x) {
+  const double t = std::clamp((x - edge0) / (edge1 - edge0), 0.0, 1.0);
+  return t * t * (3 - 2 * t);
+}
+
+// A smooth maximum of a and b: within ~k of the larger, and C∞.
+double soft_max(double a, double b, double k) {
+  const double high = std::max(a, b);
+  return high + k * std::log1p(std::exp(-std::abs(a - b) / k));
+}
 
 // A Gaussian bump of height 1 at (cx, cy), deviations sx, sy (mm).
 double bump(double x, double y, double cx, double cy, double sx, double sy) {
@@ -29,19 +43,119 @@ double pair(double x, double y, double cx, double cy, double sx, double sy) {
   return bump(x, y, cx, cy, sx, sy) + bump(x, y, -cx, cy, sx, sy);
 }
 
-// The features' height above the ellipsoid at (x, y), mm. Every term is a smooth bump, so the
-// surface has no creases for shading to trip on; the nose falls more steeply below its tip than
-// above it (two deviations, which keeps the slope continuous: both halves are flat at the tip).
+// A groove's (or ridge's) profile across it: 1 on its centre line, deviation `width`.
+double line(double distance, double width) {
+  return std::exp(-0.5 * distance * distance / (width * width));
+}
+
+// 1 for |t| < a, easing to 0 by a + ramp.
+double within(double t, double a, double ramp) {
+  return 1 - smoothstep(a, a + ramp, std::abs(t));
+}
+
+// The head's 1 − (x/a)² − |y/b|^p: positive on the head, 0 on its outline. An ellipsoid above
+// the eyes' level (p = 2); below it p = 3, so the lower face stays broad down to the jaw
+// instead of narrowing to an egg's point.
+double head_q(double x, double y) {
+  const double t = std::abs(y / kHalfHeight);
+  return 1 - (x / kHalfWidth) * (x / kHalfWidth) - (y > 0 ? t * t : t * t * t);
+}
+
+// The ellipsoid's depth at (x, y); past q0 (toward and beyond the outline) it goes on receding
+// along its tangent, so the sheet stays C¹ wherever it reaches.
+double head_depth(double x, double y) {
+  constexpr double q0 = 0.04;
+  const double q = head_q(x, y);
+  return q > q0 ? kDepth * std::sqrt(q) : kDepth * (std::sqrt(q0) + (q - q0) / (2 * std::sqrt(q0)));
+}
+
+// How far (mm) (x, y) lies below the jaw line: the chin's underside at y = −88 in the middle,
+// the jaw rising to its angle (|x| ≈ 52, y ≈ −57) and from there the jaw's back edge climbing
+// steeply toward the ear (y ≈ 0 at |x| ≈ 63).
+double below_jaw(double x, double y) {
+  const double t = std::abs(x) / 52;
+  const double jaw = -88 + 30 * t * t + 45 * smoothstep(50, 64, std::abs(x));
+  return jaw - y;
+}
+
+// The neck's half-width at height y: 48 mm at the bottom, widening under the ears to meet the
+// jaw's back edge.
+double neck_half_width(double y) {
+  return 48 + 16 * smoothstep(-100, -30, y);
+}
+
+// The neck: a column in front of the head's centre, its front 30 mm out, its sides turning back
+// (an ellipse across x, continued along its tangent near its edge as head_depth is).
+double neck_depth(double x, double y) {
+  constexpr double q0 = 0.04;
+  const double t = x / neck_half_width(y), q = 1 - t * t;
+  return -25 + 55 * (q > q0 ? std::sqrt(q) : std::sqrt(q0) + (q - q0) / (2 * std::sqrt(q0)));
+}
+
+// The eye's lids over the eyeball, about the eye's centre (±31, 21): the line where the closed
+// lids meet (a shallow groove along a flat curve from the inner to the outer corner) and the
+// upper lid's crease, an arc 7 mm above it.
+double eyelids(double x, double y) {
+  const double ex = std::abs(x) - 31;
+  const double fissure = 19.5 + 0.012 * ex * ex, crease = 27.5 - 0.018 * ex * ex;
+  return -1.4 * line(y - fissure, 1.3) * within(ex, 12, 4) -
+         1.1 * line(y - crease, 1.4) * within(ex, 10, 5);
+}
+
+// The nose: a bridge rising from the nasion (y = 28) to the tip (y = −4), widening as it goes,
+// a rounded tip, the alae (the wings either side of the tip's base) with the groove round them,
+// and the nostrils, two steep dimples in the underside between the tip and the upper lip.
+double nose(double x, double y) {
+  const double rise = smoothstep(30, -4, y);
+  const double height = 4 + 15 * rise, width = 4 + 4 * rise;
+  double below = 1;
+  if (y < -4) below = std::exp(-0.5 * (y + 4) * (y + 4) / 36);
+  if (y > 30) below = std::exp(-0.5 * (y - 30) * (y - 30) / 64);
+  const double bridge = height * below * std::exp(-0.5 * x * x / (width * width));
+  const double tip = 5 * bump(x, y, 0, -4, 5.5, 4.5);
+  const double alae = 5.5 * pair(x, y, 12.5, -10, 4.5, 4);
+  const double ax = std::abs(x) - 13, ay = y + 10, r = std::hypot(ax, ay);
+  const double alar_groove = -1.6 * line(r - 6.8, 1.3) * smoothstep(-4, 1, ax);
+  const double nostrils = -6.5 * pair(x, y, 6, -13.5, 2.6, 1.9);
+  return bridge + tip + alae + alar_groove + nostrils;
+}
+
+// The mouth: the muzzle's fullness, the upper and lower lips' vermilion with the raised border
+// above the upper (Cupid's bow), the mouth line between the lips, the corners' dimples, the
+// philtrum (two ridges and the groove between, from the nose down to the lip) and the fold
+// between the lower lip and the chin.
+double mouth(double x, double y) {
+  const double muzzle = 3.5 * bump(x, y, 0, -40, 22, 13);
+  const double upper = 4 * bump(x, y, 0, -40.5, 15, 3.2), lower = 4.5 * bump(x, y, 0, -49, 13, 3.6);
+  const double bow = -37.5 + 1.5 * line(std::abs(x) - 4.5, 2.5) - 1.0 * line(x, 1.5);
+  const double border = 0.8 * line(y - bow, 1.1) * within(x, 14, 5);
+  const double mouth_line = -2.4 * line(y + 44.5, 1.3) * within(x, 22, 5);
+  const double corners = -1.5 * pair(x, y, 26, -44.5, 2.5, 2.5);
+  const double philtrum = (1.2 * pair(x, y, 4.5, -27, 1.6, 5) - 0.6 * bump(x, y, 0, -27, 2, 5));
+  const double labiomental = -2 * bump(x, y, 0, -58, 14, 3);
+  return muzzle + upper + lower + border + mouth_line + corners + philtrum + labiomental;
+}
+
+// The features' height above the ellipsoid at (x, y), mm. Every term is smooth, so the surface
+// has no creases for shading to trip on.
 double feature_height(double x, double y) {
-  const double below_tip = y < -8 ? 5.0 : 16.0;
-  const double nose = 16 * bump(x, y, 0, -8, 7.5, below_tip) + 3 * bump(x, y, 0, 30, 7, 10) +
-                      4 * pair(x, y, 13, -15, 5, 5);
-  const double eyes = -11 * pair(x, y, 31, 24, 13, 9) + 6 * pair(x, y, 31, 22, 8, 6);
-  const double brows = 4 * pair(x, y, 26, 40, 16, 6);
-  const double cheeks = 5 * pair(x, y, 42, 0, 13, 13);
-  const double mouth = 5 * bump(x, y, 0, -40, 15, 4.5) + 4.5 * bump(x, y, 0, -52, 13, 4.5);
-  const double chin = 7 * bump(x, y, 0, -82, 17, 12);
-  return nose + eyes + brows + cheeks + mouth + chin;
+  const double sockets = -10 * pair(x, y, 31, 23, 14, 10);
+  const double eyeballs = 6.5 * pair(x, y, 31, 21, 9.5, 6.5);
+  const double brows = 4 * pair(x, y, 27, 38, 16, 6);
+  const double cheekbones = 7.5 * pair(x, y, 47, 8, 12, 8) + 3 * pair(x, y, 36, -15, 14, 13) -
+                            2.5 * pair(x, y, 50, -28, 9, 12);
+  const double temples = -4 * pair(x, y, 62, 40, 10, 16);
+  const double chin = 7 * bump(x, y, 0, -75, 15, 9);
+  return sockets + eyeballs + eyelids(x, y) + brows + nose(x, y) + cheekbones + temples +
+         mouth(x, y) + chin;
+}
+
+// The sheet's half-width at height y: round the head to kLongitude, and from below the ears
+// down round the neck to about 70° (0.95 of its half-width).
+double half_width(double y) {
+  const double head = std::sin(kLongitude) * kHalfWidth * std::sqrt(std::max(0.0, head_q(0, y)));
+  const double neck = 0.95 * neck_half_width(y);
+  return head + (neck - head) * smoothstep(-20, -60, y);
 }
 
 struct Place {
@@ -54,7 +168,7 @@ struct Place {
 constexpr Place kPlaces[] = {
     {"forehead_top_l", -24, 74, true}, {"forehead_top_c", 0, 77, true},
     {"forehead_top_r", 24, 74, true},  {"nose_bridge", 0, 20, true},
-    {"nose_tip", 0, -8, true},         {"forehead_l2", -32, 58, false},
+    {"nose_tip", 0, -6, true},         {"forehead_l2", -32, 58, false},
     {"forehead_l1", -14, 56, false},   {"forehead_r1", 14, 56, false},
     {"forehead_r2", 32, 58, false},    {"forehead_l3", -20, 67, false},
     {"forehead_c", 0, 60, false},      {"forehead_r3", 20, 67, false},
@@ -65,38 +179,48 @@ constexpr Place kPlaces[] = {
     {"eye_r_outer", 44, 22, false},    {"lid_l_lower", -31, 12, false},
     {"lid_l_upper", -30, 32, false},   {"lid_r_upper", 30, 32, false},
     {"lid_r_lower", 31, 12, false},    {"cheek_l_upper", -40, 0, false},
-    {"cheek_r_upper", 40, 0, false},   {"nose_wing_l", -18, -16, false},
-    {"nose_wing_r", 18, -16, false},   {"cheek_l", -36, -18, false},
+    {"cheek_r_upper", 40, 0, false},   {"nose_wing_l", -13, -12, false},
+    {"nose_wing_r", 13, -12, false},   {"cheek_l", -36, -18, false},
     {"cheek_r", 36, -18, false},       {"nasolabial_l", -22, -30, false},
-    {"nasolabial_r", 22, -30, false},  {"lip_upper", 0, -38, false},
+    {"nasolabial_r", 22, -30, false},  {"lip_upper", 0, -39, false},
 
     {"mouth_l", -26, -45, false},      {"mouth_r", 26, -45, false},
-    {"lip_lower", 0, -53, false},      {"cheek_l_low", -36, -34, false},
-    {"cheek_r_low", 36, -34, false},   {"jaw_l", -34, -58, false},
-    {"jaw_r", 34, -58, false},         {"chin_l", -18, -72, false},
+    {"lip_lower", 0, -51, false},      {"cheek_l_low", -36, -34, false},
+    {"cheek_r_low", 36, -34, false},   {"jaw_l", -35, -61, false},
+    {"jaw_r", 35, -61, false},         {"chin_l", -18, -72, false},
     {"chin_c", 0, -80, false},         {"chin_r", 18, -72, false},
 };
 
 }  // namespace
 
 Eigen::Vector2d face_plane_point(const Eigen::Vector2d& uv) {
-  const double phi = (2 * uv.x() - 1) * kLongitude, theta = (2 * uv.y() - 1) * kLatitude;
-  return {kHalfWidth * std::cos(theta) * std::sin(phi), kHalfHeight * std::sin(theta)};
+  const double y = kBottom + uv.y() * (kTop - kBottom);
+  return {half_width(y) * std::sin((2 * uv.x() - 1) * kLongitude), y};
 }
 
 Eigen::Vector2d face_plane_uv(const Eigen::Vector2d& xy) {
-  const double theta = std::asin(std::clamp(xy.y() / kHalfHeight, -1.0, 1.0));
-  const double phi = std::asin(std::clamp(xy.x() / (kHalfWidth * std::cos(theta)), -1.0, 1.0));
-  return {(phi / kLongitude + 1) / 2, (theta / kLatitude + 1) / 2};
+  const double phi = std::asin(std::clamp(xy.x() / half_width(xy.y()), -1.0, 1.0));
+  return {(phi / kLongitude + 1) / 2, (xy.y() - kBottom) / (kTop - kBottom)};
 }
 
+namespace {
+
+// The generic face's z at face-plane point xy.
+double generic_face_height(const Eigen::Vector2d& xy) {
+  const double x = xy.x(), y = xy.y();
+  // The features fade out toward the head's outline; below the jaw line the face turns under
+  // (steeply, over ~14 mm) and the neck takes over.
+  const double fade = smoothstep(0.02, 0.12, head_q(x, y));
+  const double face =
+      head_depth(x, y) + fade * feature_height(x, y) - 150 * smoothstep(-4, 10, below_jaw(x, y));
+  return soft_max(face, neck_depth(x, y), 3);
+}
+
+}  // namespace
+
 Eigen::Vector3d generic_face_point(const Eigen::Vector2d& uv) {
-  const double phi = (2 * uv.x() - 1) * kLongitude, theta = (2 * uv.y() - 1) * kLatitude;
   const Eigen::Vector2d p = face_plane_point(uv);
-  // The features fade out toward the sheet's rim, which stays on the ellipsoid.
-  const double rim = std::cos(theta) * std::cos(phi);
-  const double fade = rim > 0.25 ? 1.0 : std::pow(std::max(rim, 0.0) / 0.25, 2);
-  return {p.x(), p.y(), kDepth * rim + fade * feature_height(p.x(), p.y())};
+  return {p.x(), p.y(), generic_face_height(p)};
 }
 
 Mesh generic_face_mesh() {

@@ -57,8 +57,9 @@ std::string difference(const std::string& expression, bool single_light) {
 std::string baked(const std::string& expression, bool single_light) {
   return "detail/" + expression + (single_light ? "_single_light" : "") + "_uv.exr";
 }
-std::string relit(const std::string& light, const std::string& variant, const std::string& ext) {
-  return "relight/" + light + "_" + variant + "." + ext;
+std::string relit(const std::string& light, const std::string& variant, const std::string& ext,
+                  bool subsurface) {
+  return "relight/" + light + "_" + variant + (subsurface ? "." : "_surface.") + ext;
 }
 }  // namespace paths
 
@@ -151,9 +152,12 @@ class MethodRun {
     run({"blend", paths::kExamples, "--weights", paths::kWeights, "-o", paths::kSynthesized});
     step_(fmt::format("{}: weights solved, detail synthesized", expressions_.held_out));
     for (const char* light : kLights)
-      for (const char* variant : kVariants) {
-        relight(light, variant);
-        step_(fmt::format("relit: {}, {}", light, variant));
+      for (std::size_t v = 0; v < kVariants.size(); ++v) {
+        // The contact sheet's versions with subsurface scattering, as a lookdev artist sees
+        // skin; every version without it for the errors, which the walk's noise would swamp.
+        if (v < std::size_t(kSheetColumns)) relight(light, kVariants[v], true);
+        relight(light, kVariants[v], false);
+        step_(fmt::format("relit: {}, {}", light, kVariants[v]));
       }
     contact_sheet();
     step_(paths::kSheet);
@@ -248,13 +252,19 @@ class MethodRun {
                      paths::kExamples));
   }
 
-  // SCENE.json for one relit view of the held-out face and `variant` of its detail, rendered.
-  void relight(const std::string& light, const std::string& variant) {
+  // SCENE.json for one relit view of the held-out face and `variant` of its detail, rendered:
+  // skin with its subsurface walk, or without (`subsurface` false: the skin's surface alone,
+  // with the same diffuse albedo, far less noisy at the same samples).
+  void relight(const std::string& light, const std::string& variant, bool subsurface) {
     const bool truth = variant.rfind("truth", 0) == 0;
     const std::string mesh = truth
                                  ? paths::capture(sample::files::truth_mesh(expressions_.held_out))
                                  : paths::fitted_mesh(expressions_.held_out);
+    // Skin with subsurface scattering, in mm (the face's units): with this albedo the random walk
+    // carries light about 3.7, 1.35 and 0.7 mm before it is absorbed (its diffusion lengths,
+    // 1 / √(3 σa σt)), the distances measured in human skin (Jensen et al. 2001), red furthest.
     nlohmann::ordered_json material{{"type", "skin"}, {"albedo", {0.56, 0.36, 0.28}}};
+    if (subsurface) material["mean_free_path"] = {1.6, 1.0, 0.6};
     if (variant == "synthesized" || variant == "truth") {
       const std::string map =
           truth ? paths::capture(sample::files::truth_detail(expressions_.held_out))
@@ -277,11 +287,12 @@ class MethodRun {
                         {"radiance", {14, 14, 15}}});
     lights.push_back({{"type", "environment"}, {"color", {0.12, 0.13, 0.15}}});
     nlohmann::ordered_json scene;
-    // A three-quarter view, so the relit face is not the photos' front view.
-    scene["camera"] = {{"eye", {190, 40, 560}},
-                       {"target", {0, -4, 20}},
+    // A three-quarter view from a little below the eyes, so the relit face is not the photos'
+    // front view and the nose's underside, the jaw and the neck show.
+    scene["camera"] = {{"eye", {230, 0, 530}},
+                       {"target", {0, -14, 20}},
                        {"up", {0, 1, 0}},
-                       {"fov_deg", 22},
+                       {"fov_deg", 25},
                        {"width", settings_.relight_size},
                        {"height", settings_.relight_size}};
     scene["meshes"] = {{{"obj", "../" + mesh},
@@ -291,11 +302,14 @@ class MethodRun {
     scene["lights"] = lights;
     scene["samples"] = settings_.relight_samples;
     scene["max_depth"] = 3;
-    const std::string scene_path = paths::relit(light, variant, "json");
+    const std::string scene_path = paths::relit(light, variant, "json", subsurface);
     write_json(scene_path, scene);
     note(fmt::format("# the demo wrote {}", scene_path));
-    run({"render", scene_path, "-o", paths::relit(light, variant, "exr"), "--png",
-         paths::relit(light, variant, "png"), "--aov", "N"});
+    if (subsurface)
+      run({"render", scene_path, "-o", paths::relit(light, variant, "exr"), "--png",
+           paths::relit(light, variant, "png"), "--aov", "N"});
+    else
+      run({"render", scene_path, "-o", paths::relit(light, variant, "exr", false)});
   }
 
   // Rows: the lights; columns: no detail, synthesized detail, ground truth.

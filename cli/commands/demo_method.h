@@ -55,7 +55,11 @@ std::string fitted_mesh(const std::string& expression);
 std::string normals(const std::string& expression, bool single_light = false);
 std::string difference(const std::string& expression, bool single_light = false);
 std::string baked(const std::string& expression, bool single_light = false);
-std::string relit(const std::string& light, const std::string& variant, const std::string& ext);
+/// A relit view: relight/LIGHT_VARIANT.EXT, skin with subsurface scattering (the contact
+/// sheet's), or with `subsurface` false relight/LIGHT_VARIANT_surface.EXT, the same skin
+/// without it (the relight errors').
+std::string relit(const std::string& light, const std::string& variant, const std::string& ext,
+                  bool subsurface = true);
 }  // namespace paths
 
 /// The capture's expressions, as its CAPTURE.json lists them.

@@ -132,7 +132,8 @@ ordered_json relight_errors() {
   for (const char* light : kLights) {
     std::vector<Image> beauty;
     for (const char* variant : kVariants)
-      beauty.push_back(read_image(paths::relit(light, variant, "exr"), {"R,G,B,A", ""}).pixels);
+      beauty.push_back(
+          read_image(paths::relit(light, variant, "exr", false), {"R,G,B,A", ""}).pixels);
     const RelightError e = relight_error(beauty[0], beauty[1], beauty[2], beauty[3]);
     per.push_back({{"light", light},
                    {"rmse_no_detail", rounded(e.rmse_no_detail, 5)},
