@@ -70,18 +70,18 @@ double head_depth(double x, double y) {
 }
 
 // How far (mm) (x, y) lies below the jaw line: the chin's underside at y = −88 in the middle,
-// the jaw rising to its angle (|x| ≈ 52, y ≈ −57) and from there the jaw's back edge climbing
-// steeply toward the ear (y ≈ 0 at |x| ≈ 63).
+// the jaw rising to its angle (|x| ≈ 60, y ≈ −52) and from there curving up toward the ear
+// (y ≈ −23 at |x| = 70, where it meets the sheet's side).
 double below_jaw(double x, double y) {
-  const double t = std::abs(x) / 52;
-  const double jaw = -88 + 30 * t * t + 45 * smoothstep(50, 64, std::abs(x));
+  const double t = std::abs(x) / 55;
+  const double jaw = -88 + 30 * t * t + 20 * smoothstep(58, 74, std::abs(x));
   return jaw - y;
 }
 
 // The neck's half-width at height y: 48 mm at the bottom, widening under the ears to meet the
 // jaw's back edge.
 double neck_half_width(double y) {
-  return 48 + 16 * smoothstep(-100, -30, y);
+  return 48 + 18 * smoothstep(-100, -40, y);
 }
 
 // The neck: a column in front of the head's centre, its front 30 mm out, its sides turning back
@@ -98,7 +98,7 @@ double neck_depth(double x, double y) {
 double eyelids(double x, double y) {
   const double ex = std::abs(x) - 31;
   const double fissure = 19.5 + 0.012 * ex * ex, crease = 27.5 - 0.018 * ex * ex;
-  return -1.4 * line(y - fissure, 1.3) * within(ex, 12, 4) -
+  return -1.4 * line(y - fissure, 1.3) * within(ex, 11, 3) -
          1.1 * line(y - crease, 1.4) * within(ex, 10, 5);
 }
 
@@ -107,13 +107,13 @@ double eyelids(double x, double y) {
 // and the nostrils, two steep dimples in the underside between the tip and the upper lip.
 double nose(double x, double y) {
   const double rise = smoothstep(30, -4, y);
-  const double height = 4 + 15 * rise, width = 4 + 4 * rise;
+  const double height = 4 + 15 * rise, width = 5.5 + 4.5 * rise;
   double below = 1;
-  if (y < -4) below = std::exp(-0.5 * (y + 4) * (y + 4) / 36);
+  if (y < -4) below = std::exp(-0.5 * (y + 4) * (y + 4) / 64);
   if (y > 30) below = std::exp(-0.5 * (y - 30) * (y - 30) / 64);
   const double bridge = height * below * std::exp(-0.5 * x * x / (width * width));
-  const double tip = 5 * bump(x, y, 0, -4, 5.5, 4.5);
-  const double alae = 5.5 * pair(x, y, 12.5, -10, 4.5, 4);
+  const double tip = 4 * bump(x, y, 0, -4, 8, 6.5);
+  const double alae = 5.5 * pair(x, y, 12.5, -10, 5, 4.5);
   const double ax = std::abs(x) - 13, ay = y + 10, r = std::hypot(ax, ay);
   const double alar_groove = -1.6 * line(r - 6.8, 1.3) * smoothstep(-4, 1, ax);
   const double nostrils = -6.5 * pair(x, y, 6, -13.5, 2.6, 1.9);
@@ -145,17 +145,16 @@ double feature_height(double x, double y) {
   const double cheekbones = 7.5 * pair(x, y, 47, 8, 12, 8) + 3 * pair(x, y, 36, -15, 14, 13) -
                             2.5 * pair(x, y, 50, -28, 9, 12);
   const double temples = -4 * pair(x, y, 62, 40, 10, 16);
-  const double chin = 7 * bump(x, y, 0, -75, 15, 9);
+  const double chin = 9 * bump(x, y, 0, -76, 16, 9);
   return sockets + eyeballs + eyelids(x, y) + brows + nose(x, y) + cheekbones + temples +
          mouth(x, y) + chin;
 }
 
-// The sheet's half-width at height y: round the head to kLongitude, and from below the ears
-// down round the neck to about 70° (0.95 of its half-width).
+// The half-width w(y) the sheet wraps round to kLongitude at height y: the head's outline, and
+// from below the jaw down the neck's.
 double half_width(double y) {
-  const double head = std::sin(kLongitude) * kHalfWidth * std::sqrt(std::max(0.0, head_q(0, y)));
-  const double neck = 0.95 * neck_half_width(y);
-  return head + (neck - head) * smoothstep(-20, -60, y);
+  const double head = kHalfWidth * std::sqrt(std::max(0.0, head_q(0, y)));
+  return head + (neck_half_width(y) - head) * smoothstep(-50, -80, y);
 }
 
 struct Place {
@@ -168,26 +167,26 @@ struct Place {
 constexpr Place kPlaces[] = {
     {"forehead_top_l", -24, 74, true}, {"forehead_top_c", 0, 77, true},
     {"forehead_top_r", 24, 74, true},  {"nose_bridge", 0, 20, true},
-    {"nose_tip", 0, -6, true},         {"forehead_l2", -32, 58, false},
+    {"nose_tip", 0, -4, true},         {"forehead_l2", -32, 58, false},
     {"forehead_l1", -14, 56, false},   {"forehead_r1", 14, 56, false},
     {"forehead_r2", 32, 58, false},    {"forehead_l3", -20, 67, false},
     {"forehead_c", 0, 60, false},      {"forehead_r3", 20, 67, false},
     {"glabella", 0, 44, false},        {"brow_l_inner", -13, 45, false},
     {"brow_l_mid", -28, 48, false},    {"brow_l_outer", -35, 41, false},
     {"brow_r_inner", 13, 45, false},   {"brow_r_mid", 28, 48, false},
-    {"brow_r_outer", 35, 41, false},   {"eye_l_outer", -44, 22, false},
-    {"eye_r_outer", 44, 22, false},    {"lid_l_lower", -31, 12, false},
+    {"brow_r_outer", 35, 41, false},   {"eye_l_outer", -45, 22, false},
+    {"eye_r_outer", 45, 22, false},    {"lid_l_lower", -31, 12, false},
     {"lid_l_upper", -30, 32, false},   {"lid_r_upper", 30, 32, false},
     {"lid_r_lower", 31, 12, false},    {"cheek_l_upper", -40, 0, false},
-    {"cheek_r_upper", 40, 0, false},   {"nose_wing_l", -13, -12, false},
-    {"nose_wing_r", 13, -12, false},   {"cheek_l", -36, -18, false},
+    {"cheek_r_upper", 40, 0, false},   {"nose_wing_l", -20, -14, false},
+    {"nose_wing_r", 20, -14, false},   {"cheek_l", -36, -18, false},
     {"cheek_r", 36, -18, false},       {"nasolabial_l", -22, -30, false},
-    {"nasolabial_r", 22, -30, false},  {"lip_upper", 0, -39, false},
+    {"nasolabial_r", 22, -30, false},  {"lip_upper", 0, -34, false},
 
     {"mouth_l", -26, -45, false},      {"mouth_r", 26, -45, false},
-    {"lip_lower", 0, -51, false},      {"cheek_l_low", -36, -34, false},
-    {"cheek_r_low", 36, -34, false},   {"jaw_l", -35, -61, false},
-    {"jaw_r", 35, -61, false},         {"chin_l", -18, -72, false},
+    {"lip_lower", 0, -51, false},      {"cheek_l_low", -39, -34, false},
+    {"cheek_r_low", 39, -34, false},   {"jaw_l", -40, -60, false},
+    {"jaw_r", 40, -60, false},         {"chin_l", -18, -72, false},
     {"chin_c", 0, -80, false},         {"chin_r", 18, -72, false},
 };
 

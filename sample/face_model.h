@@ -7,8 +7,9 @@
 //
 // Face coordinates are millimetres: x toward the front camera's image right, y up, z out of the
 // face toward the front camera, the origin at the centre of the head's ellipsoid. The surface
-// is a parametrised sheet uv ∈ [0, 1]² → point (u along x, v along y); its UVs are its
-// parameters, so the UV layout is one island filling [0, 1]².
+// is a parametrised sheet uv ∈ [0, 1]² → point (u along x, v along y), a height field along z
+// over the face plane (x, y) from the top of the forehead (y = 104) down past the chin to the
+// neck (y = −130); its UVs are its parameters, so the UV layout is one island filling [0, 1]².
 
 #include <string>
 #include <vector>
@@ -19,20 +20,27 @@
 
 namespace crease::sample {
 
-/// Quads per side of the generic face's grid: about 1.2 × 1.7 mm each.
+/// Quads per side of the generic face's grid: about 1.4 × 1.8 mm each in the face's middle.
 inline constexpr int kFaceGrid = 128;
 
-/// Where uv lies on the face's front plane, (x, y) in mm: the head's ellipsoid (longitude
-/// ±70° along u, latitude ±60° along v). Expressions and wrinkles are defined over these
-/// coordinates, so they are the same on the generic, the subject and every expression.
+/// Where uv lies on the face's front plane, (x, y) in mm: y = −130 + 234 v, and x = w(y) sin φ
+/// with φ = ±70° along u, w(y) the head's half-width at y (its outline: an ellipse above the
+/// eyes, broader below them down to the jaw), then from below the jaw the neck's. Expressions
+/// and wrinkles are defined over these coordinates, so they are the same on the generic, the
+/// subject and every expression.
 Eigen::Vector2d face_plane_point(const Eigen::Vector2d& uv);
 
 /// The inverse of face_plane_point: the uv at face-plane position `xy` (which must lie on the
-/// sheet's front, |x| < half-width × cos(latitude)).
+/// sheet, |x| ≤ w(y) sin 70°, −130 ≤ y ≤ 104; outside, u is clamped to the sheet's side).
 Eigen::Vector2d face_plane_uv(const Eigen::Vector2d& xy);
 
-/// The generic face at uv: the ellipsoid with the features (nose, eye sockets, brows,
-/// cheekbones, lips, chin) added along z. Smooth (C¹) everywhere.
+/// The generic face at uv: the head (an ellipsoid above the eyes, broader below) with the
+/// features added along z: eye sockets with the eyeball's bulge under closed lids, the line
+/// where the lids meet and the upper lid's crease; brows; a nose with its bridge, rounded tip,
+/// alae and nostrils (steep dimples in its underside); cheekbones and the hollows below them;
+/// temples; lips with the vermilion border, the mouth line and the philtrum; a chin. Below the
+/// jaw line (the chin's underside, the jaw's angle, its back edge toward the ear) the surface
+/// turns steeply under to the neck, a column below the head. Smooth (C¹) everywhere.
 Eigen::Vector3d generic_face_point(const Eigen::Vector2d& uv);
 
 /// The generic face mesh: a kFaceGrid × kFaceGrid quad grid over generic_face_point
@@ -51,8 +59,8 @@ struct FaceMarker {
   bool rigid = false;
 };
 
-/// The marker layout: 44 markers over forehead, brows, eyes, cheeks, nose, mouth and chin, each
-/// on the grid vertex nearest its place, all within the stereo cameras' common view.
+/// The marker layout: 44 markers over forehead, brows, eyes, cheeks, nose, mouth, jaw and chin,
+/// each on the grid vertex nearest its place, all within the stereo cameras' common view.
 std::vector<FaceMarker> face_markers();
 
 /// The UV of grid vertex `vertex` (its parameters).
