@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <Eigen/Core>
@@ -53,6 +54,18 @@ struct Render {
   Eigen::Vector3d normal(int x, int y) const {
     return Eigen::Vector3d(pixels.at(x, y, kN), pixels.at(x, y, kN + 1), pixels.at(x, y, kN + 2))
         .normalized();
+  }
+  /// The largest angle (degrees) between the normal at (x, y) and its four neighbours': how fast
+  /// the surface turns there, per pixel.
+  double turn(int x, int y) const {
+    double worst = 0;
+    for (const auto& [dx, dy] :
+         {std::pair{1, 0}, std::pair{-1, 0}, std::pair{0, 1}, std::pair{0, -1}}) {
+      if (x + dx < 0 || y + dy < 0 || x + dx >= kSize || y + dy >= kSize) return 180;
+      worst = std::max(worst,
+                       std::acos(std::clamp(normal(x, y).dot(normal(x + dx, y + dy)), -1.0, 1.0)));
+    }
+    return worst * 180 / M_PI;
   }
 };
 
@@ -108,9 +121,13 @@ class RelightFace : public ::testing::Test {
         for (const Render* r : {&plain, &detail})
           for (const Channel c : {kR, kG, kB})
             ASSERT_TRUE(std::isfinite(r->at(x, y, c)) && r->at(x, y, c) >= 0) << x << "," << y;
-        // Whole-coverage pixels that face the camera: where the surface turns fast, a pixel's mean
-        // normal over its samples is not turned by exactly the samples' angle.
-        if (plain.at(x, y, kA) < 1 || plain.normal(x, y).z() < 0.7) continue;
+        // Whole-coverage pixels that face the camera, where the surface turns by less than 14°
+        // from one pixel to the next (the cheeks, forehead, the nose's bridge): where it turns
+        // faster (the nostrils, the mouth line, the chin's underside), a pixel's mean normal
+        // over its samples, each turned by the map's angle about its own tangent, is not
+        // turned by exactly that angle.
+        if (plain.at(x, y, kA) < 1 || plain.normal(x, y).z() < 0.7 || plain.turn(x, y) > 14)
+          continue;
         const double angle =
             std::acos(std::clamp(plain.normal(x, y).dot(detail.normal(x, y)), -1.0, 1.0)) * 180 /
             M_PI;
