@@ -54,15 +54,15 @@ double within(double t, double a, double ramp) {
 }
 
 // The head's 1 − (x/a)² − |y/b|^p: positive on the head, 0 on its outline. An ellipsoid above
-// the eyes' level (p = 2); below it p = 3, so the lower face stays broad down to the jaw
-// instead of narrowing to an egg's point.
+// y = 0, the cheekbones' level (p = 2); below it p = 3, so the lower face stays broad down to
+// the jaw instead of narrowing to an egg's point.
 double head_q(double x, double y) {
   const double t = std::abs(y / kHalfHeight);
   return 1 - (x / kHalfWidth) * (x / kHalfWidth) - (y > 0 ? t * t : t * t * t);
 }
 
-// The ellipsoid's depth at (x, y); past q0 (toward and beyond the outline) it goes on receding
-// along its tangent, so the sheet stays C¹ wherever it reaches.
+// The head's depth at (x, y), kDepth √q; past q0 (toward and beyond the outline) it goes on
+// receding along its tangent, so the sheet stays C¹ wherever it reaches.
 double head_depth(double x, double y) {
   constexpr double q0 = 0.04;
   const double q = head_q(x, y);
@@ -102,15 +102,16 @@ double eyelids(double x, double y) {
          1.1 * line(y - crease, 1.4) * within(ex, 10, 5);
 }
 
-// The nose: a bridge rising from the nasion (y = 28) to the tip (y = −4), widening as it goes,
-// a rounded tip, the alae (the wings either side of the tip's base) with the groove round them,
-// and the nostrils, two steep dimples in the underside between the tip and the upper lip.
+// The nose: a bridge rising from the nasion (y = 28) to the tip (y = −4),
+// widening as it goes, a rounded tip, the alae (the wings either side of the tip's base) with the
+// groove round them, and the nostrils, two steep dimples in the underside between the tip and the
+// upper lip.
 double nose(double x, double y) {
-  const double rise = smoothstep(30, -4, y);
-  const double height = 4 + 15 * rise, width = 5.5 + 4.5 * rise;
+  const double rise = smoothstep(28, -4, y);
+  const double height = 4 + 15 * rise, width = 6.5 + 3.5 * rise;
   double below = 1;
   if (y < -4) below = std::exp(-0.5 * (y + 4) * (y + 4) / 64);
-  if (y > 30) below = std::exp(-0.5 * (y - 30) * (y - 30) / 64);
+  if (y > 28) below = std::exp(-0.5 * (y - 28) * (y - 28) / 36);
   const double bridge = height * below * std::exp(-0.5 * x * x / (width * width));
   const double tip = 4 * bump(x, y, 0, -4, 8, 6.5);
   const double alae = 5.5 * pair(x, y, 12.5, -10, 5, 4.5);
@@ -136,7 +137,7 @@ double mouth(double x, double y) {
   return muzzle + upper + lower + border + mouth_line + corners + philtrum + labiomental;
 }
 
-// The features' height above the ellipsoid at (x, y), mm. Every term is smooth, so the surface
+// The features' height above the head at (x, y), mm. Every term is smooth, so the surface
 // has no creases for shading to trip on.
 double feature_height(double x, double y) {
   const double sockets = -10 * pair(x, y, 31, 23, 14, 10);
@@ -151,10 +152,11 @@ double feature_height(double x, double y) {
 }
 
 // The half-width w(y) the sheet wraps round to kLongitude at height y: the head's outline, and
-// from below the jaw down the neck's.
+// from there down to the jaw's angle it narrows to the neck's, so that the sheet's side follows
+// the jaw line's back part (which meets it at y ≈ −23) instead of reaching past it.
 double half_width(double y) {
   const double head = kHalfWidth * std::sqrt(std::max(0.0, head_q(0, y)));
-  return head + (neck_half_width(y) - head) * smoothstep(-50, -80, y);
+  return head + (neck_half_width(y) - head) * smoothstep(-10, -60, y);
 }
 
 struct Place {

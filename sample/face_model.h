@@ -24,17 +24,18 @@ namespace crease::sample {
 inline constexpr int kFaceGrid = 128;
 
 /// Where uv lies on the face's front plane, (x, y) in mm: y = −130 + 234 v, and x = w(y) sin φ
-/// with φ = ±70° along u, w(y) the head's half-width at y (its outline: an ellipse above the
-/// eyes, broader below them down to the jaw), then from below the jaw the neck's. Expressions
+/// with φ = ±70° along u, w(y) the head's half-width at y (its outline: an ellipse above y = 0,
+/// broader below down to the jaw), then from below the jaw the neck's. Expressions
 /// and wrinkles are defined over these coordinates, so they are the same on the generic, the
 /// subject and every expression.
 Eigen::Vector2d face_plane_point(const Eigen::Vector2d& uv);
 
 /// The inverse of face_plane_point: the uv at face-plane position `xy` (which must lie on the
-/// sheet, |x| ≤ w(y) sin 70°, −130 ≤ y ≤ 104; outside, u is clamped to the sheet's side).
+/// sheet, |x| ≤ w(y) sin 70°, −130 ≤ y ≤ 104, for a uv in [0, 1]²; x beyond ±w(y) is taken as
+/// ±w(y)).
 Eigen::Vector2d face_plane_uv(const Eigen::Vector2d& xy);
 
-/// The generic face at uv: the head (an ellipsoid above the eyes, broader below) with the
+/// The generic face at uv: the head (an ellipsoid above y = 0, broader below) with the
 /// features added along z: eye sockets with the eyeball's bulge under closed lids, the line
 /// where the lids meet and the upper lid's crease; brows; a nose with its bridge, rounded tip,
 /// alae and nostrils (steep dimples in its underside); cheekbones and the hollows below them;
