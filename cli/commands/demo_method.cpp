@@ -288,7 +288,7 @@ class MethodRun {
     lights.push_back({{"type", "environment"}, {"color", {0.12, 0.13, 0.15}}});
     nlohmann::ordered_json scene;
     // A three-quarter view from a little below the eyes, so the relit face is not the photos'
-    // front view and the nose's underside, the jaw and the neck show.
+    // front view, and the jaw and the neck show.
     scene["camera"] = {{"eye", {230, 0, 530}},
                        {"target", {0, -14, 20}},
                        {"up", {0, 1, 0}},
