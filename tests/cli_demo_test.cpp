@@ -83,14 +83,14 @@ TEST_F(Demo, WritesTheLookdevOfTheRelitFace) {
     EXPECT_GT(r["relative_rmse"].get<double>(), 0) << r;
     EXPECT_TRUE(fs::is_regular_file(lookdev / r["differences"]["flip"].get<std::string>()));
   }
-  // The lookdev's key_left renders are the relit images, channel for channel: the same scene,
-  // lights, samples and AOV.
+  // The lookdev's key_left renders are the surface-only relit images' beauty: the same scene,
+  // lights and samples.
   for (const char* variant : {"no_detail", "synthesized", "truth"}) {
-    const ImageFile relit =
-        read_image(folder() / "relight" / fmt::format("key_left_{}.exr", variant));
+    const ImageFile relit = read_image(
+        folder() / "relight" / fmt::format("key_left_{}_surface.exr", variant), {"R,G,B,A", ""});
     const ImageFile look =
         read_image(lookdev / "renders" / "camera" / "key_left" / fmt::format("{}.exr", variant));
-    EXPECT_EQ(relit.header.channel_names, look.header.channel_names);
+    EXPECT_EQ(look.header.channel_names, (std::vector<std::string>{"R", "G", "B", "A"}));
     ASSERT_EQ(relit.pixels.size(), look.pixels.size());
     EXPECT_EQ(
         std::memcmp(relit.pixels.data(), look.pixels.data(), relit.pixels.size() * sizeof(float)),

@@ -347,10 +347,12 @@ class MethodRun {
   // mesh), its three lights and the key light turned round the face in 12 steps, the truth as
   // the reference; the scene is a relit view's SCENE.json (the rig replaces its lights).
   void lookdev() {
-    // The scene: a relit view's, with the one AOV its render has (--aov N), so that the lookdev's
-    // renders are the relit images, channel for channel.
-    nlohmann::json scene = read_json_file(paths::relit(kLights[0], "no_detail", "json"));
-    scene["aovs"] = {"N"};
+    // The scene: a surface-only relit view's (the renders summary.json measures), beauty only.
+    // At the demo's samples the subsurface walk's noise is larger than the detail's effect, so the
+    // report's differences and metrics would compare noise; and 45 renders of AOVs nobody
+    // compares would be most of the folder.
+    nlohmann::json scene = read_json_file(paths::relit(kLights[0], "no_detail", "json", false));
+    scene["aovs"] = nlohmann::json::array();
     write_json(paths::kLookdevScene, scene);
     nlohmann::ordered_json look;
     look["scene"] = fs::path(paths::kLookdevScene).filename().string();
@@ -370,7 +372,7 @@ class MethodRun {
          {"materials", detail(truth_detail)}}};
     look["lights"] = nlohmann::ordered_json::array();
     for (const char* light : kLights) {
-      const nlohmann::json relit = read_json_file(paths::relit(light, "no_detail", "json"));
+      const nlohmann::json relit = read_json_file(paths::relit(light, "no_detail", "json", false));
       look["lights"].push_back({{"name", light}, {"lights", relit["lights"]}});
     }
     nlohmann::ordered_json orbit = look["lights"][0];
