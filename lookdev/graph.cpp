@@ -2,6 +2,8 @@
 #include "lookdev/graph.h"
 
 #include <cmath>
+#include <fstream>
+#include <iterator>
 #include <numbers>
 
 #include <Eigen/Geometry>
@@ -96,6 +98,11 @@ void put_material_override(ordered_json& material, const ordered_json& o, const 
   if (o["detail"].contains("file")) absolute(detail["file"], folder);
 }
 
+std::string read_text(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
+}
+
 }  // namespace
 
 LookdevGraphPaths::LookdevGraphPaths(const fs::path& g)
@@ -163,9 +170,18 @@ int write_lookdev_graph(const renderer::LookdevFile& file, const LookdevGraphPat
   for (int c = 0; c < int(file.cameras.size()); ++c)
     for (int l = 0; l < int(file.rig.size()); ++l)
       for (int v = 0; v < int(file.variants.size()); ++v) {
-        const fs::path scene = paths.scene(lookdev_frame(file, c, l, v));
+        const int frame = lookdev_frame(file, c, l, v);
+        const fs::path scene = paths.scene(frame);
+        const std::string text = lookdev_cell_scene(file, c, l, v).dump(2) + '\n';
+        // A frame whose scene is unchanged keeps its render; any other render in the folder is
+        // an earlier graph's, which --report-only must not take for this one's.
+        if (fs::exists(scene) && read_text(scene) == text) continue;
+        fs::remove(paths.render(frame));
         AtomicOutput out(scene, {file.path, file.scene_path});
-        write_json_text(out.temporary(), scene.string(), lookdev_cell_scene(file, c, l, v));
+        std::ofstream f(out.temporary(), std::ios::binary);
+        f << text;
+        f.close();
+        if (!f) throw_processing(fmt::format("{}: writing failed", scene.string()));
         out.commit();
       }
   const std::string stem = paths.frames.filename().string();

@@ -34,8 +34,11 @@ nlohmann::ordered_json lookdev_cell_scene(const renderer::LookdevFile& file, int
 
 /// Writes `paths.graph` (GRAPH.json, docs/formats/graph.md): one "render" step over frames 1 …
 /// cells, reading `paths.scene(####)` and writing `paths.render(####)`, with `spp` (> 0) or
-/// `preview` as its params; and every frame's SCENE.json. Each file is written atomically. Returns
-/// the number of frames. Throws BadInput when a file cannot be written.
+/// `preview` as its params; and every frame's SCENE.json. Each file is written atomically. A
+/// frame whose SCENE.json is already there with the same text keeps its render; for any other the
+/// render an earlier graph left (`paths.render(frame)`) is removed, so that `--report-only` never
+/// takes it for this graph's. Returns the number of frames. Throws BadInput when a file cannot be
+/// written.
 int write_lookdev_graph(const renderer::LookdevFile& file, const LookdevGraphPaths& paths, int spp,
                         bool preview);
 

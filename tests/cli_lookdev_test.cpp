@@ -558,11 +558,20 @@ TEST_F(CliLookdev, AGraphRendersTheCellsAndReportOnlyAssemblesThem) {
     }
   }
 
-  // A frame that did not run is a failed cell: shown, listed, exit 1, the folder still whole.
-  fs::remove(graph.parent_path() / "look graph.frames" / "0005.exr");
+  // Writing the graph again keeps the frames whose scenes did not change and removes the renders
+  // of those that did (variant glossy: frames 2, 5, 8, 11, 14), which have not run yet: failed
+  // cells, shown, listed, exit 1, the folder still whole.
+  const fs::path frames_dir = graph.parent_path() / "look graph.frames";
+  ASSERT_EQ(lookdev(j.dump(), {"--preview", "--graph", graph.string()}).code, 0);
+  for (int f = 1; f <= frames; ++f)
+    EXPECT_TRUE(fs::exists(frames_dir / fmt::format("{:04}.exr", f))) << f;
+  j["variants"][1]["materials"]["m"]["roughness"] = 0.5;
+  ASSERT_EQ(lookdev(j.dump(), {"--preview", "--graph", graph.string()}).code, 0);
+  for (int f = 1; f <= frames; ++f)
+    EXPECT_EQ(fs::exists(frames_dir / fmt::format("{:04}.exr", f)), f % 3 != 2) << f;
   const RunResult partial = lookdev(j.dump(), {"--report-only", "--graph", graph.string()});
   EXPECT_EQ(partial.code, 1) << partial;
-  EXPECT_NE(partial.err.find("1 of 15 renders failed"), std::string::npos) << partial;
+  EXPECT_NE(partial.err.find("5 of 15 renders failed"), std::string::npos) << partial;
   std::ifstream c(dir / "out" / "metrics.json");
   const nlohmann::json mc = nlohmann::json::parse(c);
   EXPECT_EQ(mc["renders"][4]["status"], "failed");
