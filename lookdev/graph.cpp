@@ -80,7 +80,8 @@ void put_turned(ordered_json& light, const renderer::Light& turned) {
 }
 
 /// The variant's override of one material onto its SCENE.json object (`folder`: LOOKDEV.json's).
-void put_material_override(ordered_json& material, const ordered_json& o, const fs::path& folder) {
+void put_material_override(ordered_json& material, const nlohmann::json& o,
+                           const fs::path& folder) {
   for (const char* key : {"albedo", "roughness", "specular", "mean_free_path"})
     if (o.contains(key)) material[key] = o[key];
   if (!o.contains("detail")) return;
@@ -120,10 +121,10 @@ int lookdev_frame(const renderer::LookdevFile& file, int camera, int lighting, i
   return 1 + (camera * int(file.rig.size()) + lighting) * int(file.variants.size()) + variant;
 }
 
-ordered_json lookdev_cell_scene(const renderer::LookdevFile& file, int camera, int lighting,
+ordered_json lookdev_cell_scene(const renderer::LookdevFile& file, const nlohmann::json& look,
+                                const nlohmann::json& scene_document, int camera, int lighting,
                                 int variant) {
-  const ordered_json look = read_json_file(file.path);
-  ordered_json scene = read_json_file(file.scene_path);
+  ordered_json scene = scene_document;
   const fs::path look_folder = file.path.parent_path(),
                  scene_folder = file.scene_path.parent_path();
   absolute_camera(scene["camera"], scene_folder);
@@ -134,10 +135,10 @@ ordered_json lookdev_cell_scene(const renderer::LookdevFile& file, int camera, i
     scene["camera"] = look["cameras"][std::size_t(camera)]["camera"];
     absolute_camera(scene["camera"], look_folder);
   }
-  const ordered_json& v = look["variants"][std::size_t(variant)];
+  const nlohmann::json& v = look["variants"][std::size_t(variant)];
   if (v.contains("meshes"))
     for (std::size_t m = 0; m < v["meshes"].size(); ++m) {
-      const ordered_json& o = v["meshes"][m];
+      const nlohmann::json& o = v["meshes"][m];
       if (o.contains("obj")) {
         scene["meshes"][m]["obj"] = o["obj"];
         absolute(scene["meshes"][m]["obj"], look_folder);
@@ -150,7 +151,7 @@ ordered_json lookdev_cell_scene(const renderer::LookdevFile& file, int camera, i
 
   const renderer::LookdevLighting& condition = file.rig[std::size_t(lighting)];
   const std::string entry_name = condition.sweep.empty() ? condition.name : condition.sweep;
-  for (const ordered_json& entry : look["lights"]) {
+  for (const nlohmann::json& entry : look["lights"]) {
     if (entry["name"] != entry_name) continue;
     ordered_json lights = entry["lights"];
     absolute_lights(lights, look_folder);
@@ -167,12 +168,15 @@ int write_lookdev_graph(const renderer::LookdevFile& file, const LookdevGraphPat
                         bool preview) {
   const int frames = int(file.cameras.size() * file.rig.size() * file.variants.size());
   fs::create_directories(paths.frames);
+  const nlohmann::json look = read_json_file(file.path),
+                       scene_document = read_json_file(file.scene_path);
   for (int c = 0; c < int(file.cameras.size()); ++c)
     for (int l = 0; l < int(file.rig.size()); ++l)
       for (int v = 0; v < int(file.variants.size()); ++v) {
         const int frame = lookdev_frame(file, c, l, v);
         const fs::path scene = paths.scene(frame);
-        const std::string text = lookdev_cell_scene(file, c, l, v).dump(2) + '\n';
+        const std::string text =
+            lookdev_cell_scene(file, look, scene_document, c, l, v).dump(2) + '\n';
         // A frame whose scene is unchanged keeps its render; any other render in the folder is
         // an earlier graph's, which --report-only must not take for this one's.
         if (fs::exists(scene) && read_text(scene) == text) continue;

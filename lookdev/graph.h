@@ -26,11 +26,13 @@ int lookdev_frame(const renderer::LookdevFile& file, int camera, int lighting, i
 /// The SCENE.json that renders one cell: the scene's camera, meshes, materials, samples,
 /// max_depth and aovs with LOOKDEV.json's choices for that cell put in (its camera, the
 /// variant's material and mesh overrides, the condition's lights, a sweep's light turned), every
-/// file name absolute. Rendered by `crease render` (frame 0's random numbers), it gives the
-/// cell's render of run_lookdev() to float rounding of the turned light. Reads LOOKDEV.json and
-/// SCENE.json again (their JSON, which LookdevFile no longer holds); throws as their readers do.
-nlohmann::ordered_json lookdev_cell_scene(const renderer::LookdevFile& file, int camera,
-                                          int lighting, int variant);
+/// file name absolute. `look` and `scene` are the JSON of file.path and file.scene_path (which
+/// LookdevFile no longer holds; read once for every cell). Rendered by `crease render` (frame 0's
+/// random numbers), it gives the cell's render of run_lookdev() to float rounding of the turned
+/// light.
+nlohmann::ordered_json lookdev_cell_scene(const renderer::LookdevFile& file,
+                                          const nlohmann::json& look, const nlohmann::json& scene,
+                                          int camera, int lighting, int variant);
 
 /// Writes `paths.graph` (GRAPH.json, docs/formats/graph.md): one "render" step over frames 1 …
 /// cells, reading `paths.scene(####)` and writing `paths.render(####)`, with `spp` (> 0) or

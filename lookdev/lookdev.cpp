@@ -24,6 +24,7 @@
 #include "lookdev/report.h"
 #include "nodes/error.h"
 #include "nodes/image/contact_sheet.h"
+#include "nodes/image/copy_channels.h"
 #include "nodes/image/flip.h"
 #include "nodes/image/heat_map.h"
 #include "nodes/image/image.h"
@@ -130,7 +131,7 @@ class LookdevRun {
                   say(fmt::format("{} sample pass {}/{}", label, done, total));
                 });
             cell.beauty = Image(render.bounds(), 4);
-            copy_beauty(cell.beauty, render);
+            copy_channels(cell.beauty, render, render.bounds());  // R, G, B, A
             write_later(std::move(render), layout, cell.exr, report_.cells.size());
           } catch (const std::exception& e) {
             fail(cell, e.what());
@@ -159,7 +160,7 @@ class LookdevRun {
                               lookdev_frame(file_, int(c), int(l), int(v)), graph.string()));
             const ImageFile render = read_image(source, {"R,G,B,A", ""});
             cell.beauty = Image(render.pixels.bounds(), 4);
-            copy_beauty(cell.beauty, render.pixels);
+            copy_channels(cell.beauty, render.pixels, render.pixels.bounds());
             fs::create_directories((out_ / cell.exr).parent_path());
             fs::copy_file(source, out_ / cell.exr);
             say(fmt::format("read {}", source.string()));
@@ -313,12 +314,6 @@ class LookdevRun {
     cell.error = error;
     cell.exr.clear();
     ++summary_.failed;
-  }
-
-  static void copy_beauty(Image& dst, const ConstImageView& render) {
-    for (int y = render.bounds().y0; y < render.bounds().y1; ++y)
-      for (int x = render.bounds().x0; x < render.bounds().x1; ++x)
-        std::copy_n(render.pixel(x, y), 4, dst.pixel(x, y));
   }
 
   /// The given reference image for a camera and condition, or none (with a note) when it is not
