@@ -7,6 +7,7 @@ add_library(crease_io STATIC
   atomic_output.cpp
   camera_file.cpp
   colour.cpp
+  colour_program.cpp
   data_image_file.cpp
   display_image.cpp
   examples_file.cpp

@@ -5,10 +5,10 @@
 #include <cstdlib>
 #include <mutex>
 
-#include <OpenColorIO/OpenColorIO.h>
 #include <dlfcn.h>
 #include <fmt/format.h>
 
+#include "io/colour_processor.h"
 #include "nodes/error.h"
 #include "nodes/image/copy_channels.h"
 #include "nodes/image/parallel.h"
@@ -17,10 +17,6 @@ namespace OCIO = OCIO_NAMESPACE;
 
 namespace crease {
 namespace fs = std::filesystem;
-
-struct ColourConfig::Impl {
-  OCIO::ConstConfigRcPtr config;
-};
 
 namespace {
 
@@ -149,18 +145,11 @@ std::string input_colourspace(const ColourConfig& config, const ImageHeader& hea
   return integer ? config.resolve("sRGB - Texture") : config.working_space();
 }
 
-void convert_colour(const ColourConfig& config, const ImageView& dst, const ConstImageView& src,
-                    const Rect& region, const ColourTransformOptions& options) {
-  require_covers(dst, region, "convert_colour", "destination");
-  require_covers(src, region, "convert_colour", "source");
-  if (dst.channels() != src.channels())
-    throw_processing("convert_colour: source and destination channel counts differ");
-  if (options.alpha_channel < -1 || options.alpha_channel >= src.channels())
-    throw_processing("convert_colour: the alpha channel is not one of the image's channels");
+OCIO::ConstProcessorRcPtr colour_processor(const ColourConfig& config,
+                                           const ColourTransformOptions& options) {
   const auto& ocio = config.impl().config;
-  std::string from = config.resolve(options.from);
-  bool identity = config.is_data(from);
-  OCIO::ConstCPUProcessorRcPtr cpu;
+  const std::string from = config.resolve(options.from);
+  if (config.is_data(from)) return nullptr;
   try {
     OCIO::ConstProcessorRcPtr processor;
     if (!options.view.empty()) {
@@ -170,19 +159,40 @@ void convert_colour(const ColourConfig& config, const ImageView& dst, const Cons
       dv->setView(options.view.c_str());
       processor = ocio->getProcessor(dv);
     } else {
-      std::string to = config.resolve(options.to);
-      identity = identity || config.is_data(to) || from == to;
-      if (!identity) processor = ocio->getProcessor(from.c_str(), to.c_str());
+      const std::string to = config.resolve(options.to);
+      if (config.is_data(to) || from == to) return nullptr;
+      processor = ocio->getProcessor(from.c_str(), to.c_str());
     }
-    if (processor && !processor->isNoOp()) cpu = processor->getDefaultCPUProcessor();
+    return processor->isNoOp() ? nullptr : processor;
   } catch (const OCIO::Exception& e) {
-    throw_bad_input(fmt::format("colour transform '{}' to '{}'{}: {}", options.from, options.to,
-                                options.view.empty() ? "" : " view '" + options.view + "'",
-                                e.what()));
+    throw_colour_transform_error(options, e);
   }
-  if (!cpu) {
+}
+
+void throw_colour_transform_error(const ColourTransformOptions& options, const OCIO::Exception& e) {
+  throw_bad_input(fmt::format("colour transform '{}' to '{}'{}: {}", options.from, options.to,
+                              options.view.empty() ? "" : " view '" + options.view + "'",
+                              e.what()));
+}
+
+void convert_colour(const ColourConfig& config, const ImageView& dst, const ConstImageView& src,
+                    const Rect& region, const ColourTransformOptions& options) {
+  require_covers(dst, region, "convert_colour", "destination");
+  require_covers(src, region, "convert_colour", "source");
+  if (dst.channels() != src.channels())
+    throw_processing("convert_colour: source and destination channel counts differ");
+  if (options.alpha_channel < -1 || options.alpha_channel >= src.channels())
+    throw_processing("convert_colour: the alpha channel is not one of the image's channels");
+  const OCIO::ConstProcessorRcPtr processor = colour_processor(config, options);
+  if (!processor) {
     copy_channels(dst, src, region);
     return;
+  }
+  OCIO::ConstCPUProcessorRcPtr cpu;
+  try {
+    cpu = processor->getDefaultCPUProcessor();
+  } catch (const OCIO::Exception& e) {
+    throw_colour_transform_error(options, e);
   }
 
   const int channels = src.channels();

@@ -10,7 +10,8 @@
 
 namespace crease::lookdev {
 
-/// One display/view transform of a colour configuration baked for the HTML report: a 3×3
+/// One display/view transform of a colour configuration baked for the HTML report when it cannot
+/// be written as steps (colour_program() gives none: a 3D LUT, an inverse fixed function): a 3×3
 /// matrix, a per-channel shaper and a 3D lattice interpolated tetrahedrally. The report's
 /// JavaScript applies exactly apply_display_lut() below; both approximate the OCIO processor that
 /// `crease convert --display D --view V` applies (convert_colour()) to scene-linear working-space

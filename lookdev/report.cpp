@@ -3,12 +3,14 @@
 
 #include <algorithm>
 #include <fstream>
+#include <optional>
 
 #include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <tbb/parallel_for.h>
 
 #include "io/colour.h"
+#include "io/colour_program.h"
 #include "lookdev/display_lut.h"
 #include "lookdev/report_assets.h"
 #include "lookdev/report_data.h"
@@ -19,8 +21,11 @@ namespace fs = std::filesystem;
 
 namespace {
 
-/// At most this many pixels of the renders measure each view's baked error.
+/// At most this many pixels of the renders measure a lattice view's baked error.
 constexpr long long kErrorPixels = 1 << 18;
+/// The largest working-space value a view's steps are made exact for: the largest float16 (what
+/// an EXR's half channels can hold) at the page's highest exposure, +6 stops.
+constexpr double kReportInputLimit = 65504.0 * 64.0;
 
 void write_file(const fs::path& path, const void* bytes, std::size_t size) {
   std::ofstream out(path, std::ios::binary | std::ios::trunc);
@@ -76,22 +81,35 @@ void write_report(const fs::path& dir, const ReportInput& input) {
   std::vector<std::pair<std::string, std::string>> display_views;
   for (const std::string& display : config.displays())
     for (const std::string& view : config.views(display)) display_views.emplace_back(display, view);
-  // Each view's lattice is a few million OCIO evaluations: the views are baked side by side.
+  // A view the page can apply step by step as OCIO does is written as its steps; any other is
+  // baked into a lattice of a few million OCIO evaluations. The views are made side by side.
   std::vector<nlohmann::ordered_json> baked(display_views.size());
   tbb::parallel_for(0, int(display_views.size()), [&](int index) {
     const auto& [display, view] = display_views[std::size_t(index)];
-    const DisplayLut lut = bake_display_lut(config, display, view, kReportLatticeSize);
-    nlohmann::ordered_json v{{"display", display},
-                             {"view", view},
-                             {"identity", lut.identity},
-                             {"size", lut.size},
-                             {"axes", lut.axes},
-                             {"file", nullptr},
-                             {"error", render_error(config, lut, input.cells)}};
-    if (!lut.identity) {
-      const std::string file = fmt::format("report/luts/{}.js", index);
-      write_text(dir / file, script_call("lut", fmt::format("{}, \"{}\"", index, encode_lut(lut))));
+    nlohmann::ordered_json v{{"display", display}, {"view", view}, {"kind", "identity"},
+                             {"file", nullptr},    {"size", 0},    {"axes", nullptr},
+                             {"error", nullptr}};
+    const std::string file = fmt::format("report/luts/{}.js", index);
+    const std::optional<std::vector<ColourStep>> program =
+        colour_program(config, {config.working_space(), display, view, -1}, kReportInputLimit);
+    if (program && !program->empty()) {
+      v["kind"] = "program";
       v["file"] = file;
+      v["steps"] = program->size();
+      write_text(dir / file,
+                 script_call("program",
+                             fmt::format("{}, {}", index, script_json(program_json(*program)))));
+    } else if (!program) {
+      const DisplayLut lut = bake_display_lut(config, display, view, kReportLatticeSize);
+      v["error"] = render_error(config, lut, input.cells);
+      if (!lut.identity) {
+        v["kind"] = "lattice";
+        v["file"] = file;
+        v["size"] = lut.size;
+        v["axes"] = lut.axes;
+        write_text(dir / file,
+                   script_call("lut", fmt::format("{}, \"{}\"", index, encode_lut(lut))));
+      }
     }
     baked[std::size_t(index)] = std::move(v);
   });

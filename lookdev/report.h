@@ -54,11 +54,12 @@ struct ReportInput {
 /// Writes `dir`/index.html and the files it loads (under `dir`/report/): a page that works from
 /// file:// with no network. It shows the grid (lightings × variants, one camera at a time),
 /// compares any two cells by a draggable wipe, side by side or their difference, applies an
-/// exposure in stops before the chosen display view of the colour configuration (each view baked
-/// from the OCIO processor that `crease convert --display D --view V` uses, within one 8-bit code
-/// value of it), walks sweeps with a scrubber, and lists the metrics in a sortable table.
-/// Failed cells are shown as failed, with their error. `dir` must exist; the files are written
-/// directly (the caller makes the folder atomic). Throws BadInput when a file cannot be written.
+/// exposure in stops before the chosen display view of the colour configuration (each view the
+/// steps of the OCIO processor that `crease convert --display D --view V` uses, colour_program(),
+/// or where it has none a lattice baked from it), walks sweeps with a scrubber, and lists the
+/// metrics in a sortable table. Failed cells are shown as failed, with their error. `dir` must
+/// exist; the files are written directly (the caller makes the folder atomic). Throws BadInput when
+/// a file cannot be written.
 void write_report(const std::filesystem::path& dir, const ReportInput& input);
 
 }  // namespace crease::lookdev

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "io/colour_program.h"
 #include "lookdev/display_lut.h"
 #include "lookdev/report.h"
 #include "nodes/image/image_view.h"
@@ -15,19 +16,29 @@ namespace crease::lookdev {
 /// it loads, so everything reaches it as scripts that call a function of report.js:
 ///   report/data.js       creaseReport.data(JSON)          what report_json() gives
 ///   report/cells/I.js    creaseReport.pixels(I, "PACKED") cell I's beauty RGB (encode_rgb())
-///   report/luts/I.js     creaseReport.lut(I, "PACKED")    view I's lattice (encode_lut())
+///   report/luts/I.js     creaseReport.program(I, JSON)    view I's steps (program_json()), or
+///                        creaseReport.lut(I, "PACKED")    view I's lattice (encode_lut())
 ///
 /// PACKED is base64 of zlib-deflated bytes (RFC 1950, what DecompressionStream('deflate')
-/// inflates) of P planes of N float16 values each: each plane is the values' binary16 bit
-/// patterns as unsigned 16-bit numbers, each replaced by its difference (mod 2^16) from the one
-/// before it in the plane (the first from 0); then all planes' low bytes, then all their high
-/// bytes. Values are rounded to the nearest binary16; beyond ±65504 they are ±65504, NaN is 0.
-std::string pack_half_planes(const std::vector<float>& planar, int planes);
+/// inflates) of P planes of N values of W bytes each (W = 2: binary16, W = 4: binary32): each
+/// plane is the values' bit patterns as unsigned W-byte numbers, each replaced by its difference
+/// (mod 2^(8W)) from the one before it in the plane (the first from 0); then all planes' lowest
+/// bytes, then all their next bytes, up to the highest. NaN is 0; for W = 2 values are rounded
+/// to the nearest binary16 and beyond ±65504 are ±65504.
+std::string pack_planes(const std::vector<float>& planar, int planes, int width);
 
-/// `image`'s first three channels as three planes (R, G, B), each row by row from the top.
+/// `image`'s first three channels as three binary32 planes (R, G, B), each row by row from the
+/// top: the page sees the render's own float values, as `crease convert` does.
 std::string encode_rgb(const ConstImageView& image);
-/// A lattice's values as three planes (its outputs' R, G, B), in DisplayLut::values' order.
+/// A lattice's values as three binary16 planes (its outputs' R, G, B), in DisplayLut::values'
+/// order.
 std::string encode_lut(const DisplayLut& lut);
+/// A colour program (io/colour_program.h) for the page: one object per step, {"op": KIND} with
+/// KIND ColourStep's kind and the kind's parameters: matrix `m` (12 numbers, row-major 3 × 4);
+/// clamp `scale`, `offset`, `lo`, `hi` (null for none); log and exp `base`; power `gamma` and
+/// `negative`; the monitor curves `gamma`, `offset` and `negative`; table `x0`, `x1` and
+/// `values` (R's, then G's, then B's).
+nlohmann::ordered_json program_json(const std::vector<ColourStep>& steps);
 
 /// `value` as JSON text safe inside a script and an HTML page: ASCII only, with <, > and &
 /// written as \u003c, \u003e, \u0026, so that no name (a variant called `</script>`) can end the

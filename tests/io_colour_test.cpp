@@ -20,6 +20,7 @@
 #include <tbb/global_control.h>
 
 #include "io/colour.h"
+#include "io/colour_program.h"
 #include "io/image_file.h"
 #include "nodes/error.h"
 #include "nodes/image/image.h"
@@ -562,6 +563,115 @@ TEST(ConvertColour, DeterministicAcrossThreadsAndTiles) {
   Image one = run(1, 0), two = run(2, 0), tiles = run(2, 61);
   EXPECT_EQ(std::memcmp(one.data(), two.data(), bytes), 0);
   EXPECT_EQ(std::memcmp(one.data(), tiles.data(), bytes), 0);
+}
+
+// ---------------------------------------------------------------------------------------------
+// The steps of a transform, for programs outside OCIO
+
+using Kind = ColourStep::Kind;
+
+std::vector<Kind> kinds(const std::vector<ColourStep>& steps) {
+  std::vector<Kind> k;
+  for (const ColourStep& s : steps) k.push_back(s.kind);
+  return k;
+}
+
+Matrix3d linear_part(const ColourStep& s) {
+  Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) m(r, c) = s.matrix[std::size_t(r * 4 + c)];
+  return m;
+}
+
+TEST(ColourProgram, DataViewIsACopy) {
+  const auto steps = colour_program(config(), {"ACEScg", "sRGB", "Raw", -1}, 1e6);
+  ASSERT_TRUE(steps.has_value());
+  EXPECT_TRUE(steps->empty());
+}
+
+TEST(ColourProgram, UntoneMappedIsTheBradfordMatrixThenTheSrgbCurve) {
+  const auto steps = colour_program(config(), {"ACEScg", "sRGB", "Un-tone-mapped", -1}, 1e6);
+  ASSERT_TRUE(steps.has_value());
+  ASSERT_EQ(kinds(*steps), (std::vector<Kind>{Kind::matrix, Kind::mon_curve_to_encoded}));
+  EXPECT_LT((linear_part((*steps)[0]) - ap1_to_rec709()).cwiseAbs().maxCoeff(), 1e-6);
+  for (int r = 0; r < 3; ++r) EXPECT_EQ((*steps)[0].matrix[std::size_t(r * 4 + 3)], 0.0);
+  // IEC 61966-2-1's exponent 2.4 and offset 0.055.
+  for (int c = 0; c < 3; ++c) {
+    EXPECT_DOUBLE_EQ((*steps)[1].gamma[std::size_t(c)], 2.4);
+    EXPECT_DOUBLE_EQ((*steps)[1].curve_offset[std::size_t(c)], 0.055);
+  }
+}
+
+TEST(ColourProgram, ConversionsBothWaysAreInverseMatrices) {
+  const auto there = colour_program(config(), {"ACEScg", "Linear Rec.709 (sRGB)", "", -1}, 1e6);
+  const auto back = colour_program(config(), {"Linear Rec.709 (sRGB)", "ACEScg", "", -1}, 1e6);
+  ASSERT_TRUE(there.has_value() && back.has_value());
+  ASSERT_EQ(kinds(*there), std::vector<Kind>{Kind::matrix});
+  ASSERT_EQ(kinds(*back), std::vector<Kind>{Kind::matrix});
+  EXPECT_LT((linear_part(there->front()) - ap1_to_rec709()).cwiseAbs().maxCoeff(), 1e-6);
+  EXPECT_LT((linear_part(back->front()) * linear_part(there->front()) - Matrix3d::Identity())
+                .cwiseAbs()
+                .maxCoeff(),
+            1e-9);
+}
+
+TEST(ColourProgram, AcesViewIsTheRrtAndOdtModulesInOrder) {
+  const double limit = 65504.0 * 64.0;
+  const auto steps =
+      colour_program(config(), {"ACEScg", "sRGB", "ACES 1.0 - SDR Video", -1}, limit);
+  ASSERT_TRUE(steps.has_value());
+  // ACEScg to AP0; the RRT's glow and red modifier; AP0 clamped, to AP1, clamped, desaturated;
+  // the tone curves in log10; the ODT's black/white scale, dim surround and AP1 to the display.
+  EXPECT_EQ(kinds(*steps),
+            (std::vector<Kind>{Kind::matrix, Kind::aces_glow_10, Kind::aces_red_mod_10, Kind::clamp,
+                               Kind::matrix, Kind::clamp, Kind::matrix, Kind::log, Kind::table,
+                               Kind::exp, Kind::matrix, Kind::aces_dark_to_dim_10, Kind::matrix,
+                               Kind::mon_curve_to_encoded}));
+  const auto table = std::find_if(steps->begin(), steps->end(),
+                                  [](const ColourStep& s) { return s.kind == Kind::table; });
+  ASSERT_NE(table, steps->end());
+  // Its input is log10 of values clamped at 0 (so of the smallest normal float) up to at least
+  // the limit's order.
+  EXPECT_NEAR(table->x0, std::log10(std::numeric_limits<float>::min()), 1e-3);
+  EXPECT_GT(table->x1, std::log10(limit) - 1);
+  ASSERT_EQ(table->table.size(), std::size_t(3 * table->count));
+  // Tone curves do not decrease.
+  for (int c = 0; c < 3; ++c)
+    for (int i = 1; i < table->count; ++i)
+      ASSERT_GE(table->table[std::size_t(c * table->count + i)],
+                table->table[std::size_t(c * table->count + i - 1)])
+          << c << " " << i;
+}
+
+TEST(ColourProgram, A3dLutViewHasNoSteps) {
+  test::TempDir dir;
+  {
+    std::FILE* f = std::fopen((dir / "swap.cube").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    // Red and blue exchanged: a lattice no closed-form step describes.
+    std::fputs("LUT_3D_SIZE 2\n", f);
+    for (int b = 0; b < 2; ++b)
+      for (int g = 0; g < 2; ++g)
+        for (int r = 0; r < 2; ++r) std::fprintf(f, "%d %d %d\n", b, g, r);
+    std::fclose(f);
+    f = std::fopen((dir / "config.ocio").c_str(), "w");
+    ASSERT_NE(f, nullptr);
+    std::fputs(
+        "ocio_profile_version: 2.1\n"
+        "search_path: \".\"\n"
+        "roles: {default: lin, scene_linear: lin, data: raw, reference: lin}\n"
+        "file_rules:\n  - !<Rule> {name: Default, colorspace: default}\n"
+        "displays:\n  d:\n    - !<View> {name: lut, colorspace: looked}\n"
+        "colorspaces:\n"
+        "  - !<ColorSpace> {name: lin}\n"
+        "  - !<ColorSpace> {name: raw, isdata: true}\n"
+        "  - !<ColorSpace> {name: looked, from_scene_reference: !<FileTransform> "
+        "{src: swap.cube, interpolation: tetrahedral}}\n",
+        f);
+    std::fclose(f);
+  }
+  const auto lut_config = ColourConfig::from_file(dir / "config.ocio");
+  EXPECT_FALSE(colour_program(*lut_config, {"lin", "d", "lut", -1}, 1e6).has_value());
 }
 
 }  // namespace

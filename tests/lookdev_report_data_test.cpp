@@ -3,6 +3,7 @@
 // cannot break out of the data script (a variant called `</script><b>x`), and the packed pixels
 // decoding back to the image's float16 values.
 #include <cstdint>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -58,23 +59,23 @@ std::vector<unsigned char> unbase64(const std::string& text) {
   return out;
 }
 
-/// pack_half_planes' format undone as report.js undoes it.
+/// pack_planes' format with 4-byte values (encode_rgb()) undone as report.js undoes it.
 std::vector<float> unpack(const std::string& text, std::size_t values) {
   const std::vector<unsigned char> deflated = unbase64(text);
-  std::vector<unsigned char> raw(values * 2);
+  std::vector<unsigned char> raw(values * 4);
   uLongf size = uLongf(raw.size());
   EXPECT_EQ(uncompress(raw.data(), &size, deflated.data(), uLong(deflated.size())), Z_OK);
   EXPECT_EQ(size, raw.size());
   std::vector<float> out(values);
   const std::size_t n = values / 3;
   for (std::size_t p = 0; p < 3; ++p) {
-    std::uint16_t previous = 0;
+    std::uint32_t previous = 0;
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t k = p * n + i;
-      previous = std::uint16_t(previous + (raw[k] | (raw[values + k] << 8)));
-      Imath::half h;
-      h.setBits(previous);
-      out[k] = float(h);
+      std::uint32_t delta = 0;
+      for (std::size_t b = 0; b < 4; ++b) delta |= std::uint32_t(raw[b * values + k]) << (8 * b);
+      previous += delta;
+      std::memcpy(&out[k], &previous, sizeof previous);
     }
   }
   return out;
@@ -149,7 +150,7 @@ TEST(ReportData, HostileNamesStayInsideTheirStrings) {
             read_text(fs::path(CREASE_SOURCE_DIR) / "lookdev/report/report.css"));
 }
 
-TEST(ReportData, PixelsDecodeToTheirHalfValues) {
+TEST(ReportData, PixelsDecodeToTheirFloatValues) {
   test::TempDir dir;
   const ReportInput in = hostile_input();
   write_report(dir.path(), in);
@@ -163,13 +164,15 @@ TEST(ReportData, PixelsDecodeToTheirHalfValues) {
   for (int y = 0; y < 4; ++y)
     for (int x = 0; x < 6; ++x)
       for (int c = 0; c < 3; ++c) {
-        const float v = std::min(beauty.at(x, y, c), 65504.0f);
-        EXPECT_EQ(rgb[std::size_t(c * 24 + y * 6 + x)], float(Imath::half(v))) << x << "," << y;
+        EXPECT_EQ(rgb[std::size_t(c * 24 + y * 6 + x)], beauty.at(x, y, c)) << x << "," << y;
       }
-  // Every view of the config is listed; lattice views have their lattice file.
+  // Every view of the config is listed; the shipped views are all copies or programs, and every
+  // program has its file.
   EXPECT_EQ(data["views"].size(), 6u);
-  for (const auto& v : data["views"])
-    EXPECT_EQ(v["identity"].get<bool>(), v["file"].is_null()) << v["view"];
+  for (const auto& v : data["views"]) {
+    EXPECT_NE(v["kind"], "lattice") << v["view"];
+    EXPECT_EQ(v["kind"] == "identity", v["file"].is_null()) << v["view"];
+  }
 }
 
 TEST(ReportData, ScriptJsonEscapesMarkup) {

@@ -7,17 +7,22 @@ truth (`crease convert --display D --view V` of the written EXRs, oiiotool for t
 - it loads with no console error and no request other than file:, data: or blob:;
 - the wipe, dragged with the mouse, changes which render's pixels a probed position shows;
 - +1 stop shows the display transform of twice the linear value, 0 stops of the value itself;
-- every display/view of the OCIO config shows within one 8-bit code value of crease convert.
+- every display/view of the OCIO config shows within one 8-bit code value of crease convert, on
+  the renders and on a chart of saturated, out-of-gamut, dark and bright colours.
 
 usage: lookdev_report_test.py CREASE_EXE
 Exit 77 (skipped) when chromium, chromedriver, selenium, PIL or oiiotool are missing."""
+import base64
 import json
+import math
 import os
 import shutil
+import struct
 import subprocess
 import sys
 import tempfile
 import time
+import zlib
 
 SKIP = 77
 CHROMIUM = "/usr/bin/chromium"
@@ -108,11 +113,56 @@ def make_lookdev(crease, root):
     return out
 
 
-def converted(crease, exr, png, display, view):
+def converted(crease, exr, png, display, view, *more):
     """The 8-bit RGB `crease convert --display D --view V` makes of the EXR's beauty."""
     run(crease, "--quiet", "convert", exr, "-o", png, "--channels", "R,G,B", "--type", "uint8",
-        "--display", display, "--view", view)
+        "--display", display, "--view", view, *more)
     return Image.open(png).convert("RGB")
+
+
+def chart():
+    """WIDTH × HEIGHT working-space colours, rows from the top: hue across (every 360/WIDTH
+    degrees), eight chromas (0 to 1.6: above 1 a channel is negative) times eight levels
+    (2^-10 to 2^8) down. Values are float32, as a render's."""
+    chromas = (0, 0.1, 0.3, 0.6, 0.9, 1.0, 1.2, 1.6)
+    levels = (2 ** -10, 2 ** -7, 2 ** -4, 2 ** -2, 1, 4, 16, 256)
+    rows = []
+    for y in range(HEIGHT):
+        s, level = chromas[y % 8], levels[(y // 8) % 8]
+        row = []
+        for x in range(WIDTH):
+            h = 2 * math.pi * x / WIDTH
+            row.append(tuple(struct.unpack("f", struct.pack("f", level * (
+                1 + s * math.cos(h - k * 2 * math.pi / 3))))[0] for k in range(3)))
+        rows.append(row)
+    return rows
+
+
+def write_pfm(path, rows):
+    """A colour PFM (bottom row first, little-endian float32)."""
+    with open(path, "wb") as f:
+        f.write(f"PF\n{len(rows[0])} {len(rows)}\n-1.0\n".encode())
+        for row in reversed(rows):
+            f.write(b"".join(struct.pack("<3f", *p) for p in row))
+
+
+def packed_rgb(rows):
+    """The rows as creaseReport.pixels' text: three binary32 planes, bit patterns delta-coded,
+    byte planes, deflated, base64 (lookdev/report_data.h's pack_planes)."""
+    planes = [[p[c] for row in rows for p in row] for c in range(3)]
+    total = sum(len(p) for p in planes)
+    out = bytearray(4 * total)
+    k = 0
+    for plane in planes:
+        previous = 0
+        for v in plane:
+            bits = struct.unpack("<I", struct.pack("<f", v))[0]
+            delta = (bits - previous) & 0xffffffff
+            previous = bits
+            for b in range(4):
+                out[b * total + k] = (delta >> (8 * b)) & 0xff
+            k += 1
+    return base64.b64encode(zlib.compress(bytes(out))).decode()
 
 
 def browser():
@@ -281,6 +331,44 @@ def main():
                                     f"{err} code values from crease convert")
             for r in results:
                 print(f"{r[0]}: {r[1]} / {r[2]}: max {r[3]} code values")
+
+            # The chart shown as cell 0 in every view: every pixel within one code value of
+            # crease convert of the same floats.
+            colours = chart()
+            write_pfm(os.path.join(root, "chart.pfm"), colours)
+            with open(os.path.join(out, "report", "cells", "chart.js"), "w") as f:
+                f.write(f'creaseReport.pixels(0, "{packed_rgb(colours)}");\n')
+            charted = json.loads(json.dumps(data))
+            charted["cells"][0]["pixels"] = "report/cells/chart.js"
+            with open(os.path.join(out, "report", "data.js"), "w") as f:
+                f.write("creaseReport.data(" + json.dumps(charted) + ");\n")
+            driver.get("file://" + os.path.join(out, "index.html"))
+            wait_ready(driver)
+            choose(driver, 0, "a")
+            set_range(driver, "wipe", 1000)
+            for v, view in enumerate(views):
+                driver.execute_async_script(
+                    "const done = arguments[arguments.length - 1];"
+                    "document.getElementById('view').value = String(arguments[0]);"
+                    "creaseReport.chooseView(arguments[0]).then(done);", v)
+                idle(driver)
+                truth = converted(crease, os.path.join(root, "chart.pfm"),
+                                  os.path.join(root, f"chart_{v}.png"), view["display"],
+                                  view["view"], "--from", data["working_space"])
+                w, h, shown = canvas_pixels(driver)
+                check((w, h) == (WIDTH, HEIGHT), f"the chart's canvas is {w}×{h}")
+                errors = [max(abs(p - q) for p, q in zip(pixel(shown, w, x, y),
+                                                         truth.getpixel((x, y))))
+                          for y in range(HEIGHT) for x in range(WIDTH)]
+                off = sum(1 for e in errors if e > 0)
+                print(f"chart: {view['display']} / {view['view']}: max {max(errors)} code values, "
+                      f"{off} of {len(errors)} pixels off by one")
+                check(max(errors) <= 1, f"chart {view['display']} / {view['view']}: "
+                                        f"{max(errors)} code values from crease convert")
+                # Off by one only where the two sides round a value next to a half code value
+                # apart: rare.
+                check(off <= len(errors) // 100, f"chart {view['display']} / {view['view']}: "
+                                                 f"{off} pixels off by one")
 
             # Sweeps, failed cells, hostile names, the metrics table: the same folder's data made
             # into a sweep of two steps, one failed render and markup in every name.

@@ -9,7 +9,7 @@ const creaseReport = (() => {
   const state = {
     data: null,
     pixels: new Map(),   // cell index -> Float32Array, planar R, G, B
-    luts: new Map(),     // view index -> Float32Array, planar R, G, B of size³ outputs
+    luts: new Map(),     // view index -> its program's function, or a lattice's Float32Array
     waiting: new Map(),  // script file -> {resolve, reject}
     camera: 0,
     view: 0,
@@ -31,19 +31,28 @@ const creaseReport = (() => {
             : sign * (1 + m / 1024) * 2 ** (e - 15);
   }
 
-  async function unpack(text, planes) {
+  // pack_planes (lookdev/report_data.h): `width`-byte values, delta-coded per plane.
+  async function unpack(text, planes, width) {
     const binary = atob(text);
     const bytes = new Uint8Array(binary.length);
     for (let i = 0; i < binary.length; ++i) bytes[i] = binary.charCodeAt(i);
     const stream = new Blob([bytes]).stream().pipeThrough(new DecompressionStream('deflate'));
     const raw = new Uint8Array(await new Response(stream).arrayBuffer());
-    const total = raw.length / 2, n = total / planes;
+    const total = raw.length / width, n = total / planes;
     const out = new Float32Array(total);
+    const bits = width === 4 ? new Uint32Array(out.buffer) : null;
     for (let p = 0; p < planes; ++p) {
       let previous = 0;
       for (let i = 0, k = p * n; i < n; ++i, ++k) {
-        previous = (previous + (raw[k] | (raw[total + k] << 8))) & 0xffff;
-        out[k] = HALF[previous];
+        if (bits) {
+          const delta = raw[k] | (raw[total + k] << 8) | (raw[2 * total + k] << 16) |
+                        (raw[3 * total + k] << 24);
+          previous = (previous + delta) >>> 0;
+          bits[k] = previous;
+        } else {
+          previous = (previous + (raw[k] | (raw[total + k] << 8))) & 0xffff;
+          out[k] = HALF[previous];
+        }
       }
     }
     return out;
@@ -78,7 +87,7 @@ const creaseReport = (() => {
   }
   function viewLut(v) {
     const view = state.data.views[v];
-    if (view.identity) return Promise.resolve(null);
+    if (view.kind === 'identity') return Promise.resolve(null);
     if (!lutPromises.has(v)) lutPromises.set(v, load(view.file).then((lut) => {
       state.luts.set(v, lut);
       return lut;
@@ -86,14 +95,139 @@ const creaseReport = (() => {
     return lutPromises.get(v);
   }
 
-  // --- the display transform: exposure, the shaper, the lattice (lookdev/display_lut.h) ---
+  // --- a view's steps (io/colour_program.h), applied in double precision as OCIO applies them ---
+  const FLT_MIN = 1.1754943508222875e-38;
+  // out = f(x) for a monitor curve's toe and power, per channel: e_b = o/(γ − 1) is the break in
+  // the encoded domain, l_b = ((e_b + o)/(1 + o))^γ its linear value, and the toe is the line
+  // through 0 meeting the power law there with the same slope.
+  function monCurve(gamma, offset, negative, toLinear) {
+    return [0, 1, 2].map((c) => {
+      const g = gamma[c], o = offset[c];
+      const eb = o / (g - 1), lb = ((eb + o) / (1 + o)) ** g;
+      // With no offset there is no toe: the power law down to 0.
+      const slope = o > 0 ? lb / eb : 0;
+      const f = toLinear ? (e) => (e >= eb ? ((e + o) / (1 + o)) ** g : e * slope)
+                         : (l) => (l >= lb ? (1 + o) * l ** (1 / g) - o : o > 0 ? l / slope : 0);
+      return negative === 'mirror' ? (x) => (x < 0 ? -f(-x) : f(x)) : f;
+    });
+  }
+  // The ACES 1.0 saturation measure, with the noise floor of the RRT's modules.
+  function acesSaturation(r, g, b) {
+    const lo = Math.min(r, g, b), hi = Math.max(r, g, b);
+    return (Math.max(1e-10, hi) - Math.max(1e-10, lo)) / Math.max(1e-2, hi);
+  }
+  // Each function changes v, a Float64Array(3) of R, G, B, in place.
+  function compileStep(s) {
+    switch (s.op) {
+      case 'matrix': {
+        const m = s.m;
+        return (v) => {
+          const r = v[0], g = v[1], b = v[2];
+          v[0] = m[0] * r + m[1] * g + m[2] * b + m[3];
+          v[1] = m[4] * r + m[5] * g + m[6] * b + m[7];
+          v[2] = m[8] * r + m[9] * g + m[10] * b + m[11];
+        };
+      }
+      case 'clamp': {
+        const k = s.scale, o = s.offset;
+        const lo = s.lo === null ? -Infinity : s.lo, hi = s.hi === null ? Infinity : s.hi;
+        return (v) => { for (let c = 0; c < 3; ++c) v[c] = Math.min(Math.max(v[c] * k + o, lo), hi); };
+      }
+      case 'log': {
+        const d = Math.log(s.base);
+        return (v) => { for (let c = 0; c < 3; ++c) v[c] = Math.log(Math.max(v[c], FLT_MIN)) / d; };
+      }
+      case 'exp': {
+        const b = s.base;
+        return (v) => { for (let c = 0; c < 3; ++c) v[c] = b ** v[c]; };
+      }
+      case 'power': {
+        const g = s.gamma, negative = s.negative;
+        return (v) => {
+          for (let c = 0; c < 3; ++c) {
+            const x = v[c];
+            v[c] = x >= 0 ? x ** g[c]
+                 : negative === 'clamp' ? 0 : negative === 'mirror' ? -((-x) ** g[c]) : x;
+          }
+        };
+      }
+      case 'mon_curve_to_linear':
+      case 'mon_curve_to_encoded': {
+        const f = monCurve(s.gamma, s.offset, s.negative, s.op === 'mon_curve_to_linear');
+        return (v) => { for (let c = 0; c < 3; ++c) v[c] = f[c](v[c]); };
+      }
+      case 'aces_glow_10':
+        // ACES 1.0 RRT glow (rrt.ctl): gain 0.05 at YC ≤ 2/3 · 0.08, fading to 0 at 2 · 0.08,
+        // weighted by a sigmoid of the saturation.
+        return (v) => {
+          const r = v[0], g = v[1], b = v[2];
+          const yc = (r + g + b + 1.75 * Math.sqrt(Math.max(0, b * (b - g) + g * (g - r) +
+                                                             r * (r - b)))) / 3;
+          const x = (acesSaturation(r, g, b) - 0.4) * 5, sign = x < 0 ? -1 : 1;
+          const t = Math.max(0, 1 - 0.5 * sign * x);
+          const gain = 0.05 * (1 + sign * (1 - t * t)) * 0.5, mid = 0.08;
+          const glow = yc >= 2 * mid ? 0 : yc <= 2 * mid / 3 ? gain : gain * (mid / yc - 0.5);
+          for (let c = 0; c < 3; ++c) v[c] *= 1 + glow;
+        };
+      case 'aces_red_mod_10': {
+        // ACES 1.0 RRT red modifier: red pulled towards 0.03 by 0.18 of the way, weighted by a
+        // quadratic B-spline of hue 135° wide centred on red and by the saturation.
+        const basis = [[0.25, 0, 0, 0], [-0.75, 0.75, 0.75, 0.25], [0.75, -1.5, 0, 1],
+                       [-0.25, 0.75, -0.75, 0.25]];
+        const invWidth = 4 / (135 * Math.PI / 180);
+        return (v) => {
+          const r = v[0], g = v[1], b = v[2];
+          const hue = Math.atan2(Math.sqrt(3) * (g - b), 2 * r - (g + b));
+          const knot = hue * invWidth + 2, j = Math.trunc(knot);
+          if (j < 0 || j >= 4) return;
+          const t = knot - j, k = basis[j];
+          const weight = k[3] + t * (k[2] + t * (k[1] + t * k[0]));
+          if (weight > 0) v[0] = r + weight * acesSaturation(r, g, b) * (0.03 - r) * 0.18;
+        };
+      }
+      case 'aces_dark_to_dim_10':
+        // ACES 1.0 ODT dim surround: RGB scaled by Y^(0.9811 − 1), Y the AP1 luminance.
+        return (v) => {
+          const y = Math.max(1e-10, 0.27222871678091454 * v[0] + 0.67408176581114831 * v[1] +
+                                        0.053689517407937051 * v[2]);
+          const k = y ** (0.9811 - 1);
+          for (let c = 0; c < 3; ++c) v[c] *= k;
+        };
+      case 'table': {
+        const {x0, x1, values} = s, n = values.length / 3, scale = (n - 1) / (x1 - x0);
+        return (v) => {
+          for (let c = 0; c < 3; ++c) {
+            const t = (v[c] - x0) * scale, i = Math.min(Math.max(Math.floor(t), 0), n - 2);
+            const a = values[c * n + i];
+            v[c] = a + (t - i) * (values[c * n + i + 1] - a);
+          }
+        };
+      }
+      default:
+        throw new Error('unknown colour step ' + s.op);
+    }
+  }
+  function compileProgram(steps) {
+    const fns = steps.map(compileStep);
+    return (v) => { for (const f of fns) f(v); };
+  }
+
+  // --- the display transform: exposure, then the view's program, copy or lattice ---
+  const v64 = new Float64Array(3);
   function shade(rgb, out) {
     // rgb: linear working-space values already scaled by the exposure; out: 8-bit codes.
     const view = state.data.views[state.view];
-    if (view.identity) {
+    if (view.kind === 'identity') {
       for (let c = 0; c < 3; ++c) out[c] = Math.round(Math.min(Math.max(rgb[c], 0), 1) * 255);
       return;
     }
+    if (view.kind === 'program') {
+      for (let c = 0; c < 3; ++c) v64[c] = rgb[c];
+      state.luts.get(state.view)(v64);
+      for (let c = 0; c < 3; ++c) out[c] = Math.round(Math.min(Math.max(v64[c], 0), 1) * 255);
+      return;
+    }
+    // A lattice (lookdev/display_lut.h).
     const lut = state.luts.get(state.view);
     const n = view.size, plane = n * n * n;
     // y = axes · rgb, then each y_c to its lattice coordinate through the signed log2 shaper.
@@ -423,8 +557,10 @@ const creaseReport = (() => {
     state.view = v;
     const view = state.data.views[v];
     document.getElementById('view-note').textContent =
-        (view.identity ? 'a copy, clamped to [0, 1]' : `baked ${view.size}³ lattice`) +
-        `; within ${view.error.toFixed(2)} code values of crease convert over these renders`;
+        view.kind === 'program' ? `OCIO's ${view.steps} steps, applied as crease convert applies them`
+        : view.kind === 'identity' ? 'a copy, clamped to [0, 1]'
+        : `baked ${view.size}³ lattice; within ${view.error.toFixed(2)} code values of ` +
+              'crease convert over these renders';
     return viewLut(v).then(redrawAll);
   }
 
@@ -450,7 +586,7 @@ const creaseReport = (() => {
 
     // A configuration without displays: values are shown clamped, as a copy would show them.
     if (d.views.length === 0)
-      d.views.push({display: 'none', view: 'clamped', identity: true, size: 0, error: 0});
+      d.views.push({display: 'none', view: 'clamped', kind: 'identity', size: 0, error: 0});
     const view = document.getElementById('view');
     d.views.forEach((v, i) => {
       const o = element('option', v.display + ' / ' + v.view);
@@ -526,10 +662,13 @@ const creaseReport = (() => {
     },
     pixels(i, text) {
       const file = state.data.cells[i].pixels;
-      arrived(file, unpack(text, 3));
+      arrived(file, unpack(text, 3, 4));
     },
     lut(v, text) {
-      arrived(state.data.views[v].file, unpack(text, 3));
+      arrived(state.data.views[v].file, unpack(text, 3, 2));
+    },
+    program(v, steps) {
+      arrived(state.data.views[v].file, Promise.resolve(compileProgram(steps)));
     },
     // For tests and scripting: resolves once every load the page started has been drawn.
     whenIdle() {
