@@ -131,7 +131,9 @@ const creaseReport = (() => {
       case 'clamp': {
         const k = s.scale, o = s.offset;
         const lo = s.lo === null ? -Infinity : s.lo, hi = s.hi === null ? Infinity : s.hi;
-        return (v) => { for (let c = 0; c < 3; ++c) v[c] = Math.min(Math.max(v[c] * k + o, lo), hi); };
+        return (v) => {
+          for (let c = 0; c < 3; ++c) v[c] = Math.min(Math.max(v[c] * k + o, lo), hi);
+        };
       }
       case 'log': {
         const d = Math.log(s.base);
@@ -557,7 +559,8 @@ const creaseReport = (() => {
     state.view = v;
     const view = state.data.views[v];
     document.getElementById('view-note').textContent =
-        view.kind === 'program' ? `OCIO's ${view.steps} steps, applied as crease convert applies them`
+        view.kind === 'program'
+        ? `OCIO's ${view.steps} steps, applied as crease convert applies them`
         : view.kind === 'identity' ? 'a copy, clamped to [0, 1]'
         : `baked ${view.size}³ lattice; within ${view.error.toFixed(2)} code values of ` +
               'crease convert over these renders';
