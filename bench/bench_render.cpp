@@ -107,7 +107,7 @@ int main() {
   const bench::RawEmbree raw(geometry->mesh(0));
   // The renderer's own primary visibility: the pass render() starts every sample with, over
   // the same rows in the same pairs.
-  const CameraRays camera(scene.camera, 0, true);
+  const CameraRays camera(scene.camera, 0, true, Sampler::sobol);
   const auto primary_visibility = [&] {
     start = std::chrono::steady_clock::now();
     tbb::parallel_for(tbb::blocked_range<int>(0, (h + 1) / 2), [&](const auto& pairs) {

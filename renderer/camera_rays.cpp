@@ -9,12 +9,13 @@
 
 namespace crease::renderer {
 
-CameraRays::CameraRays(const Camera& camera, int frame, bool centred)
+CameraRays::CameraRays(const Camera& camera, int frame, bool centred, Sampler sampler)
     : world_from_pixel_((camera.R.transpose() * camera.K.inverse()).cast<float>()),
       origin_(camera.centre().cast<float>()),
       axis_(camera.R.row(2).transpose().cast<float>()),
       frame_(frame),
-      centred_(centred) {}
+      centred_(centred),
+      sampler_(sampler) {}
 
 void CameraRays::trace(const EmbreeScene& scene, int sample, const Rect& rows,
                        std::vector<CameraSample>& out) const {
@@ -28,7 +29,7 @@ void CameraRays::trace(const EmbreeScene& scene, int sample, const Rect& rows,
     int n = 0;
     for (int y = rows.y0; y < rows.y1; ++y)
       for (int x = tx; x < std::min(tx + kTileWidth, rows.x1); ++x) {
-        SampleStream random(frame_, x, y, sample);
+        SampleStream random(frame_, x, y, sample, sampler_);
         const Eigen::Vector2f jitter = centred_ ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
         const Eigen::Vector3f d =
             world_from_pixel_ * Eigen::Vector3f(float(x) + jitter.x(), float(y) + jitter.y(), 1);

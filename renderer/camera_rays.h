@@ -28,9 +28,9 @@ struct CameraSample {
 class CameraRays {
  public:
   /// `centred`: every ray through its pixel's centre (the preview); otherwise each sample is
-  /// jittered uniformly within its pixel by the first two numbers of its SampleStream
-  /// (`frame`, x, y, sample), a box filter.
-  CameraRays(const Camera& camera, int frame, bool centred);
+  /// placed within its pixel by dimension 0 of its SampleStream (`sampler`, `frame`, x, y,
+  /// sample), a box filter.
+  CameraRays(const Camera& camera, int frame, bool centred, Sampler sampler);
 
   /// The samples of sample index `sample` at pixels x0 ≤ x < x1 of rows y0 ≤ y < y1 (one or two
   /// rows), traced together: they come out tile by tile (4 × 2 pixels, each tile row by row; the
@@ -51,6 +51,7 @@ class CameraRays {
   Eigen::Vector3f origin_, axis_;
   int frame_;
   bool centred_;
+  Sampler sampler_;
 };
 
 }  // namespace crease::renderer

@@ -106,7 +106,8 @@ class Integrator {
   Integrator(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options)
       : scene_(scene),
         lights_(scene.lights()),
-        camera_(scene.camera(), options.frame, options.preview),
+        camera_(scene.camera(), options.frame, options.preview,
+                options.sampler.value_or(scene.sampler())),
         offsets_(layout, scene.lights().count()),
         options_(preview_options(options)),
         max_depth_(
@@ -218,6 +219,10 @@ void Integrator::shade_deferred(std::vector<DeferredLight>& deferred) const {
 void Integrator::sample(const CameraSample& camera, float* pixel,
                         std::vector<DeferredLight>& deferred) const {
   SampleStream random = camera.random;
+  // Dimension 0 is the pixel position; each bounce then has its own block of dimensions (a pair
+  // per light, the BSDF's lobe, its direction, roulette), so that with the Sobol sampler a
+  // bounce's numbers are stratified across the pixel's samples whatever paths did before.
+  const int dimensions_per_bounce = lights_.count() + 3;
   Ray ray = camera.ray;
   Path path(pixel, offsets_);
   float bsdf_pdf = 0;  // of the last BSDF sample, for MIS at the light it reaches
@@ -265,6 +270,7 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
       }
     }
 
+    random.set_dimension(1 + depth * dimensions_per_bounce);
     direct_light(bsdf, p, ng, random, path, depth == 0 ? &deferred : nullptr);
     if (options_.preview) break;  // direct light by next-event estimation alone: one shadow ray
 
@@ -279,9 +285,12 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
         path.scale(entry);
       Rgb throughput = Rgb::Ones();
       Eigen::Vector3f direction = bs->wi;
+      // A walk takes as many numbers as it has steps: independent ones, so that the bounce's
+      // roulette keeps its dimension.
+      SampleStream walk = random.independent();
       exit = subsurface_walk(scene_.geometry().embree(), p - epsilon_ * ng, direction,
                              material.mean_free_path.inverse(),
-                             single_scattering_albedo(bsdf.albedo()), random, throughput);
+                             single_scattering_albedo(bsdf.albedo()), walk, throughput);
       if (!exit) break;
       path.scale(throughput);
       ray = {p, direction, 0.0f, kInfinity};

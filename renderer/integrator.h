@@ -2,10 +2,12 @@
 #pragma once
 
 #include <functional>
+#include <optional>
 
 #include "nodes/image/image_view.h"
 #include "renderer/aov.h"
 #include "renderer/render_scene.h"
+#include "renderer/sampling.h"
 
 namespace crease::renderer {
 
@@ -25,6 +27,7 @@ struct RenderOptions {
   /// at each pixel's centre, no subsurface scattering; `sampling` is ignored.
   bool preview = false;
   LightSampling sampling = LightSampling::Mis;
+  std::optional<Sampler> sampler;  ///< nullopt: the scene's
 };
 
 /// Renders `region` of the scene's camera image into `out` (which covers it and has
@@ -32,11 +35,12 @@ struct RenderOptions {
 /// next-event estimation toward every light at every vertex and multiple importance sampling
 /// (power heuristic), Russian roulette
 /// after three bounces (survival probability min(0.95, max throughput)), box-filtered pixels
-/// (each sample uniformly within its pixel).
+/// (each sample placed within its pixel by the sampler's dimension 0).
 ///
-/// Each sample's random numbers come from (options.frame, x, y, sample) alone
-/// (renderer/sampling.h), and the samples of a pixel are summed in order, so the result is the
-/// same bits for any region split, tile order or thread count. Every worker thread runs with
+/// Each sample's random numbers come from (sampler, options.frame, x, y, sample) alone
+/// (renderer/sampling.h; renderer/README.md lists which dimension serves what), and the samples
+/// of a pixel are summed in order, so the result is the same bits for any region split, tile
+/// order or thread count. Every worker thread runs with
 /// flush-to-zero and denormals-are-zero (renderer/embree_scene.h).
 ///
 /// `on_pass(done, total)` is called after each pass of one sample per pixel (from the calling

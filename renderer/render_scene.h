@@ -62,6 +62,7 @@ class RenderScene {
   const SceneGeometry& geometry() const { return *geometry_; }
   int samples() const { return samples_; }
   int max_depth() const { return max_depth_; }
+  Sampler sampler() const { return sampler_; }
 
  private:
   Camera camera_;
@@ -69,6 +70,7 @@ class RenderScene {
   SceneLights lights_;
   std::shared_ptr<const SceneGeometry> geometry_;
   int samples_ = 1, max_depth_ = 1;
+  Sampler sampler_ = Sampler::sobol;
 };
 
 }  // namespace crease::renderer

@@ -8,40 +8,122 @@
 
 namespace crease::renderer {
 
-/// The random numbers of one sample, a pure function of (frame, pixel, sample): the i-th number
-/// is a hash of those four integers, so no generator is shared between samples or threads and an
-/// image is the same bits whatever the thread count or tiling (docs/conventions.md, "Determinism").
+/// How a pixel's samples draw their numbers (SCENE.json `"sampler"`).
+enum class Sampler {
+  /// Owen-scrambled Sobol points, shuffled per pixel and per dimension pair (Burley, "Practical
+  /// Hash-based Owen Scrambling", JCGT 2020): within a pixel, each pair of dimensions of the
+  /// first 2^k samples is a (0, k, 2)-net (every 2^−a × 2^−b box with a + b = k holds one
+  /// point), so a smooth integrand's error falls faster than 1/√N; across pixels and pairs the
+  /// scrambles and shuffles are independent, so the error is not correlated between them.
+  sobol,
+  /// Independent uniform numbers: the error falls as 1/√N.
+  independent,
+};
+
+/// The random numbers of one sample, a pure function of (sampler, frame, pixel, sample), so no
+/// generator is shared between samples or threads and an image is the same bits whatever the
+/// thread count or tiling (docs/conventions.md, "Determinism").
 ///
-/// The hash is SplitMix64's finaliser (Steele, Lea & Flood, "Fast splittable pseudorandom number
-/// generators", OOPSLA 2014) applied to the key folded with the counter, a bijective 64-bit mixer
-/// that passes BigCrush on consecutive counters; the top 24 bits give a float in [0, 1).
+/// A stream is read one *dimension* at a time: next() takes one number, next2() a pair, and
+/// each call moves to the next dimension. set_dimension() jumps to a given one, so that a
+/// number's meaning (a bounce's light sample, its BSDF sample) is at the same dimension in
+/// every sample of a pixel, whatever the path did before; independent() gives a stream for
+/// uses whose count varies (a subsurface walk's steps).
+///
+/// Sobol: dimension d of sample i is the Sobol point of index π_d(i) in Sobol dimensions 0 and 1
+/// (the van der Corput sequence and its (0, 2)-sequence partner), each coordinate then Owen
+/// scrambled; π_d is itself an Owen scramble of the index (Burley's nested uniform shuffle), and
+/// every scramble is the Laine–Karras hash permutation of the reversed bits seeded from
+/// (frame, pixel, d). The shuffle maps the first 2^k indices onto an aligned block of 2^k Sobol
+/// indices, which is again a (0, k, 2)-net, so any power-of-two prefix of a pixel's samples
+/// keeps the net property.
+///
+/// Independent: dimension d is SplitMix64's finaliser (Steele, Lea & Flood, "Fast splittable
+/// pseudorandom number generators", OOPSLA 2014) of the key (frame, pixel, sample) folded with
+/// d, a bijective 64-bit mixer that passes BigCrush on consecutive counters; its top 24 bits are
+/// a number in [0, 1), and a pair takes its bits 63–40 and 39–16.
 class SampleStream {
  public:
   // Inline: every camera ray makes one, in the pass bench_render compares with raw Embree.
-  SampleStream(int frame, int x, int y, int sample) {
+  SampleStream(int frame, int x, int y, int sample, Sampler sampler = Sampler::independent)
+      : sampler_(sampler), index_(std::uint32_t(sample)) {
     // Each field goes through the mixer before the next is folded in, so nearby keys (adjacent
-    // pixels, consecutive samples) give unrelated streams.
+    // pixels, consecutive samples) give unrelated streams. Sobol seeds leave the sample out:
+    // a pixel's samples share their scrambles, which is what makes them a net.
     std::uint64_t k = mix(std::uint64_t(std::uint32_t(frame)) + 0x9e3779b97f4a7c15ULL);
     k = mix(k ^ std::uint64_t(std::uint32_t(x)));
     k = mix(k ^ std::uint64_t(std::uint32_t(y)));
-    key_ = mix(k ^ std::uint64_t(std::uint32_t(sample)));
+    key_ = sampler == Sampler::sobol ? k : mix(k ^ std::uint64_t(std::uint32_t(sample)));
   }
   float next() {
-    const std::uint64_t bits = mix(key_ + 0x9e3779b97f4a7c15ULL * ++counter_);
-    return float(bits >> 40) * 0x1p-24f;
+    if (sampler_ == Sampler::independent) return unit(mix(key_ + kGolden * ++counter_) >> 32);
+    const std::uint64_t seed = mix(key_ + kGolden * ++counter_);
+    const std::uint32_t i = owen(index_, std::uint32_t(seed));
+    return unit(owen(reverse_bits(i), std::uint32_t(seed >> 32)));
   }
   Eigen::Vector2f next2() {
-    const float a = next();
-    return {a, next()};
+    if (sampler_ == Sampler::independent) {
+      // Two disjoint 24-bit fields of one mixed word: a pair is one dimension here too.
+      const std::uint64_t bits = mix(key_ + kGolden * ++counter_);
+      return {float(bits >> 40) * 0x1p-24f, float((bits >> 16) & 0xffffffu) * 0x1p-24f};
+    }
+    const std::uint64_t seed = mix(key_ + kGolden * ++counter_);
+    const std::uint32_t i = owen(index_, std::uint32_t(seed));
+    const std::uint64_t seed2 = mix(seed);
+    return {unit(owen(reverse_bits(i), std::uint32_t(seed >> 32))),
+            unit(owen(sobol1(i), std::uint32_t(seed2)))};
+  }
+  /// The next call reads dimension `d` (≥ 0; the stream starts at 0).
+  void set_dimension(int d) { counter_ = std::uint64_t(d); }
+  /// Independent numbers for this sample from its current dimension on, whatever the sampler:
+  /// for a use whose count of numbers varies from sample to sample.
+  SampleStream independent() const {
+    SampleStream s = *this;
+    s.sampler_ = Sampler::independent;
+    s.key_ = mix(mix(key_ ^ index_) + kGolden * (counter_ + 1));
+    s.counter_ = 0;
+    return s;
   }
 
  private:
+  static constexpr std::uint64_t kGolden = 0x9e3779b97f4a7c15ULL;
   static std::uint64_t mix(std::uint64_t z) {
     z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
     z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
     return z ^ (z >> 31);
   }
+  /// The top 24 bits of a 32-bit fraction as a float in [0, 1).
+  static float unit(std::uint64_t bits32) { return float(std::uint32_t(bits32) >> 8) * 0x1p-24f; }
+  static std::uint32_t reverse_bits(std::uint32_t v) {
+    v = ((v >> 1) & 0x55555555u) | ((v & 0x55555555u) << 1);
+    v = ((v >> 2) & 0x33333333u) | ((v & 0x33333333u) << 2);
+    v = ((v >> 4) & 0x0f0f0f0fu) | ((v & 0x0f0f0f0fu) << 4);
+    v = ((v >> 8) & 0x00ff00ffu) | ((v & 0x00ff00ffu) << 8);
+    return (v >> 16) | (v << 16);
+  }
+  /// Sobol dimension 1 as a 32-bit fraction: column k of its generator matrix is row k of
+  /// Pascal's triangle mod 2, v_0 = 2^31 and v_k = v_(k−1) ⊕ (v_(k−1) >> 1).
+  static std::uint32_t sobol1(std::uint32_t i) {
+    std::uint32_t x = 0;
+    for (std::uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
+      if (i & 1) x ^= v;
+    return x;
+  }
+  /// An Owen scramble of the 32-bit fraction `x` (bit 31 its first binary digit): the
+  /// Laine–Karras permutation, in Burley's improved form, on the reversed bits, where each bit is
+  /// changed by a hash of the bits below it, that is of the fraction's earlier digits.
+  static std::uint32_t owen(std::uint32_t x, std::uint32_t seed) {
+    x = reverse_bits(x);
+    x += seed;
+    x ^= x * 0x6c50b47cu;
+    x ^= x * 0xb82f1e52u;
+    x ^= x * 0xc7afe638u;
+    x ^= x * 0x8d22f6e6u;
+    return reverse_bits(x);
+  }
 
+  Sampler sampler_;
+  std::uint32_t index_;
   std::uint64_t key_;
   std::uint64_t counter_ = 0;
 };

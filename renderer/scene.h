@@ -12,6 +12,7 @@
 #include "nodes/image/image.h"
 #include "nodes/mesh/mesh.h"
 #include "renderer/rgb.h"
+#include "renderer/sampling.h"
 
 namespace crease::renderer {
 
@@ -120,8 +121,9 @@ struct Scene {
   std::vector<SceneMesh> meshes;
   std::vector<Material> materials;
   std::vector<Light> lights;
-  int samples = 16;   ///< samples per pixel
-  int max_depth = 8;  ///< scattering events per path (1: direct lighting only)
+  int samples = 16;                  ///< samples per pixel
+  int max_depth = 8;                 ///< scattering events per path (1: direct lighting only)
+  Sampler sampler = Sampler::sobol;  ///< how a pixel's samples draw their numbers
 };
 
 }  // namespace crease::renderer

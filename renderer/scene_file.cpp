@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "renderer/scene_file.h"
 
+#include <fmt/format.h>
+
 #include "io/json_file.h"
 #include "nodes/error.h"
 #include "renderer/aov.h"
@@ -15,13 +17,24 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
   result.inputs.push_back(path);
   const nlohmann::json document = read_json_file(path);
   const JsonValue root(path, document, "");
-  root.require_object({"camera", "meshes", "materials", "lights", "samples", "max_depth", "aovs"});
+  root.require_object(
+      {"camera", "meshes", "materials", "lights", "samples", "max_depth", "sampler", "aovs"});
   const Reader reader{path.parent_path(), frame, &result.inputs};
   Scene& scene = result.scene;
 
   scene.camera = read_scene_camera(root["camera"], reader);
   if (root.has("samples")) scene.samples = whole_number(root["samples"], 1, 1 << 20);
   if (root.has("max_depth")) scene.max_depth = whole_number(root["max_depth"], 1, 1024);
+  if (root.has("sampler")) {
+    const std::string sampler = root["sampler"].string();
+    if (sampler == "sobol")
+      scene.sampler = Sampler::sobol;
+    else if (sampler == "independent")
+      scene.sampler = Sampler::independent;
+    else
+      root["sampler"].fail(
+          fmt::format("unknown sampler \"{}\"; expected sobol or independent", sampler));
+  }
 
   scene.materials = read_materials(root["materials"], reader);
   const std::vector<JsonValue> meshes = root["meshes"].array();

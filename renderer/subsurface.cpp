@@ -20,24 +20,27 @@ std::optional<Hit> subsurface_walk(const EmbreeScene& scene, Eigen::Vector3f ori
                                    Eigen::Vector3f& direction, const Rgb& sigma_t, const Rgb& alpha,
                                    SampleStream& random, Rgb& throughput) {
   const bool grey = sigma_t[0] == sigma_t[1] && sigma_t[1] == sigma_t[2];
+  // One channel's medium steers the whole walk; log_density[j] sums the log of each flight's
+  // density under channel j's medium, for the path's balance-heuristic weight at the exit.
+  const int channel = grey ? 0 : std::min(2, int(3 * random.next()));
+  const Rgb log_sigma = sigma_t.log();
+  Rgb log_density = Rgb::Zero();
   for (int event = 0; event < kMaxEvents; ++event) {
-    const int channel = grey ? 0 : std::min(2, int(3 * random.next()));
-    // Free flight, pdf σt e^(−σt s) for the chosen channel.
+    // Free flight, pdf σt e^(−σt s) for the walk's channel.
     const float distance = -std::log1p(-random.next()) / sigma_t[channel];
     if (std::optional<Hit> hit = scene.intersect({origin, direction, 0.0f, distance})) {
       if (!grey) {
-        const Rgb transmittance = (-sigma_t * hit->t).exp();
-        throughput *= transmittance / transmittance.mean();
+        // Transmittance e^(−σt t) to the surface; the weight f_k / mean_j p_j of the path,
+        // computed from the largest log density so that long walks neither overflow nor vanish.
+        log_density -= sigma_t * hit->t;
+        const Rgb density = (log_density - log_density.maxCoeff()).exp();
+        throughput *= density / density.mean();
       }
       return hit;
     }
     origin += distance * direction;
-    if (grey) {
-      throughput *= alpha;
-    } else {
-      const Rgb density = sigma_t * (-sigma_t * distance).exp();
-      throughput *= alpha * density / density.mean();
-    }
+    throughput *= alpha;
+    if (!grey) log_density += log_sigma - sigma_t * distance;
     direction = uniform_sphere(random.next2());
   }
   return std::nullopt;

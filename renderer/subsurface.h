@@ -23,14 +23,16 @@ namespace crease::renderer {
 /// exit are diffuse transmissions (cosine-distributed, scaled by 1 − F), so the overall albedo
 /// is close to, not exactly, A.
 ///
-/// Channels with different σt (red going further than blue) share one walk: each free flight's
-/// distance is drawn for a channel chosen uniformly, and every channel's throughput takes the
-/// one-sample balance-heuristic weight of that choice (spectral MIS, as Chiang et al. and
-/// production path tracers do): f_k / mean_j p_j, with p_j = σt_j e^(−σt_j s) the density of a
-/// flight of length s for channel j and f_k = α_k p_k its scattering for channel k; a flight
-/// that reaches the surface at t weighs e^(−σt_k t) / mean_j e^(−σt_j t). Each weight is at most
-/// 3 α_k (or 3), so no channel's throughput explodes. With one σt for all channels the walk is
-/// the grey one: one number per flight, throughput × α.
+/// Channels with different σt (red going further than blue) share one walk, steered by one
+/// channel's medium chosen uniformly for the whole walk (the hero-wavelength idea of Wilkie et
+/// al., "Hero wavelength spectral sampling", EGSR 2014, for three channels), and every channel
+/// takes the one-sample balance-heuristic weight of that choice over the whole path (spectral
+/// MIS): f_k / mean_j q_j, with q_j = Π_i p_j(s_i) the density of the walk's flights under
+/// channel j's medium (p_j(s) = σt_j e^(−σt_j s) for a flight that scatters, e^(−σt_j t) for the
+/// last one, which reaches the surface at t) and f_k = α_k^n q_k its contribution for channel k
+/// after n scatterings. Each channel's weight is at most 3 α_k^n, however long the walk: a
+/// weight per flight instead would multiply, up to 3^n. With one σt for all channels the walk
+/// is the grey one: throughput × α per scattering.
 ///
 /// Limits: the mesh must be closed (a walk that leaves through a hole is lost, darkening
 /// open edges), and a walk ends after 256 scattering events (absorbed: a bias below 1e-3 for

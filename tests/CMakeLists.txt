@@ -94,6 +94,7 @@ add_dependencies(cli_lookdev_test crease)
 crease_test(cli_relight_face_test SOURCES cli_relight_face_test.cpp LIBS crease_program crease_sample)
 add_dependencies(cli_relight_face_test crease)
 crease_test(renderer_lights_test SOURCES renderer_lights_test.cpp LIBS crease_renderer)
+crease_test(renderer_sampling_test SOURCES renderer_sampling_test.cpp LIBS crease_renderer)
 
 # Pipelines and the farm.
 crease_test(pipeline_test SOURCES pipeline_test.cpp LIBS crease_program crease_pipeline)

@@ -286,7 +286,8 @@ struct Agreement {
 };
 
 template <class Truth>
-Agreement floor_agreement(const Light& light, LightSampling sampling, Truth&& truth) {
+Agreement floor_agreement(const Light& light, LightSampling sampling, Truth&& truth,
+                          int samples = 64, Sampler sampler = Sampler::sobol) {
   const float albedo = 0.5f;
   Material m;
   m.albedo = Rgb::Constant(albedo);
@@ -301,9 +302,10 @@ Agreement floor_agreement(const Light& light, LightSampling sampling, Truth&& tr
                                          m, {light}));
   const AovLayout layout({}, {});
   RenderOptions o;
-  o.samples = 64;
+  o.samples = samples;
   o.max_depth = 1;
   o.sampling = sampling;
+  o.sampler = sampler;
   o.preview = false;
   const Image image = render_image(scene, layout, o);
   std::vector<double> difference;
@@ -311,14 +313,14 @@ Agreement floor_agreement(const Light& light, LightSampling sampling, Truth&& tr
   for (int y = 0; y < 24; ++y)
     for (int x = 0; x < 32; ++x) {
       if (image.at(x, y, 3) < 1) continue;
-      // The truth averaged over the pixel's footprint (4 × 4 points), as the box filter does.
+      // The truth averaged over the pixel's footprint (8 × 8 points), as the box filter does.
       double expected = 0;
-      for (int j = 0; j < 4; ++j)
-        for (int i = 0; i < 4; ++i) {
+      for (int j = 0; j < 8; ++j)
+        for (int i = 0; i < 8; ++i) {
           const Eigen::Vector3d d = camera.R.transpose() * camera.K.inverse() *
-                                    Eigen::Vector3d(x + (i + 0.5) / 4, y + (j + 0.5) / 4, 1);
+                                    Eigen::Vector3d(x + (i + 0.5) / 8, y + (j + 0.5) / 8, 1);
           const Eigen::Vector3d p = camera.centre() - camera.centre().z() / d.z() * d;
-          expected += albedo / kPi * truth(p) / 16;
+          expected += albedo / kPi * truth(p) / 64;
         }
       difference.push_back(image.at(x, y, 0) - expected);
       a.mean_truth += expected;
@@ -366,6 +368,39 @@ TEST(Integrator, RectLightAgreesUnderEveryStrategy) {
   rect.radiance = Rgb::Constant(3);
   expect_agreement("rect light", rect,
                    [&](const Eigen::Vector3d& p) { return test::polygon_irradiance(rect, p); });
+}
+
+TEST(Integrator, SobolErrorFallsFasterThanOneOverRootSpp) {
+  // The rect light over the floor: per pixel a smooth integral over the pixel and the light.
+  // The RMSE against Lambert's formula from 4 to 64 samples: 4× less for independent numbers
+  // (1/√spp); the stratified sampler measurably more, with no bias over the floor.
+  Light rect;
+  rect.type = LightType::Rect;
+  rect.centre = {0, 0.2f, 1.0f};
+  rect.edge_u = {1.2f, 0, 0};
+  rect.edge_v = {0, -0.8f, 0};
+  rect.radiance = Rgb::Constant(3);
+  const auto truth = [&](const Eigen::Vector3d& p) { return test::polygon_irradiance(rect, p); };
+  double rmse[2][2];
+  for (Sampler sampler : {Sampler::sobol, Sampler::independent})
+    for (int k = 0; k < 2; ++k) {
+      const Agreement a =
+          floor_agreement(rect, LightSampling::LightOnly, truth, k ? 64 : 4, sampler);
+      double sum = 0;
+      for (double d : a.differences) sum += d * d;
+      rmse[int(sampler)][k] = std::sqrt(sum / double(a.differences.size())) / a.mean_truth;
+      EXPECT_NEAR(a.difference.mean, 0, 4 * a.difference.error()) << int(sampler) << " " << k;
+    }
+  const double sobol = rmse[int(Sampler::sobol)][0] / rmse[int(Sampler::sobol)][1];
+  const double independent =
+      rmse[int(Sampler::independent)][0] / rmse[int(Sampler::independent)][1];
+  std::printf(
+      "rect light, relative RMSE at 4 and 64 spp: sobol %.2e %.2e (%.1f×), independent "
+      "%.2e %.2e (%.1f×)\n",
+      rmse[0][0], rmse[0][1], sobol, rmse[1][0], rmse[1][1], independent);
+  EXPECT_NEAR(independent, 4.0, 1.0);
+  EXPECT_GT(sobol, 6.0);
+  EXPECT_LT(rmse[int(Sampler::sobol)][1], rmse[int(Sampler::independent)][1] / 1.5);
 }
 
 TEST(Integrator, EnvironmentMapAgreesUnderEveryStrategy) {
@@ -594,6 +629,19 @@ TEST(Subsurface, ChromaticWalkGivesEachChannelItsOwnMediumsWalk) {
     reach[c] = d.mean / w.mean;
   }
   EXPECT_GT(reach[0], 2 * reach[2]);  // red comes out further from where it went in than blue
+
+  // The whole path's balance heuristic bounds every channel's weight by 3 α_k^n ≤ 3, however
+  // many times the walk scattered.
+  float largest = 0;
+  for (int i = 0; i < kWalks; ++i) {
+    SampleStream random(7, i, 0, 0);
+    Eigen::Vector3f direction = -Eigen::Vector3f::UnitZ();
+    Rgb throughput = Rgb::Ones();
+    if (subsurface_walk(embree, entry, direction, sigma_t, Rgb::Ones(), random, throughput))
+      largest = std::max(largest, throughput.maxCoeff());
+  }
+  EXPECT_LE(largest, 3.0f + 1e-4f);
+  EXPECT_GT(largest, 1.5f);  // and the bound is approached: the weights do vary
 }
 
 }  // namespace

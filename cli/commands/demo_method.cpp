@@ -303,7 +303,11 @@ class MethodRun {
     scene["materials"] = {{"skin", material}};
     scene["lights"] = lights;
     scene["samples"] = settings_.relight_samples;
-    scene["max_depth"] = 3;
+    // The surface-only renders are what summary.json compares, detail against detail: direct
+    // light only there, as a bounce's rare paths (a diffuse bounce, then a grazing GGX highlight
+    // toward the key light, 10× a pixel's value) would otherwise make one pixel most of the RMS
+    // of a difference of renders at the demo's samples.
+    scene["max_depth"] = subsurface ? 3 : 1;
     const std::string scene_path = paths::relit(light, variant, "json", subsurface);
     write_json(scene_path, scene);
     note(fmt::format("# the demo wrote {}", scene_path));
