@@ -258,7 +258,7 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
     if ((from_walk ? -1.0f : 1.0f) * ng.dot(wo) < 0) ng = -ng;
     exit.reset();
     const Bsdf bsdf = from_walk ? Bsdf::subsurface_exit(shading_normal(material, point), ng)
-                                : Bsdf(material, point, wo, !options_.preview);
+                                : Bsdf(material, point, wo, ng, !options_.preview);
     if (depth == 0) {
       if (offsets_.beauty >= 0) pixel[offsets_.beauty + 3] += 1;
       add(pixel, offsets_.albedo, bsdf.albedo());
@@ -273,6 +273,8 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
     random.set_dimension(1 + depth * dimensions_per_bounce);
     direct_light(bsdf, p, ng, random, path, depth == 0 ? &deferred : nullptr);
     if (options_.preview) break;  // direct light by next-event estimation alone: one shadow ray
+    // The path's last ray could only find emission at its end: not cast where none can be.
+    if (depth + 1 >= max_depth_ && !lights_.emission_on_rays()) break;
 
     const float u_lobe = random.next();
     const std::optional<Bsdf::Sample> bs = bsdf.sample(u_lobe, random.next2());

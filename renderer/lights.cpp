@@ -39,6 +39,10 @@ SceneLights::SceneLights(const std::vector<Light>& lights) : lights_(lights) {
     const LightType type = lights_[std::size_t(i)].type;
     if (type == LightType::Environment) environment_ = i;
     if (type == LightType::Sphere || type == LightType::Rect) area_lights_.push_back(i);
+    // A ray can find emission on every light but a directional one, unless it is black (an
+    // environment map is taken to hold light: a black one is a user's rare choice).
+    const Light& l = lights_[std::size_t(i)];
+    if (type != LightType::Directional && (l.radiance > 0).any()) emission_on_rays_ = true;
   }
   if (environment_ < 0 || !lights_[std::size_t(environment_)].map) return;
   const Image& map = *lights_[std::size_t(environment_)].map;

@@ -71,6 +71,9 @@ class SceneLights {
   }
   /// The environment seen along unit `direction` (index -1: there is none).
   std::optional<LightHit> environment(const Eigen::Vector3f& direction) const;
+  /// False when no ray can reach emission (only directional lights, or black ones): a path's
+  /// last ray, which could only find emission, is then not worth casting.
+  bool emission_on_rays() const { return emission_on_rays_; }
 
  private:
   std::optional<LightHit> closest_area_light(const Ray& ray) const;
@@ -82,6 +85,7 @@ class SceneLights {
   std::vector<Light> lights_;
   std::vector<int> area_lights_;  ///< the sphere and rect lights, which rays can hit
   int environment_ = -1;
+  bool emission_on_rays_ = false;
   std::optional<Distribution2D> environment_distribution_;
 };
 

@@ -22,6 +22,23 @@ Eigen::Vector3f reflect(const Eigen::Vector3f& w, const Eigen::Vector3f& m) {
 
 }  // namespace
 
+Eigen::Vector3f valid_reflection_normal(const Eigen::Vector3f& n, const Eigen::Vector3f& ng,
+                                        const Eigen::Vector3f& wo) {
+  const float cos_g = wo.dot(ng);
+  const float margin = std::min(0.01f, 0.9f * cos_g);
+  const auto above = [&](const Eigen::Vector3f& m) { return reflect(wo, m).dot(ng) >= margin; };
+  if (!(cos_g > 0) || above(n)) return n;
+  // ng itself passes (its mirror direction is at cos_g ≥ margin above the surface): bisect the
+  // arc from n to ng for the normal nearest n that passes, 24 halvings (to 2^−24 of the arc).
+  const auto along = [&](float t) { return ((1 - t) * n + t * ng).normalized(); };
+  float lo = 0, hi = 1;
+  for (int i = 0; i < 24; ++i) {
+    const float mid = 0.5f * (lo + hi);
+    (above(along(mid)) ? hi : lo) = mid;
+  }
+  return along(hi);
+}
+
 Eigen::Vector3f shading_normal(const Material& material, const MeshShading::Point& point) {
   if (!material.normal_map && !material.detail.map) return point.frame.normal.cast<float>();
   Eigen::Vector3f n = Eigen::Vector3f::UnitZ();
@@ -41,10 +58,11 @@ Eigen::Vector3f shading_normal(const Material& material, const MeshShading::Poin
 }
 
 Bsdf::Bsdf(const Material& material, const MeshShading::Point& point, const Eigen::Vector3f& wo,
-           bool subsurface) {
+           const Eigen::Vector3f& ng, bool subsurface) {
   const Eigen::Vector3f n_frame = point.frame.normal.cast<float>();
   Eigen::Vector3f n = shading_normal(material, point);
   if (n.dot(wo) < 0 && n_frame.dot(wo) < 0) n = -n;  // the back side
+  n = valid_reflection_normal(n, ng, wo);
   // Keep the tangent toward +u so that anisotropic extensions see the UV layout (the isotropic
   // lobes do not depend on it): the frame's own where n is its normal (without maps), which is
   // perpendicular to it already, else made so by Gram-Schmidt.

@@ -44,6 +44,20 @@ struct ShadingFrame {
 /// (nodes/mesh/tangent_frame.h: x = T toward +u, y = B toward +v, z = N). Unit.
 Eigen::Vector3f shading_normal(const Material& material, const MeshShading::Point& point);
 
+/// The shading normal's policy at grazing angles. Where a shading normal n (interpolated, or
+/// bent by a normal or detail map) differs from the facet's geometric normal ng, the mirror
+/// direction of the view about n can fall below the facet, and at a silhouette n can face away
+/// from the viewer altogether: a BSDF about n would then reflect nothing back (a dark rim) or
+/// send paths into the surface. So n is bent toward ng, in the plane of the two, just far enough
+/// that the mirror direction of unit `wo` is at least min(0.01, 0.9 · wo·ng) above the facet
+/// (cosine with ng), the approach production renderers take (Cycles' "ensure valid reflection";
+/// Keller et al., "The Iray light transport simulation and rendering system", 2017, §A.3).
+/// Returns n itself wherever it already passes, and where wo is not above ng. The bent normal is
+/// an ordinary unit normal of an energy-conserving BSDF: it changes where light goes, never how
+/// much (the white furnace holds). Unit `n` and `ng`.
+Eigen::Vector3f valid_reflection_normal(const Eigen::Vector3f& n, const Eigen::Vector3f& ng,
+                                        const Eigen::Vector3f& wo);
+
 /// The BSDF at one shading point seen from one outgoing direction ωo: f(ωo, ωi) as a diffuse
 /// and a specular part (the diffuse and specular AOVs), the density of the mixture that sample()
 /// draws from, in world directions pointing away from the surface. It holds ωo and what depends
@@ -53,8 +67,10 @@ class Bsdf {
  public:
   /// `subsurface`: skin's diffuse base goes under the surface (sample() returns entries, eval()
   /// has no diffuse part); false for Lambert, in preview, and when the mean free path is 0.
+  /// `ng`: the unit geometric normal on the side of unit `wo`; the shading normal is bent toward
+  /// it where it must be (valid_reflection_normal()).
   Bsdf(const Material& material, const MeshShading::Point& point, const Eigen::Vector3f& wo,
-       bool subsurface);
+       const Eigen::Vector3f& ng, bool subsurface);
 
   /// Where a subsurface walk leaves the surface: a white Lambertian (the diffuse transmission
   /// out; the walk carried the colour) about the exit's shading normal `n`, normal and detail

@@ -14,6 +14,7 @@
 #include <tbb/global_control.h>
 
 #include "renderer/integrator.h"
+#include "renderer/materials.h"
 #include "renderer/subsurface.h"
 #include "tests/expect_error.h"
 #include "tests/polygon_irradiance.h"
@@ -134,6 +135,74 @@ TEST(Integrator, WhiteFurnace) {
   RecordProperty("furnace_error", std::to_string(s.mean - 1));
   std::printf("white furnace: mean %.5f (error %.2e, standard error %.2e)\n", s.mean, s.mean - 1,
               s.error());
+}
+
+TEST(Integrator, CoarseShadingNormalsNeitherDarkenSilhouettesNorGainEnergy) {
+  // The white furnace on a coarse mesh (a cube refined once: flat facets under the limit
+  // surface's smooth normals), where at the silhouette the shading normal faces away from the
+  // viewer while the facet faces it. The bent shading normal keeps those pixels lit; the mean
+  // stays at most 1 (no energy gained) and the silhouette's pixels, fully covered ones beside
+  // the background, within a few percent of the interior's.
+  Material white;
+  white.albedo = Rgb::Ones();
+  Light sky;
+  sky.type = LightType::Environment;
+  sky.radiance = Rgb::Ones();
+  const RenderScene scene(one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 30, 48, 48),
+                                         test::cube_mesh(1), white, {sky},
+                                         {SubdivScheme::Catmark, 1, {}}));
+  RenderOptions o;
+  o.samples = 64;
+  o.max_depth = 8;
+  const Image image = render_image(scene, AovLayout({}, {}), o);
+  std::vector<double> all, rim;
+  for (int y = 1; y < 47; ++y)
+    for (int x = 1; x < 47; ++x) {
+      if (image.at(x, y, 3) < 1) continue;
+      all.push_back(image.at(x, y, 0));
+      bool edge = false;
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) edge = edge || image.at(x + dx, y + dy, 3) < 1;
+      if (edge) rim.push_back(image.at(x, y, 0));
+    }
+  const Stats a = stats(all), r = stats(rim);
+  std::printf("coarse furnace: mean %.4f (standard error %.1e), silhouette %.4f (%.1e, %d px)\n",
+              a.mean, a.error(), r.mean, r.error(), r.n);
+  ASSERT_GT(r.n, 40);
+  EXPECT_LT(a.mean, 1.0 + 4 * a.error());
+  EXPECT_GT(r.mean, 0.95 * a.mean);
+}
+
+TEST(ShadingNormal, BentJustEnoughForTheMirrorDirectionToClearTheFacet) {
+  const Eigen::Vector3f ng = Eigen::Vector3f::UnitZ();
+  SampleStream random(0, 0, 0, 0);
+  int bent = 0;
+  for (int i = 0; i < 2000; ++i) {
+    // Views from 0.5° to 90° above the facet; shading normals up to 60° from it.
+    const Eigen::Vector2f u = random.next2(), v = random.next2();
+    const float view = float(0.5 + 89.5 * u.x()) * float(kPi / 180), phi = float(2 * kPi * u.y());
+    const Eigen::Vector3f wo(std::cos(view) * std::cos(phi), std::cos(view) * std::sin(phi),
+                             std::sin(view));
+    const float tilt = float(kPi / 3 * v.x()), psi = float(2 * kPi * v.y());
+    const Eigen::Vector3f n(std::sin(tilt) * std::cos(psi), std::sin(tilt) * std::sin(psi),
+                            std::cos(tilt));
+    const Eigen::Vector3f m = valid_reflection_normal(n, ng, wo);
+    const float margin = std::min(0.01f, 0.9f * wo.z());
+    const Eigen::Vector3f r = 2 * wo.dot(m) * m - wo;
+    EXPECT_NEAR(m.norm(), 1, 1e-5f);
+    EXPECT_GE(r.z(), margin - 1e-4f) << i;
+    EXPECT_GT(wo.dot(m), 0) << i;  // the view is above the bent normal's hemisphere
+    if ((2 * wo.dot(n) * n - wo).z() >= margin) {
+      EXPECT_EQ(m, n) << i;  // already valid: untouched
+    } else {
+      ++bent;
+      // In the plane of n and ng, between them, and no further than needed: just at the margin.
+      EXPECT_NEAR(m.dot(n.cross(ng).normalized()), 0, 1e-4f) << i;
+      EXPECT_GE(m.z(), n.z() - 1e-6f) << i;
+      EXPECT_NEAR(r.z(), margin, 2e-3f) << i;
+    }
+  }
+  EXPECT_GT(bent, 100);
 }
 
 TEST(Integrator, LambertSphereFollowsTheCosineLaw) {
