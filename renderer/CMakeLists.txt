@@ -7,6 +7,7 @@
 add_library(crease_renderer STATIC
   aov.cpp
   camera_rays.cpp
+  primary_hits.cpp
   embree_scene.cpp
   integrator.cpp
   lights.cpp

@@ -17,8 +17,20 @@ CameraRays::CameraRays(const Camera& camera, int frame, bool centred, Sampler sa
       centred_(centred),
       sampler_(sampler) {}
 
+CameraSample CameraRays::sample_at(int x, int y, int sample) const {
+  SampleStream random(frame_, x, y, sample, sampler_);
+  const Eigen::Vector2f jitter = centred_ ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
+  const Eigen::Vector3f d =
+      world_from_pixel_ * Eigen::Vector3f(float(x) + jitter.x(), float(y) + jitter.y(), 1);
+  return {x,
+          y,
+          random,
+          {origin_, d.normalized(), 0, std::numeric_limits<float>::infinity()},
+          std::nullopt};
+}
+
 void CameraRays::trace(const EmbreeScene& scene, int sample, const Rect& rows,
-                       std::vector<CameraSample>& out) const {
+                       std::vector<CameraSample>& out, const PixelMask& skip) const {
   assert(rows.height() == 1 || rows.height() == 2);
   out.clear();
   constexpr int kPacket = 2 * kTileWidth;
@@ -29,17 +41,26 @@ void CameraRays::trace(const EmbreeScene& scene, int sample, const Rect& rows,
     int n = 0;
     for (int y = rows.y0; y < rows.y1; ++y)
       for (int x = tx; x < std::min(tx + kTileWidth, rows.x1); ++x) {
-        SampleStream random(frame_, x, y, sample, sampler_);
-        const Eigen::Vector2f jitter = centred_ ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
-        const Eigen::Vector3f d =
-            world_from_pixel_ * Eigen::Vector3f(float(x) + jitter.x(), float(y) + jitter.y(), 1);
-        rays[n] = {origin_, d.normalized(), 0, std::numeric_limits<float>::infinity()};
-        out.push_back({x, y, random, rays[n], std::nullopt});
-        ++n;
+        if (skip(x, y)) continue;
+        out.push_back(sample_at(x, y, sample));
+        rays[n++] = out.back().ray;
       }
     scene.intersect_coherent(rays, hits, n);
     for (int i = 0; i < n; ++i) out[first + std::size_t(i)].hit = hits[i];
   }
+}
+
+void CameraRays::reuse(const std::optional<Hit>* const* hits, int sample, const Rect& rows,
+                       std::vector<CameraSample>& out, const PixelMask& skip) const {
+  assert(rows.height() == 1 || rows.height() == 2);
+  out.clear();
+  for (int tx = rows.x0; tx < rows.x1; tx += kTileWidth)
+    for (int y = rows.y0; y < rows.y1; ++y)
+      for (int x = tx; x < std::min(tx + kTileWidth, rows.x1); ++x) {
+        if (skip(x, y)) continue;
+        out.push_back(sample_at(x, y, sample));
+        out.back().hit = hits[y - rows.y0][x - rows.x0];
+      }
 }
 
 }  // namespace crease::renderer

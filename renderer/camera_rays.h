@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstdint>
 #include <optional>
 #include <vector>
 
@@ -22,6 +23,17 @@ struct CameraSample {
   std::optional<Hit> hit;
 };
 
+/// Pixels of `region` that a sample pass leaves out: `done`, one flag per pixel row by row
+/// (null: none).
+struct PixelMask {
+  const std::uint8_t* done = nullptr;
+  Rect region;
+  bool operator()(int x, int y) const {
+    return done && done[std::size_t(y - region.y0) * std::size_t(region.width()) +
+                        std::size_t(x - region.x0)];
+  }
+};
+
 /// The renderer's primary visibility: pinhole camera rays (nodes/capture/camera.h's model: the
 /// pixel position through K⁻¹ into the camera frame, then Rᵀ into the world) and their closest
 /// hits.
@@ -37,8 +49,14 @@ class CameraRays {
   /// last tile narrower when the width is not a multiple of 4), each tile one Embree packet, as
   /// compact tiles traverse faster than rows. A sample's hit does not depend on its tile
   /// (EmbreeScene::intersect_coherent), so the image does not depend on how rows are paired.
-  void trace(const EmbreeScene& scene, int sample, const Rect& rows,
-             std::vector<CameraSample>& out) const;
+  /// Pixels `skip(x, y)` are left out (adaptive sampling's converged pixels), the rest keep
+  /// their order.
+  void trace(const EmbreeScene& scene, int sample, const Rect& rows, std::vector<CameraSample>& out,
+             const PixelMask& skip = {}) const;
+  /// As trace(), with each sample's hit taken from `hits` (the rows' hits row by row, as
+  /// PrimaryHits stores what trace() found) instead of tracing it.
+  void reuse(const std::optional<Hit>* const* hits, int sample, const Rect& rows,
+             std::vector<CameraSample>& out, const PixelMask& skip = {}) const;
 
   static constexpr int kTileWidth = 4;  ///< a packet of eight rays covers 4 × 2 pixels
 
@@ -49,6 +67,8 @@ class CameraRays {
  private:
   Eigen::Matrix3f world_from_pixel_;
   Eigen::Vector3f origin_, axis_;
+  CameraSample sample_at(int x, int y, int sample) const;
+
   int frame_;
   bool centred_;
   Sampler sampler_;

@@ -2,6 +2,7 @@
 #include "renderer/integrator.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 
@@ -318,9 +319,9 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
 
 }  // namespace
 
-void render(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options,
-            const Rect& region, const ImageView& out,
-            const std::function<void(int done, int total)>& on_pass) {
+RenderStats render(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options,
+                   const Rect& region, const ImageView& out,
+                   const std::function<void(int done, int total)>& on_pass) {
   require_covers(out, region, "render", "output");
   if (out.channels() != layout.channels())
     throw_processing(fmt::format("render: the output has {} channels; the AOVs need {}",
@@ -329,7 +330,36 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
       options.preview ? 1 : (options.samples > 0 ? options.samples : scene.samples());
   const Integrator integrator(scene, layout, options);
   const int depth = layout.offset(AovKind::Depth), normal = layout.offset(AovKind::Normal);
+  const int beauty = layout.offset(AovKind::Beauty);
   const int channels = layout.channels();
+  const Adaptive adaptive = options.adaptive.value_or(scene.adaptive());
+  const bool adapt = !options.preview && adaptive.threshold > 0 && beauty >= 0;
+  const int min_samples = std::max(1, adaptive.min_samples);
+  // Per pixel of the region, row by row: converged (left out of later passes), and the running
+  // sums of its samples' luminance and its square, for the error estimate.
+  const std::size_t area = std::size_t(region.area());
+  std::vector<std::uint8_t> done(adapt ? area : 0, 0);
+  std::vector<double> sum_y(adapt ? area : 0, 0.0), sum_y2(adapt ? area : 0, 0.0);
+  const PixelMask skip{adapt ? done.data() : nullptr, region};
+  PrimaryHits* const store = options.primary_hits;
+  const bool stored =
+      store &&
+      store->prepare({scene.shared_geometry(), scene.camera(), options.frame,
+                      options.sampler.value_or(scene.sampler()), options.preview, region, samples});
+  std::atomic<long long> traced{0}, reused{0};
+  const auto index = [&](int x, int y) {
+    return std::size_t(y - region.y0) * std::size_t(region.width()) + std::size_t(x - region.x0);
+  };
+  // Sums become means by the pixel's count (Z is a minimum; N is made unit again).
+  const auto finish = [&](float* p, int n) {
+    if (n > 1)
+      for (int c = 0; c < channels; ++c)
+        if (c != depth) p[c] /= float(n);
+    if (normal >= 0) {
+      Eigen::Map<Eigen::Vector3f> v(p + normal);
+      if (v.norm() > 0) v.normalize();
+    }
+  };
   for (int s = 0; s < samples; ++s) {
     // The work is split in pairs of rows counted from the region's top, so every pair (but a
     // last single row) fills whole 4 × 2 packets whatever the thread count.
@@ -345,8 +375,26 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
       std::vector<DeferredLight> deferred;
       constexpr std::size_t kTile = 2 * CameraRays::kTileWidth;
       for (int y = region.y0 + 2 * p0; y < std::min(region.y1, region.y0 + 2 * p1); y += 2) {
-        integrator.camera().trace(integrator.embree(), s,
-                                  {region.x0, y, region.x1, std::min(y + 2, region.y1)}, tiles);
+        const Rect rows{region.x0, y, region.x1, std::min(y + 2, region.y1)};
+        const std::optional<Hit>* hits[2] = {nullptr, nullptr};
+        if (stored)
+          for (int r = rows.y0; r < rows.y1; ++r) hits[r - rows.y0] = store->row(s, r);
+        if (stored && hits[0] && (rows.height() == 1 || hits[1])) {
+          integrator.camera().reuse(hits, s, rows, tiles, skip);
+          reused += (long long)tiles.size();
+        } else if (stored) {
+          // Every pixel traced while storing, converged or not: a later render may need them.
+          integrator.camera().trace(integrator.embree(), s, rows, tiles);
+          for (const CameraSample& c : tiles) store->fill(s, c.y)[c.x - region.x0] = c.hit;
+          for (int r = rows.y0; r < rows.y1; ++r) store->stored(s, r);
+          if (adapt)
+            tiles.erase(std::remove_if(tiles.begin(), tiles.end(),
+                                       [&](const CameraSample& c) { return skip(c.x, c.y); }),
+                        tiles.end());
+        } else {
+          integrator.camera().trace(integrator.embree(), s, rows, tiles, skip);
+        }
+        traced += (long long)tiles.size();
         // A window ahead of the tile being shaded, triangles twice as far as corners: fetched
         // for two rows at once, the records were evicted again by the sky's incoherent shadow
         // rays before their turn (measured: preview 176.3 → 173.6 ms on one core).
@@ -366,23 +414,34 @@ void render(const RenderScene& scene, const AovLayout& layout, const RenderOptio
             integrator.sample(tiles[k], p, deferred);
           }
           integrator.shade_deferred(deferred);
-          if (s + 1 < samples) continue;
-          // The last sample: sums become means (Z is a minimum; N is made unit again).
           for (std::size_t k = t; k < end; ++k) {
             float* p = out.pixel(tiles[k].x, tiles[k].y);
-            if (samples > 1)
-              for (int c = 0; c < channels; ++c)
-                if (c != depth) p[c] /= float(samples);
-            if (normal >= 0) {
-              Eigen::Map<Eigen::Vector3f> n(p + normal);
-              if (n.norm() > 0) n.normalize();
+            if (adapt) {
+              // This sample's luminance: the change of the pixel's sum (its deferred light is in).
+              const std::size_t i = index(tiles[k].x, tiles[k].y);
+              const double total = luminance(Rgb(p[beauty], p[beauty + 1], p[beauty + 2]));
+              const double y_sample = total - sum_y[i];
+              sum_y[i] = total;
+              sum_y2[i] += y_sample * y_sample;
+              const int n = s + 1;
+              if (n >= std::max(2, min_samples) && n < samples) {
+                const double mean = total / n;
+                const double variance = std::max(0.0, sum_y2[i] / n - mean * mean) * n / (n - 1);
+                if (std::sqrt(variance / n) <= adaptive.threshold * std::sqrt(mean + 1e-4)) {
+                  done[i] = 1;
+                  finish(p, n);
+                  continue;
+                }
+              }
             }
+            if (s + 1 == samples) finish(p, samples);
           }
         }
       }
     });
     if (on_pass) on_pass(s + 1, samples);
   }
+  return {traced.load(), reused.load()};
 }
 
 }  // namespace crease::renderer

@@ -6,6 +6,7 @@
 
 #include "nodes/image/image_view.h"
 #include "renderer/aov.h"
+#include "renderer/primary_hits.h"
 #include "renderer/render_scene.h"
 #include "renderer/sampling.h"
 
@@ -27,7 +28,17 @@ struct RenderOptions {
   /// at each pixel's centre, no subsurface scattering; `sampling` is ignored.
   bool preview = false;
   LightSampling sampling = LightSampling::Mis;
-  std::optional<Sampler> sampler;  ///< nullopt: the scene's
+  std::optional<Sampler> sampler;    ///< nullopt: the scene's
+  std::optional<Adaptive> adaptive;  ///< nullopt: the scene's; ignored in preview
+  /// Where the camera rays' hits are kept between renders of the same geometry and camera
+  /// (renderer/primary_hits.h); null: traced every time.
+  PrimaryHits* primary_hits = nullptr;
+};
+
+/// What a render did.
+struct RenderStats {
+  long long samples = 0;  ///< camera samples traced over the region (adaptive: fewer)
+  long long reused = 0;   ///< of those, the ones whose hits came from primary_hits
 };
 
 /// Renders `region` of the scene's camera image into `out` (which covers it and has
@@ -43,10 +54,16 @@ struct RenderOptions {
 /// order or thread count. Every worker thread runs with
 /// flush-to-zero and denormals-are-zero (renderer/embree_scene.h).
 ///
+/// Adaptive sampling (the scene's Adaptive, or options.adaptive): after each pass, every pixel
+/// that has taken at least min_samples and whose error estimate is within the threshold stops;
+/// its sums become means by its own count, so all its AOVs stay consistent with its beauty. The
+/// decision looks at the pixel's own samples alone, so the image does not depend on the region
+/// split or the thread count either. Needs the beauty in the layout (it always is).
+///
 /// `on_pass(done, total)` is called after each pass of one sample per pixel (from the calling
 /// thread): the CLI prints its progress line there. No file is read or written here.
-void render(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options,
-            const Rect& region, const ImageView& out,
-            const std::function<void(int done, int total)>& on_pass = {});
+RenderStats render(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options,
+                   const Rect& region, const ImageView& out,
+                   const std::function<void(int done, int total)>& on_pass = {});
 
 }  // namespace crease::renderer

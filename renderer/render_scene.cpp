@@ -44,7 +44,8 @@ RenderScene::RenderScene(const Scene& scene, std::shared_ptr<const SceneGeometry
       geometry_(std::move(geometry)),
       samples_(scene.samples),
       max_depth_(scene.max_depth),
-      sampler_(scene.sampler) {
+      sampler_(scene.sampler),
+      adaptive_(scene.adaptive) {
   validate_camera(camera_, "scene camera");
   for (int i = 0; i < geometry_->mesh_count(); ++i) {
     const int m = geometry_->material_of(i);

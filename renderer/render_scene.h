@@ -60,9 +60,11 @@ class RenderScene {
   const std::vector<Material>& materials() const { return materials_; }
   const SceneLights& lights() const { return lights_; }
   const SceneGeometry& geometry() const { return *geometry_; }
+  const std::shared_ptr<const SceneGeometry>& shared_geometry() const { return geometry_; }
   int samples() const { return samples_; }
   int max_depth() const { return max_depth_; }
   Sampler sampler() const { return sampler_; }
+  const Adaptive& adaptive() const { return adaptive_; }
 
  private:
   Camera camera_;
@@ -71,6 +73,7 @@ class RenderScene {
   std::shared_ptr<const SceneGeometry> geometry_;
   int samples_ = 1, max_depth_ = 1;
   Sampler sampler_ = Sampler::sobol;
+  Adaptive adaptive_;
 };
 
 }  // namespace crease::renderer

@@ -116,6 +116,15 @@ struct Light {
   Eigen::Matrix3f orientation = Eigen::Matrix3f::Identity();
 };
 
+/// Adaptive sampling (SCENE.json `"adaptive"`): a pixel stops taking samples once the standard
+/// error of its mean luminance, seen through a square root (close to a display's encoding),
+/// σ_Y / √n / √(Y + 10⁻⁴), is at most `threshold`, after at least `min_samples`. Off at
+/// threshold 0.
+struct Adaptive {
+  float threshold = 0;
+  int min_samples = 16;
+};
+
 struct Scene {
   Camera camera;
   std::vector<SceneMesh> meshes;
@@ -124,6 +133,7 @@ struct Scene {
   int samples = 16;                  ///< samples per pixel
   int max_depth = 8;                 ///< scattering events per path (1: direct lighting only)
   Sampler sampler = Sampler::sobol;  ///< how a pixel's samples draw their numbers
+  Adaptive adaptive;                 ///< off unless its threshold is set
 };
 
 }  // namespace crease::renderer

@@ -17,8 +17,8 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
   result.inputs.push_back(path);
   const nlohmann::json document = read_json_file(path);
   const JsonValue root(path, document, "");
-  root.require_object(
-      {"camera", "meshes", "materials", "lights", "samples", "max_depth", "sampler", "aovs"});
+  root.require_object({"camera", "meshes", "materials", "lights", "samples", "max_depth", "sampler",
+                       "adaptive", "aovs"});
   const Reader reader{path.parent_path(), frame, &result.inputs};
   Scene& scene = result.scene;
 
@@ -34,6 +34,18 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
     else
       root["sampler"].fail(
           fmt::format("unknown sampler \"{}\"; expected sobol or independent", sampler));
+  }
+
+  if (root.has("adaptive")) {
+    const JsonValue a = root["adaptive"];
+    a.require_object({"threshold", "min_samples"});
+    if (!a.has("threshold")) a.fail("adaptive sampling needs a \"threshold\"");
+    scene.adaptive.threshold = float(a["threshold"].number());
+    if (!(scene.adaptive.threshold > 0 && scene.adaptive.threshold <= 1))
+      a["threshold"].fail(
+          fmt::format("expected a threshold in (0, 1], got {}", scene.adaptive.threshold));
+    if (a.has("min_samples"))
+      scene.adaptive.min_samples = whole_number(a["min_samples"], 2, 1 << 20);
   }
 
   scene.materials = read_materials(root["materials"], reader);

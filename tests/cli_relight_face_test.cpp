@@ -144,7 +144,11 @@ class RelightFace : public ::testing::Test {
     EXPECT_GT(left, 200);
     EXPECT_GT(right, 200);
     EXPECT_LT(worst_left, 0.01) << "degrees the zero half of the map turned a normal";
-    EXPECT_LT(worst_right, 0.25) << "degrees off the map's " << tilt << "° turn";
+    // Even there the mean of 16 normals, each turned about its own tangent, is the turned mean
+    // only to second order in their spread within the pixel: 0.47° at worst (0.25° with
+    // independent samples, which cluster more), against the map's 16.7°; a wrong axis, sign or
+    // strength would be degrees off.
+    EXPECT_LT(worst_right, 0.5) << "degrees off the map's " << tilt << "° turn";
     ASSERT_GT(plain_right, 0);
     std::printf("%s: %d + %d pixels, worst %.4f° and %.3f° off; right half %.3f times as bright\n",
                 name.c_str(), left, right, worst_left, worst_right, detail_right / plain_right);

@@ -548,6 +548,118 @@ TEST(Integrator, ImagesAreBitIdenticalForOneAndTwoThreads) {
               0);
 }
 
+/// Skin on a refined cube under a sky and a sphere light: subsurface, two GGX lobes, maps.
+Scene skin_cube_scene(int width, int height) {
+  Material skin;
+  skin.type = MaterialType::Skin;
+  skin.albedo = {0.8f, 0.5f, 0.4f};
+  skin.mean_free_path = Rgb::Constant(0.3f);
+  skin.detail.map = constant_map({0.1f, 0, 0, 1});
+  Light sky;
+  sky.type = LightType::Environment;
+  sky.name = "sky";
+  sky.radiance = {0.3f, 0.4f, 0.5f};
+  Light sphere;
+  sphere.type = LightType::Sphere;
+  sphere.name = "sphere";
+  sphere.centre = {2, 2, 2};
+  sphere.radius = 0.5f;
+  sphere.radiance = Rgb::Constant(8);
+  return one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 35, width, height),
+                        test::cube_mesh(1), skin, {sky, sphere}, {SubdivScheme::Catmark, 2, {}});
+}
+
+TEST(Integrator, AdaptiveSamplingStopsConvergedPixelsAndKeepsTheImage) {
+  // The background (the sky seen directly: one value whatever the sample) converges at
+  // min_samples; the cube's pixels take more. The image agrees with the full render within its
+  // noise, is the same for one and two threads and a region, and its AOVs still split its beauty.
+  Scene s = skin_cube_scene(24, 20);
+  const RenderScene scene(s);
+  const AovLayout layout(AovLayout::default_names(), s.lights);
+  RenderOptions full;
+  full.samples = 64;
+  RenderOptions adaptive = full;
+  adaptive.adaptive = Adaptive{0.02f, 8};
+  const Rect image = Rect::from_size(24, 20);
+  Image reference(image, layout.channels()), one(image, layout.channels()),
+      two(image, layout.channels());
+  const RenderStats all = render(scene, layout, full, image, reference);
+  RenderStats fewer;
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    fewer = render(scene, layout, adaptive, image, one);
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    render(scene, layout, adaptive, image, two);
+  }
+  EXPECT_EQ(all.samples, 64LL * 24 * 20);
+  EXPECT_LT(fewer.samples, all.samples * 3 / 4);
+  EXPECT_GT(fewer.samples, 8LL * 24 * 20);
+  std::printf("adaptive: %lld of %lld samples\n", fewer.samples, all.samples);
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
+  const Rect band{3, 5, 17, 9};
+  Image part(band, layout.channels());
+  render(scene, layout, adaptive, band, part);
+  for (int y = band.y0; y < band.y1; ++y)
+    EXPECT_EQ(std::memcmp(part.pixel(band.x0, y), one.pixel(band.x0, y),
+                          std::size_t(band.width() * layout.channels()) * sizeof(float)),
+              0);
+  // Against the full render: the mean difference over the image within its noise, and
+  // diffuse + specular = beauty per pixel on the cube.
+  std::vector<double> difference;
+  const int d = layout.offset(AovKind::Diffuse), sp = layout.offset(AovKind::Specular);
+  for (int y = 0; y < 20; ++y)
+    for (int x = 0; x < 24; ++x) {
+      difference.push_back(one.at(x, y, 0) - reference.at(x, y, 0));
+      if (one.at(x, y, 3) == 1)
+        EXPECT_NEAR(one.at(x, y, d) + one.at(x, y, sp), one.at(x, y, 0),
+                    1e-4f * (1 + one.at(x, y, 0)));
+    }
+  const Stats st = stats(difference);
+  EXPECT_NEAR(st.mean, 0, 4 * st.error() + 1e-6);
+}
+
+TEST(Integrator, ReusedCameraHitsGiveTheImageOfARenderFromScratch) {
+  // Two renders of one geometry and camera under different lights and materials: the second
+  // finds every camera hit in the store and is bit for bit the render without it.
+  const Scene s = skin_cube_scene(20, 16);
+  const auto geometry = std::make_shared<const SceneGeometry>(std::vector<SceneMesh>(s.meshes));
+  Scene second = s;
+  second.lights[1].centre = {-2, 1, 2};  // the sphere light moved
+  second.materials[0].albedo = {0.4f, 0.6f, 0.7f};
+  const RenderScene a(s, geometry), b(second, geometry);
+  const AovLayout layout(AovLayout::default_names(), s.lights);
+  PrimaryHits store;
+  RenderOptions o;
+  o.samples = 4;
+  o.primary_hits = &store;
+  const Rect image = Rect::from_size(20, 16);
+  Image first(image, layout.channels()), reused(image, layout.channels()),
+      fresh(image, layout.channels());
+  EXPECT_EQ(render(a, layout, o, image, first).reused, 0);
+  const RenderStats stats_b = render(b, layout, o, image, reused);
+  EXPECT_EQ(stats_b.reused, 4LL * 20 * 16);
+  RenderOptions plain = o;
+  plain.primary_hits = nullptr;
+  render(b, layout, plain, image, fresh);
+  EXPECT_EQ(std::memcmp(reused.data(), fresh.data(), fresh.size() * sizeof(float)), 0);
+  // Another camera, or other geometry, is traced again.
+  Scene moved = second;
+  moved.camera = look_at({0.5, 0, 4}, {0, 0, 0}, {0, 1, 0}, 35, 20, 16);
+  EXPECT_EQ(render(RenderScene(moved, geometry), layout, o, image, reused).reused, 0);
+  EXPECT_EQ(render(RenderScene(second), layout, o, image, reused).reused, 0);
+  // And with adaptive sampling too, where the first render skipped converged pixels.
+  o.adaptive = Adaptive{0.05f, 2};
+  plain.adaptive = o.adaptive;
+  PrimaryHits adaptive_store;
+  o.primary_hits = &adaptive_store;
+  render(a, layout, o, image, first);
+  render(b, layout, o, image, reused);
+  render(b, layout, plain, image, fresh);
+  EXPECT_EQ(std::memcmp(reused.data(), fresh.data(), fresh.size() * sizeof(float)), 0);
+}
+
 TEST(Integrator, AovsSplitTheBeauty) {
   // diffuse + specular = beauty on surfaces (nothing there is emission seen directly).
   Material skin;

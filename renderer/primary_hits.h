@@ -1,0 +1,61 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <vector>
+
+#include "nodes/capture/camera.h"
+#include "nodes/image/rect.h"
+#include "renderer/embree_scene.h"
+#include "renderer/render_scene.h"
+#include "renderer/sampling.h"
+
+namespace crease::renderer {
+
+/// The camera rays' closest hits of a render, kept for the next: a render of the same geometry
+/// (the same SceneGeometry object) from the same camera, frame, sampler, pixel placement
+/// (preview or not), region and samples finds its camera rays' hits here instead of tracing
+/// them. Hits do not depend on lights or materials, so a light dragged in the Relight node, a
+/// lookdev rig's lights and sweeps, and its variants' materials all reuse them; the image is
+/// bit-identical to one traced from scratch (a ray's hit does not depend on how it was traced,
+/// EmbreeScene::intersect_coherent). The shading points are evaluated again from the hits: an
+/// interpolation of the hit triangle's records, a small part of a sample's cost.
+///
+/// Hits are stored row by row as render() traces them (a pass of adaptive sampling traces whole
+/// rows while it stores, so that a later render with other converged pixels finds every hit).
+/// A render whose hits would need more than `max_bytes` (24 bytes a sample) stores nothing and
+/// traces as if there were no store. Not for concurrent renders.
+class PrimaryHits {
+ public:
+  explicit PrimaryHits(std::size_t max_bytes = std::size_t(512) << 20) : max_bytes_(max_bytes) {}
+
+  struct Key {
+    std::weak_ptr<const SceneGeometry> geometry;
+    Camera camera;
+    int frame = 0;
+    Sampler sampler = Sampler::sobol;
+    bool centred = false;
+    Rect region;
+    int samples = 0;
+  };
+  /// Makes the store hold `key`'s hits: kept when it held them already, emptied otherwise.
+  /// False when they would not fit in max_bytes (nothing is stored then).
+  bool prepare(const Key& key);
+  /// Row y (of the region) of sample s: its region.width() hits, or null when not stored yet.
+  const std::optional<Hit>* row(int s, int y) const;
+  /// Row y of sample s, to be written (by one thread; rows are disjoint), then stored().
+  std::optional<Hit>* fill(int s, int y);
+  void stored(int s, int y);
+
+ private:
+  bool same(const Key& key) const;
+  std::size_t max_bytes_;
+  std::optional<Key> key_;
+  std::vector<std::optional<Hit>> hits_;
+  std::vector<std::uint8_t> stored_;  ///< per (sample, row)
+};
+
+}  // namespace crease::renderer
