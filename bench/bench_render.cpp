@@ -10,10 +10,16 @@
 //   (goal ≥ 0.8); and the rate of the whole first pass with shading and the default AOVs (a
 //   render with no lights), with its ratio;
 // - path-tracing samples per second (skin with subsurface, a key light and a sky, depth 4);
-// - preview time at 960 × 540 (goal ≤ 100 ms).
-// Runs in well under a minute on 2 cores.
+// - preview time at 960 × 540 (goal ≤ 100 ms), and the same frames with the camera hits kept
+//   between them (PrimaryHits) while the key light moves, as the Relight node renders them;
+// - each sampler's relative RMSE against its own 1024-spp render at 4, 16 and 64 spp and the
+//   time each took, and the error each reaches in the time independent numbers take for 16
+//   spp (Lambert albedo 0.5, one directional light, black background, 320 × 240, depth 4:
+//   the set-up of the comparison with Cycles in renderer/README.md).
+// Runs in about a minute on 2 cores.
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <vector>
@@ -193,6 +199,89 @@ int main() {
   std::printf(
       "preview 960x540 (key + sky, 20 frames): best %.1f ms, median %.1f ms (goal <= 100 ms)\n",
       frames.front(), 0.5 * (frames[9] + frames[10]));
+
+  // The Relight node while a light is dragged: the same camera and geometry, the key moved
+  // each frame; with the hits kept, only the first frame traces camera rays.
+  PrimaryHits kept_hits;
+  RenderOptions kept = preview;
+  kept.primary_hits = &kept_hits;
+  std::vector<double> relit;
+  long long reused = 0;
+  for (int run = 0; run < 21; ++run) {
+    Scene moved = scene;
+    const float a = 0.05f * float(run);
+    moved.lights[0].direction = Eigen::Vector3f(0.4f + a, 0.5f, 0.8f - a).normalized();
+    const RenderScene frame(moved, geometry);
+    start = std::chrono::steady_clock::now();
+    const RenderStats stats = renderer::render(frame, layout, kept, half.bounds(), half);
+    if (run > 0) relit.push_back(seconds_since(start) * 1e3);
+    reused += stats.reused;
+  }
+  std::sort(relit.begin(), relit.end());
+  std::printf(
+      "preview 960x540 with the camera hits kept while the key light moves (20 frames after the "
+      "first): best %.1f ms, median %.1f ms (%.2f x the preview's best); %lld hits reused\n",
+      relit.front(), 0.5 * (relit[9] + relit[10]), relit.front() / frames.front(), reused);
+
+  // Samplers at equal time, each against its own high-sample render.
+  Scene plain;
+  plain.meshes = scene.meshes;
+  Material lambert;
+  lambert.albedo = Rgb::Constant(0.5f);
+  plain.materials = {lambert};
+  plain.lights = {key};
+  plain.max_depth = 4;
+  plain.camera = look_at(eye, target, {0, 1, 0}, 35, 320, 240);
+  const RenderScene grey(plain, geometry);
+  const AovLayout beauty({}, {});
+  const Rect small_image = Rect::from_size(320, 240);
+  // Per sampler: (seconds, relative RMSE) at 4, 16 and 64 spp.
+  std::vector<std::pair<double, double>> measured[2];
+  for (Sampler sampler : {Sampler::sobol, Sampler::independent}) {
+    const char* name = sampler == Sampler::sobol ? "sobol" : "independent";
+    RenderOptions o;
+    o.sampler = sampler;
+    o.samples = 1024;
+    Image reference(small_image, beauty.channels());
+    renderer::render(grey, beauty, o, small_image, reference);
+    double sum_ref = 0;
+    for (int y = 0; y < 240; ++y)
+      for (int x = 0; x < 320; ++x) sum_ref += reference.at(x, y, 0);
+    std::printf("sampler %s, relative RMSE against its 1024-spp render:", name);
+    for (int spp : {4, 16, 64}) {
+      o.samples = spp;
+      Image test(small_image, beauty.channels());
+      start = std::chrono::steady_clock::now();
+      renderer::render(grey, beauty, o, small_image, test);
+      const double t = seconds_since(start);
+      double sum = 0;
+      for (int y = 0; y < 240; ++y)
+        for (int x = 0; x < 320; ++x)
+          for (int c = 0; c < 3; ++c) {
+            const double d = test.at(x, y, c) - reference.at(x, y, c);
+            sum += d * d;
+          }
+      const double rmse = std::sqrt(sum / (3.0 * 320 * 240)) / (sum_ref / (320.0 * 240));
+      std::printf(" %d spp %.2f%% in %.3f s;", spp, 100 * rmse, t);
+      measured[int(sampler)].emplace_back(t, rmse);
+    }
+    std::printf("\n");
+  }
+  // At equal time: each sampler's error at the time independent numbers took for 16 spp,
+  // interpolated in log-log between its measured points.
+  const double budget = measured[int(Sampler::independent)][1].first;
+  const auto at_time = [&](const std::vector<std::pair<double, double>>& m) {
+    std::size_t k = 0;
+    while (k + 2 < m.size() && m[k + 1].first < budget) ++k;
+    const double f = std::log(budget / m[k].first) / std::log(m[k + 1].first / m[k].first);
+    return std::exp(std::log(m[k].second) + f * std::log(m[k + 1].second / m[k].second));
+  };
+  const double sobol_error = at_time(measured[int(Sampler::sobol)]),
+               independent_error = at_time(measured[int(Sampler::independent)]);
+  std::printf(
+      "samplers at equal time (%.3f s, independent's 16 spp): sobol %.2f%%, independent %.2f%% "
+      "(%.2f x less error)\n",
+      budget, 100 * sobol_error, 100 * independent_error, independent_error / sobol_error);
   std::printf("peak memory of the whole benchmark (with its raw Embree scene): %.0f MiB\n",
               peak_memory_mib());
   return 0;

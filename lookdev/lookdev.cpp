@@ -97,6 +97,12 @@ class LookdevRun {
     write_errors_.assign(cell_count(file_), std::string());
     std::vector<std::shared_ptr<const renderer::SceneGeometry>> geometries(file_.geometries.size());
     const renderer::Scene& scene = file_.scene.scene;
+    // The camera rays' hits of each geometry, kept from cell to cell: every light and variant on
+    // it from one camera finds them there (renderer/primary_hits.h), at most 512 MiB in all.
+    std::vector<std::unique_ptr<renderer::PrimaryHits>> hits;
+    for (std::size_t g = 0; g < file_.geometries.size(); ++g)
+      hits.push_back(std::make_unique<renderer::PrimaryHits>((std::size_t(512) << 20) /
+                                                             file_.geometries.size()));
     renderer::RenderOptions render_options;
     render_options.frame = 0;
     render_options.samples = options_.samples;
@@ -119,13 +125,13 @@ class LookdevRun {
                               file_.geometries[std::size_t(variant.geometry)].description,
                               geometry->triangle_count()));
             }
-            renderer::Scene s;  // the meshes are in `geometry`
+            renderer::Scene s = scene;  // with its samples, sampler, adaptive sampling
+            s.meshes.clear();           // they are in `geometry`
             s.camera = file_.cameras[c].camera;
             s.materials = variant.materials;
             s.lights = lighting.lights;
-            s.samples = scene.samples;
-            s.max_depth = scene.max_depth;
             const renderer::RenderScene render_scene(s, geometry);
+            render_options.primary_hits = hits[std::size_t(variant.geometry)].get();
             Image render = renderer::render_image(
                 render_scene, layout, render_options, [&](int done, int total) {
                   say(fmt::format("{} sample pass {}/{}", label, done, total));

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -57,9 +58,10 @@ class SampleStream {
   }
   float next() {
     if (sampler_ == Sampler::independent) return unit(mix(key_ + kGolden * ++counter_) >> 32);
+    // owen(reverse(i)) = reverse(laine_karras(i)): the two reversals between cancel.
     const std::uint64_t seed = mix(key_ + kGolden * ++counter_);
     const std::uint32_t i = owen(index_, std::uint32_t(seed));
-    return unit(owen(reverse_bits(i), std::uint32_t(seed >> 32)));
+    return unit(reverse_bits(laine_karras(i, std::uint32_t(seed >> 32))));
   }
   Eigen::Vector2f next2() {
     if (sampler_ == Sampler::independent) {
@@ -68,9 +70,9 @@ class SampleStream {
       return {float(bits >> 40) * 0x1p-24f, float((bits >> 16) & 0xffffffu) * 0x1p-24f};
     }
     const std::uint64_t seed = mix(key_ + kGolden * ++counter_);
-    const std::uint32_t i = owen(index_, std::uint32_t(seed));
+    const std::uint32_t i = owen(index_, std::uint32_t(seed));  // the shuffled index
     const std::uint64_t seed2 = mix(seed);
-    return {unit(owen(reverse_bits(i), std::uint32_t(seed >> 32))),
+    return {unit(reverse_bits(laine_karras(i, std::uint32_t(seed >> 32)))),
             unit(owen(sobol1(i), std::uint32_t(seed2)))};
   }
   /// The next call reads dimension `d` (≥ 0; the stream starts at 0).
@@ -102,24 +104,42 @@ class SampleStream {
     return (v >> 16) | (v << 16);
   }
   /// Sobol dimension 1 as a 32-bit fraction: column k of its generator matrix is row k of
-  /// Pascal's triangle mod 2, v_0 = 2^31 and v_k = v_(k−1) ⊕ (v_(k−1) >> 1).
+  /// Pascal's triangle mod 2, v_0 = 2^31 and v_k = v_(k−1) ⊕ (v_(k−1) >> 1). Linear over GF(2), so
+  /// the index is taken a byte at a time through tables of the columns' XORs.
   static std::uint32_t sobol1(std::uint32_t i) {
-    std::uint32_t x = 0;
-    for (std::uint32_t v = 1u << 31; i; i >>= 1, v ^= v >> 1)
-      if (i & 1) x ^= v;
-    return x;
+    const auto& t = sobol1_tables();
+    return t[0][i & 0xffu] ^ t[1][(i >> 8) & 0xffu] ^ t[2][(i >> 16) & 0xffu] ^ t[3][i >> 24];
   }
-  /// An Owen scramble of the 32-bit fraction `x` (bit 31 its first binary digit): the
-  /// Laine–Karras permutation, in Burley's improved form, on the reversed bits, where each bit is
-  /// changed by a hash of the bits below it, that is of the fraction's earlier digits.
-  static std::uint32_t owen(std::uint32_t x, std::uint32_t seed) {
-    x = reverse_bits(x);
+  using Sobol1Tables = std::array<std::array<std::uint32_t, 256>, 4>;
+  static const Sobol1Tables& sobol1_tables() {
+    static constexpr Sobol1Tables tables = [] {
+      std::array<std::uint32_t, 32> column{};
+      column[0] = 1u << 31;
+      for (int k = 1; k < 32; ++k)
+        column[std::size_t(k)] = column[std::size_t(k - 1)] ^ (column[std::size_t(k - 1)] >> 1);
+      Sobol1Tables t{};
+      for (std::size_t b = 0; b < 4; ++b)
+        for (std::uint32_t v = 0; v < 256; ++v)
+          for (std::size_t k = 0; k < 8; ++k)
+            if (v & (1u << k)) t[b][v] ^= column[8 * b + k];
+      return t;
+    }();
+    return tables;
+  }
+  /// The Laine–Karras permutation in Burley's improved form: each bit of x is changed by a hash
+  /// of the bits below it (and the seed).
+  static std::uint32_t laine_karras(std::uint32_t x, std::uint32_t seed) {
     x += seed;
     x ^= x * 0x6c50b47cu;
     x ^= x * 0xb82f1e52u;
     x ^= x * 0xc7afe638u;
     x ^= x * 0x8d22f6e6u;
-    return reverse_bits(x);
+    return x;
+  }
+  /// An Owen scramble of the 32-bit fraction `x` (bit 31 its first binary digit): laine_karras()
+  /// on the reversed bits, so that each digit is changed by a hash of the digits before it.
+  static std::uint32_t owen(std::uint32_t x, std::uint32_t seed) {
+    return reverse_bits(laine_karras(reverse_bits(x), seed));
   }
 
   Sampler sampler_;

@@ -612,9 +612,10 @@ TEST(Integrator, AdaptiveSamplingStopsConvergedPixelsAndKeepsTheImage) {
   for (int y = 0; y < 20; ++y)
     for (int x = 0; x < 24; ++x) {
       difference.push_back(one.at(x, y, 0) - reference.at(x, y, 0));
-      if (one.at(x, y, 3) == 1)
+      if (one.at(x, y, 3) == 1) {
         EXPECT_NEAR(one.at(x, y, d) + one.at(x, y, sp), one.at(x, y, 0),
                     1e-4f * (1 + one.at(x, y, 0)));
+      }
     }
   const Stats st = stats(difference);
   EXPECT_NEAR(st.mean, 0, 4 * st.error() + 1e-6);

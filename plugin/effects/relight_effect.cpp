@@ -8,6 +8,7 @@
 // scene file and shared by every render of the instance.
 #include <array>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -226,15 +227,18 @@ class RelightEffect final : public Effect {
     const ClipImage image = fetch_image(*this, kOutput, a, a.window, true);
     const OutputPixels out(image, window, top);
     for_each_band(region, [&](const Rect& band) {
+      const std::shared_ptr<HitSlot> slot = hit_slot(band);
+      const std::unique_lock held(slot->busy, std::try_to_lock);
+      renderer::RenderOptions o = options;
+      o.primary_hits = held.owns_lock() ? &slot->hits : nullptr;
       // The beauty renders straight into the output; an AOV through the full layout, of which
       // the output keeps the AOV's three channels and the beauty's coverage.
       if (output == Output::Beauty) {
-        renderer::render(ready, layout, options, band, out.view(),
-                         [&](int, int) { throw_if_aborted(); });
+        renderer::render(ready, layout, o, band, out.view(), [&](int, int) { throw_if_aborted(); });
         return;
       }
       Image all(band, layout.channels());
-      renderer::render(ready, layout, options, band, all, [&](int, int) { throw_if_aborted(); });
+      renderer::render(ready, layout, o, band, all, [&](int, int) { throw_if_aborted(); });
       copy_channels(out.view(), all, band, {aov_channels});
     });
     out.commit();
@@ -261,11 +265,9 @@ class RelightEffect final : public Effect {
   // lights: the scene's kept or not and scaled by the gain, then each enabled slot's. A scene
   // has at most one environment: a slot's replaces the scene's.
   static renderer::Scene lit_scene(const ParamValues& p, const renderer::Scene& from) {
-    renderer::Scene s;
-    s.camera = from.camera;
-    s.materials = from.materials;
-    s.samples = from.samples;
-    s.max_depth = from.max_depth;
+    renderer::Scene s = from;  // camera, materials, samples, depth, sampler, adaptive sampling
+    s.meshes.clear();          // the geometry is shared
+    s.lights.clear();
     std::vector<renderer::Light> added;
     int environment = 0;  // the slot that has one
     for (int i = 1; i <= kLightSlots; ++i) {
@@ -372,6 +374,7 @@ class RelightEffect final : public Effect {
   void purge_caches() override {
     const std::lock_guard lock(mutex_);
     scene_.reset();
+    hit_slots_.clear();
   }
 
   std::vector<const char*> clip_names() const override { return {kDetail, kOutput}; }
@@ -387,8 +390,24 @@ class RelightEffect final : public Effect {
                    data ? kOfxImageUnPreMultiplied : kOfxImagePreMultiplied);
   }
 
+  /// A band's camera hits, kept between renders (renderer/primary_hits.h): dragging a light
+  /// re-renders the same bands of the same geometry and camera.
+  struct HitSlot {
+    std::mutex busy;  ///< held by the render using it; another render of the band traces
+    renderer::PrimaryHits hits{std::size_t(256) << 20};
+  };
+  std::shared_ptr<HitSlot> hit_slot(const Rect& band) const {
+    const std::lock_guard lock(mutex_);
+    const std::array<int, 4> key{band.x0, band.y0, band.x1, band.y1};
+    if (hit_slots_.size() > 64 && !hit_slots_.count(key)) hit_slots_.clear();
+    auto& slot = hit_slots_[key];
+    if (!slot) slot = std::make_shared<HitSlot>();
+    return slot;
+  }
+
   mutable std::mutex mutex_;
   mutable std::shared_ptr<const LoadedScene> scene_;
+  mutable std::map<std::array<int, 4>, std::shared_ptr<HitSlot>> hit_slots_;
 };
 
 }  // namespace
