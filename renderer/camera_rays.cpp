@@ -17,16 +17,11 @@ CameraRays::CameraRays(const Camera& camera, int frame, bool centred, Sampler sa
       centred_(centred),
       sampler_(sampler) {}
 
-CameraSample CameraRays::sample_at(int x, int y, int sample) const {
-  SampleStream random(frame_, x, y, sample, sampler_);
+Ray CameraRays::ray_at(int x, int y, SampleStream& random) const {
   const Eigen::Vector2f jitter = centred_ ? Eigen::Vector2f(0.5f, 0.5f) : random.next2();
   const Eigen::Vector3f d =
       world_from_pixel_ * Eigen::Vector3f(float(x) + jitter.x(), float(y) + jitter.y(), 1);
-  return {x,
-          y,
-          random,
-          {origin_, d.normalized(), 0, std::numeric_limits<float>::infinity()},
-          std::nullopt};
+  return {origin_, d.normalized(), 0, std::numeric_limits<float>::infinity()};
 }
 
 void CameraRays::trace(const EmbreeScene& scene, int sample, const Rect& rows,
@@ -42,8 +37,10 @@ void CameraRays::trace(const EmbreeScene& scene, int sample, const Rect& rows,
     for (int y = rows.y0; y < rows.y1; ++y)
       for (int x = tx; x < std::min(tx + kTileWidth, rows.x1); ++x) {
         if (skip(x, y)) continue;
-        out.push_back(sample_at(x, y, sample));
-        rays[n++] = out.back().ray;
+        SampleStream random(frame_, x, y, sample, sampler_);
+        rays[n] = ray_at(x, y, random);
+        out.push_back({x, y, random, rays[n], std::nullopt});
+        ++n;
       }
     scene.intersect_coherent(rays, hits, n);
     for (int i = 0; i < n; ++i) out[first + std::size_t(i)].hit = hits[i];
@@ -58,8 +55,9 @@ void CameraRays::reuse(const std::optional<Hit>* const* hits, int sample, const 
     for (int y = rows.y0; y < rows.y1; ++y)
       for (int x = tx; x < std::min(tx + kTileWidth, rows.x1); ++x) {
         if (skip(x, y)) continue;
-        out.push_back(sample_at(x, y, sample));
-        out.back().hit = hits[y - rows.y0][x - rows.x0];
+        SampleStream random(frame_, x, y, sample, sampler_);
+        const Ray ray = ray_at(x, y, random);
+        out.push_back({x, y, random, ray, hits[y - rows.y0][x - rows.x0]});
       }
 }
 

@@ -67,7 +67,8 @@ class CameraRays {
  private:
   Eigen::Matrix3f world_from_pixel_;
   Eigen::Vector3f origin_, axis_;
-  CameraSample sample_at(int x, int y, int sample) const;
+  /// Pixel (x, y)'s camera ray, placed by `random`'s dimension 0 (read from it) or centred.
+  Ray ray_at(int x, int y, SampleStream& random) const;
 
   int frame_;
   bool centred_;

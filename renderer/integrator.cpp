@@ -96,6 +96,12 @@ struct DeferredLight {
   Rgb diffuse, specular;
 };
 
+/// The render's sampler: with one sample a pixel in preview there is nothing to stratify across
+/// samples, so the cheaper independent numbers.
+Sampler sampler_of(const RenderScene& scene, const RenderOptions& o) {
+  return o.preview ? Sampler::independent : o.sampler.value_or(scene.sampler());
+}
+
 /// Preview finds direct light by next-event estimation only (weight 1), saving the BSDF ray.
 RenderOptions preview_options(RenderOptions o) {
   if (o.preview) o.sampling = LightSampling::LightOnly;
@@ -107,8 +113,7 @@ class Integrator {
   Integrator(const RenderScene& scene, const AovLayout& layout, const RenderOptions& options)
       : scene_(scene),
         lights_(scene.lights()),
-        camera_(scene.camera(), options.frame, options.preview,
-                options.sampler.value_or(scene.sampler())),
+        camera_(scene.camera(), options.frame, options.preview, sampler_of(scene, options)),
         offsets_(layout, scene.lights().count()),
         options_(preview_options(options)),
         max_depth_(
@@ -343,9 +348,8 @@ RenderStats render(const RenderScene& scene, const AovLayout& layout, const Rend
   const PixelMask skip{adapt ? done.data() : nullptr, region};
   PrimaryHits* const store = options.primary_hits;
   const bool stored =
-      store &&
-      store->prepare({scene.shared_geometry(), scene.camera(), options.frame,
-                      options.sampler.value_or(scene.sampler()), options.preview, region, samples});
+      store && store->prepare({scene.shared_geometry(), scene.camera(), options.frame,
+                               sampler_of(scene, options), options.preview, region, samples});
   std::atomic<long long> traced{0}, reused{0};
   const auto index = [&](int x, int y) {
     return std::size_t(y - region.y0) * std::size_t(region.width()) + std::size_t(x - region.x0);

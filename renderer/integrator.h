@@ -28,7 +28,7 @@ struct RenderOptions {
   /// at each pixel's centre, no subsurface scattering; `sampling` is ignored.
   bool preview = false;
   LightSampling sampling = LightSampling::Mis;
-  std::optional<Sampler> sampler;    ///< nullopt: the scene's
+  std::optional<Sampler> sampler;    ///< nullopt: the scene's; preview: independent numbers
   std::optional<Adaptive> adaptive;  ///< nullopt: the scene's; ignored in preview
   /// Where the camera rays' hits are kept between renders of the same geometry and camera
   /// (renderer/primary_hits.h); null: traced every time.

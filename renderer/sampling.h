@@ -2,6 +2,7 @@
 #pragma once
 
 #include <array>
+#include <cassert>
 #include <cstdint>
 #include <vector>
 
@@ -47,7 +48,7 @@ class SampleStream {
  public:
   // Inline: every camera ray makes one, in the pass bench_render compares with raw Embree.
   SampleStream(int frame, int x, int y, int sample, Sampler sampler = Sampler::independent)
-      : sampler_(sampler), index_(std::uint32_t(sample)) {
+      : index_(sampler == Sampler::sobol ? std::uint32_t(sample) : kIndependent) {
     // Each field goes through the mixer before the next is folded in, so nearby keys (adjacent
     // pixels, consecutive samples) give unrelated streams. Sobol seeds leave the sample out:
     // a pixel's samples share their scrambles, which is what makes them a net.
@@ -55,16 +56,17 @@ class SampleStream {
     k = mix(k ^ std::uint64_t(std::uint32_t(x)));
     k = mix(k ^ std::uint64_t(std::uint32_t(y)));
     key_ = sampler == Sampler::sobol ? k : mix(k ^ std::uint64_t(std::uint32_t(sample)));
+    assert(sampler == Sampler::independent || index_ != kIndependent);
   }
   float next() {
-    if (sampler_ == Sampler::independent) return unit(mix(key_ + kGolden * ++counter_) >> 32);
+    if (index_ == kIndependent) return unit(mix(key_ + kGolden * ++counter_) >> 32);
     // owen(reverse(i)) = reverse(laine_karras(i)): the two reversals between cancel.
     const std::uint64_t seed = mix(key_ + kGolden * ++counter_);
     const std::uint32_t i = owen(index_, std::uint32_t(seed));
     return unit(reverse_bits(laine_karras(i, std::uint32_t(seed >> 32))));
   }
   Eigen::Vector2f next2() {
-    if (sampler_ == Sampler::independent) {
+    if (index_ == kIndependent) {
       // Two disjoint 24-bit fields of one mixed word: a pair is one dimension here too.
       const std::uint64_t bits = mix(key_ + kGolden * ++counter_);
       return {float(bits >> 40) * 0x1p-24f, float((bits >> 16) & 0xffffffu) * 0x1p-24f};
@@ -76,13 +78,13 @@ class SampleStream {
             unit(owen(sobol1(i), std::uint32_t(seed2)))};
   }
   /// The next call reads dimension `d` (≥ 0; the stream starts at 0).
-  void set_dimension(int d) { counter_ = std::uint64_t(d); }
+  void set_dimension(int d) { counter_ = std::uint32_t(d); }
   /// Independent numbers for this sample from its current dimension on, whatever the sampler:
   /// for a use whose count of numbers varies from sample to sample.
   SampleStream independent() const {
     SampleStream s = *this;
-    s.sampler_ = Sampler::independent;
-    s.key_ = mix(mix(key_ ^ index_) + kGolden * (counter_ + 1));
+    s.index_ = kIndependent;
+    s.key_ = mix(mix(key_ ^ index_) + kGolden * (std::uint64_t(counter_) + 1));
     s.counter_ = 0;
     return s;
   }
@@ -142,10 +144,12 @@ class SampleStream {
     return reverse_bits(laine_karras(reverse_bits(x), seed));
   }
 
-  Sampler sampler_;
-  std::uint32_t index_;
+  /// The sample's index for Sobol; kIndependent for independent numbers (a sample index is
+  /// below 2^20), so that a stream is 16 bytes, as every camera sample carries one.
+  static constexpr std::uint32_t kIndependent = 0xffffffffu;
   std::uint64_t key_;
-  std::uint64_t counter_ = 0;
+  std::uint32_t index_;
+  std::uint32_t counter_ = 0;
 };
 
 /// Cosine-weighted direction about +z (Malley's method on Shirley & Chiu's concentric disk,
