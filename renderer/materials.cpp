@@ -61,7 +61,10 @@ Bsdf::Bsdf(const Material& material, const MeshShading::Point& point, const Eige
            const Eigen::Vector3f& ng, bool subsurface) {
   const Eigen::Vector3f n_frame = point.frame.normal.cast<float>();
   Eigen::Vector3f n = shading_normal(material, point);
-  if (n.dot(wo) < 0 && n_frame.dot(wo) < 0) n = -n;  // the back side
+  // The back side: the surface's own normal points away from the facet side the viewer is on
+  // (ng faces wo). Judged by ng, not by wo, since at a silhouette the interpolated normal faces
+  // away from the viewer on the front side too.
+  if (n_frame.dot(ng) < 0) n = -n;
   n = valid_reflection_normal(n, ng, wo);
   // Keep the tangent toward +u so that anisotropic extensions see the UV layout (the isotropic
   // lobes do not depend on it): the frame's own where n is its normal (without maps), which is

@@ -142,7 +142,7 @@ TEST(Integrator, CoarseShadingNormalsNeitherDarkenSilhouettesNorGainEnergy) {
   // surface's smooth normals), where at the silhouette the shading normal faces away from the
   // viewer while the facet faces it. The bent shading normal keeps those pixels lit; the mean
   // stays at most 1 (no energy gained) and the silhouette's pixels, fully covered ones beside
-  // the background, within a few percent of the interior's.
+  // the background, within 2% of the interior's.
   Material white;
   white.albedo = Rgb::Ones();
   Light sky;
@@ -170,7 +170,51 @@ TEST(Integrator, CoarseShadingNormalsNeitherDarkenSilhouettesNorGainEnergy) {
               a.mean, a.error(), r.mean, r.error(), r.n);
   ASSERT_GT(r.n, 40);
   EXPECT_LT(a.mean, 1.0 + 4 * a.error());
-  EXPECT_GT(r.mean, 0.95 * a.mean);
+  EXPECT_GT(r.mean, 0.98 * a.mean);
+}
+
+TEST(Integrator, CoarseSphereSilhouetteFollowsTheLimitSpheresLambertShading) {
+  // A sphere of 16 × 32 quads with the exact sphere's normals at its vertices (as an OBJ's
+  // normals), no subdivision, under a directional light from the side: toward the silhouette,
+  // where the interpolated normal may face away from the viewer, the radiance must still be
+  // Lambert's of the limit sphere, albedo/π · E · n·l, with n the exact sphere's normal where the
+  // pixel centre's ray meets it: within 2% over the band n·v < 0.2 of the lit side.
+  Mesh sphere = test::uv_sphere(1, 16, 32);
+  sphere.normals = sphere.positions;
+  sphere.normal_indices = sphere.position_indices;
+  const float albedo = 0.6f, irradiance = 3;
+  const Eigen::Vector3f l = Eigen::Vector3f(1, 0.3f, 0.2f).normalized();
+  Material m;
+  m.albedo = Rgb::Constant(albedo);
+  const Camera camera = look_at({0, 0, 5}, {0, 0, 0}, {0, 1, 0}, 26, 160, 160);
+  const RenderScene scene(
+      one_mesh_scene(camera, sphere, m, {directional(l, irradiance)}, {SubdivScheme::None, 0, {}}));
+  RenderOptions o;
+  o.preview = true;
+  const Image image = render_image(scene, AovLayout({}, {}), o);
+  double sum = 0, worst = 0;
+  int band = 0;
+  for (int y = 0; y < 160; ++y)
+    for (int x = 0; x < 160; ++x) {
+      const Eigen::Vector3d d =
+          (camera.R.transpose() * camera.K.inverse() * Eigen::Vector3d(x + 0.5, y + 0.5, 1))
+              .normalized();
+      const Eigen::Vector3d c = camera.centre();
+      const double b = c.dot(d), disc = b * b - (c.squaredNorm() - 1);
+      if (disc <= 0 || image.at(x, y, 3) < 1) continue;
+      const Eigen::Vector3d n = c + (-b - std::sqrt(disc)) * d;
+      const double cos_l = n.dot(l.cast<double>());
+      if (n.dot(-d) >= 0.2 || cos_l < 0.3) continue;
+      const double expected = albedo / kPi * irradiance * cos_l;
+      const double error = std::abs(image.at(x, y, 0) - expected) / expected;
+      sum += error;
+      worst = std::max(worst, error);
+      ++band;
+    }
+  ASSERT_GT(band, 40);
+  std::printf("coarse sphere's silhouette band: %d px, mean %.2f%%, worst %.2f%% from Lambert\n",
+              band, 100 * sum / band, 100 * worst);
+  EXPECT_LT(sum / band, 0.02);
 }
 
 TEST(ShadingNormal, BentJustEnoughForTheMirrorDirectionToClearTheFacet) {
@@ -506,48 +550,6 @@ TEST(Integrator, EnvironmentMapAgreesUnderEveryStrategy) {
   }
 }
 
-TEST(Integrator, ImagesAreBitIdenticalForOneAndTwoThreads) {
-  // Skin (two GGX lobes and the subsurface walk) with maps, under an environment and a sphere.
-  Material skin;
-  skin.type = MaterialType::Skin;
-  skin.albedo = {0.8f, 0.5f, 0.4f};
-  skin.mean_free_path = Rgb::Constant(0.3f);
-  skin.detail.map = constant_map({0.1f, 0, 0, 1});
-  Light sky;
-  sky.type = LightType::Environment;
-  sky.radiance = {0.3f, 0.4f, 0.5f};
-  Light sphere;
-  sphere.type = LightType::Sphere;
-  sphere.centre = {2, 2, 2};
-  sphere.radius = 0.5f;
-  sphere.radiance = Rgb::Constant(8);
-  const RenderScene scene(one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 35, 20, 16),
-                                         test::cube_mesh(1), skin, {sky, sphere},
-                                         {SubdivScheme::Catmark, 2, {}}));
-  const AovLayout layout(AovLayout::default_names(), {sky, sphere});
-  RenderOptions o;
-  o.samples = 4;
-  Image one, two;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    one = render_image(scene, layout, o);
-  }
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    two = render_image(scene, layout, o);
-  }
-  ASSERT_EQ(one.size(), two.size());
-  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
-  // And a region renders the same bits as the whole image does there.
-  const Rect band{3, 5, 17, 9};
-  Image part(band, layout.channels());
-  render(scene, layout, o, band, part);
-  for (int y = band.y0; y < band.y1; ++y)
-    EXPECT_EQ(std::memcmp(part.pixel(band.x0, y), one.pixel(band.x0, y),
-                          std::size_t(band.width() * layout.channels()) * sizeof(float)),
-              0);
-}
-
 /// Skin on a refined cube under a sky and a sphere light: subsurface, two GGX lobes, maps.
 Scene skin_cube_scene(int width, int height) {
   Material skin;
@@ -659,6 +661,39 @@ TEST(Integrator, ReusedCameraHitsGiveTheImageOfARenderFromScratch) {
   render(b, layout, o, image, reused);
   render(b, layout, plain, image, fresh);
   EXPECT_EQ(std::memcmp(reused.data(), fresh.data(), fresh.size() * sizeof(float)), 0);
+}
+
+TEST(Integrator, ImagesAreBitIdenticalForOneAndTwoThreads) {
+  // Skin (two GGX lobes and the subsurface walk) with maps, under an environment and a sphere,
+  // with either sampler.
+  const Scene s = skin_cube_scene(20, 16);
+  const RenderScene scene(s);
+  const AovLayout layout(AovLayout::default_names(), s.lights);
+  for (Sampler sampler : {Sampler::sobol, Sampler::independent}) {
+    SCOPED_TRACE(sampler == Sampler::sobol ? "sobol" : "independent");
+    RenderOptions o;
+    o.samples = 4;
+    o.sampler = sampler;
+    Image one, two;
+    {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+      one = render_image(scene, layout, o);
+    }
+    {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+      two = render_image(scene, layout, o);
+    }
+    ASSERT_EQ(one.size(), two.size());
+    EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
+    // And a region renders the same bits as the whole image does there.
+    const Rect band{3, 5, 17, 9};
+    Image part(band, layout.channels());
+    render(scene, layout, o, band, part);
+    for (int y = band.y0; y < band.y1; ++y)
+      EXPECT_EQ(std::memcmp(part.pixel(band.x0, y), one.pixel(band.x0, y),
+                            std::size_t(band.width() * layout.channels()) * sizeof(float)),
+                0);
+  }
 }
 
 TEST(Integrator, AovsSplitTheBeauty) {
