@@ -216,6 +216,15 @@ def choose(driver, cell, slot):
     idle(driver)
 
 
+def choose_view(driver, v):
+    """Display view v, chosen as the page's view menu does, and drawn."""
+    driver.execute_async_script(
+        "const done = arguments[arguments.length - 1];"
+        "document.getElementById('view').value = String(arguments[0]);"
+        "creaseReport.chooseView(arguments[0]).then(done);", v)
+    idle(driver)
+
+
 def set_range(driver, element_id, value):
     driver.execute_script("""
         const e = document.getElementById(arguments[0]);
@@ -313,11 +322,7 @@ def main():
             for cell in (0, 1, 2):
                 choose(driver, cell, "a")
                 for v, view in enumerate(views):
-                    driver.execute_async_script(
-                        "const done = arguments[arguments.length - 1];"
-                        "document.getElementById('view').value = String(arguments[0]);"
-                        "creaseReport.chooseView(arguments[0]).then(done);", v)
-                    idle(driver)
+                    choose_view(driver, v)
                     truth = converted(crease, exr[cell], os.path.join(root, f"v{cell}_{v}.png"),
                                       view["display"], view["view"])
                     bright = max(((x, y) for y in range(HEIGHT) for x in range(WIDTH)),
@@ -347,11 +352,7 @@ def main():
             choose(driver, 0, "a")
             set_range(driver, "wipe", 1000)
             for v, view in enumerate(views):
-                driver.execute_async_script(
-                    "const done = arguments[arguments.length - 1];"
-                    "document.getElementById('view').value = String(arguments[0]);"
-                    "creaseReport.chooseView(arguments[0]).then(done);", v)
-                idle(driver)
+                choose_view(driver, v)
                 truth = converted(crease, os.path.join(root, "chart.pfm"),
                                   os.path.join(root, f"chart_{v}.png"), view["display"],
                                   view["view"], "--from", data["working_space"])

@@ -106,18 +106,24 @@ TEST(AovLayout, LightNamesMustNotClashWithOtherChannels) {
   EXPECT_NE(message.find("light \"key\""), std::string::npos) << message;
 }
 
-TEST(Integrator, WhiteFurnace) {
-  // An albedo-1 Lambertian, closed and convex (the Catmull-Clark limit of a cube), inside a
-  // uniform white environment reflects exactly what arrives: radiance 1 everywhere, whatever
-  // the number of bounces. The sphere pixels' mean must be within 4 standard errors of 1.
+/// An albedo-1 Lambertian cube, Catmull-Clark refined to `level`, inside a uniform white
+/// environment, seen by a size × size camera.
+RenderScene furnace_scene(int level, int size) {
   Material white;
   white.albedo = Rgb::Ones();
   Light sky;
   sky.type = LightType::Environment;
   sky.radiance = Rgb::Ones();
-  const RenderScene scene(one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 30, 24, 24),
-                                         test::cube_mesh(1), white, {sky},
-                                         {SubdivScheme::Catmark, 3, {}}));
+  return RenderScene(one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 30, size, size),
+                                    test::cube_mesh(1), white, {sky},
+                                    {SubdivScheme::Catmark, level, {}}));
+}
+
+TEST(Integrator, WhiteFurnace) {
+  // An albedo-1 Lambertian, closed and convex (the Catmull-Clark limit of a cube), inside a
+  // uniform white environment reflects exactly what arrives: radiance 1 everywhere, whatever
+  // the number of bounces. The sphere pixels' mean must be within 4 standard errors of 1.
+  const RenderScene scene = furnace_scene(3, 24);
   const AovLayout layout({}, {});
   RenderOptions o;
   o.samples = 16;
@@ -143,14 +149,7 @@ TEST(Integrator, CoarseShadingNormalsNeitherDarkenSilhouettesNorGainEnergy) {
   // viewer while the facet faces it. The bent shading normal keeps those pixels lit; the mean
   // stays at most 1 (no energy gained) and the silhouette's pixels, fully covered ones beside
   // the background, within 2% of the interior's.
-  Material white;
-  white.albedo = Rgb::Ones();
-  Light sky;
-  sky.type = LightType::Environment;
-  sky.radiance = Rgb::Ones();
-  const RenderScene scene(one_mesh_scene(look_at({0, 0, 4}, {0, 0, 0}, {0, 1, 0}, 30, 48, 48),
-                                         test::cube_mesh(1), white, {sky},
-                                         {SubdivScheme::Catmark, 1, {}}));
+  const RenderScene scene = furnace_scene(1, 48);
   RenderOptions o;
   o.samples = 64;
   o.max_depth = 8;
