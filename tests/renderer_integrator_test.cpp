@@ -570,6 +570,32 @@ Scene skin_cube_scene(int width, int height) {
                         test::cube_mesh(1), skin, {sky, sphere}, {SubdivScheme::Catmark, 2, {}});
 }
 
+/// The whole image of `o` at one thread (with its stats), after checking that two threads, and
+/// a band of the image on its own, render the same bits.
+Image render_deterministic(const RenderScene& scene, const AovLayout& layout,
+                           const RenderOptions& o, RenderStats* stats = nullptr) {
+  const Rect image = Rect::from_size(scene.camera().width, scene.camera().height);
+  Image one(image, layout.channels()), two(image, layout.channels());
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
+    const RenderStats s = render(scene, layout, o, image, one);
+    if (stats) *stats = s;
+  }
+  {
+    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
+    render(scene, layout, o, image, two);
+  }
+  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
+  const Rect band{3, 5, 17, 9};
+  Image part(band, layout.channels());
+  render(scene, layout, o, band, part);
+  for (int y = band.y0; y < band.y1; ++y)
+    EXPECT_EQ(std::memcmp(part.pixel(band.x0, y), one.pixel(band.x0, y),
+                          std::size_t(band.width() * layout.channels()) * sizeof(float)),
+              0);
+  return one;
+}
+
 TEST(Integrator, AdaptiveSamplingStopsConvergedPixelsAndKeepsTheImage) {
   // The background (the sky seen directly: one value whatever the sample) converges at
   // min_samples; the cube's pixels take more. The image agrees with the full render within its
@@ -582,30 +608,14 @@ TEST(Integrator, AdaptiveSamplingStopsConvergedPixelsAndKeepsTheImage) {
   RenderOptions adaptive = full;
   adaptive.adaptive = Adaptive{0.02f, 8};
   const Rect image = Rect::from_size(24, 20);
-  Image reference(image, layout.channels()), one(image, layout.channels()),
-      two(image, layout.channels());
+  Image reference(image, layout.channels());
   const RenderStats all = render(scene, layout, full, image, reference);
   RenderStats fewer;
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-    fewer = render(scene, layout, adaptive, image, one);
-  }
-  {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-    render(scene, layout, adaptive, image, two);
-  }
+  const Image one = render_deterministic(scene, layout, adaptive, &fewer);
   EXPECT_EQ(all.samples, 64LL * 24 * 20);
   EXPECT_LT(fewer.samples, all.samples * 3 / 4);
   EXPECT_GT(fewer.samples, 8LL * 24 * 20);
   std::printf("adaptive: %lld of %lld samples\n", fewer.samples, all.samples);
-  EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
-  const Rect band{3, 5, 17, 9};
-  Image part(band, layout.channels());
-  render(scene, layout, adaptive, band, part);
-  for (int y = band.y0; y < band.y1; ++y)
-    EXPECT_EQ(std::memcmp(part.pixel(band.x0, y), one.pixel(band.x0, y),
-                          std::size_t(band.width() * layout.channels()) * sizeof(float)),
-              0);
   // Against the full render: the mean difference over the image within its noise, and
   // diffuse + specular = beauty per pixel on the cube.
   std::vector<double> difference;
@@ -673,25 +683,7 @@ TEST(Integrator, ImagesAreBitIdenticalForOneAndTwoThreads) {
     RenderOptions o;
     o.samples = 4;
     o.sampler = sampler;
-    Image one, two;
-    {
-      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 1);
-      one = render_image(scene, layout, o);
-    }
-    {
-      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, 2);
-      two = render_image(scene, layout, o);
-    }
-    ASSERT_EQ(one.size(), two.size());
-    EXPECT_EQ(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)), 0);
-    // And a region renders the same bits as the whole image does there.
-    const Rect band{3, 5, 17, 9};
-    Image part(band, layout.channels());
-    render(scene, layout, o, band, part);
-    for (int y = band.y0; y < band.y1; ++y)
-      EXPECT_EQ(std::memcmp(part.pixel(band.x0, y), one.pixel(band.x0, y),
-                            std::size_t(band.width() * layout.channels()) * sizeof(float)),
-                0);
+    render_deterministic(scene, layout, o);
   }
 }
 
