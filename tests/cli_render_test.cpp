@@ -205,6 +205,26 @@ TEST_F(CliRender, TheScenesAovsAreWrittenUnlessTheOptionSaysOtherwise) {
   expect_bad(with_key(scene_json(), R"("aovs": ["N", 3])"), {"aovs[1]", "string"});
 }
 
+TEST_F(CliRender, SamplerAndAdaptiveSamplingAreCheckedWhereTheyAreWritten) {
+  expect_bad(with_key(scene_json(), R"("sampler": "halton")"),
+             {"sampler", "halton", "sobol or independent"});
+  expect_bad(with_key(scene_json(), R"("adaptive": {"min_samples": 4})"),
+             {"adaptive", "threshold"});
+  expect_bad(with_key(scene_json(), R"("adaptive": {"threshold": 0})"),
+             {"adaptive.threshold", "(0, 1]"});
+  expect_bad(with_key(scene_json(), R"("adaptive": {"threshold": 0.01, "min_samples": 1})"),
+             {"adaptive.min_samples", "2 to"});
+  expect_bad(with_key(scene_json(), R"("adaptive": {"threshold": 0.01, "every": 2})"),
+             {"adaptive", "every"});
+  // And a good one renders.
+  test::write_text(
+      dir / "scene.json",
+      with_key(scene_json(), R"("sampler": "independent", "adaptive": {"threshold": 0.05})"));
+  const RunResult r =
+      run_crease({"render", (dir / "scene.json").string(), "-o", (dir / "out.exr").string()});
+  EXPECT_EQ(r.code, 0) << r;
+}
+
 TEST_F(CliRender, MeanFreePathIsOneLengthOrOnePerChannel) {
   for (const auto& [text, expected] :
        {std::pair{"0.5", renderer::Rgb(0.5f, 0.5f, 0.5f)}, {"[1, 0.35, 0.2]", {1, 0.35f, 0.2f}}}) {
