@@ -94,6 +94,17 @@ struct DeferredLight {
   float* pixel;
   int light;
   Rgb diffuse, specular;
+  /// Preview with light records: where this light's share of the pixel is recorded, and
+  /// whether it is already known (replayed from the last render: no shadow ray).
+  PrimaryHits::LightRecord* record = nullptr;
+  bool known = false;
+};
+
+/// A preview pixel's light records (PrimaryHits): null when there are none.
+struct LightRecords {
+  PrimaryHits::LightRecord* records = nullptr;  ///< one per light
+  const PrimaryHits* store = nullptr;
+  bool reusable(int y, int i) const { return records && store->reusable(y, i); }
 };
 
 /// The render's sampler: with one sample a pixel in preview there is nothing to stratify across
@@ -129,7 +140,8 @@ class Integrator {
                 bool corners) const;
   /// Traces one camera sample's path into `pixel`'s sums. The direct light of its first vertex
   /// from lights with coherent shadow rays is appended to `deferred`, for shade_deferred().
-  void sample(const CameraSample& camera, float* pixel, std::vector<DeferredLight>& deferred) const;
+  void sample(const CameraSample& camera, float* pixel, std::vector<DeferredLight>& deferred,
+              const LightRecords& records = {}) const;
   /// Traces the deferred shadow rays, a packet per light (they come from one tile's pixels), and
   /// adds the light of those that reach it; empties `deferred`.
   void shade_deferred(std::vector<DeferredLight>& deferred) const;
@@ -151,7 +163,8 @@ class Integrator {
   /// choosing one of them at random would add its own noise, worst in one-sample previews).
   /// `deferred` is given at the first vertex only.
   void direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
-                    SampleStream& random, Path& path, std::vector<DeferredLight>* deferred) const;
+                    SampleStream& random, Path& path, std::vector<DeferredLight>* deferred,
+                    const LightRecords& records = {}, int y = 0) const;
 
   const RenderScene& scene_;
   const SceneLights& lights_;
@@ -164,9 +177,20 @@ class Integrator {
 
 void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const Eigen::Vector3f& ng,
                               SampleStream& random, Path& path,
-                              std::vector<DeferredLight>* deferred) const {
+                              std::vector<DeferredLight>* deferred, const LightRecords& records,
+                              int y) const {
   for (int i = 0; i < lights_.count(); ++i) {
     const Eigen::Vector2f u = random.next2();  // drawn for every light, used or not
+    PrimaryHits::LightRecord* record = records.records ? records.records + i : nullptr;
+    if (record && records.reusable(y, i)) {
+      // The last render's share of this light, added where it was added then.
+      if (deferred && lights_.coherent_shadows(i))
+        deferred->push_back({{}, path.pixel(), i, record->diffuse, record->specular, record, true});
+      else
+        path.add_first(i, record->diffuse, record->specular);
+      continue;
+    }
+    if (record) *record = {};  // no light unless it gets through below
     const LightSample ls = lights_.sample(i, p, u);
     if (!(ls.pdf > 0) || (ls.radiance <= 0).all()) continue;
     if (!ls.delta && options_.sampling == LightSampling::BsdfOnly) continue;
@@ -181,10 +205,11 @@ void Integrator::direct_light(const Bsdf& bsdf, const Eigen::Vector3f& p, const 
                         : power_heuristic(ls.pdf, f.pdf);
     const Rgb l = ls.radiance * (w * cosine / ls.pdf);
     if (deferred && lights_.coherent_shadows(i)) {
-      deferred->push_back({shadow, path.pixel(), i, f.diffuse * l, f.specular * l});
+      deferred->push_back({shadow, path.pixel(), i, f.diffuse * l, f.specular * l, record});
       continue;
     }
     if (embree().occluded(shadow)) continue;
+    if (record) *record = {f.diffuse * l, f.specular * l};
     if (deferred)
       path.add_first(i, f.diffuse * l, f.specular * l);
     else
@@ -210,20 +235,30 @@ void Integrator::shade_deferred(std::vector<DeferredLight>& deferred) const {
   bool occluded[2 * CameraRays::kTileWidth];
   for (int i = 0; i < lights_.count() && !deferred.empty(); ++i) {
     int n = 0;
-    for (const DeferredLight& d : deferred)
-      if (d.light == i) rays[n++] = d.shadow;  // one per pixel: at most a tile's
-    if (n == 0) continue;
-    embree().occluded_coherent(rays, occluded, n);
+    bool any = false;
+    for (const DeferredLight& d : deferred) {
+      if (d.light != i) continue;
+      any = true;
+      if (!d.known) rays[n++] = d.shadow;  // one per pixel: at most a tile's
+    }
+    if (!any) continue;
+    if (n > 0) embree().occluded_coherent(rays, occluded, n);
     int k = 0;
-    for (const DeferredLight& d : deferred)
-      if (d.light == i && !occluded[k++])
+    for (const DeferredLight& d : deferred) {
+      if (d.light != i) continue;
+      if (d.known) {
         Path(d.pixel, offsets_).add_first(i, d.diffuse, d.specular);
+      } else if (!occluded[k++]) {
+        Path(d.pixel, offsets_).add_first(i, d.diffuse, d.specular);
+        if (d.record) *d.record = {d.diffuse, d.specular};
+      }
+    }
   }
   deferred.clear();
 }
 
 void Integrator::sample(const CameraSample& camera, float* pixel,
-                        std::vector<DeferredLight>& deferred) const {
+                        std::vector<DeferredLight>& deferred, const LightRecords& records) const {
   SampleStream random = camera.random;
   // Dimension 0 is the pixel position; each bounce then has its own block of dimensions (a pair
   // per light, the BSDF's lobe, its direction, roulette), so that with the Sobol sampler a
@@ -277,7 +312,8 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
     }
 
     random.set_dimension(1 + depth * dimensions_per_bounce);
-    direct_light(bsdf, p, ng, random, path, depth == 0 ? &deferred : nullptr);
+    direct_light(bsdf, p, ng, random, path, depth == 0 ? &deferred : nullptr,
+                 depth == 0 ? records : LightRecords{}, camera.y);
     if (options_.preview) break;  // direct light by next-event estimation alone: one shadow ray
     // The path's last ray could only find emission at its end: not cast where none can be.
     if (depth + 1 >= max_depth_ && !lights_.emission_on_rays()) break;
@@ -350,6 +386,10 @@ RenderStats render(const RenderScene& scene, const AovLayout& layout, const Rend
   const bool stored =
       store && store->prepare({scene.shared_geometry(), scene.camera(), options.frame,
                                sampler_of(scene, options), options.preview, region, samples});
+  // Preview: each pixel's light by light, kept in the store (PrimaryHits::LightRecord).
+  const bool light_records = stored && options.preview;
+  const int light_count = scene.lights().count();
+  if (light_records) store->prepare_lights(scene.lights().all(), scene.materials());
   std::atomic<long long> traced{0}, reused{0};
   const auto index = [&](int x, int y) {
     return std::size_t(y - region.y0) * std::size_t(region.width()) + std::size_t(x - region.x0);
@@ -415,7 +455,12 @@ RenderStats render(const RenderScene& scene, const AovLayout& layout, const Rend
               for (int c = 0; c < channels; ++c) p[c] = 0;
               if (depth >= 0) p[depth] = kInfinity;
             }
-            integrator.sample(tiles[k], p, deferred);
+            LightRecords records;
+            if (light_records)
+              records = {store->light_row(tiles[k].y) +
+                             std::size_t(tiles[k].x - region.x0) * std::size_t(light_count),
+                         store};
+            integrator.sample(tiles[k], p, deferred, records);
           }
           integrator.shade_deferred(deferred);
           for (std::size_t k = t; k < end; ++k) {
@@ -441,6 +486,8 @@ RenderStats render(const RenderScene& scene, const AovLayout& layout, const Rend
             if (s + 1 == samples) finish(p, samples);
           }
         }
+        if (light_records)
+          for (int r = rows.y0; r < rows.y1; ++r) store->lights_recorded(r);
       }
     });
     if (on_pass) on_pass(s + 1, samples);

@@ -54,6 +54,7 @@ class SceneLights {
   explicit SceneLights(const std::vector<Light>& lights);
 
   int count() const { return int(lights_.size()); }
+  const std::vector<Light>& all() const { return lights_; }
 
   /// A direction toward light `i` from point `p` (two uniform numbers `u`).
   LightSample sample(int i, const Eigen::Vector3f& p, const Eigen::Vector2f& u) const;

@@ -3,6 +3,30 @@
 
 namespace crease::renderer {
 
+namespace {
+
+bool same_map(const TextureMap& a, const TextureMap& b) {
+  return a.image == b.image;
+}
+
+bool same_material(const Material& a, const Material& b) {
+  return a.type == b.type && (a.albedo == b.albedo).all() && a.roughness == b.roughness &&
+         a.specular == b.specular && (a.mean_free_path == b.mean_free_path).all() &&
+         same_map(a.albedo_map, b.albedo_map) && same_map(a.specular_map, b.specular_map) &&
+         same_map(a.roughness_map, b.roughness_map) && same_map(a.normal_map, b.normal_map) &&
+         same_map(a.detail.map, b.detail.map) && a.detail.strength == b.detail.strength &&
+         a.detail.mode == b.detail.mode;
+}
+
+bool same_light(const Light& a, const Light& b) {
+  return a.type == b.type && a.direction == b.direction && (a.irradiance == b.irradiance).all() &&
+         a.centre == b.centre && a.radius == b.radius && a.edge_u == b.edge_u &&
+         a.edge_v == b.edge_v && (a.radiance == b.radiance).all() && a.map == b.map &&
+         a.orientation == b.orientation;
+}
+
+}  // namespace
+
 bool PrimaryHits::same(const Key& key) const {
   if (!key_) return false;
   const std::shared_ptr<const SceneGeometry> a = key_->geometry.lock(), b = key.geometry.lock();
@@ -23,7 +47,40 @@ bool PrimaryHits::prepare(const Key& key) {
   if (count == 0 || count > max_bytes_ / sizeof(std::optional<Hit>)) return false;
   hits_.resize(count);
   stored_.assign(rows, 0);
+  lights_.clear();
+  materials_.clear();
+  records_.clear();
+  row_render_.clear();
   return true;
+}
+
+void PrimaryHits::prepare_lights(const std::vector<Light>& lights,
+                                 const std::vector<Material>& materials) {
+  bool same = lights.size() == lights_.size() && materials.size() == materials_.size();
+  for (std::size_t m = 0; same && m < materials.size(); ++m)
+    same = same_material(materials[m], materials_[m]);
+  unchanged_.assign(lights.size(), 0);
+  for (std::size_t i = 0; same && i < lights.size(); ++i)
+    unchanged_[i] = same_light(lights[i], lights_[i]);
+  lights_ = lights;
+  materials_ = materials;
+  const std::size_t rows = std::size_t(key_->region.height());
+  records_.resize(rows * std::size_t(key_->region.width()) * lights.size());
+  row_render_.resize(rows, -1);
+  ++render_;
+}
+
+bool PrimaryHits::reusable(int y, int i) const {
+  return unchanged_[std::size_t(i)] && row_render_[std::size_t(y - key_->region.y0)] == render_ - 1;
+}
+
+PrimaryHits::LightRecord* PrimaryHits::light_row(int y) {
+  return records_.data() +
+         std::size_t(y - key_->region.y0) * std::size_t(key_->region.width()) * lights_.size();
+}
+
+void PrimaryHits::lights_recorded(int y) {
+  row_render_[std::size_t(y - key_->region.y0)] = render_;
 }
 
 const std::optional<Hit>* PrimaryHits::row(int s, int y) const {

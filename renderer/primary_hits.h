@@ -50,12 +50,36 @@ class PrimaryHits {
   std::optional<Hit>* fill(int s, int y);
   void stored(int s, int y);
 
+  /// Preview renders (one sample a pixel, direct light only) also keep each pixel's light from
+  /// each light after its shadow ray, so that a light unchanged since the last render, with
+  /// the same materials, is neither sampled nor traced again: each light's share of a preview
+  /// pixel depends on that light alone (its own dimensions, weight 1), and replayed in the
+  /// order it was added, the pixel is the same bits.
+  struct LightRecord {
+    Rgb diffuse = Rgb::Zero(), specular = Rgb::Zero();
+  };
+  /// Starts a preview render's light records: which lights are unchanged since the last render
+  /// (all changed when the materials or the number of lights differ).
+  void prepare_lights(const std::vector<Light>& lights, const std::vector<Material>& materials);
+  /// Whether light i's records in row y are those of the last render's same light.
+  bool reusable(int y, int i) const;
+  /// Row y's records, light by light for each pixel: width × lights.
+  LightRecord* light_row(int y);
+  /// Row y's records are this render's.
+  void lights_recorded(int y);
+
  private:
   bool same(const Key& key) const;
   std::size_t max_bytes_;
   std::optional<Key> key_;
   std::vector<std::optional<Hit>> hits_;
   std::vector<std::uint8_t> stored_;  ///< per (sample, row)
+  std::vector<Light> lights_;
+  std::vector<Material> materials_;
+  std::vector<std::uint8_t> unchanged_;  ///< per light, against the last render's
+  std::vector<LightRecord> records_;
+  std::vector<long long> row_render_;  ///< per row: the render its records are from
+  long long render_ = 0;               ///< this render's number
 };
 
 }  // namespace crease::renderer

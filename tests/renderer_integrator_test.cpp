@@ -661,6 +661,26 @@ TEST(Integrator, ReusedCameraHitsGiveTheImageOfARenderFromScratch) {
   moved.camera = look_at({0.5, 0, 4}, {0, 0, 0}, {0, 1, 0}, 35, 20, 16);
   EXPECT_EQ(render(RenderScene(moved, geometry), layout, o, image, reused).reused, 0);
   EXPECT_EQ(render(RenderScene(second), layout, o, image, reused).reused, 0);
+  // Previews also keep each pixel's light from each light: with one light moved, then the
+  // materials changed, then nothing changed, each is the bits of a preview from scratch.
+  {
+    RenderOptions preview;
+    preview.preview = true;
+    PrimaryHits preview_store;
+    RenderOptions kept = preview;
+    kept.primary_hits = &preview_store;
+    Scene sphere_moved = s;
+    sphere_moved.lights[1].centre = {-2, 1, 2};
+    Scene repainted = sphere_moved;
+    repainted.materials[0].albedo = {0.3f, 0.3f, 0.9f};
+    render(a, layout, kept, image, first);
+    for (const Scene* next : {&sphere_moved, &repainted, &repainted}) {
+      const RenderScene scene(*next, geometry);
+      render(scene, layout, kept, image, reused);
+      render(scene, layout, preview, image, fresh);
+      EXPECT_EQ(std::memcmp(reused.data(), fresh.data(), fresh.size() * sizeof(float)), 0);
+    }
+  }
   // And with adaptive sampling too, where the first render skipped converged pixels.
   o.adaptive = Adaptive{0.05f, 2};
   plain.adaptive = o.adaptive;
