@@ -469,15 +469,21 @@ TEST(Integrator, SphereLightAgreesUnderEveryStrategy) {
   });
 }
 
-TEST(Integrator, RectLightAgreesUnderEveryStrategy) {
-  // Lambert's formula for a polygon of radiance L: E = L/2 Σ_edges Θ_k (n · u_k), Θ_k the angle
-  // the edge subtends and u_k the unit normal of the plane through the point and the edge.
+/// A rect light of radiance 3 a unit above the floor, shining down (edge_u × edge_v = −z).
+Light floor_rect_light() {
   Light rect;
   rect.type = LightType::Rect;
   rect.centre = {0, 0.2f, 1.0f};
   rect.edge_u = {1.2f, 0, 0};
-  rect.edge_v = {0, -0.8f, 0};  // edge_u × edge_v = −z: it shines down
+  rect.edge_v = {0, -0.8f, 0};
   rect.radiance = Rgb::Constant(3);
+  return rect;
+}
+
+TEST(Integrator, RectLightAgreesUnderEveryStrategy) {
+  // Lambert's formula for a polygon of radiance L: E = L/2 Σ_edges Θ_k (n · u_k), Θ_k the angle
+  // the edge subtends and u_k the unit normal of the plane through the point and the edge.
+  const Light rect = floor_rect_light();
   expect_agreement("rect light", rect,
                    [&](const Eigen::Vector3d& p) { return test::polygon_irradiance(rect, p); });
 }
@@ -486,12 +492,7 @@ TEST(Integrator, SobolErrorFallsFasterThanOneOverRootSpp) {
   // The rect light over the floor: per pixel a smooth integral over the pixel and the light.
   // The RMSE against Lambert's formula from 4 to 64 samples: 4× less for independent numbers
   // (1/√spp); the stratified sampler measurably more, with no bias over the floor.
-  Light rect;
-  rect.type = LightType::Rect;
-  rect.centre = {0, 0.2f, 1.0f};
-  rect.edge_u = {1.2f, 0, 0};
-  rect.edge_v = {0, -0.8f, 0};
-  rect.radiance = Rgb::Constant(3);
+  const Light rect = floor_rect_light();
   const auto truth = [&](const Eigen::Vector3d& p) { return test::polygon_irradiance(rect, p); };
   double rmse[2][2];
   for (Sampler sampler : {Sampler::sobol, Sampler::independent})
