@@ -10,8 +10,9 @@
 //   (goal ≥ 0.8); and the rate of the whole first pass with shading and the default AOVs (a
 //   render with no lights), with its ratio;
 // - path-tracing samples per second (skin with subsurface, a key light and a sky, depth 4);
-// - preview time at 960 × 540 (goal ≤ 100 ms), and the same frames with the camera hits kept
-//   between them (PrimaryHits) while the key light moves, as the Relight node renders them;
+// - preview time at 960 × 540 (goal ≤ 100 ms), and the same frames with the camera hits,
+//   shading points and unchanged lights' shares kept between them (PrimaryHits) while the key
+//   light moves, as the Relight node renders them (goal ≤ 25 ms);
 // - each sampler's relative RMSE against its own 1024-spp render at 4, 16 and 64 spp and the
 //   time each took, and the error each reaches in the time independent numbers take for 16
 //   spp (Lambert albedo 0.5, one directional light, black background, 320 × 240, depth 4:
@@ -219,8 +220,9 @@ int main() {
   }
   std::sort(relit.begin(), relit.end());
   std::printf(
-      "preview 960x540 with the camera hits kept while the key light moves (20 frames after the "
-      "first): best %.1f ms, median %.1f ms (%.2f x the preview's best); %lld hits reused\n",
+      "preview 960x540 with the camera hits, shading points and the sky's share kept while the "
+      "key light moves (20 frames after the first): best %.1f ms, median %.1f ms (%.2f x the "
+      "preview's best; goal <= 25 ms); %lld hits reused\n",
       relit.front(), 0.5 * (relit[9] + relit[10]), relit.front() / frames.front(), reused);
 
   // Samplers at equal time, each against its own high-sample render.

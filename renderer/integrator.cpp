@@ -100,11 +100,15 @@ struct DeferredLight {
   bool known = false;
 };
 
-/// A preview pixel's light records (PrimaryHits): null when there are none.
+/// A preview pixel's records (PrimaryHits): null when there are none.
 struct LightRecords {
   PrimaryHits::LightRecord* records = nullptr;  ///< one per light
   const PrimaryHits* store = nullptr;
-  bool reusable(int y, int i) const { return records && store->reusable(y, i); }
+  std::optional<ShadingPoint>* shading = nullptr;  ///< the pixel's first shading point
+  bool shading_known = false;                      ///< *shading is the last render's, to reuse
+  /// Light i's record is the last render's: that render shaded the pixel (where the camera saw
+  /// a light instead, it recorded nothing) and the light is unchanged.
+  bool reusable(int y, int i) const { return shading_known && store->reusable(y, i); }
 };
 
 /// The render's sampler: with one sample a pixel in preview there is nothing to stratify across
@@ -147,6 +151,21 @@ class Integrator {
   void shade_deferred(std::vector<DeferredLight>& deferred) const;
 
  private:
+  /// The shading point of `hit`, seen along -`wo`; `from_walk`: the exit of a subsurface walk
+  /// whose last step is -`wo`.
+  ShadingPoint shade(const Hit& hit, const Material& material, const Eigen::Vector3f& wo,
+                     bool from_walk) const {
+    const MeshShading& mesh = scene_.geometry().mesh(hit.mesh);
+    const MeshShading::Point point = mesh.evaluate(hit.triangle, hit.barycentric());
+    Eigen::Vector3f ng = mesh.triangles()[std::size_t(hit.triangle)].face_normal;
+    // After a walk, the ray's direction is its last step, leaving the surface: ng turns to face
+    // it, and the exit's BSDF is seen from ng.
+    if ((from_walk ? -1.0f : 1.0f) * ng.dot(wo) < 0) ng = -ng;
+    return {from_walk ? Bsdf::subsurface_exit(shading_normal(material, point), ng)
+                      : Bsdf(material, point, wo, ng, !options_.preview),
+            point.position.cast<float>(), ng};
+  }
+
   /// The MIS weight of a BSDF-sampled ray that reached a light whose sampler has `light_pdf`.
   float emission_weight(float bsdf_pdf, float light_pdf) const {
     switch (options_.sampling) {
@@ -286,20 +305,19 @@ void Integrator::sample(const CameraSample& camera, float* pixel,
     }
     if (!hit || depth >= max_depth_) break;
 
-    const MeshShading& mesh = scene_.geometry().mesh(hit->mesh);
-    const MeshShading::Point point = mesh.evaluate(hit->triangle, hit->barycentric());
     const Material& material =
         scene_.materials()[std::size_t(scene_.geometry().material_of(hit->mesh))];
-    const Eigen::Vector3f p = point.position.cast<float>();
-    Eigen::Vector3f ng = mesh.triangles()[std::size_t(hit->triangle)].face_normal;
-    // After a walk, ray.direction is its last step, leaving the surface: ng turns to face it,
-    // and the exit's BSDF is seen from ng.
-    const Eigen::Vector3f wo = -ray.direction;
     const bool from_walk = exit.has_value();
-    if ((from_walk ? -1.0f : 1.0f) * ng.dot(wo) < 0) ng = -ng;
     exit.reset();
-    const Bsdf bsdf = from_walk ? Bsdf::subsurface_exit(shading_normal(material, point), ng)
-                                : Bsdf(material, point, wo, ng, !options_.preview);
+    const bool recorded = depth == 0 && records.shading;
+    std::optional<ShadingPoint> fresh;
+    if (!recorded || !records.shading_known) {
+      fresh.emplace(shade(*hit, material, -ray.direction, from_walk));
+      if (recorded) *records.shading = fresh;
+    }
+    const ShadingPoint& shading = fresh ? *fresh : **records.shading;
+    const Bsdf& bsdf = shading.bsdf;
+    const Eigen::Vector3f &p = shading.p, &ng = shading.ng;
     if (depth == 0) {
       if (offsets_.beauty >= 0) pixel[offsets_.beauty + 3] += 1;
       add(pixel, offsets_.albedo, bsdf.albedo());
@@ -386,10 +404,10 @@ RenderStats render(const RenderScene& scene, const AovLayout& layout, const Rend
   const bool stored =
       store && store->prepare({scene.shared_geometry(), scene.camera(), options.frame,
                                sampler_of(scene, options), options.preview, region, samples});
-  // Preview: each pixel's light by light, kept in the store (PrimaryHits::LightRecord).
-  const bool light_records = stored && options.preview;
+  // Preview: each pixel's light by light and its first shading point, kept in the store.
   const int light_count = scene.lights().count();
-  if (light_records) store->prepare_lights(scene.lights().all(), scene.materials());
+  const bool light_records =
+      stored && options.preview && store->prepare_lights(scene.lights().all(), scene.materials());
   std::atomic<long long> traced{0}, reused{0};
   const auto index = [&](int x, int y) {
     return std::size_t(y - region.y0) * std::size_t(region.width()) + std::size_t(x - region.x0);
@@ -442,13 +460,20 @@ RenderStats render(const RenderScene& scene, const AovLayout& layout, const Rend
         // A window ahead of the tile being shaded, triangles twice as far as corners: fetched
         // for two rows at once, the records were evicted again by the sky's incoherent shadow
         // rays before their turn (measured: preview 176.3 → 173.6 ms on one core).
+        // Rows whose shading points are kept read no shading records.
+        const bool fetch = !light_records || !store->shading_reusable(rows.y0) ||
+                           !store->shading_reusable(rows.y1 - 1);
         constexpr std::size_t kAhead = kPrefetchTiles * kTile;
-        integrator.prefetch(tiles, 0, 2 * kAhead, false);
-        integrator.prefetch(tiles, 0, kAhead, true);
+        if (fetch) {
+          integrator.prefetch(tiles, 0, 2 * kAhead, false);
+          integrator.prefetch(tiles, 0, kAhead, true);
+        }
         for (std::size_t t = 0; t < tiles.size(); t += kTile) {
           const std::size_t end = std::min(tiles.size(), t + kTile);
-          integrator.prefetch(tiles, t + 2 * kAhead, end + 2 * kAhead, false);
-          integrator.prefetch(tiles, t + kAhead, end + kAhead, true);
+          if (fetch) {
+            integrator.prefetch(tiles, t + 2 * kAhead, end + 2 * kAhead, false);
+            integrator.prefetch(tiles, t + kAhead, end + kAhead, true);
+          }
           for (std::size_t k = t; k < end; ++k) {
             float* p = out.pixel(tiles[k].x, tiles[k].y);
             if (s == 0) {  // the sums start here: no separate pass over the image
@@ -456,10 +481,16 @@ RenderStats render(const RenderScene& scene, const AovLayout& layout, const Rend
               if (depth >= 0) p[depth] = kInfinity;
             }
             LightRecords records;
-            if (light_records)
-              records = {store->light_row(tiles[k].y) +
-                             std::size_t(tiles[k].x - region.x0) * std::size_t(light_count),
-                         store};
+            if (light_records) {
+              const std::size_t x = std::size_t(tiles[k].x - region.x0);
+              records.records = store->light_row(tiles[k].y) + x * std::size_t(light_count);
+              records.store = store;
+              records.shading = store->shading_row(tiles[k].y) + x;
+              records.shading_known =
+                  records.shading->has_value() && store->shading_reusable(tiles[k].y);
+              // A point kept from an older render is not known to be this one's.
+              if (!records.shading_known) records.shading->reset();
+            }
             integrator.sample(tiles[k], p, deferred, records);
           }
           integrator.shade_deferred(deferred);

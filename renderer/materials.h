@@ -113,4 +113,12 @@ class Bsdf {
   float p_specular_ = 0;  ///< probability that sample() picks a specular lobe
 };
 
+/// A path vertex on a surface as shading sees it: its BSDF (which holds ωo), its position and
+/// the unit geometric normal on the side the path arrived from. What a light's next-event
+/// estimate there needs, and no more.
+struct ShadingPoint {
+  Bsdf bsdf;
+  Eigen::Vector3f p, ng;
+};
+
 }  // namespace crease::renderer

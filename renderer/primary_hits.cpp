@@ -50,24 +50,40 @@ bool PrimaryHits::prepare(const Key& key) {
   lights_.clear();
   materials_.clear();
   records_.clear();
+  shading_.clear();
   row_render_.clear();
   return true;
 }
 
-void PrimaryHits::prepare_lights(const std::vector<Light>& lights,
+bool PrimaryHits::prepare_lights(const std::vector<Light>& lights,
                                  const std::vector<Material>& materials) {
-  bool same = lights.size() == lights_.size() && materials.size() == materials_.size();
-  for (std::size_t m = 0; same && m < materials.size(); ++m)
-    same = same_material(materials[m], materials_[m]);
+  const std::size_t rows = std::size_t(key_->region.height());
+  const std::size_t pixels = rows * std::size_t(key_->region.width());
+  const std::size_t bytes =
+      hits_.size() * sizeof(std::optional<Hit>) +
+      pixels * (lights.size() * sizeof(LightRecord) + sizeof(std::optional<ShadingPoint>));
+  if (bytes > max_bytes_) {
+    lights_.clear();
+    materials_.clear();
+    records_ = {};
+    shading_ = {};
+    row_render_.clear();
+    return false;
+  }
+  same_materials_ = materials.size() == materials_.size();
+  for (std::size_t m = 0; same_materials_ && m < materials.size(); ++m)
+    same_materials_ = same_material(materials[m], materials_[m]);
+  const bool same = same_materials_ && lights.size() == lights_.size();
   unchanged_.assign(lights.size(), 0);
   for (std::size_t i = 0; same && i < lights.size(); ++i)
     unchanged_[i] = same_light(lights[i], lights_[i]);
   lights_ = lights;
   materials_ = materials;
-  const std::size_t rows = std::size_t(key_->region.height());
-  records_.resize(rows * std::size_t(key_->region.width()) * lights.size());
+  records_.resize(pixels * lights.size());
+  shading_.resize(pixels);
   row_render_.resize(rows, -1);
   ++render_;
+  return true;
 }
 
 bool PrimaryHits::reusable(int y, int i) const {
@@ -77,6 +93,14 @@ bool PrimaryHits::reusable(int y, int i) const {
 PrimaryHits::LightRecord* PrimaryHits::light_row(int y) {
   return records_.data() +
          std::size_t(y - key_->region.y0) * std::size_t(key_->region.width()) * lights_.size();
+}
+
+std::optional<ShadingPoint>* PrimaryHits::shading_row(int y) {
+  return shading_.data() + std::size_t(y - key_->region.y0) * std::size_t(key_->region.width());
+}
+
+bool PrimaryHits::shading_reusable(int y) const {
+  return same_materials_ && row_render_[std::size_t(y - key_->region.y0)] == render_ - 1;
 }
 
 void PrimaryHits::lights_recorded(int y) {

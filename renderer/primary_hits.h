@@ -10,6 +10,7 @@
 #include "nodes/capture/camera.h"
 #include "nodes/image/rect.h"
 #include "renderer/embree_scene.h"
+#include "renderer/materials.h"
 #include "renderer/render_scene.h"
 #include "renderer/sampling.h"
 
@@ -58,14 +59,22 @@ class PrimaryHits {
   struct LightRecord {
     Rgb diffuse = Rgb::Zero(), specular = Rgb::Zero();
   };
-  /// Starts a preview render's light records: which lights are unchanged since the last render
-  /// (all changed when the materials or the number of lights differ).
-  void prepare_lights(const std::vector<Light>& lights, const std::vector<Material>& materials);
+  /// Starts a preview render's records: which lights are unchanged since the last render (all
+  /// changed when the materials or the number of lights differ), and whether the materials are.
+  /// False, and nothing kept, when the records would not fit in max_bytes beside the hits
+  /// (LightRecord a light and ShadingPoint a pixel).
+  bool prepare_lights(const std::vector<Light>& lights, const std::vector<Material>& materials);
   /// Whether light i's records in row y are those of the last render's same light.
   bool reusable(int y, int i) const;
   /// Row y's records, light by light for each pixel: width × lights.
   LightRecord* light_row(int y);
-  /// Row y's records are this render's.
+  /// Each preview pixel's first shading point (none where the camera ray saw emission or
+  /// nothing): it depends on the hit and the materials alone, so a light-only re-render neither
+  /// interpolates the hit's shading records nor builds its BSDF again. Row y's, one per pixel.
+  std::optional<ShadingPoint>* shading_row(int y);
+  /// Whether row y's shading points are those of the last render with the same materials.
+  bool shading_reusable(int y) const;
+  /// Row y's records and shading points are this render's.
   void lights_recorded(int y);
 
  private:
@@ -77,7 +86,9 @@ class PrimaryHits {
   std::vector<Light> lights_;
   std::vector<Material> materials_;
   std::vector<std::uint8_t> unchanged_;  ///< per light, against the last render's
+  bool same_materials_ = false;          ///< as the last render's
   std::vector<LightRecord> records_;
+  std::vector<std::optional<ShadingPoint>> shading_;
   std::vector<long long> row_render_;  ///< per row: the render its records are from
   long long render_ = 0;               ///< this render's number
 };

@@ -139,6 +139,30 @@ TEST_F(PluginRelight, InteractiveRendersAreThePreview) {
   EXPECT_GT(test::compare(full, expected, expected.bounds()).max, 0.01);
 }
 
+TEST_F(PluginRelight, ALightDraggedInteractivelyGivesEachPositionsPreview) {
+  // One instance renders while the light's direction changes (the node keeps its camera hits,
+  // shading points and the sky's share between renders): each render is the program's preview
+  // with the light where it is then.
+  const RenderMode mode = standard_modes()[0];
+  NodeRun run = relight_run(mode);
+  run.interactive = true;
+  const std::vector<std::vector<double>> directions{{0.2, 0.9, 1}, {-0.4, 0.6, 1}, {-0.4, 0.6, 1}};
+  for (const auto& d : directions) run.then.push_back({{"light1_direction", d}});
+  const RunResult r = run_node(run, mode);
+  ASSERT_EQ(r.status, 0) << describe(r);
+  ASSERT_EQ(r.then_outputs.size(), directions.size());
+  for (std::size_t i = 0; i < directions.size(); ++i) {
+    SCOPED_TRACE(i);
+    const std::string light = fmt::format(
+        R"(, {{"type": "directional", "name": "slot1", "direction": [{}, {}, {}], "irradiance": [2, 1.8, 1.6]}})",
+        directions[i][0], directions[i][1], directions[i][2]);
+    const Image expected = test::read_rgba(cli(mode, run, "--preview", light));
+    ASSERT_EQ(r.then_outputs[i].bounds(), expected.bounds());
+    EXPECT_EQ(test::compare(r.then_outputs[i], expected, expected.bounds()).max, 0);
+  }
+  EXPECT_GT(test::compare(r.then_outputs[0], r.output, r.output.bounds()).max, 0.01);
+}
+
 TEST_F(PluginRelight, AnAbortedRenderFailsQuietly) {
   const RenderMode mode = standard_modes()[0];
   NodeRun run = relight_run(mode);

@@ -662,8 +662,11 @@ TEST(Integrator, ReusedCameraHitsGiveTheImageOfARenderFromScratch) {
   moved.camera = look_at({0.5, 0, 4}, {0, 0, 0}, {0, 1, 0}, 35, 20, 16);
   EXPECT_EQ(render(RenderScene(moved, geometry), layout, o, image, reused).reused, 0);
   EXPECT_EQ(render(RenderScene(second), layout, o, image, reused).reused, 0);
-  // Previews also keep each pixel's light from each light: with one light moved, then the
-  // materials changed, then nothing changed, each is the bits of a preview from scratch.
+  // Previews also keep each pixel's light from each light and its shading point: with one
+  // light moved, then the materials changed, then nothing changed, then the sphere light in
+  // front of the cube with the first materials again (the pixels behind it shade nothing),
+  // then moved away (they shade the first materials, not the last points kept there), each is
+  // the bits of a preview from scratch.
   {
     RenderOptions preview;
     preview.preview = true;
@@ -674,12 +677,19 @@ TEST(Integrator, ReusedCameraHitsGiveTheImageOfARenderFromScratch) {
     sphere_moved.lights[1].centre = {-2, 1, 2};
     Scene repainted = sphere_moved;
     repainted.materials[0].albedo = {0.3f, 0.3f, 0.9f};
+    Scene in_front = s;
+    in_front.lights[1].centre = {0, 0, 2.5f};
+    in_front.lights[1].radius = 0.3f;
     render(a, layout, kept, image, first);
-    for (const Scene* next : {&sphere_moved, &repainted, &repainted}) {
+    for (const Scene* next : std::initializer_list<const Scene*>{&sphere_moved, &repainted,
+                                                                 &repainted, &in_front, &s}) {
       const RenderScene scene(*next, geometry);
       render(scene, layout, kept, image, reused);
       render(scene, layout, preview, image, fresh);
       EXPECT_EQ(std::memcmp(reused.data(), fresh.data(), fresh.size() * sizeof(float)), 0);
+      if (next == &in_front) {
+        EXPECT_EQ(fresh.at(10, 8, 0), 8.0f);  // the light itself, seen over the cube
+      }
     }
   }
   // And with adaptive sampling too, where the first render skipped converged pixels.

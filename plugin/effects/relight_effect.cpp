@@ -8,6 +8,7 @@
 // scene file and shared by every render of the instance.
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -351,12 +352,11 @@ class RelightEffect final : public Effect {
     c.K.row(1) *= scale.y;
   }
 
-  static void put_detail(const ParamValues& p, const ClipImage& image, renderer::Scene& scene) {
+  void put_detail(const ParamValues& p, const ClipImage& image, renderer::Scene& scene) const {
     const InputPixels pixels(image, 0);
     require_vectors(pixels, kDetail);
     const ConstImageView& v = pixels.view();
-    auto texture = std::make_shared<Image>(v.bounds(), 4);
-    copy_channels(*texture, v, v.bounds(), {{0, 1, 2, v.channels() > 3 ? 3 : -1}, 1.0f});
+    std::shared_ptr<const Image> texture = kept_detail(v);
     const std::string material = p.get(kDetailMaterial);
     bool found = material.empty();
     for (renderer::Material& m : scene.materials) {
@@ -371,10 +371,25 @@ class RelightEffect final : public Effect {
           fmt::format("detail material: the scene has no material named '{}'", material));
   }
 
+  /// The detail as a texture: the last render's texture when the host's pixels are the same
+  /// bits, so that a render whose lights alone changed finds the same materials (the kept
+  /// light records and shading points compare textures by identity, renderer/primary_hits.h).
+  std::shared_ptr<const Image> kept_detail(const ConstImageView& v) const {
+    auto texture = std::make_shared<Image>(v.bounds(), 4);
+    copy_channels(*texture, v, v.bounds(), {{0, 1, 2, v.channels() > 3 ? 3 : -1}, 1.0f});
+    const std::lock_guard lock(mutex_);
+    if (detail_ && detail_->bounds() == texture->bounds() &&
+        std::memcmp(detail_->data(), texture->data(), texture->size() * sizeof(float)) == 0)
+      return detail_;
+    detail_ = texture;
+    return texture;
+  }
+
   void purge_caches() override {
     const std::lock_guard lock(mutex_);
     scene_.reset();
     hit_slots_.clear();
+    detail_.reset();
   }
 
   std::vector<const char*> clip_names() const override { return {kDetail, kOutput}; }
@@ -408,6 +423,7 @@ class RelightEffect final : public Effect {
   mutable std::mutex mutex_;
   mutable std::shared_ptr<const LoadedScene> scene_;
   mutable std::map<std::array<int, 4>, std::shared_ptr<HitSlot>> hit_slots_;
+  mutable std::shared_ptr<const Image> detail_;
 };
 
 }  // namespace

@@ -529,17 +529,37 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
         if (runner.send(kOfxImageEffectActionBeginSequenceRender, &instance, &begin, nullptr)) {
           const bool parallel = !mode.sloppy && mode.threads >= 2 &&
                                 result.thread_safety != kOfxImageEffectRenderUnsafe;
-          std::atomic<std::size_t> next{0};
-          auto worker = [&] {
-            for (std::size_t i; (i = next++) < tiles.size();)
-              render_tile(runner, instance, tiles[i], run, mode, result);
+          const auto render_all = [&] {
+            std::atomic<std::size_t> next{0};
+            auto worker = [&] {
+              for (std::size_t i; (i = next++) < tiles.size();)
+                render_tile(runner, instance, tiles[i], run, mode, result);
+            };
+            if (parallel) {
+              std::thread a(worker), c(worker);
+              a.join();
+              c.join();
+            } else {
+              worker();
+            }
           };
-          if (parallel) {
-            std::thread a(worker), c(worker);
-            a.join();
-            c.join();
-          } else {
-            worker();
+          render_all();
+          for (const auto& change : run.then) {
+            for (const auto& [name, v] : change) {
+              Param* param = instance.params.find(name);
+              if (!param || param->type == kOfxParamTypeString ||
+                  int(v.size()) != param->dimensions())
+                runner.fail("no numeric parameter " + name + " of " + std::to_string(v.size()) +
+                            " values");
+              else
+                param->values = v;
+            }
+            if (runner.failed()) break;
+            Image first = std::move(result.output);
+            result.output = Image(first.bounds(), 4, std::numeric_limits<float>::quiet_NaN());
+            render_all();
+            result.then_outputs.push_back(std::move(result.output));
+            result.output = std::move(first);
           }
           runner.send(kOfxImageEffectActionEndSequenceRender, &instance, &begin, nullptr);
         }

@@ -55,14 +55,18 @@ struct NodeRun {
   std::set<std::string> missing_suites;
   bool interactive = false;
   bool abort = false;  ///< abort() answers yes throughout
+  /// Further renders of the same instance, each after setting these numeric parameters (an
+  /// artist dragging a slider); tiles, regions of interest and identity as the first render's.
+  std::vector<std::map<std::string, std::vector<double>>> then;
 };
 
 struct RunResult {
   std::vector<std::string> actions;  ///< "Action=status" in the order sent
   int status = 0;                    ///< the first failing action's status (0: all succeeded)
   std::string failed_action;
-  Image output;           ///< 4 channels over the output's region of definition (rows)
-  bool identity = false;  ///< some tile was answered by IsIdentity
+  Image output;                     ///< 4 channels over the output's region of definition (rows)
+  std::vector<Image> then_outputs;  ///< NodeRun::then's renders, in order
+  bool identity = false;            ///< some tile was answered by IsIdentity
   std::vector<std::string> messages;
   std::size_t unreleased_images = 0;
   std::string thread_safety;                                        ///< as the plug-in declared it
