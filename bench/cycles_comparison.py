@@ -8,8 +8,11 @@ For each renderer, direct light only and with three bounces: renders at 4 to 256
 pixel and a 2048-spp reference of its own, the relative RMSE of each against it (over every
 pixel and channel, relative to the reference's mean), the sampling time (Crease: its sample
 passes as it reports them; Cycles: the render's time less its fixed cost, from a line through
-its 1- and 2-sample times) and the whole process's; then the time each needs to reach 1% and
-0.5% (log-log interpolation between the measured points) and the ratio. Also the agreement of
+its 1- and 2-sample times) and the whole process's: each renderer run as its own process from
+files on disk to an EXR on disk (`crease render SCENE.json`; `blender -b --factory-startup
+FILE.blend -f 1`, the scene saved from this session), start-up, scene loading and BVH included.
+Then the time each needs to reach 1% and 0.5% (log-log interpolation between the measured
+points), by sampling time and by whole process, and the ratios. Also the agreement of
 the two references (mean relative difference over the face) and in the silhouette band, the
 pixels whose Crease normal has N.V < 0.05.
 
@@ -183,19 +186,38 @@ def cycles_setup():
     scene.render.use_persistent_data = False
 
 
-def cycles_render(depth, spp):
-    scene = bpy.context.scene
-    c = scene.cycles
+def set_cycles_samples(depth, spp):
+    c = bpy.context.scene.cycles
     c.samples = spp
     bounces = depth - 1
     c.max_bounces = c.diffuse_bounces = bounces
     c.glossy_bounces = c.transmission_bounces = c.transparent_max_bounces = bounces
     c.volume_bounces = 0
+
+
+def cycles_render(depth, spp):
+    scene = bpy.context.scene
+    set_cycles_samples(depth, spp)
     exr = os.path.join(OUT, f"cycles_d{depth}_{spp}.exr")
     scene.render.filepath = exr
     start = time.monotonic()
     bpy.ops.render.render(write_still=True)
     return exr, time.monotonic() - start
+
+
+def cycles_process(depth, spp):
+    """Cycles as a process of its own: this session's scene saved at `spp` and `depth`, then
+    rendered by a fresh `blender -b`; the EXR it wrote and the process's time."""
+    scene = bpy.context.scene
+    set_cycles_samples(depth, spp)
+    base = os.path.join(OUT, f"cycles_process_d{depth}_{spp}_")
+    scene.render.filepath = base + "#"
+    blend = os.path.join(OUT, f"cycles_d{depth}_{spp}.blend")
+    bpy.ops.wm.save_as_mainfile(filepath=blend, copy=True)
+    start = time.monotonic()
+    subprocess.run([bpy.app.binary_path, "-b", "--factory-startup", blend, "-f", "1"],
+                   capture_output=True, text=True, check=True)
+    return base + "1.exr", time.monotonic() - start
 
 
 def time_to(points, target):
@@ -225,8 +247,12 @@ def main():
         for spp in SPP:
             exr, sampling, whole = crease_render(depth, spp)
             rows["crease"].append((spp, sampling, whole, relative_rmse(read_rgb(exr), a)))
-            exr, whole = cycles_render(depth, spp)
-            rows["cycles"].append((spp, whole - fixed, whole, relative_rmse(read_rgb(exr), b)))
+            exr, inside = cycles_render(depth, spp)
+            rmse = relative_rmse(read_rgb(exr), b)
+            exr, whole = cycles_process(depth, spp)
+            # The process renders the same image (same seed): its error is the session's.
+            assert abs(relative_rmse(read_rgb(exr), b) - rmse) <= 1e-6 + 1e-3 * rmse, exr
+            rows["cycles"].append((spp, inside - fixed, whole, rmse))
         # The references against each other: over the face, and in the silhouette band.
         normal = read_rgb(ref_c, "N.x,N.y,N.z")
         face = band = 0
@@ -254,8 +280,12 @@ def main():
         for target in (0.01, 0.005):
             tc = time_to([(r[1], r[3]) for r in rows["crease"]], target)
             ty = time_to([(r[1], r[3]) for r in rows["cycles"]], target)
-            summary["time_to"][str(target)] = {"crease_s": tc, "cycles_s": ty,
-                                               "cycles_over_crease": ty / tc}
+            wc = time_to([(r[2], r[3]) for r in rows["crease"]], target)
+            wy = time_to([(r[2], r[3]) for r in rows["cycles"]], target)
+            summary["time_to"][str(target)] = {
+                "crease_s": tc, "cycles_s": ty, "cycles_over_crease": ty / tc,
+                "crease_process_s": wc, "cycles_process_s": wy,
+                "process_cycles_over_crease": wy / wc}
         results[label] = summary
         print(f"== {label}")
         for name in ("crease", "cycles"):
@@ -263,8 +293,10 @@ def main():
                 print(f"{name:7s} {spp:4d} spp: {100 * rmse:.3f}% in {sampling:.3f} s sampling, "
                       f"{whole:.3f} s whole")
         for target, t in summary["time_to"].items():
-            print(f"to {100 * float(target):.1f}%: crease {t['crease_s']:.2f} s, cycles "
-                  f"{t['cycles_s']:.2f} s: cycles/crease {t['cycles_over_crease']:.2f}")
+            print(f"to {100 * float(target):.1f}%: sampling crease {t['crease_s']:.2f} s, cycles "
+                  f"{t['cycles_s']:.2f} s: cycles/crease {t['cycles_over_crease']:.2f}; "
+                  f"process crease {t['crease_process_s']:.2f} s, cycles "
+                  f"{t['cycles_process_s']:.2f} s: {t['process_cycles_over_crease']:.2f}")
         print(f"references: mean relative difference {100 * summary['reference_mean_relative_difference']:.2f}% "
               f"over the face; silhouette band ({band} px, N.V < 0.05) crease/cycles "
               f"{summary['silhouette_band_ratio']}")
