@@ -40,6 +40,7 @@ target_sources(crease_nodes PRIVATE
   normals/shape_from_shading.cpp
   normals/shape_from_shading_avx2.cpp
   normals/shape_from_shading_avx512.cpp
+  normals/prior_refinement.cpp
   normals/shape_from_shading_refinement.cpp
   normals/silhouette_normals.cpp
   normals/sparse_spd_solve.cpp
@@ -76,6 +77,7 @@ target_sources(crease_nodes PRIVATE
 target_sources(crease_nodes PRIVATE
   mesh/bake.cpp
   mesh/depth_buffer.cpp
+  mesh/depth_map.cpp
   mesh/face_fit.cpp
   mesh/fan_triangles.cpp
   mesh/mesh.cpp

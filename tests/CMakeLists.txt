@@ -64,6 +64,7 @@ add_dependencies(cli_detail_test crease)
 
 # Normal integration and shape-from-shading refinement.
 crease_test(nodes_sfs_refinement_test SOURCES nodes_sfs_refinement_test.cpp LIBS crease_nodes)
+crease_test(nodes_prior_refinement_test SOURCES nodes_prior_refinement_test.cpp LIBS crease_nodes)
 
 # Markers to 3D: detection, naming, tracking, triangulation, cameras.
 crease_test(nodes_marker_detection_test

@@ -20,8 +20,14 @@
 
 #include "evaluation/angular_error.h"
 #include "evaluation/lambertian.h"
+#include "evaluation/parametric_mesh.h"
+#include "io/camera_file.h"
 #include "io/image_file.h"
+#include "io/mesh_file.h"
+#include "nodes/mesh/depth_buffer.h"
+#include "nodes/mesh/mesh_shading.h"
 #include "tests/cli_run.h"
+#include "tests/test_files.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -315,6 +321,108 @@ TEST_F(CliSfs, RefineKeepsTheSphereAccurate) {
   ASSERT_EQ(r.code, 0) << r;
   EXPECT_NE(r.err.find("refine"), std::string::npos) << r;
   EXPECT_LT(inner_error(dir / "n.exr"), 1.0);
+}
+
+// --prior: a sphere mesh with a bump seen by a perspective camera, photographed as Lambert of
+// its own interpolated normals, refined from the sphere without the bump: the refined normals
+// find the bump, and the errors of the flags name what is wrong.
+TEST_F(CliSfs, APriorMeshIsRefinedToThePhoto) {
+  const Mesh prior = uv_sphere(50, 192, 384);
+  // A Gaussian bump, 1.5 high with σ 6 (world units; about 1.3 and 5 pixels), pushed out along
+  // the sphere's normal down and left of the view's centre, where the light is 48° off the
+  // normal (where the normal faces the light, Lambert's cosine is flat to first order and a
+  // single photo sees little of any detail).
+  const Eigen::Vector3d top = Eigen::Vector3d(-0.25, -0.2, 1).normalized() * 50;
+  Mesh truth = prior;
+  for (Eigen::Vector3d& v : truth.positions)
+    v += v.normalized() * 1.5 * std::exp(-(v - top).squaredNorm() / (2 * 36.0));
+  const Camera camera = look_at({0, 0, 400}, {0, 0, 0}, {0, 1, 0}, 23, kSize, kSize);
+  // A mesh's interpolated normals as the camera sees them.
+  const auto seen_normals = [&](const Mesh& mesh) {
+    const MeshShading shading(mesh, "mesh");
+    const DepthBuffer seen(shading, camera);
+    Image n(Rect::from_size(kSize, kSize), 4, 0.0f);
+    for (int y = 0; y < kSize; ++y)
+      for (int x = 0; x < kSize; ++x)
+        if (const int t = seen.triangle(x, y); t >= 0) {
+          const auto hit = seen.intersect(t, {x + 0.5, y + 0.5});
+          const Eigen::Vector3d v =
+              camera.image_vector_from_world(shading.evaluate(t, hit.barycentric).frame.normal)
+                  .normalized();
+          float* p = n.pixel(x, y);
+          p[0] = float(v.x()), p[1] = float(v.y()), p[2] = float(v.z()), p[3] = 1;
+        }
+    return n;
+  };
+  const Image normals = seen_normals(truth), prior_normals = seen_normals(prior);
+  Image grey(normals.bounds(), 1), rgb(normals.bounds(), 3), inner(normals.bounds(), 1, 0.0f);
+  Image bump(normals.bounds(), 1, 0.0f);
+  render_lambertian(grey, normals, grey.bounds(), {kLight, 0.8f, 0.05f});
+  const Eigen::Vector2d centre = camera.project(top);
+  for (int y = 0; y < kSize; ++y)
+    for (int x = 0; x < kSize; ++x) {
+      for (int c = 0; c < 3; ++c) rgb.at(x, y, c) = grey.at(x, y, 0);
+      inner.at(x, y, 0) = normals.at(x, y, 2) > 0.3f ? 1.0f : 0.0f;  // away from the outline
+      bump.at(x, y, 0) = (Eigen::Vector2d(x + 0.5, y + 0.5) - centre).norm() < 12 ? 1.0f : 0.0f;
+    }
+  write(dir / "photo.exr", rgb, {"R", "G", "B"});
+  write(dir / "inner.png", inner, {"Y"}, PixelType::UInt8);
+  test::write_mesh(dir / "prior.obj", prior);
+  {
+    AtomicOutput out(dir / "camera.json", {});
+    write_camera_file(out, camera);
+  }
+  const std::vector<std::string> common{"sfs",     at("photo.exr"), "-o",      at("n.exr"),
+                                        "--light", "0.4,0.3,0.866", "--range", "0.05,0.85",
+                                        "--mask",  at("inner.png")};
+  std::vector<std::string> args = common;
+  for (const char* a : {"--prior", "", "--camera", "", "--depth-output", ""}) args.push_back(a);
+  args[args.size() - 5] = at("prior.obj");
+  args[args.size() - 3] = at("camera.json");
+  args[args.size() - 1] = at("z.exr");
+  const RunResult r = run_crease(args);
+  ASSERT_EQ(r.code, 0) << r;
+  const ImageFile refined = read_image(dir / "n.exr");
+  const double before = angular_error(prior_normals, normals, bump.bounds(), bump).mean_deg;
+  const double after = angular_error(refined.pixels, normals, bump.bounds(), bump).mean_deg;
+  const double elsewhere = angular_error(refined.pixels, normals, bump.bounds(), inner).mean_deg;
+  std::printf("prior mesh: the bump %.2f° before, %.2f° refined; %.2f° over the sphere\n", before,
+              after, elsewhere);
+  EXPECT_GT(before, 3.0);
+  EXPECT_LT(after, 0.3 * before);
+  EXPECT_LT(elsewhere, 1.0);
+  // The refined depth: camera z near the sphere's front (about 350 to 400).
+  const ImageFile z = read_image(dir / "z.exr");
+  const int c = kSize / 2;
+  EXPECT_NEAR(z.pixels.at(c, c, 0), 350.0, 2.0);
+
+  // Bad flags: exit 2 naming what is wrong, nothing written.
+  fs::remove(dir / "n.exr");
+  fs::remove(dir / "z.exr");
+  struct Case {
+    std::vector<std::string> extra;
+    std::string named;
+  };
+  Camera small = camera;
+  small.width = kSize - 1;
+  {
+    AtomicOutput out(dir / "small.json", {});
+    write_camera_file(out, small);
+  }
+  const std::vector<Case> cases{
+      {{"--prior", at("prior.obj")}, "--camera"},
+      {{"--prior", at("prior.obj"), "--camera", at("small.json")}, "small.json"},
+      {{"--prior", at("prior.obj"), "--camera", at("camera.json"), "--refine"}, "--refine"},
+      {{"--prior", at("none.obj"), "--camera", at("camera.json")}, "none.obj"},
+  };
+  for (const Case& k : cases) {
+    std::vector<std::string> bad = common;
+    bad.insert(bad.end(), k.extra.begin(), k.extra.end());
+    const RunResult e = run_crease(bad);
+    EXPECT_EQ(e.code, 2) << k.named << ": " << e;
+    EXPECT_NE(e.err.find(k.named), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(dir / "n.exr"));
+  }
 }
 
 }  // namespace

@@ -213,9 +213,9 @@ class MethodRun {
   }
 
   // Photometric stereo from the three front photos gives the normals the expression space is
-  // built from: the single-light formula (equations 1-2), run beside it on the first photo, turns
-  // the tilt of concave wrinkle flanks the wrong way and cannot tell wrinkles on a slope from the
-  // slope (summary.json compares the two), so its difference maps are no detail to synthesize.
+  // built from. The method's own capture, one photo under one light, runs beside it on the first
+  // photo: the face fitted to that expression's markers, seen by the front camera, refined so
+  // that its shading explains the photo (summary.json compares the two detail maps).
   void shape_from_shading(const std::string& e) {
     const std::string mask = paths::capture(sample::files::kFrontMask);
     run({"sfs", paths::capture(sample::files::photo(e, "front")),
@@ -224,7 +224,8 @@ class MethodRun {
          paths::capture(sample::files::kFrontLights), "--mask", mask, "-o", paths::normals(e)});
     run({"sfs", paths::capture(sample::files::photo(e, "front")), "-o", paths::normals(e, true),
          "--light", light_, "--mask", mask, "--calibration", paths::capture(sample::files::kSphere),
-         "--calibration-mask", paths::capture(sample::files::kSphereMask)});
+         "--calibration-mask", paths::capture(sample::files::kSphereMask), "--prior",
+         paths::fitted_mesh(e), "--camera", paths::capture(sample::files::kFrontCamera)});
   }
 
   void detail(const std::string& e) {

@@ -14,18 +14,22 @@
 #include "cli/runtime/command.h"
 #include "cli/runtime/number_checks.h"
 #include "cli/runtime/progress.h"
+#include "io/camera_file.h"
 #include "io/colour.h"
 #include "io/data_image_file.h"
 #include "io/image_file.h"
 #include "io/light_file.h"
+#include "io/mesh_file.h"
 #include "io/text_list.h"
 #include "method/intensity_range_choice.h"
 #include "method/light_choice.h"
 #include "method/setting_text.h"
 #include "method/working_photo.h"
 #include "nodes/image/channel_arithmetic.h"
+#include "nodes/mesh/depth_map.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/photometric_stereo.h"
+#include "nodes/normals/prior_refinement.h"
 #include "nodes/normals/shape_from_shading.h"
 #include "nodes/normals/shape_from_shading_refinement.h"
 
@@ -47,6 +51,10 @@ struct SfsOptions {
   std::string colorspace, channels;
   bool refine = false;
   int refine_iterations = SfsRefinementOptions{}.iterations;
+  // Refinement against a prior shape seen by the photo's camera.
+  std::string prior, camera, depth_output;
+  int prior_iterations = PriorRefinementOptions{}.iterations;
+  double albedo_sigma = PriorRefinementOptions{}.albedo_sigma;
   // Photometric stereo (several images).
   std::string lights, light_intensities, albedo_output;
 };
@@ -178,11 +186,10 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
     throw_bad_input(
         fmt::format("sfs: photometric stereo needs at least three images; {} given", n));
   if (!o.light.empty() || o.estimate_light || !o.calibration.empty() || !o.albedo.empty() ||
-      o.range != "auto" || o.refine)
+      o.range != "auto" || o.refine || !o.prior.empty())
     throw_bad_input(
-        "sfs: --light, --estimate-light, --range, --calibration, --albedo and --refine are for "
-        "one image; "
-        "photometric stereo takes its lights from --lights");
+        "sfs: --light, --estimate-light, --range, --calibration, --albedo, --refine and --prior "
+        "are for one image; photometric stereo takes its lights from --lights");
   require_exr_output(o.output, "normal maps");
   std::vector<PhotometricLight> lights = read_light_file(o.lights);
   if (!o.light_intensities.empty()) read_light_intensities(o.light_intensities, lights);
@@ -261,7 +268,13 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     throw_bad_input("sfs: --light and --estimate-light exclude each other");
   if (o.estimate_light && o.mask.empty())
     throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
+  if (!o.prior.empty() && o.camera.empty())
+    throw_bad_input(
+        fmt::format("sfs: --prior {} needs --camera (the photo's camera JSON)", o.prior));
+  if (!o.prior.empty() && o.refine)
+    throw_bad_input("sfs: --prior and --refine exclude each other (both refine the shape)");
   require_exr_output(o.output, "normal maps");
+  if (!o.depth_output.empty()) require_exr_output(o.depth_output, "depth maps");
   const std::optional<BilateralNormalsOptions> denoise =
       o.denoise.empty() ? std::nullopt : std::optional(denoise_options(o.denoise));
   std::optional<Eigen::Vector3f> given;
@@ -269,14 +282,18 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
 
   const std::string& input = o.images.front();
   std::vector<std::filesystem::path> inputs{input};
-  for (const std::string* extra : {&o.mask, &o.albedo, &o.calibration, &o.calibration_mask})
+  for (const std::string* extra :
+       {&o.mask, &o.albedo, &o.calibration, &o.calibration_mask, &o.prior, &o.camera})
     if (!extra->empty()) inputs.emplace_back(*extra);
   AtomicOutput out(o.output, inputs);
+  std::optional<AtomicOutput> depth_out;
+  if (!o.depth_output.empty()) depth_out.emplace(o.depth_output, inputs);
   const ColourConfig& config = ColourConfig::current();
-  Progress progress(
-      "sfs",
-      4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light + denoise.has_value() + o.refine,
-      context.quiet);
+  Progress progress("sfs",
+                    4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light +
+                        denoise.has_value() + o.refine + 2 * !o.prior.empty() +
+                        depth_out.has_value(),
+                    context.quiet);
 
   const Photo photo = read_photo(input, o.colorspace, o.channels, o.saturation);
   const Rect frame = photo.luminance.bounds();
@@ -308,15 +325,58 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   progress.step(
       fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, chosen.source));
 
-  ShapeFromShadingOptions sfs;
-  sfs.light = light;
-  sfs.imin = range.imin;
-  sfs.imax = range.imax;
-  sfs.gradient.sigma = o.gradient_sigma;
-  sfs.albedo = albedo;
   Image normals(frame, 4);
-  shape_from_shading(normals, photo.luminance, mask, frame, sfs);
-  progress.step("shape from shading");
+  if (o.prior.empty()) {
+    ShapeFromShadingOptions sfs;
+    sfs.light = light;
+    sfs.imin = range.imin;
+    sfs.imax = range.imax;
+    sfs.gradient.sigma = o.gradient_sigma;
+    sfs.albedo = albedo;
+    shape_from_shading(normals, photo.luminance, mask, frame, sfs);
+    progress.step("shape from shading");
+  } else {
+    const Camera camera = read_camera_file(o.camera);
+    if (Rect::from_size(camera.width, camera.height) != frame)
+      throw_bad_input(fmt::format("{}: its {}x{} image is not the {}x{} pixels of {}", o.camera,
+                                  camera.width, camera.height, frame.width(), frame.height(),
+                                  input));
+    const MeshShading prior(read_mesh_file(o.prior), o.prior);
+    Image prior_depth(frame, 1);
+    depth_map(prior_depth, DepthBuffer(prior, camera), frame);
+    progress.step(fmt::format("read {} and its depth in {}", o.prior, o.camera));
+    // The model has one albedo scale: divide an albedo map out of the photo first.
+    Image shading = photo.luminance;
+    if (!albedo.empty()) divide_channel(shading, albedo, frame);
+    PriorRefinementOptions refinement;
+    refinement.light = light.cast<double>();
+    refinement.ambient = range.imin;
+    refinement.albedo = range.imax - range.imin;
+    refinement.albedo_sigma = o.albedo_sigma;
+    refinement.iterations = o.prior_iterations;
+    refinement.progress = [&](const PriorRefinementProgress& p) {
+      progress.note(
+          fmt::format("refine against {}: iteration {}, energy {:.6g}, brightness rms {:.4g}",
+                      o.prior, p.iteration, p.energy, p.brightness_rms));
+    };
+    Image depth(frame, 1);
+    try {
+      refine_against_prior(normals, depth, shading, prior_depth, mask, frame, camera.K, refinement);
+    } catch (const Error& e) {
+      if (e.kind() != ErrorKind::BadInput) throw;
+      throw_bad_input(fmt::format("sfs {} with --prior {} seen by --camera {}: {}", input, o.prior,
+                                  o.camera, e.what()));
+    }
+    progress.step(
+        fmt::format("refined against {} ({} iterations at most)", o.prior, o.prior_iterations));
+    if (depth_out) {
+      ImageHeader depth_header = derived_header(photo.header, {"Z"}, config.data_space());
+      WriteOptions write;
+      write.command = context.command_line;
+      write_image(*depth_out, depth, depth_header, write);
+      progress.step(fmt::format("wrote {}", o.depth_output));
+    }
+  }
 
   if (o.refine) {
     // The refinement's model has one albedo: divide an albedo map out of the photo first.
@@ -406,6 +466,26 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
       ->check(kPositive)
       ->capture_default_str()
       ->needs("--refine");
+  sub->add_option("--prior", o->prior,
+                  "Refine this mesh (OBJ with UVs; e.g. the face fitted to the expression's "
+                  "markers), seen by --camera, so that its shading explains the photo: depths "
+                  "refined by Gauss-Newton, the prior kept at low frequencies, a smooth albedo "
+                  "fitted, markers and shadows down-weighted. Replaces the formula");
+  sub->add_option("--camera", o->camera, "The photo's camera (camera JSON) for --prior")
+      ->needs("--prior");
+  sub->add_option("--prior-iterations", o->prior_iterations, "Gauss-Newton iterations of --prior")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str()
+      ->needs("--prior");
+  sub->add_option("--albedo-sigma", o->albedo_sigma,
+                  "Gaussian window (pixels) of --prior's albedo fit; 0: the calibration's albedo "
+                  "everywhere")
+      ->check(CLI::Range(0.0, 30.0))
+      ->capture_default_str()
+      ->needs("--prior");
+  sub->add_option("--depth-output", o->depth_output,
+                  "Also write --prior's refined depth (camera z, the mesh's units; EXR)")
+      ->needs("--prior");
   sub->add_option("--lights", o->lights,
                   "Photometric stereo: a file with one 'x y z [r g b]' line per image (direction "
                   "toward the light, camera space; optional RGB intensity)");
