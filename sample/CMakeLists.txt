@@ -3,6 +3,7 @@
 # and a calibrated light, photographed by the renderer; `crease sample-capture` writes it and
 # `crease demo` runs the method on it.
 add_library(crease_sample STATIC
+  camera_noise.cpp
   capture_rig.cpp
   expressions.cpp
   face_model.cpp

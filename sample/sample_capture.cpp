@@ -23,7 +23,6 @@
 #include "renderer/aov.h"
 #include "renderer/integrator.h"
 #include "renderer/render_scene.h"
-#include "renderer/sampling.h"
 #include "sample/capture_files.h"
 #include "sample/capture_rig.h"
 #include "sample/expressions.h"
@@ -116,23 +115,6 @@ renderer::Light directional(const Eigen::Vector3d& toward, double irradiance) {
   return light;
 }
 
-// A photo: the render's RGB with the camera's noise, Gaussian of deviation `noise` (linear) in
-// every channel, from counter-based random numbers keyed by the photo's number and the pixel
-// (Box-Muller), so every photo has its own noise and the same every time.
-Image photo_of(const Image& beauty, int photo, double noise) {
-  Image rgb(beauty.bounds(), 3);
-  for (int y = rgb.bounds().y0; y < rgb.bounds().y1; ++y)
-    for (int x = rgb.bounds().x0; x < rgb.bounds().x1; ++x) {
-      renderer::SampleStream random(photo, x, y, 0);
-      for (int c = 0; c < 3; ++c) {
-        const double u1 = 1.0 - random.next(), u2 = random.next();
-        const double g = std::sqrt(-2 * std::log(u1)) * std::cos(2 * std::numbers::pi * u2);
-        rgb.at(x, y, c) = beauty.at(x, y, c) + float(noise * g);
-      }
-    }
-  return rgb;
-}
-
 // The front camera's true normals (camera space) from the render's N, valid where the face
 // covers the whole pixel.
 Image camera_normals(const Image& render, const Camera& camera) {
@@ -199,7 +181,7 @@ void write_front_photos(Writer& w, const std::shared_ptr<const renderer::SceneGe
         render_view(geometry, rig.front, material, {directional(rig.lights[l], rig.irradiance)},
                     options.samples, l == 0);
     w.image(files::photo(expression.name, l == 0 ? "front" : fmt::format("front_{}", l + 1)),
-            photo_of(render, ++photos, options.noise), {"R", "G", "B"}, colour.working_space(),
+            photo_of(render, ++photos, options.camera), {"R", "G", "B"}, colour.working_space(),
             PixelType::Half);
     if (l == 0) shot = render;
   }
@@ -295,7 +277,7 @@ void write_sample_capture(const fs::path& folder, const SampleCaptureOptions& op
     for (Eigen::Vector3d& p : sphere.positions) p += rig.sphere_centre;
     const Image shot = render_view(geometry_of(sphere, "calibration sphere"), rig.front, skin,
                                    key_light, options.samples, false);
-    w.image(files::kSphere, photo_of(shot, 0, options.noise), {"R", "G", "B"},
+    w.image(files::kSphere, photo_of(shot, 0, options.camera), {"R", "G", "B"},
             colour.working_space(), PixelType::Half);
     const Image mask =
         eroded_mask(shot.bounds(), 0, [&](int x, int y) { return shot.at(x, y, 3) > 0.5f; });
@@ -343,7 +325,7 @@ void write_sample_capture(const fs::path& folder, const SampleCaptureOptions& op
          {std::pair{"left", rig.left}, std::pair{"right", rig.right}}) {
       const Image side_shot =
           render_view(geometry, camera, side, side_lights(camera), options.samples, false);
-      w.image(files::photo(e.name, view), photo_of(side_shot, ++photos, options.noise),
+      w.image(files::photo(e.name, view), photo_of(side_shot, ++photos, options.camera),
               {"R", "G", "B"}, colour.working_space(), PixelType::Half);
     }
     step(fmt::format("{}: left and right photos", e.name));
@@ -380,7 +362,10 @@ void write_sample_capture(const fs::path& folder, const SampleCaptureOptions& op
   manifest["photo_size"] = options.photo_size;
   manifest["uv_size"] = options.uv_size;
   manifest["samples"] = options.samples;
-  manifest["noise"] = options.noise;
+  manifest["camera_noise"] = {{"full_well", options.camera.full_well},
+                              {"read_noise", options.camera.read_noise},
+                              {"white", options.camera.white},
+                              {"bits", options.camera.bits}};
   manifest["marker_color"] = {paint.dot[0], paint.dot[1], paint.dot[2]};
   manifest["marker_radius"] = paint.radius;
   manifest["rigid"] = rigid;

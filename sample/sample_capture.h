@@ -5,15 +5,16 @@
 #include <functional>
 #include <string>
 
+#include "sample/camera_noise.h"
+
 namespace crease::sample {
 
 struct SampleCaptureOptions {
   int photo_size = 512;  ///< front, left and right photos are this many pixels square
   int uv_size = 256;     ///< the truth detail maps' UV layout (the demo bakes to the same)
-  int samples = 8;       ///< samples per pixel of every photo
-  /// The photos' noise: Gaussian, this deviation in every linear channel (0.5% of a face lit
-  /// head-on), as a camera adds.
-  double noise = 0.002;
+  int samples = 32;      ///< samples per pixel of every photo
+  /// The camera's noise and quantisation on every photo (sample/camera_noise.h).
+  CameraNoise camera;
 };
 
 /// How many progress steps write_sample_capture() reports.

@@ -17,9 +17,11 @@
 #include "io/image_file.h"
 #include "io/landmarks_file.h"
 #include "io/mesh_file.h"
+#include "nodes/error.h"
 #include "nodes/mesh/depth_buffer.h"
 #include "nodes/mesh/mesh_shading.h"
 #include "nodes/mesh/uv_layout.h"
+#include "sample/camera_noise.h"
 #include "sample/capture_files.h"
 #include "sample/capture_rig.h"
 #include "sample/expressions.h"
@@ -226,6 +228,39 @@ TEST(SampleCapture, WritesTheSameFilesTwiceAndTheyReadBack) {
   const ImageFile photo = read_image(capture / files::photo("smile", "left"));
   EXPECT_EQ(photo.pixels.bounds(), Rect::from_size(64, 64));
   EXPECT_EQ(photo.header.colorspace, ColourConfig::current().working_space());
+}
+
+// The camera's noise on flat grey renders: its mean is the value, its variance the
+// Poisson–Gaussian law's v·white/full_well + (read_noise·white/full_well)², the values are
+// codes of the quantisation, clipped at white; each photo number has its own noise.
+TEST(CameraNoise, FollowsThePoissonGaussianLawAndItsQuantisation) {
+  const CameraNoise noise;  // 40000 e⁻ full well, 3 e⁻ read noise, white 1, 12 bits
+  for (double v : {0.02, 0.3}) {
+    const Image flat(Rect::from_size(256, 256), 3, float(v));
+    const Image photo = photo_of(flat, 1, noise);
+    double sum = 0, sum2 = 0;
+    const double n = 256.0 * 256 * 3;
+    for (int y = 0; y < 256; ++y)
+      for (int x = 0; x < 256; ++x)
+        for (int c = 0; c < 3; ++c) {
+          const double p = photo.at(x, y, c);
+          sum += p;
+          sum2 += p * p;
+          const double code = p * 4095;
+          EXPECT_NEAR(code, std::round(code), 1e-3) << x << "," << y;
+        }
+    const double mean = sum / n, variance = sum2 / n - mean * mean;
+    const double expected = v / 40000 + std::pow(3.0 / 40000, 2) + 1.0 / (12 * 4095.0 * 4095.0);
+    EXPECT_NEAR(mean, v, 4 * std::sqrt(expected / n));
+    EXPECT_NEAR(variance / expected, 1.0, 0.02) << v;  // 196608 samples: ~0.3% sampling error
+  }
+  const Image bright(Rect::from_size(8, 8), 3, 2.0f);
+  EXPECT_EQ(photo_of(bright, 1, noise).at(3, 3, 0), 1.0f);  // saturated at white
+  const Image grey(Rect::from_size(8, 8), 3, 0.3f);
+  EXPECT_NE(photo_of(grey, 1, noise).at(3, 3, 0), photo_of(grey, 2, noise).at(3, 3, 0));
+  CameraNoise odd = noise;
+  odd.bits = 10;
+  EXPECT_THROW(photo_of(grey, 1, odd), Error);
 }
 
 }  // namespace

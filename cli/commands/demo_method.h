@@ -17,7 +17,7 @@ namespace crease::demo {
 struct DemoSettings {
   int photo_size = 512;      ///< the capture's photos
   int uv_size = 256;         ///< baked and synthesized detail maps
-  int capture_samples = 8;   ///< samples per pixel of the capture's photos
+  int capture_samples = 32;  ///< samples per pixel of the capture's photos
   int relight_size = 512;    ///< relit images (square)
   int relight_samples = 16;  ///< samples per pixel of the relit images
   int highpass = 24;         ///< crease diff --highpass radius, photo pixels
