@@ -7,5 +7,6 @@ add_library(crease_method STATIC
   expression_solve.cpp
   intensity_range_choice.cpp
   light_choice.cpp
+  prior_shape.cpp
   working_photo.cpp)
 target_link_libraries(crease_method PUBLIC crease_io crease_nodes)

@@ -32,6 +32,16 @@ inline constexpr const char* kGradientSigma =
 inline constexpr const char* kSaturation =
     "Working-space value at or above which a pixel's colour channel is clipped (8- and 16-bit "
     "images clip at their top code always)";
+inline constexpr const char* kPriorDepth =
+    "the prior shape is refined instead of the formula's per-pixel normals, so that its shading "
+    "explains the photo (depths refined by Gauss-Newton, the prior kept at low frequencies, a "
+    "smooth albedo fitted, markers and shadows down-weighted)";
+inline constexpr const char* kPriorCamera =
+    "The photo's camera (camera JSON: its K, and its image the photo's pixels)";
+inline constexpr const char* kPriorIterations = "Gauss-Newton iterations of the refinement";
+inline constexpr const char* kAlbedoSigma =
+    "Gaussian window of the refinement's albedo fit, full-resolution pixels; 0: the "
+    "calibration's albedo everywhere";
 inline constexpr const char* kDenoise = "Edge-preserving (bilateral) filter of the normals";
 inline constexpr const char* kDenoiseSpatial =
     "spatial sigma of the filter, in full-resolution pixels";

@@ -414,6 +414,11 @@ TEST_F(CliSfs, APriorMeshIsRefinedToThePhoto) {
       {{"--prior", at("prior.obj"), "--camera", at("small.json")}, "small.json"},
       {{"--prior", at("prior.obj"), "--camera", at("camera.json"), "--refine"}, "--refine"},
       {{"--prior", at("none.obj"), "--camera", at("camera.json")}, "none.obj"},
+      {{"--prior", at("prior.obj"), "--prior-depth", at("photo.exr"), "--camera",
+        at("camera.json")},
+       "--prior-depth"},
+      {{"--camera", at("camera.json")}, "--camera"},
+      {{"--albedo-sigma", "3"}, "--albedo-sigma"},
   };
   for (const Case& k : cases) {
     std::vector<std::string> bad = common;

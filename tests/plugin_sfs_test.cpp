@@ -3,12 +3,15 @@
 // on the same photos; bad parameters and inputs come back as an error status and a message.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <string>
 
 #include <Eigen/Core>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include "io/atomic_output.h"
+#include "io/camera_file.h"
 #include "tests/cli_run.h"
 #include "tests/plugin_test_support.h"
 #include "tests/test_support.h"
@@ -81,13 +84,13 @@ ImageLayout components(const char* c) {
   return l;
 }
 
-NodeRun sfs_run(const Photo& photo, const RenderMode& mode) {
+NodeRun sfs_run(const Photo& photo, const RenderMode& mode, int top = kTop) {
   NodeRun run;
   run.plugin = "org.crease.ShapeFromShading";
-  run.inputs["Source"] = test::at_scale(photo.rgb, kTop, mode, components("OfxImageComponentRGB"));
-  run.inputs["Mask"] = test::at_scale(photo.mask, kTop, mode, components("OfxImageComponentAlpha"));
+  run.inputs["Source"] = test::at_scale(photo.rgb, top, mode, components("OfxImageComponentRGB"));
+  run.inputs["Mask"] = test::at_scale(photo.mask, top, mode, components("OfxImageComponentAlpha"));
   run.values["light"] = {kLight.x(), kLight.y(), kLight.z()};
-  run.output_top = test::top_at_scale(kTop, mode);
+  run.output_top = test::top_at_scale(top, mode);
   return run;
 }
 
@@ -274,6 +277,62 @@ TEST(PluginShapeFromShading, BadParametersAndMissingInputsAreErrorsWithMessages)
     EXPECT_TRUE(has_message(r, "must exceed Imin")) << describe(r);
     EXPECT_EQ(r.unreleased_images, 0u);
   }
+}
+
+// With the PriorDepth input and the photo's camera file, the node refines the prior against
+// the photo as `crease sfs --prior-depth --camera` does, in every mode (a proxy render's camera
+// scaled with it); without the camera file, it fails with a message.
+TEST(PluginShapeFromShading, APriorDepthEqualsCreaseSfsPriorDepth) {
+  TempDir dir;
+  constexpr int kWidth = 48, kHeight = 40;
+  const Photo photo = bumpy_photo(Rect::from_size(kWidth, kHeight), kLight);
+  // The prior: the bumpy ellipsoid's smooth base as depth, about 100 units from the camera.
+  const Camera camera = look_at({0, 0, 100}, {0, 0, 0}, {0, 1, 0}, 30, kWidth, kHeight);
+  Image depth(photo.mask.bounds(), 1, std::numeric_limits<float>::quiet_NaN());
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      const double u = (x + 0.5 - 0.5 * kWidth) / (0.42 * kWidth);
+      const double v = (y + 0.5 - 0.5 * kHeight) / (0.44 * kHeight);
+      if (u * u + v * v < 1) depth.at(x, y, 0) = float(100 - 12 * std::sqrt(1 - u * u - v * v));
+    }
+  const auto write_camera = [](const fs::path& path, Camera c, double scale) {
+    c.width = int(std::lround(c.width * scale));
+    c.height = int(std::lround(c.height * scale));
+    c.K.row(0) *= scale;
+    c.K.row(1) *= scale;
+    AtomicOutput out(path, {});
+    write_camera_file(out, c);
+  };
+  write_camera(dir / "camera.json", camera, 1);
+  const auto node_run = [&](const RenderMode& mode) {
+    NodeRun run = sfs_run(photo, mode, kHeight);
+    run.inputs["PriorDepth"] =
+        test::at_scale(depth, kHeight, mode, components("OfxImageComponentAlpha"));
+    run.strings["camera_file"] = (dir / "camera.json").string();
+    run.values["prior_iterations"] = {3};
+    return run;
+  };
+  const auto worst = test::expect_matches_cli(
+      node_run,
+      [&](const RenderMode& mode, const NodeRun& run) {
+        const std::string p = (dir / mode.name).string();
+        write_camera(p + "_camera.json", camera, mode.scale);
+        test::write_exr(p + "_depth.exr", run.inputs.at("PriorDepth").pixels, {"Y"});
+        return cli_sfs(p, run,
+                       {"--light", light_text(kLight), "--prior-depth", p + "_depth.exr",
+                        "--camera", p + "_camera.json", "--prior-iterations", "3", "--albedo-sigma",
+                        fmt::format("{}", 6 * mode.scale)});
+      },
+      0, 2);
+  ASSERT_EQ(worst.size(), 4u);
+  EXPECT_EQ(worst[0], 0);
+
+  const RenderMode mode = standard_modes()[0];
+  NodeRun no_camera = node_run(mode);
+  no_camera.strings.erase("camera_file");
+  const RunResult r = run_node(no_camera, mode);
+  EXPECT_EQ(r.status, 1) << describe(r);
+  EXPECT_TRUE(has_message(r, "camera file")) << describe(r);
 }
 
 // Four lights with their RGB intensities, and the photos they give.

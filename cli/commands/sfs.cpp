@@ -23,13 +23,13 @@
 #include "io/text_list.h"
 #include "method/intensity_range_choice.h"
 #include "method/light_choice.h"
+#include "method/prior_shape.h"
 #include "method/setting_text.h"
 #include "method/working_photo.h"
 #include "nodes/image/channel_arithmetic.h"
 #include "nodes/mesh/depth_map.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/photometric_stereo.h"
-#include "nodes/normals/prior_refinement.h"
 #include "nodes/normals/shape_from_shading.h"
 #include "nodes/normals/shape_from_shading_refinement.h"
 
@@ -52,7 +52,7 @@ struct SfsOptions {
   bool refine = false;
   int refine_iterations = SfsRefinementOptions{}.iterations;
   // Refinement against a prior shape seen by the photo's camera.
-  std::string prior, camera, depth_output;
+  std::string prior, prior_depth, camera, depth_output;
   int prior_iterations = PriorRefinementOptions{}.iterations;
   double albedo_sigma = PriorRefinementOptions{}.albedo_sigma;
   // Photometric stereo (several images).
@@ -186,7 +186,7 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
     throw_bad_input(
         fmt::format("sfs: photometric stereo needs at least three images; {} given", n));
   if (!o.light.empty() || o.estimate_light || !o.calibration.empty() || !o.albedo.empty() ||
-      o.range != "auto" || o.refine || !o.prior.empty())
+      o.range != "auto" || o.refine || !o.prior.empty() || !o.prior_depth.empty())
     throw_bad_input(
         "sfs: --light, --estimate-light, --range, --calibration, --albedo, --refine and --prior "
         "are for one image; photometric stereo takes its lights from --lights");
@@ -268,11 +268,17 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     throw_bad_input("sfs: --light and --estimate-light exclude each other");
   if (o.estimate_light && o.mask.empty())
     throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
-  if (!o.prior.empty() && o.camera.empty())
+  // The prior: a mesh the camera sees, or its depth already rendered.
+  const std::string& prior = o.prior.empty() ? o.prior_depth : o.prior;
+  const std::string prior_flag = o.prior.empty() ? "--prior-depth" : "--prior";
+  if (!o.prior.empty() && !o.prior_depth.empty())
+    throw_bad_input("sfs: --prior and --prior-depth exclude each other (one prior shape)");
+  if (!prior.empty() && o.camera.empty())
     throw_bad_input(
-        fmt::format("sfs: --prior {} needs --camera (the photo's camera JSON)", o.prior));
-  if (!o.prior.empty() && o.refine)
-    throw_bad_input("sfs: --prior and --refine exclude each other (both refine the shape)");
+        fmt::format("sfs: {} {} needs --camera (the photo's camera JSON)", prior_flag, prior));
+  if (!prior.empty() && o.refine)
+    throw_bad_input(
+        fmt::format("sfs: {} and --refine exclude each other (both refine the shape)", prior_flag));
   require_exr_output(o.output, "normal maps");
   if (!o.depth_output.empty()) require_exr_output(o.depth_output, "depth maps");
   const std::optional<BilateralNormalsOptions> denoise =
@@ -282,8 +288,8 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
 
   const std::string& input = o.images.front();
   std::vector<std::filesystem::path> inputs{input};
-  for (const std::string* extra :
-       {&o.mask, &o.albedo, &o.calibration, &o.calibration_mask, &o.prior, &o.camera})
+  for (const std::string* extra : {&o.mask, &o.albedo, &o.calibration, &o.calibration_mask,
+                                   &o.prior, &o.prior_depth, &o.camera})
     if (!extra->empty()) inputs.emplace_back(*extra);
   AtomicOutput out(o.output, inputs);
   std::optional<AtomicOutput> depth_out;
@@ -291,8 +297,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   const ColourConfig& config = ColourConfig::current();
   Progress progress("sfs",
                     4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light +
-                        denoise.has_value() + o.refine + 2 * !o.prior.empty() +
-                        depth_out.has_value(),
+                        denoise.has_value() + o.refine + 2 * !prior.empty() + depth_out.has_value(),
                     context.quiet);
 
   const Photo photo = read_photo(input, o.colorspace, o.channels, o.saturation);
@@ -326,7 +331,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
       fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, chosen.source));
 
   Image normals(frame, 4);
-  if (o.prior.empty()) {
+  if (prior.empty()) {
     ShapeFromShadingOptions sfs;
     sfs.light = light;
     sfs.imin = range.imin;
@@ -337,38 +342,37 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     progress.step("shape from shading");
   } else {
     const Camera camera = read_camera_file(o.camera);
-    if (Rect::from_size(camera.width, camera.height) != frame)
-      throw_bad_input(fmt::format("{}: its {}x{} image is not the {}x{} pixels of {}", o.camera,
-                                  camera.width, camera.height, frame.width(), frame.height(),
-                                  input));
-    const MeshShading prior(read_mesh_file(o.prior), o.prior);
-    Image prior_depth(frame, 1);
-    depth_map(prior_depth, DepthBuffer(prior, camera), frame);
-    progress.step(fmt::format("read {} and its depth in {}", o.prior, o.camera));
+    Image prior_depth;
+    if (!o.prior.empty()) {
+      prior_depth = Image(frame, 1);
+      const MeshShading mesh(read_mesh_file(o.prior), o.prior);
+      if (Rect::from_size(camera.width, camera.height) != frame)
+        throw_bad_input(fmt::format("{}: its {}x{} image is not the {}x{} pixels of {}", o.camera,
+                                    camera.width, camera.height, frame.width(), frame.height(),
+                                    input));
+      depth_map(prior_depth, DepthBuffer(mesh, camera), frame);
+      progress.step(fmt::format("read {} and its depth in {}", o.prior, o.camera));
+    } else {
+      prior_depth = std::move(read_image(o.prior_depth).pixels);
+      progress.step(fmt::format("read {}", o.prior_depth));
+    }
     // The model has one albedo scale: divide an albedo map out of the photo first.
     Image shading = photo.luminance;
     if (!albedo.empty()) divide_channel(shading, albedo, frame);
-    PriorRefinementOptions refinement;
-    refinement.light = light.cast<double>();
-    refinement.ambient = range.imin;
-    refinement.albedo = range.imax - range.imin;
-    refinement.albedo_sigma = o.albedo_sigma;
-    refinement.iterations = o.prior_iterations;
-    refinement.progress = [&](const PriorRefinementProgress& p) {
+    PriorShape settings;
+    settings.albedo_sigma = o.albedo_sigma;
+    settings.iterations = o.prior_iterations;
+    settings.progress = [&](const PriorRefinementProgress& p) {
       progress.note(
           fmt::format("refine against {}: iteration {}, energy {:.6g}, brightness rms {:.4g}",
-                      o.prior, p.iteration, p.energy, p.brightness_rms));
+                      prior, p.iteration, p.energy, p.brightness_rms));
     };
     Image depth(frame, 1);
-    try {
-      refine_against_prior(normals, depth, shading, prior_depth, mask, frame, camera.K, refinement);
-    } catch (const Error& e) {
-      if (e.kind() != ErrorKind::BadInput) throw;
-      throw_bad_input(fmt::format("sfs {} with --prior {} seen by --camera {}: {}", input, o.prior,
-                                  o.camera, e.what()));
-    }
+    refine_prior_shape(
+        normals, depth, shading, prior_depth, mask, camera, light, range, settings,
+        fmt::format("sfs {} with {} {} seen by --camera {}", input, prior_flag, prior, o.camera));
     progress.step(
-        fmt::format("refined against {} ({} iterations at most)", o.prior, o.prior_iterations));
+        fmt::format("refined against {} ({} iterations at most)", prior, o.prior_iterations));
     if (depth_out) {
       ImageHeader depth_header = derived_header(photo.header, {"Z"}, config.data_space());
       WriteOptions write;
@@ -467,25 +471,22 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
       ->capture_default_str()
       ->needs("--refine");
   sub->add_option("--prior", o->prior,
-                  "Refine this mesh (OBJ with UVs; e.g. the face fitted to the expression's "
-                  "markers), seen by --camera, so that its shading explains the photo: depths "
-                  "refined by Gauss-Newton, the prior kept at low frequencies, a smooth albedo "
-                  "fitted, markers and shadows down-weighted. Replaces the formula");
-  sub->add_option("--camera", o->camera, "The photo's camera (camera JSON) for --prior")
-      ->needs("--prior");
-  sub->add_option("--prior-iterations", o->prior_iterations, "Gauss-Newton iterations of --prior")
+                  fmt::format("A prior mesh (OBJ with UVs, e.g. the face fitted to the "
+                              "expression's markers) as --camera sees it: {}",
+                              setting_text::kPriorDepth));
+  sub->add_option("--prior-depth", o->prior_depth,
+                  "As --prior, from the prior's depth already rendered: channel 0 of an image "
+                  "covering the photo (e.g. --depth-output, or a render's Z)");
+  sub->add_option("--camera", o->camera,
+                  std::string(setting_text::kPriorCamera) + "; for --prior or --prior-depth");
+  sub->add_option("--prior-iterations", o->prior_iterations, setting_text::kPriorIterations)
       ->check(CLI::Range(1, 1000))
-      ->capture_default_str()
-      ->needs("--prior");
-  sub->add_option("--albedo-sigma", o->albedo_sigma,
-                  "Gaussian window (pixels) of --prior's albedo fit; 0: the calibration's albedo "
-                  "everywhere")
+      ->capture_default_str();
+  sub->add_option("--albedo-sigma", o->albedo_sigma, setting_text::kAlbedoSigma)
       ->check(CLI::Range(0.0, 30.0))
-      ->capture_default_str()
-      ->needs("--prior");
+      ->capture_default_str();
   sub->add_option("--depth-output", o->depth_output,
-                  "Also write --prior's refined depth (camera z, the mesh's units; EXR)")
-      ->needs("--prior");
+                  "Also write the refined depth (camera z, the mesh's units; EXR)");
   sub->add_option("--lights", o->lights,
                   "Photometric stereo: a file with one 'x y z [r g b]' line per image (direction "
                   "toward the light, camera space; optional RGB intensity)");
@@ -496,7 +497,15 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--albedo-output", o->albedo_output,
                   std::string("Photometric stereo: also write ") + setting_text::kAlbedoOutput)
       ->needs("--lights");
-  sub->callback([o, &context] { run_sfs(*o, context); });
+  sub->callback([o, sub, &context] {
+    // The refinement's own options mean nothing without a prior.
+    if (o->prior.empty() && o->prior_depth.empty())
+      for (const char* flag :
+           {"--camera", "--prior-iterations", "--albedo-sigma", "--depth-output"})
+        if (sub->count(flag) > 0)
+          throw_bad_input(fmt::format("sfs: {} is for --prior or --prior-depth", flag));
+    run_sfs(*o, context);
+  });
 }
 
 }  // namespace crease

@@ -5,12 +5,22 @@
 // sphere or card, an optional albedo, the derivative-of-Gaussian gradient and the bilateral
 // denoise; or the light estimated from the mask's silhouette (`--estimate-light`). The
 // gradient's and the filter's footprints widen the region of interest; the automatic range and
-// the light estimate read the whole photo, so every tile uses the same numbers.
+// the light estimate read the whole photo, so every tile uses the same numbers. With the
+// PriorDepth input (and the photo's camera file) it refines that prior shape against the photo
+// instead, as `crease sfs --prior-depth` (method/prior_shape.h): a global solve over the whole
+// photo, made once and kept for the other tiles of the same render.
+#include <cstring>
+#include <memory>
+#include <mutex>
+
+#include "io/camera_file.h"
 #include "method/intensity_range_choice.h"
 #include "method/light_choice.h"
+#include "method/prior_shape.h"
 #include "method/setting_text.h"
 #include "method/working_photo.h"
 #include "nodes/error.h"
+#include "nodes/image/channel_arithmetic.h"
 #include "nodes/image/copy_channels.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/shape_from_shading.h"
@@ -28,6 +38,7 @@ constexpr const char* kMask = "Mask";
 constexpr const char* kAlbedo = "Albedo";
 constexpr const char* kCalibration = "Calibration";
 constexpr const char* kCalibrationMask = "CalibrationMask";
+constexpr const char* kPriorDepth = "PriorDepth";
 constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 
 enum RangeMode { kAuto = 0, kManual = 1 };
@@ -64,6 +75,21 @@ const ChoiceParam kCalibrationParam{"calibration",
                                     kNone};
 const DoubleParam kGradientSigma{
     "gradient_sigma", "Gradient sigma", text::kGradientSigma, 1.0, {0, 100, 0, 5}};
+const StringParam kCameraFile{"camera_file", "Camera",
+                              std::string(text::kPriorCamera) +
+                                  "; with the PriorDepth input (channel 0: the prior's camera z, "
+                                  "in the camera's units) " +
+                                  text::kPriorDepth,
+                              true};
+const IntParam kPriorIterations{"prior_iterations",
+                                "Prior iterations",
+                                text::kPriorIterations,
+                                PriorShape{}.iterations,
+                                1,
+                                1000,
+                                30};
+const DoubleParam kAlbedoSigma{
+    "albedo_sigma", "Albedo sigma", text::kAlbedoSigma, PriorShape{}.albedo_sigma, {0, 30, 0, 30}};
 const DoubleParam kSaturation{
     "saturation", "Saturation", std::string(text::kSaturation) + "; 0: none", 0.0, {0, 1e6, 0, 2}};
 
@@ -75,6 +101,8 @@ void describe(const EffectDescriptor& d) {
   // The calibration's fit reads the whole target.
   d.add_clip(kCalibration, colour, true, false);
   d.add_mask_clip(kCalibrationMask).set_int(kOfxImageEffectPropSupportsTiles, 0);
+  // The refinement against it reads the whole prior.
+  d.add_clip(kPriorDepth, colour, true, false);
   d.add_output_clip();
   const ParamDefiner p = d.params();
   p.add(kLight);
@@ -84,6 +112,9 @@ void describe(const EffectDescriptor& d) {
   p.add(kImax);
   p.add(kCalibrationParam);
   p.add(kGradientSigma);
+  p.add(kCameraFile);
+  p.add(kPriorIterations);
+  p.add(kAlbedoSigma);
   DenoiseParams::describe(p);
   p.add(kSaturation);
   NormalChannels::describe(p);
@@ -102,12 +133,12 @@ class ShapeFromShadingEffect final : public Effect {
     const Settings s = settings(a.time, a.scale);
     const double r = s.source_footprint / std::min(a.scale.x, a.scale.y);
     OfxRectD need = grown(roi, r, r);
-    if (whole_source(s))
+    if (whole_source(s) || prior_connected(a.time))
       if (auto rod = connected_rod(*this, kSource, a.time)) need = *rod;
     out.set(kSource, need);
     out.set(kMask, need);
     out.set(kAlbedo, need);
-    for (const char* whole : {kCalibration, kCalibrationMask})
+    for (const char* whole : {kCalibration, kCalibrationMask, kPriorDepth})
       if (auto rod = connected_rod(*this, whole, a.time)) out.set(whole, *rod);
   }
 
@@ -115,26 +146,33 @@ class ShapeFromShadingEffect final : public Effect {
     Settings s = settings(a.time, a.scale);
     const int fp = s.source_footprint;
     const OfxRectI around{a.window.x1 - fp, a.window.y1 - fp, a.window.x2 + fp, a.window.y2 + fp};
-    const std::optional<OfxRectI> need = whole_source(s) ? std::nullopt : std::optional(around);
+    const bool against_prior = prior_connected(a.time);
+    const std::optional<OfxRectI> need =
+        whole_source(s) || against_prior ? std::nullopt : std::optional(around);
     const InputOptions photo{true, true};
     const ClipImage source = fetch_image(*this, kSource, a, need, true);
     const ClipImage mask_image = fetch_image(*this, kMask, a, need, false);
     const ClipImage albedo_image = fetch_image(*this, kAlbedo, a, need, false);
     require_square_pixels(source);
+    // Against a prior, rows are the camera's (row 0 at the top of its image), since its K maps
+    // to them; otherwise any top will do.
+    const std::optional<Camera> camera =
+        against_prior ? std::optional(prior_camera(a)) : std::nullopt;
+    const int top = camera ? camera->height : 0;
 
     // The photo's luminance, and the albedo's (colour, never clipped), in the working space.
-    const InputPixels source_pixels(source, 0, photo);
+    const InputPixels source_pixels(source, top, photo);
     Image photo_rgb(source_pixels.view().bounds(), source_pixels.view().channels());
     copy_channels(photo_rgb, source_pixels.view(), photo_rgb.bounds());
     mark_clipped(photo_rgb, ConstImageView(),
                  s.saturation > 0 ? std::optional(s.saturation) : std::nullopt);
     const Image intensity = working_luminance(photo_rgb);
     const Rect frame = intensity.bounds();
-    const InputPixels mask_pixels(mask_image, 0);
+    const InputPixels mask_pixels(mask_image, top);
     const std::optional<Image> mask = mask_times_mix(mask_pixels.mask_channel(), 1.0, frame);
     Image albedo;
     if (!albedo_image.empty()) {
-      albedo = working_luminance(InputPixels(albedo_image, 0, {true, false}).view());
+      albedo = working_luminance(InputPixels(albedo_image, top, {true, false}).view());
       if (!albedo.bounds().contains(frame))
         throw_bad_input("the Albedo input does not cover the Source input");
     }
@@ -152,11 +190,23 @@ class ShapeFromShadingEffect final : public Effect {
     sfs.imin = range.imin;
     sfs.imax = range.imax;
 
-    const Rect window = to_rows(a.window, 0);
+    const Rect window = to_rows(a.window, top);
     const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
-    const OutputPixels out(output, window, 0);
+    const OutputPixels out(output, window, top);
     const ConstImageView mask_view = mask ? mask->view() : ConstImageView();
-    if (!s.denoise) {
+    if (against_prior) {
+      Image shading = intensity;
+      if (!albedo.empty()) divide_channel(shading, albedo, frame);
+      const std::shared_ptr<const Image> normals =
+          prior_normals(a, *camera, s, shading, mask_view, range);
+      if (!s.denoise) {
+        copy_channels(out.view(), *normals, intersect(window, frame));
+      } else {
+        for_each_band(intersect(window, frame), [&](const Rect& band) {
+          bilateral_normals(out.view(), *normals, band, s.bilateral);
+        });
+      }
+    } else if (!s.denoise) {
       for_each_band(intersect(window, frame), [&](const Rect& band) {
         shape_from_shading(out.view(), intensity, mask_view, band, sfs);
       });
@@ -214,6 +264,89 @@ class ShapeFromShadingEffect final : public Effect {
     return s;
   }
 
+  bool prior_connected(OfxTime time) const {
+    return connected_rod(*this, kPriorDepth, time).has_value();
+  }
+
+  /// The photo's normals refined against the PriorDepth input, over the whole photo: computed
+  /// once for a render's tiles (and kept while the inputs and settings are the same bits).
+  /// The camera file's camera at the render scale (a proxy render's image and intrinsics
+  /// scaled; pixel centres stay centres).
+  Camera prior_camera(const RenderArgs& a) const {
+    const std::string path = params(a.time).get(kCameraFile);
+    if (path.empty())
+      throw_bad_input("the PriorDepth input needs the camera file (the photo's camera JSON)");
+    Camera camera = read_camera_file(path);
+    camera.width = int(std::lround(camera.width * a.scale.x));
+    camera.height = int(std::lround(camera.height * a.scale.y));
+    camera.K.row(0) *= a.scale.x;
+    camera.K.row(1) *= a.scale.y;
+    return camera;
+  }
+
+  std::shared_ptr<const Image> prior_normals(const RenderArgs& a, const Camera& camera,
+                                             const Settings& s, const Image& shading,
+                                             const ConstImageView& mask,
+                                             const IntensityRange& range) const {
+    const ParamValues p = params(a.time);
+    const ClipImage prior_image = fetch_image(*this, kPriorDepth, a, std::nullopt, false);
+    const InputPixels prior_pixels(prior_image, camera.height);
+    Image depth(prior_pixels.view().bounds(), 1);
+    copy_channels(depth, prior_pixels.view(), depth.bounds(), {{0}, 1.0f});
+    PriorKey key{shading,
+                 depth,
+                 mask.empty() ? Image() : Image(mask.bounds(), 1),
+                 camera,
+                 s.light,
+                 range,
+                 p.get(kAlbedoSigma) * std::min(a.scale.x, a.scale.y),
+                 p.get(kPriorIterations)};
+    if (!mask.empty()) copy_channels(key.mask, mask, mask.bounds(), {{0}, 1.0f});
+    const std::lock_guard lock(prior_mutex_);
+    if (prior_ && prior_->key.same(key)) return prior_->normals;
+    PriorShape settings;
+    settings.albedo_sigma = key.albedo_sigma;
+    settings.iterations = key.iterations;
+    settings.progress = [this](const PriorRefinementProgress&) { throw_if_aborted(); };
+    auto normals = std::make_shared<Image>(shading.bounds(), 4);
+    refine_prior_shape(*normals, {}, shading, depth, key.mask, camera, s.light, range, settings,
+                       "the PriorDepth input with the camera " + p.get(kCameraFile));
+    prior_ = std::make_shared<PriorResult>(PriorResult{std::move(key), normals});
+    return normals;
+  }
+
+  /// What a refinement against the prior depends on.
+  struct PriorKey {
+    Image shading, depth, mask;
+    Camera camera;
+    Eigen::Vector3f light;
+    IntensityRange range;
+    double albedo_sigma;
+    int iterations;
+    bool same(const PriorKey& o) const {
+      const auto bits = [](const Image& a, const Image& b) {
+        return a.bounds() == b.bounds() && a.channels() == b.channels() &&
+               std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
+      };
+      return bits(shading, o.shading) && bits(depth, o.depth) && bits(mask, o.mask) &&
+             camera.width == o.camera.width && camera.height == o.camera.height &&
+             camera.K == o.camera.K && light == o.light && range.imin == o.range.imin &&
+             range.imax == o.range.imax && albedo_sigma == o.albedo_sigma &&
+             iterations == o.iterations;
+    }
+  };
+  struct PriorResult {
+    PriorKey key;
+    std::shared_ptr<const Image> normals;
+  };
+  mutable std::mutex prior_mutex_;
+  mutable std::shared_ptr<const PriorResult> prior_;
+
+  void purge_caches() override {
+    const std::lock_guard lock(prior_mutex_);
+    prior_.reset();
+  }
+
   // The percentiles of the automatic range and the light estimate read the whole photo, so that
   // every tile uses the same numbers.
   static bool whole_source(const Settings& s) {
@@ -260,7 +393,7 @@ class ShapeFromShadingEffect final : public Effect {
   }
 
   std::vector<const char*> clip_names() const override {
-    return {kSource, kMask, kAlbedo, kCalibration, kCalibrationMask, kOutput};
+    return {kSource, kMask, kAlbedo, kCalibration, kCalibrationMask, kPriorDepth, kOutput};
   }
 };
 
