@@ -202,7 +202,7 @@ class RelightEffect final : public Effect {
     const ParamValues p = params(a.time);
     const std::shared_ptr<const LoadedScene> loaded = scene(p, a.time);
     renderer::Scene scene = lit_scene(p, loaded->file.scene);
-    scale_camera(scene.camera, a.scale);
+    scene.camera = scaled_camera(scene.camera, a.scale);
     const ClipImage detail = fetch_image(*this, kDetail, a, std::nullopt, false);
     if (!detail.empty()) put_detail(p, detail, scene);
     const renderer::RenderScene ready(scene, loaded->geometry);
@@ -341,15 +341,6 @@ class RelightEffect final : public Effect {
     }
     throw_bad_input(fmt::format("output light: the scene has no light named '{}' (it has: {})",
                                 name, known.empty() ? "none" : known));
-  }
-
-  // A proxy render: the camera's image and intrinsics scaled (pixel centres stay centres).
-  static void scale_camera(crease::Camera& c, RenderScale scale) {
-    if (scale.x == 1 && scale.y == 1) return;
-    c.width = int(std::lround(c.width * scale.x));
-    c.height = int(std::lround(c.height * scale.y));
-    c.K.row(0) *= scale.x;
-    c.K.row(1) *= scale.y;
   }
 
   void put_detail(const ParamValues& p, const ClipImage& image, renderer::Scene& scene) const {

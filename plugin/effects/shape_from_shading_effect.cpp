@@ -276,12 +276,7 @@ class ShapeFromShadingEffect final : public Effect {
     const std::string path = params(a.time).get(kCameraFile);
     if (path.empty())
       throw_bad_input("the PriorDepth input needs the camera file (the photo's camera JSON)");
-    Camera camera = read_camera_file(path);
-    camera.width = int(std::lround(camera.width * a.scale.x));
-    camera.height = int(std::lround(camera.height * a.scale.y));
-    camera.K.row(0) *= a.scale.x;
-    camera.K.row(1) *= a.scale.y;
-    return camera;
+    return scaled_camera(read_camera_file(path), a.scale);
   }
 
   std::shared_ptr<const Image> prior_normals(const RenderArgs& a, const Camera& camera,

@@ -53,6 +53,15 @@ int scaled_pixels(double pixels, RenderScale scale) {
   return int(std::lround(pixels * std::min(scale.x, scale.y)));
 }
 
+Camera scaled_camera(Camera camera, RenderScale scale) {
+  if (scale.x == 1 && scale.y == 1) return camera;
+  camera.width = int(std::lround(camera.width * scale.x));
+  camera.height = int(std::lround(camera.height * scale.y));
+  camera.K.row(0) *= scale.x;
+  camera.K.row(1) *= scale.y;
+  return camera;
+}
+
 int reduction_factor(RenderScale scale) {
   const double inverse = 1.0 / std::min(scale.x, scale.y);
   const int k = int(std::lround(inverse));

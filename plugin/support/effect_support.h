@@ -4,6 +4,7 @@
 #include <initializer_list>
 #include <optional>
 
+#include "nodes/capture/camera.h"
 #include "nodes/image/image.h"
 #include "plugin/support/clip.h"
 #include "plugin/support/coordinates.h"
@@ -33,6 +34,10 @@ Rect covered_region(const Rect& window, std::initializer_list<const ConstImageVi
 
 /// A spatial parameter in full-resolution pixels, at the render scale (rounded).
 int scaled_pixels(double pixels, RenderScale scale);
+
+/// `camera` as a proxy render sees it: its image and intrinsics scaled by the render scale
+/// (pixel centres stay centres).
+Camera scaled_camera(Camera camera, RenderScale scale);
 
 /// The integer factor k of a render scale 1/k (0.5 → 2): effects that compute at full resolution
 /// (from files) reduce by it (nodes/image/box_reduce.h). Throws BadInput for a scale that is not
