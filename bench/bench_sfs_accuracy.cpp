@@ -11,10 +11,16 @@
 // absent.
 //
 //   bench_sfs_accuracy [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b,...]
-//                      [--refine NAME=VALUE,...]
+//                      [--refine NAME=VALUE,...] [--lights benchmark|held-out]
+//
+// --lights held-out renders under four lights of its own instead of the frontal and the 30°
+// one (15°, 25°, 35° and 45° from the view axis at azimuths 200°, 70°, 290° and 150°), to see
+// whether settings chosen on the table carry over to other lights; the last column is then the
+// refinement's error over the formula's.
 //
 // --refine overrides SfsRefinementOptions for exploring (names: integrability, scale, smoothness,
-// prior, iterations, levels, coarsest, tolerance); the table's numbers are those of the defaults.
+// smoothness_scale, prior, iterations, levels, coarsest, tolerance); the table's numbers are those
+// of the defaults.
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -300,6 +306,8 @@ bool set_refine_option(SfsRefinementOptions& o, const std::string& assignment) {
     o.integrability_scale = v;
   else if (kv[0] == "smoothness")
     o.smoothness = v;
+  else if (kv[0] == "smoothness_scale")
+    o.smoothness_scale = v;
   else if (kv[0] == "prior")
     o.prior = v;
   else if (kv[0] == "iterations")
@@ -322,11 +330,14 @@ int main(int argc, char** argv) {
   settings.gradient.sigma = 1.0f;
 
   std::vector<std::string> only;
+  bool held_out = false;
   const auto usage = [&] {
     fmt::print(stderr,
                "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n"
                "          [--refine NAME=VALUE,...]  (integrability, scale, smoothness, prior,\n"
-               "          iterations, levels, coarsest, tolerance: SfsRefinementOptions)\n",
+               "          smoothness_scale, iterations, levels, coarsest, tolerance:\n"
+               "          SfsRefinementOptions)\n"
+               "          [--lights benchmark|held-out]\n",
                argv[0]);
     return 2;
   };
@@ -340,6 +351,8 @@ int main(int argc, char** argv) {
       if (parts.size() > 1) settings.denoise.range_sigma_deg = std::stof(parts[1]);
     } else if (flag == "--objects" && !value.empty()) {
       only = split(value);
+    } else if (flag == "--lights" && (value == "benchmark" || value == "held-out")) {
+      held_out = value == "held-out";
     } else if (flag == "--refine" && !value.empty()) {
       for (const std::string& assignment : split(value))
         if (!set_refine_option(settings.refine, assignment)) return usage();
@@ -367,10 +380,22 @@ int main(int argc, char** argv) {
                                        : diligent_object(data / "diligent" / name));
   }
 
-  const std::vector<Light> lights{
-      {"frontal", {0, 0, 1}},
-      // 30° off the view axis, toward the upper right: (0.354, 0.354, 0.866).
-      {"oblique", Eigen::Vector3f(std::sqrt(0.125f), std::sqrt(0.125f), std::sqrt(0.75f))}};
+  // A light `slant` degrees from the view axis, its tilt `azimuth` degrees from image right
+  // toward up.
+  const auto at = [](const char* name, double slant, double azimuth) {
+    const double s = slant * std::numbers::pi / 180, a = azimuth * std::numbers::pi / 180;
+    return Light{name,
+                 Eigen::Vector3d(std::sin(s) * std::cos(a), std::sin(s) * std::sin(a), std::cos(s))
+                     .cast<float>()};
+  };
+  const std::vector<Light> lights =
+      held_out ? std::vector<Light>{at("s15a200", 15, 200), at("s25a70", 25, 70),
+                                    at("s35a290", 35, 290), at("s45a150", 45, 150)}
+               : std::vector<Light>{
+                     {"frontal", {0, 0, 1}},
+                     // 30° off the view axis, toward the upper right: (0.354, 0.354, 0.866).
+                     {"oblique",
+                      Eigen::Vector3f(std::sqrt(0.125f), std::sqrt(0.125f), std::sqrt(0.75f))}};
 
   const std::vector<Method> methods{
       {"formula", [](const Case&, const Image& f) { return f; }},
@@ -395,6 +420,7 @@ int main(int argc, char** argv) {
   std::string header = fmt::format("{:<9} {:<8} {:<6} {:>6}", "object", "light", "noise", "valid");
   for (const Method& m : methods) header += fmt::format(" {:>9}", m.name);
   header += fmt::format(" {:>10}", "light est.");
+  if (held_out) header += fmt::format(" {:>7}", "ref/fml");
   fmt::print("{}\n{}\n", header, std::string(header.size(), '-'));
 
   std::vector<double> sums(methods.size() + 1, 0.0);
@@ -424,17 +450,20 @@ int main(int argc, char** argv) {
         std::string line = fmt::format("{:<9} {:<8} {:<6} {:>5.1f}%", object.name, light.name,
                                        noisy ? fmt::format("{}", kNoiseSigma) : "clean",
                                        100.0 * double(coverage.pixels) / double(masked));
+        std::vector<double> errors;
         for (std::size_t m = 0; m < methods.size(); ++m) {
           const Image normals = methods[m].run(c, first);
           // Over the formula's valid pixels, so every column is measured on the same set.
           const double error =
               angular_error(normals, object.truth, normals.bounds(), mask_of(first)).mean_deg;
           sums[m] += error;
+          errors.push_back(error);
           line += fmt::format(" {:>9.2f}", error);
         }
         const double light_error = angle_deg(c.estimated.light, light.direction);
         sums.back() += light_error;
         line += fmt::format(" {:>10.2f}", light_error);
+        if (held_out) line += fmt::format(" {:>7.3f}", errors[2] / errors[0]);
         fmt::print("{}\n", line);
         std::fflush(stdout);
         ++rows;

@@ -31,6 +31,7 @@ DemoSettings demo_settings(bool quick) {
     s.capture_samples = 2;
     s.relight_size = 256;
     s.relight_samples = 8;
+    s.prior_iterations = 3;
   }
   return s;
 }
@@ -225,7 +226,8 @@ class MethodRun {
     run({"sfs", paths::capture(sample::files::photo(e, "front")), "-o", paths::normals(e, true),
          "--light", light_, "--mask", mask, "--calibration", paths::capture(sample::files::kSphere),
          "--calibration-mask", paths::capture(sample::files::kSphereMask), "--prior",
-         paths::fitted_mesh(e), "--camera", paths::capture(sample::files::kFrontCamera)});
+         paths::fitted_mesh(e), "--camera", paths::capture(sample::files::kFrontCamera),
+         "--prior-iterations", std::to_string(settings_.prior_iterations)});
   }
 
   void detail(const std::string& e) {

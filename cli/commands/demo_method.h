@@ -21,6 +21,7 @@ struct DemoSettings {
   int relight_size = 512;    ///< relit images (square)
   int relight_samples = 16;  ///< samples per pixel of the relit images
   int highpass = 24;         ///< crease diff --highpass radius, photo pixels
+  int prior_iterations = 8;  ///< crease sfs --prior-iterations of the one-light path
 };
 
 /// The full demo, or a reduced one for tests (smaller UV maps and relit images, fewer samples).
