@@ -19,7 +19,7 @@
 // refinement's error over the formula's.
 //
 // --refine overrides SfsRefinementOptions for exploring (names: integrability, scale, smoothness,
-// smoothness_scale, prior, iterations, levels, coarsest, tolerance); the table's numbers are those
+// prior, iterations, levels, coarsest, tolerance); the table's numbers are those
 // of the defaults.
 #include <algorithm>
 #include <chrono>
@@ -306,8 +306,6 @@ bool set_refine_option(SfsRefinementOptions& o, const std::string& assignment) {
     o.integrability_scale = v;
   else if (kv[0] == "smoothness")
     o.smoothness = v;
-  else if (kv[0] == "smoothness_scale")
-    o.smoothness_scale = v;
   else if (kv[0] == "prior")
     o.prior = v;
   else if (kv[0] == "iterations")
@@ -335,8 +333,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr,
                "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n"
                "          [--refine NAME=VALUE,...]  (integrability, scale, smoothness, prior,\n"
-               "          smoothness_scale, iterations, levels, coarsest, tolerance:\n"
-               "          SfsRefinementOptions)\n"
+               "          iterations, levels, coarsest, tolerance: SfsRefinementOptions)\n"
                "          [--lights benchmark|held-out]\n",
                argv[0]);
     return 2;

@@ -83,8 +83,7 @@ class Refinement {
         smoothness_(smoothness),
         anchor_(Eigen::VectorXd::Constant(d_.size(), o.anchor)),
         edge_weight_(2 * std::size_t(d_.size()), 1.0),
-        edge_scale_(2 * std::size_t(d_.size()), 1.0),
-        bend_weight_(2 * std::size_t(d_.size()), 1.0) {
+        edge_scale_(2 * std::size_t(d_.size()), 1.0) {
     // c_pq² of the header's integrability term. An edge's residual r = m·b, b = e_axis + dz e_z,
     // is |b| times the cosine of the angle between the mean normal m and b, the surface's
     // direction along the edge; on a consistent surface |b| = |(m_axis, m_z)| / |m_z|. Without
@@ -120,8 +119,7 @@ class Refinement {
           }
         for (int axis = 0; axis < 2; ++axis)  // second differences centred here
           if (int lo = low(k, axis), hi = high(k, axis); lo >= 0 && hi >= 0)
-            ek +=
-                smoothness_ * cauchy((n_[lo] + n_[hi] - 2 * n).squaredNorm(), o_.smoothness_scale);
+            ek += smoothness_ * (n_[lo] + n_[hi] - 2 * n).squaredNorm();
         ek +=
             o_.prior * (n - n0_[k]).squaredNorm() + o_.anchor * (z_[k] - z0_[k]) * (z_[k] - z0_[k]);
         e[k] = ek;
@@ -180,7 +178,7 @@ class Refinement {
   // weight is that of the quadratic majoriser of its (scaled) Cauchy loss, in r².
   void update_weights() {
     tbb::parallel_for(tbb::blocked_range<int>(0, d_.size()), [&](const tbb::blocked_range<int>& r) {
-      for (int k = r.begin(); k < r.end(); ++k) {
+      for (int k = r.begin(); k < r.end(); ++k)
         for (int axis = 0; axis < 2; ++axis)
           if (int q = axis == 0 ? d_.right(k) : d_.up(k); q >= 0) {
             const double ri = integrability_residual(n_[k], n_[q], axis, z_[q] - z_[k]);
@@ -188,15 +186,8 @@ class Refinement {
             edge_weight_[e] =
                 edge_scale_[e] * cauchy_weight(edge_scale_[e] * ri * ri, o_.integrability_scale);
           }
-        // The second differences centred on k, likewise (weight 1 without a smoothness scale).
-        for (int axis = 0; axis < 2; ++axis)
-          if (int lo = low(k, axis), hi = high(k, axis); lo >= 0 && hi >= 0)
-            bend_weight_[2 * std::size_t(k) + axis] =
-                cauchy_weight((n_[lo] + n_[hi] - 2 * n_[k]).squaredNorm(), o_.smoothness_scale);
-      }
     });
   }
-  double bend(int k, int axis) const { return bend_weight_[2 * std::size_t(k) + axis]; }
 
   Vec3 best_normal(int k) const {
     // On the sphere |n|² = 1, so the smoothness and prior terms only contribute linear parts.
@@ -224,16 +215,13 @@ class Refinement {
     // Second differences: the one centred here, |n_lo + n_hi − 2n|², and those centred on each
     // neighbour q, |n + n_far − 2n_q|² with n_far the pixel beyond q; with |n| = 1 both are
     // linear in n.
-    // Each weighted by its Cauchy majoriser's weight (1 without a smoothness scale).
     for (int axis = 0; axis < 2; ++axis) {
       const int lo = low(k, axis), hi = high(k, axis);
-      if (lo >= 0 && hi >= 0) c += 2 * smoothness_ * bend(k, axis) * (n_[lo] + n_[hi]);
+      if (lo >= 0 && hi >= 0) c += 2 * smoothness_ * (n_[lo] + n_[hi]);
       if (lo >= 0)
-        if (int far = low(lo, axis); far >= 0)
-          c += smoothness_ * bend(lo, axis) * (2 * n_[lo] - n_[far]);
+        if (int far = low(lo, axis); far >= 0) c += smoothness_ * (2 * n_[lo] - n_[far]);
       if (hi >= 0)
-        if (int far = high(hi, axis); far >= 0)
-          c += smoothness_ * bend(hi, axis) * (2 * n_[hi] - n_[far]);
+        if (int far = high(hi, axis); far >= 0) c += smoothness_ * (2 * n_[hi] - n_[far]);
     }
     return minimise_quadratic_on_sphere(m, c, &n_[k]);
   }
@@ -248,8 +236,7 @@ class Refinement {
   double smoothness_;
   Eigen::VectorXd anchor_;
   std::vector<double> edge_weight_;
-  std::vector<double> edge_scale_;   // c_pq² of each edge, see the constructor
-  std::vector<double> bend_weight_;  // per (pixel, axis): the second difference's Cauchy weight
+  std::vector<double> edge_scale_;  // c_pq² of each edge, see the constructor
   Eigen::SparseMatrix<double> a_;
   Eigen::VectorXd b_;
   SparseSpdSolver solver_{8};  // refactor once the factor needs more than 8 steps

@@ -43,10 +43,6 @@ struct SfsRefinementOptions {
   /// continuous surface.
   double integrability_scale = 0.1;
   double smoothness = 0.1;
-  /// σ of a Cauchy loss on the smoothness term's second differences (0: least squares): a
-  /// crease or an occluding step of the surface, where the normal turns by much more than σ
-  /// (a length of a difference of unit vectors: 0.2 is about 11°), stops being flattened.
-  double smoothness_scale = 0.0;
   double prior = 0.0;
   /// Weight of Σ (z − z_start)², which only fixes each component's height.
   double anchor = 1e-6;
