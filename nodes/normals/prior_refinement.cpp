@@ -47,6 +47,8 @@ struct FacetNormal {
 };
 
 FacetNormal facet_normal(const Domain& d, const Facet& f, const Eigen::VectorXd& z) {
+  assert(f.p >= 0 && f.right >= 0 && f.down >= 0 && f.p < d.size() && f.right < d.size() &&
+         f.down < d.size());
   const Eigen::Vector3d &up = d.ray[std::size_t(f.p)], &ur = d.ray[std::size_t(f.right)],
                         &ud = d.ray[std::size_t(f.down)];
   const Eigen::Vector3d ex = z[f.right] * ur - z[f.p] * up;
