@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "io/colour.h"
+#include "nodes/image/channel_arithmetic.h"
 #include "nodes/image/luminance.h"
 #include "nodes/image/parallel.h"
 
@@ -74,6 +75,12 @@ std::array<float, 3> working_colour(const ImageHeader& header, const std::string
   convert_colour(config, pixel, pixel, pixel.bounds(),
                  {input_colourspace(config, header, colorspace), config.working_space(), "", -1});
   return {pixel.at(0, 0, 0), pixel.at(0, 0, 1), pixel.at(0, 0, 2)};
+}
+
+Image shading_of(const Image& luminance, const ConstImageView& albedo) {
+  Image shading = luminance;
+  if (!albedo.empty()) divide_channel(shading, albedo, shading.bounds());
+  return shading;
 }
 
 }  // namespace crease

@@ -30,6 +30,10 @@ void mark_clipped(const ImageView& photo, const ConstImageView& top_code,
 /// luma weights, ColourConfig::luma()); a one- or two-channel image is grey already and copied.
 Image working_luminance(const ConstImageView& colour);
 
+/// The shading a refinement's one-albedo model sees: `luminance` over `albedo` (channel 0;
+/// empty: the luminance itself), over the luminance's bounds (nodes/image/channel_arithmetic.h).
+Image shading_of(const Image& luminance, const ConstImageView& albedo);
+
 /// An RGB colour given as a file with `header` stores it (0..1 for 8- and 16-bit files: what a
 /// colour picker shows), in the working space, converted as read_working_photo converts the
 /// file's pixels.

@@ -356,9 +356,8 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
       prior_depth = std::move(read_image(o.prior_depth).pixels);
       progress.step(fmt::format("read {}", o.prior_depth));
     }
-    // The model has one albedo scale: divide an albedo map out of the photo first.
-    Image shading = photo.luminance;
-    if (!albedo.empty()) divide_channel(shading, albedo, frame);
+    // The model has one albedo scale: an albedo map is divided out of the photo first.
+    const Image shading = shading_of(photo.luminance, albedo);
     PriorShape settings;
     settings.albedo_sigma = o.albedo_sigma;
     settings.iterations = o.prior_iterations;
@@ -383,9 +382,8 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   }
 
   if (o.refine) {
-    // The refinement's model has one albedo: divide an albedo map out of the photo first.
-    Image shading = photo.luminance;
-    if (!albedo.empty()) divide_channel(shading, albedo, frame);
+    // The refinement's model has one albedo: an albedo map is divided out of the photo first.
+    const Image shading = shading_of(photo.luminance, albedo);
     SfsRefinementOptions refinement;
     refinement.light = light.cast<double>();
     refinement.ambient = range.imin;

@@ -20,7 +20,6 @@
 #include "method/setting_text.h"
 #include "method/working_photo.h"
 #include "nodes/error.h"
-#include "nodes/image/channel_arithmetic.h"
 #include "nodes/image/copy_channels.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/shape_from_shading.h"
@@ -195,8 +194,7 @@ class ShapeFromShadingEffect final : public Effect {
     const OutputPixels out(output, window, top);
     const ConstImageView mask_view = mask ? mask->view() : ConstImageView();
     if (against_prior) {
-      Image shading = intensity;
-      if (!albedo.empty()) divide_channel(shading, albedo, frame);
+      const Image shading = shading_of(intensity, albedo);
       const std::shared_ptr<const Image> normals =
           prior_normals(a, *camera, s, shading, mask_view, range);
       if (!s.denoise) {
