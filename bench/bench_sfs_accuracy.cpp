@@ -11,12 +11,16 @@
 // absent.
 //
 //   bench_sfs_accuracy [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b,...]
-//                      [--refine NAME=VALUE,...] [--lights benchmark|held-out]
+//                      [--refine NAME=VALUE,...] [--lights benchmark|held-out] [--from-truth]
 //
 // --lights held-out renders under four lights of its own instead of the frontal and the 30°
 // one (15°, 25°, 35° and 45° from the view axis at azimuths 200°, 70°, 290° and 150°), to see
 // whether settings chosen on the table carry over to other lights; the last column is then the
 // refinement's error over the formula's.
+//
+// --from-truth adds a column: the refinement started from the true normals instead of the
+// formula's, which measures how far the objective's own minimum lies from the truth (the error
+// no start could beat) apart from how far the solver gets from a poor start.
 //
 // --refine overrides SfsRefinementOptions for exploring (names: integrability, scale, smoothness,
 // prior, iterations, levels, coarsest, tolerance); the table's numbers are those
@@ -328,13 +332,13 @@ int main(int argc, char** argv) {
   settings.gradient.sigma = 1.0f;
 
   std::vector<std::string> only;
-  bool held_out = false;
+  bool held_out = false, from_truth = false;
   const auto usage = [&] {
     fmt::print(stderr,
                "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n"
                "          [--refine NAME=VALUE,...]  (integrability, scale, smoothness, prior,\n"
                "          iterations, levels, coarsest, tolerance: SfsRefinementOptions)\n"
-               "          [--lights benchmark|held-out]\n",
+               "          [--lights benchmark|held-out] [--from-truth]\n",
                argv[0]);
     return 2;
   };
@@ -350,6 +354,9 @@ int main(int argc, char** argv) {
       only = split(value);
     } else if (flag == "--lights" && (value == "benchmark" || value == "held-out")) {
       held_out = value == "held-out";
+    } else if (flag == "--from-truth") {
+      from_truth = true;
+      --i;
     } else if (flag == "--refine" && !value.empty()) {
       for (const std::string& assignment : split(value))
         if (!set_refine_option(settings.refine, assignment)) return usage();
@@ -394,13 +401,17 @@ int main(int argc, char** argv) {
                      {"oblique",
                       Eigen::Vector3f(std::sqrt(0.125f), std::sqrt(0.125f), std::sqrt(0.75f))}};
 
-  const std::vector<Method> methods{
+  std::vector<Method> methods{
       {"formula", [](const Case&, const Image& f) { return f; }},
       {"+denoise", [&](const Case&, const Image& f) { return denoised(f, settings); }},
       {"refine", [&](const Case& c, const Image& f) { return refined(c, f, settings); }},
       {"est.light",
        [&](const Case& c, const Image&) { return formula(c, c.estimated.light, settings); }},
   };
+  if (from_truth)
+    methods.push_back({"from truth", [&](const Case& c, const Image&) {
+                         return refined(c, c.object->truth, settings);
+                       }});
 
   fmt::print(
       "\nSingle-light SFS on Lambertian renders (albedo 1, no ambient); range from a calibration "
