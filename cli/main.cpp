@@ -65,6 +65,7 @@ int main(int argc, char** argv) {
   crease::add_run_command(app, context);
   crease::add_farm_command(app, context);
   crease::add_demo_command(app, context);
+  crease::require_finite_numbers(app);
 
   try {
     app.parse(argc, argv);

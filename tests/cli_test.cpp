@@ -122,10 +122,9 @@ constexpr double kAp1ToRec709[3][3] = {{1.70505099, -0.62179212, -0.08325887},
 // ---------------------------------------------------------------------------------------------
 // Usage
 
-TEST(CliUsage, HelpListsExactlyTheSubcommands) {
-  RunResult r = crease({"--help"});
-  ASSERT_EQ(r.code, 0) << r;
-  std::istringstream lines(r.out);
+/// The first word of each line of a --help text's "Subcommands:" section.
+std::vector<std::string> subcommands_in(const std::string& help) {
+  std::istringstream lines(help);
   std::vector<std::string> subcommands;
   bool in_section = false;
   for (std::string line; std::getline(lines, line);) {
@@ -140,6 +139,13 @@ TEST(CliUsage, HelpListsExactlyTheSubcommands) {
     words >> first;
     subcommands.push_back(first);
   }
+  return subcommands;
+}
+
+TEST(CliUsage, HelpListsExactlyTheSubcommands) {
+  RunResult r = crease({"--help"});
+  ASSERT_EQ(r.code, 0) << r;
+  const std::vector<std::string> subcommands = subcommands_in(r.out);
   EXPECT_EQ(subcommands,
             (std::vector<std::string>{"info", "convert", "sfs", "diff", "apply", "blend", "solve",
                                       "markers", "triangulate", "fit", "bake", "render", "lookdev",
@@ -181,12 +187,49 @@ TEST(CliUsage, NumbersOutOfRangeSayWhatIsExpectedInOneLine) {
            {{"render", "scene.json", "-o", "out.exr", "--spp", "0"},
             "--spp: must be positive, got 0"},
            {{"sfs", "photo.exr", "-o", "n.exr", "--gradient-sigma", "abc"},
-            "--gradient-sigma: expected a number, got 'abc'"}}) {
+            "--gradient-sigma: expected a number, got 'abc'"},
+           // Beyond 1e5 the Gaussian's radius overflowed an int and the process crashed.
+           {{"sfs", "photo.exr", "-o", "n.exr", "--gradient-sigma", "1e9"},
+            "--gradient-sigma: must be 0 to 100, got 1e9"}}) {
     RunResult r = crease(args);
     EXPECT_EQ(r.code, 2) << r;
     EXPECT_NE(r.err.find(message), std::string::npos) << r;
     EXPECT_LT(r.err.size(), 200u) << r;
   }
+}
+
+TEST(CliUsage, EveryNumberOptionRefusesNanAndInfinity) {
+  // CLI11 reads "nan" and "inf" as floats. Every option --help shows as FLOAT, in every command
+  // and nested command, must refuse both before any work (exit 2, naming the option).
+  std::vector<std::vector<std::string>> commands{{}};
+  int checked = 0;
+  for (std::size_t i = 0; i < commands.size(); ++i) {
+    std::vector<std::string> help_args = commands[i];
+    help_args.push_back("--help");
+    const RunResult help = crease(help_args);
+    ASSERT_EQ(help.code, 0) << help;
+    for (const std::string& sub : subcommands_in(help.out)) {
+      commands.push_back(commands[i]);
+      commands.back().push_back(sub);
+    }
+    std::istringstream lines(help.out);
+    for (std::string line; std::getline(lines, line);) {
+      std::istringstream words(line);
+      std::string names, type;
+      if (!(words >> names >> type) || type.rfind("FLOAT", 0) != 0) continue;
+      const std::string flag = names.substr(names.rfind(',') + 1);
+      for (const char* value : {"nan", "inf"}) {
+        std::vector<std::string> args = commands[i];
+        args.insert(args.end(), {flag, value});
+        const RunResult r = crease(args);
+        EXPECT_EQ(r.code, 2) << r;
+        EXPECT_NE(r.err.find(flag + ": expected a number, got '" + value + "'"), std::string::npos)
+            << r;
+      }
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 8);  // sfs, bake, solve, markers, apply, ... have some
 }
 
 // ---------------------------------------------------------------------------------------------

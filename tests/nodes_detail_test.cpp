@@ -149,6 +149,43 @@ TEST(NormalDifference, ValidityAndMaskRules) {
   }
 }
 
+TEST(NormalDifference, NonFiniteValuesAreInvalidPixelsWithAndWithoutHighpass) {
+  // A NaN or an infinity on either side, or a difference that overflows float, is not a
+  // difference: A = 0 and RGB = 0 there, and (with the high-pass) its neighbours' low-pass does
+  // not see it, so they equal the same maps with that pixel marked invalid by its alpha.
+  const Rect r = Rect::from_size(9, 7);
+  const float inf = std::numeric_limits<float>::infinity(), big = 3e38f;
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const Image clean_e = smooth_normals(r, 0.3), n = smooth_normals(r, 1.1);
+  Image e = clean_e, marked = clean_e;
+  struct Bad {
+    int x, y, channel;
+    float value;
+  };
+  for (const Bad& b : {Bad{2, 3, 0, nan}, Bad{5, 1, 1, inf}, Bad{7, 5, 2, -inf}}) {
+    e.pixel(b.x, b.y)[b.channel] = b.value;
+    marked.pixel(b.x, b.y)[3] = 0;
+  }
+  Image n_big = n;
+  n_big.pixel(1, 6)[0] = -big, e.pixel(1, 6)[0] = big;  // finite, but e − n overflows
+  marked.pixel(1, 6)[3] = 0;
+  for (int radius : {0, 3}) {
+    SCOPED_TRACE(radius);
+    Image d(r, 4, -1.0f), expected(r, 4, -1.0f);
+    normal_difference(d, e, n_big, {}, r, {radius});
+    normal_difference(expected, marked, n, {}, r, {radius});
+    for (int y = r.y0; y < r.y1; ++y)
+      for (int x = r.x0; x < r.x1; ++x)
+        for (int c = 0; c < 4; ++c) EXPECT_TRUE(std::isfinite(d.at(x, y, c))) << x << "," << y;
+    EXPECT_EQ(d.at(2, 3, 3), 0.0f);
+    EXPECT_EQ(d.at(5, 1, 0), 0.0f);
+    EXPECT_EQ(d.at(1, 6, 3), 0.0f);
+    // Every other pixel: the bits of the maps whose bad pixels are invalid by alpha (pixel
+    // (1, 6) differs only in x, which the marked run's neighbours never read as valid).
+    EXPECT_TRUE(bit_equal(d, expected, r));
+  }
+}
+
 TEST(NormalDifference, ErrorsForBadArguments) {
   const Rect r = Rect::from_size(4, 4);
   Image e = filled(r, {0, 0, 1, 1}), n = filled(r, {0, 0, 1, 1}), d(r, 4), d3(r, 3);
@@ -548,6 +585,34 @@ TEST(BlendDetail, StridedViewsUnusedMapsNoMapsAndAliasing) {
   std::vector<ConstImageView> aliased{packed[0], in_place, packed[2]};
   blend_detail(in_place, aliased, r, {w});
   EXPECT_TRUE(bit_equal(in_place, from_packed, r));
+}
+
+TEST(BlendDetail, NonFiniteSumsAreInvalidPixels) {
+  // A NaN or infinite input, or finite inputs whose weighted sum overflows, give RGBA = 0, in the
+  // plain and the regional blend, on the vector path and the gathered tail alike (width 11).
+  const Rect r = Rect::from_size(11, 3);
+  const float inf = std::numeric_limits<float>::infinity();
+  Image a = smooth_normals(r, 0.2), b = smooth_normals(r, 0.9);
+  a.pixel(1, 0)[0] = std::numeric_limits<float>::quiet_NaN();
+  b.pixel(9, 1)[2] = -inf;  // in the last, partial block
+  a.pixel(4, 2)[1] = 3e38f, b.pixel(4, 2)[1] = 3e38f;
+  const std::vector<ConstImageView> maps{a, b};
+  Image plain(r, 4, -1.0f), regional(r, 4, -1.0f);
+  blend_detail(plain, maps, r, {{0.7f, 0.6f}});
+  const Image whole = filled(r, {1.0f});
+  const std::vector<ConstImageView> masks{whole};
+  blend_detail_regions(regional, maps, masks, r, {{{0.7f, 0.6f}}});
+  for (const Image* out : {&plain, &regional})
+    for (int y = r.y0; y < r.y1; ++y)
+      for (int x = r.x0; x < r.x1; ++x) {
+        const bool bad = (x == 1 && y == 0) || (x == 9 && y == 1) || (x == 4 && y == 2);
+        for (int c = 0; c < 4; ++c) {
+          const float expected = bad ? 0.0f
+                                     : (c < 3 ? 0.7f * a.at(x, y, c) + 0.6f * b.at(x, y, c)
+                                              : std::min(a.at(x, y, 3), b.at(x, y, 3)));
+          EXPECT_FLOAT_EQ(out->at(x, y, c), expected) << x << "," << y << "," << c;
+        }
+      }
 }
 
 TEST(BlendDetail, ErrorsForBadArguments) {

@@ -320,5 +320,29 @@ TEST_F(PluginRelight, AnUnknownOutputLightIsAnErrorNamingIt) {
   })) << describe(r);
 }
 
+TEST_F(PluginRelight, ValuesBeyondTheDeclaredBoundsAreErrorsNamingTheParameter) {
+  // A host need not enforce OfxParamPropMin/Max or a menu's length: an output past the menu read
+  // past an array, a sphere of radius 0 rendered NaN, negative samples and gains were taken.
+  const RenderMode mode = standard_modes()[0];
+  for (const auto& [name, value, message] :
+       std::vector<std::tuple<std::string, std::vector<double>, std::string>>{
+           {"output", {40}, "Output: option 40 does not exist"},
+           {"samples", {-4}, "Samples: -4 is outside its range 0 to 1048576"},
+           {"scene_light_gain", {-1}, "Scene light gain: -1 is outside its range 0 to 1000000000"},
+           {"light1_radius", {0}, "Light 1 radius: 0 is outside its range 1e-06 to 1000000000"},
+           {"light1_position", {0, std::nan(""), 1}, "Light 1 position: nan is outside"}}) {
+    SCOPED_TRACE(name);
+    NodeRun run = relight_run(mode);
+    run.values["light1"] = {1};
+    run.values["light1_type"] = {1};
+    run.values[name] = value;
+    const RunResult r = run_node(run, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(std::any_of(r.messages.begin(), r.messages.end(), [&](const std::string& m) {
+      return m.find(message) != std::string::npos;
+    })) << describe(r);
+  }
+}
+
 }  // namespace
 }  // namespace crease

@@ -275,6 +275,20 @@ TEST(PluginShapeFromShading, BadParametersAndMissingInputsAreErrorsWithMessages)
     r = run_node(flat, mode);
     EXPECT_EQ(r.status, 1) << describe(r);
     EXPECT_TRUE(has_message(r, "must exceed Imin")) << describe(r);
+
+    // Values the host let through beyond the declared bounds (a 10000 px Gaussian allocated
+    // about 24 GB) or past a menu's end are errors naming the parameter.
+    NodeRun wider = sfs_run(photo, mode);
+    wider.values["gradient_sigma"] = {10000};
+    r = run_node(wider, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "Gradient sigma: 10000 is outside its range 0 to 100"))
+        << describe(r);
+    NodeRun past = sfs_run(photo, mode);
+    past.values["range"] = {7};
+    r = run_node(past, mode);
+    EXPECT_EQ(r.status, 1) << describe(r);
+    EXPECT_TRUE(has_message(r, "Intensity range: option 7 does not exist")) << describe(r);
     EXPECT_EQ(r.unreleased_images, 0u);
   }
 }

@@ -119,7 +119,7 @@ void add_bake_command(CLI::App& app, CommandContext& context) {
       ->excludes(inverse);
   sub->add_option("--min-facing", o->bake.min_facing,
                   "Seen only where N.V exceeds this (N normal, V toward the camera)")
-      ->check(CLI::Range(-1.0, 1.0))
+      ->check(in_range(-1.0, 1.0))
       ->capture_default_str();
   sub->add_option("--depth-tolerance", o->bake.depth_tolerance,
                   "Occlusion test tolerance, relative to the depth")

@@ -135,7 +135,7 @@ void add_markers_command(CLI::App& app, CommandContext& context) {
       ->capture_default_str();
   sub->add_option("--min-roundness", o->blobs.min_roundness,
                   "Smallest minor/major axis ratio of a dot (1 round, 0 a line)")
-      ->check(CLI::Range(0.0, 1.0))
+      ->check(in_range(0.0, 1.0))
       ->capture_default_str();
   sub->add_option("--margin", o->blobs.margin,
                   "Pixels around a dot whose soft edge joins its centroid (about 2x the blur)")
@@ -144,7 +144,7 @@ void add_markers_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--gate", o->naming.gate,
                   "A dot names a marker within this fraction of the marker's distance to its "
                   "nearest neighbour (at most 0.5)")
-      ->check(CLI::Range(0.0, 0.5))
+      ->check(in_range(0.0, 0.5))
       ->capture_default_str();
   sub->add_option("--max-rotation", o->naming.max_rotation_deg,
                   "Largest image rotation of the photo against the layout, degrees")

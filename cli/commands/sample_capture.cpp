@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 
 #include "cli/runtime/command.h"
+#include "cli/runtime/number_checks.h"
 #include "cli/runtime/progress.h"
 #include "io/atomic_directory.h"
 #include "sample/capture_files.h"
@@ -40,13 +41,13 @@ void add_sample_capture_command(CLI::App& app, CommandContext& context) {
                   "which is replaced)")
       ->required();
   sub->add_option("--photo-size", o->capture.photo_size, "Photos are N x N pixels")
-      ->check(CLI::Range(64, 4096))
+      ->check(in_range(64, 4096))
       ->capture_default_str();
   sub->add_option("--uv-size", o->capture.uv_size, "The true detail maps are N x N texels")
-      ->check(CLI::Range(32, 4096))
+      ->check(in_range(32, 4096))
       ->capture_default_str();
   sub->add_option("--samples", o->capture.samples, "Samples per pixel of every photo")
-      ->check(CLI::Range(1, 1024))
+      ->check(in_range(1, 1024))
       ->capture_default_str();
   sub->callback([o, &context] { run_sample_capture(*o, context); });
 }

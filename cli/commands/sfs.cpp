@@ -27,6 +27,7 @@
 #include "method/setting_text.h"
 #include "method/working_photo.h"
 #include "nodes/image/channel_arithmetic.h"
+#include "nodes/image/gradient.h"
 #include "nodes/mesh/depth_map.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/photometric_stereo.h"
@@ -453,7 +454,7 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                               setting_text::kDenoiseSpatial, setting_text::kDenoiseRange,
                               BilateralNormalsOptions{}.range_sigma_deg));
   sub->add_option("--gradient-sigma", o->gradient_sigma, setting_text::kGradientSigma)
-      ->check(kNonNegative)
+      ->check(in_range(0.0f, kMaxGradientSigma))
       ->capture_default_str();
   sub->add_option("--saturation", o->saturation, setting_text::kSaturation);
   sub->add_option("--colorspace", o->colorspace,
@@ -478,10 +479,10 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
   sub->add_option("--camera", o->camera,
                   std::string(setting_text::kPriorCamera) + "; for --prior or --prior-depth");
   sub->add_option("--prior-iterations", o->prior_iterations, setting_text::kPriorIterations)
-      ->check(CLI::Range(1, 1000))
+      ->check(in_range(1, 1000))
       ->capture_default_str();
   sub->add_option("--albedo-sigma", o->albedo_sigma, setting_text::kAlbedoSigma)
-      ->check(CLI::Range(0.0, 30.0))
+      ->check(in_range(0.0, 30.0))
       ->capture_default_str();
   sub->add_option("--depth-output", o->depth_output,
                   "Also write the refined depth (camera z, the mesh's units; EXR)");

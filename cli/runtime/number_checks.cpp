@@ -5,6 +5,8 @@
 #include <cstdlib>
 #include <string>
 
+#include <fmt/format.h>
+
 namespace crease {
 namespace {
 
@@ -33,5 +35,28 @@ const CLI::Validator kNonNegative(
           text, [](double v) { return v >= 0; }, "0 or more");
     },
     "NONNEGATIVE");
+
+CLI::Validator in_range(double min, double max) {
+  const std::string wanted = fmt::format("{:g} to {:g}", min, max);
+  return CLI::Validator(
+      [min, max, wanted](std::string& text) {
+        return check_number(
+            text, [&](double v) { return v >= min && v <= max; }, wanted.c_str());
+      },
+      "[" + wanted + "]");
+}
+
+void require_finite_numbers(CLI::App& app) {
+  static const CLI::Validator finite(
+      [](std::string& text) {
+        return check_number(
+            text, [](double) { return true; }, "");
+      },
+      "");
+  for (CLI::Option* option : app.get_options())
+    if (option->get_type_name().find("FLOAT") != std::string::npos) option->check(finite);
+  for (CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; }))
+    require_finite_numbers(*sub);
+}
 
 }  // namespace crease

@@ -12,4 +12,13 @@ namespace crease {
 extern const CLI::Validator kPositive;
 extern const CLI::Validator kNonNegative;
 
+/// A closed range with the same kind of message ("--albedo-sigma: must be 0 to 30, got 40");
+/// --help shows it as [min to max].
+CLI::Validator in_range(double min, double max);
+
+/// Adds a check to every floating-point option of `app` and its subcommands (CLI11's FLOAT
+/// type, one value or several) that refuses nan and inf, which CLI11 itself parses as numbers:
+/// no setting means anything at nan. Call once per root, after every option is defined.
+void require_finite_numbers(CLI::App& app);
+
 }  // namespace crease

@@ -3,6 +3,8 @@
 
 #include <CLI/CLI.hpp>
 
+#include "cli/runtime/number_checks.h"
+
 namespace crease {
 namespace {
 
@@ -18,6 +20,7 @@ Operations::Operations() {
   app_.name("crease");
   app_.require_subcommand(1);
   add_operation_commands(app_, context_);
+  require_finite_numbers(app_);
 }
 
 void Operations::run(const std::vector<std::string>& args, bool quiet) {

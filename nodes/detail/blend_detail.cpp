@@ -145,7 +145,13 @@ void blend_rows(const ImageView& dst, const Plan& plan, const Rect& region, int 
           }
         }
       }
-      for (int p = 0; p < kBlockPixels; ++p) acc[4 * p + 3] = valid[4 * p + 3];
+      for (int p = 0; p < kBlockPixels; ++p) {
+        acc[4 * p + 3] = valid[4 * p + 3];
+        // A non-finite input (or a sum that overflows) makes the pixel invalid rather than a
+        // valid NaN: the sum of the three is non-finite exactly when one of them is or overflows.
+        if (!std::isfinite(acc[4 * p] + acc[4 * p + 1] + acc[4 * p + 2]))
+          std::fill_n(acc + 4 * p, 4, 0.0f);
+      }
 
       if (packed_dst && count == kBlockPixels) {
         std::memcpy(dst.pixel(x, y), acc, sizeof acc);

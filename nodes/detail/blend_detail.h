@@ -17,7 +17,8 @@ struct BlendDetailOptions {
 
 /// A synthesized difference map (the expression space's blend): over `region`,
 /// RGB = Σ_i c_i D_i and A = min_i A_i over the maps with c_i ≠ 0 (A = 1 and RGB = 0 when there
-/// are none: all the weight is on the neutral, whose detail is zero).
+/// are none: all the weight is on the neutral, whose detail is zero). A pixel where the sum is
+/// not finite (a NaN or infinite input, or an overflow) is invalid: RGBA = 0.
 ///
 /// `details`: n ≥ 0 difference maps (≥ 4 channels: RGB = D, A = validity), camera or tangent
 /// space, all the same space. The minimum keeps a validity shared by every map as it is (a product

@@ -28,8 +28,13 @@ void difference(const ConstImageView& expression, const ConstImageView& neutral,
                 float* out) {
   const float* e = expression.pixel(x, y);
   const float* n = neutral.pixel(x, y);
-  const float v = validity(expression, e) * validity(neutral, n);
-  for (int c = 0; c < 3; ++c) out[c] = v > 0 ? e[c] - n[c] : 0.0f;
+  float d[3];
+  for (int c = 0; c < 3; ++c) d[c] = e[c] - n[c];
+  // A non-finite component on either side (or a difference that overflows) makes D meaningless:
+  // the pixel is invalid, not a valid NaN for every later step to spread.
+  const bool finite = std::isfinite(d[0]) && std::isfinite(d[1]) && std::isfinite(d[2]);
+  const float v = finite ? validity(expression, e) * validity(neutral, n) : 0.0f;
+  for (int c = 0; c < 3; ++c) out[c] = v > 0 ? d[c] : 0.0f;
   out[3] = v;
 }
 

@@ -28,7 +28,8 @@ int normal_difference_footprint(const NormalDifferenceOptions& options);
 /// - `mask` (optional; empty = 1): channel 0, soft, clamped to [0, 1]; it says where the detail
 ///   applies, not what is measured, so it does not weight the high-pass's low-pass.
 /// - `dst` (≥ 4 channels, the first four written): RGB = D, A = v·mask with v = A_e·A_n (each
-///   clamped to [0, 1]); RGBA = 0 where v = 0.
+///   clamped to [0, 1]); RGBA = 0 where v = 0. v = 0 also where D is not finite (a NaN or
+///   infinite component on either side).
 ///
 /// With the high-pass, RGB = D − L, L = Σ_q g(q − p) v(q) D(q) / Σ_q g(q − p) v(q) (normalised
 /// convolution, Knutsson & Westin 1993), q over the window within the sources' common bounds:

@@ -3,11 +3,20 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "nodes/image/gradient_stream.h"
 
 namespace crease {
 
+void require_valid(const ImageGradientOptions& options, const char* op) {
+  if (!(options.sigma >= 0 && options.sigma <= kMaxGradientSigma))
+    throw_bad_input(fmt::format("{}: the gradient's Gaussian sigma is {}; it must be 0 to {:g} px",
+                                op, options.sigma, kMaxGradientSigma));
+}
+
 int image_gradient_footprint(const ImageGradientOptions& options) {
+  require_valid(options, "image_gradient");
   return options.sigma > 0 ? int(std::ceil(3.0f * options.sigma)) : 1;
 }
 
@@ -16,8 +25,7 @@ void image_gradient(const ImageView& dst, const ConstImageView& src, const Rect&
   require_covers(dst, region, "image_gradient", "destination");
   require_covers(src, region, "image_gradient", "source");
   if (dst.channels() < 2) throw_processing("image_gradient: the destination needs two channels");
-  if (!(options.sigma >= 0) || !std::isfinite(options.sigma))
-    throw_bad_input("image_gradient: the Gaussian sigma must be a finite number ≥ 0");
+  require_valid(options, "image_gradient");
   // Strides in floats: a float view's strides are whole floats.
   const std::ptrdiff_t in_stride = src.pixel_stride() / std::ptrdiff_t(sizeof(float));
   const std::ptrdiff_t out_stride = dst.pixel_stride() / std::ptrdiff_t(sizeof(float));

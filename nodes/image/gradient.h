@@ -5,15 +5,25 @@
 
 namespace crease {
 
+/// The largest Gaussian sigma the gradient takes, in pixels: a 601-tap kernel, far wider than
+/// any photo's noise calls for, and small enough that a footprint never overflows.
+inline constexpr float kMaxGradientSigma = 100.0f;
+
 struct ImageGradientOptions {
   /// 0: central differences. > 0: derivative of a Gaussian of this standard deviation, in pixels
-  /// (smoothing before differencing, for noisy photos), truncated at 3 sigma.
+  /// (smoothing before differencing, for noisy photos), truncated at 3 sigma. At most
+  /// kMaxGradientSigma.
   float sigma = 0.0f;
 };
 
+/// Throws a BadInput Error, prefixed by `op`, unless sigma is finite and in [0,
+/// kMaxGradientSigma]. Every function here checks it; a caller checks it to fail before reading.
+void require_valid(const ImageGradientOptions& options, const char* op);
+
 /// How many pixels beyond a region's edge the gradient reads: 1 for central differences,
 /// ceil(3 sigma) for a Gaussian. A host computing a tile must supply the source over the tile
-/// grown by this much (clamped to the image) for the tile to match the whole image.
+/// grown by this much (clamped to the image) for the tile to match the whole image. Throws as
+/// require_valid.
 int image_gradient_footprint(const ImageGradientOptions& options);
 
 /// dst(x, y, 0..1) = (∂I/∂x, ∂I/∂y) of src channel 0 over `region`, in the camera frame (x right,

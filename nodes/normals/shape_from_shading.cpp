@@ -63,9 +63,7 @@ void shape_from_shading(const ImageView& normals, const ConstImageView& intensit
       !(options.imax > options.imin))
     throw_bad_input(fmt::format("shape_from_shading: Imax ({}) must exceed Imin ({})", options.imax,
                                 options.imin));
-  if (!(options.gradient.sigma >= 0) || !std::isfinite(options.gradient.sigma))
-    throw_bad_input(
-        "shape_from_shading: the gradient's Gaussian sigma must be a finite number ≥ 0");
+  require_valid(options.gradient, "shape_from_shading");
   require_covers(normals, region, "shape_from_shading", "normals");
   require_covers(intensity, region, "shape_from_shading", "intensity");
   if (normals.channels() < 4)

@@ -21,6 +21,7 @@
 #include "method/working_photo.h"
 #include "nodes/error.h"
 #include "nodes/image/copy_channels.h"
+#include "nodes/image/gradient.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/shape_from_shading.h"
 #include "plugin/effects/effect_list.h"
@@ -73,7 +74,7 @@ const ChoiceParam kCalibrationParam{"calibration",
                                     {"none", "sphere", "card"},
                                     kNone};
 const DoubleParam kGradientSigma{
-    "gradient_sigma", "Gradient sigma", text::kGradientSigma, 1.0, {0, 100, 0, 5}};
+    "gradient_sigma", "Gradient sigma", text::kGradientSigma, 1.0, {0, kMaxGradientSigma, 0, 5}};
 const StringParam kCameraFile{"camera_file", "Camera",
                               std::string(text::kPriorCamera) +
                                   "; with the PriorDepth input (channel 0: the prior's camera z, "

@@ -1,6 +1,11 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "plugin/support/params.h"
 
+#include <cmath>
+
+#include <fmt/format.h>
+
+#include "nodes/error.h"
 #include "plugin/support/host.h"
 #include "plugin/support/status.h"
 
@@ -9,6 +14,22 @@ namespace {
 
 const OfxParameterSuiteV1& param_suite() {
   return *suites().param;
+}
+
+// Hosts need not hold a value within the declared bounds (a script, an old project, a host that
+// ignores OfxParamPropMin/Max can set anything), and a value outside them is what the effect was
+// never written for (a Gaussian of radius 3·10⁴ px, a menu index past the list): bad input,
+// named, rather than clamped to something the user did not ask for.
+double within(double v, double min, double max, const std::string& label) {
+  if (!(v >= min && v <= max))
+    throw_bad_input(
+        fmt::format("{}: {} is outside its range {:.15g} to {:.15g}", label, v, min, max));
+  return v;
+}
+
+void finite(std::span<const double> v, const std::string& label) {
+  for (double x : v)
+    if (!std::isfinite(x)) throw_bad_input(fmt::format("{}: {} is not a finite number", label, x));
 }
 
 }  // namespace
@@ -125,11 +146,11 @@ double ParamValues::get(const DoubleParam& p) const {
   double v = 0;
   check(param_suite().paramGetValueAtTime(handle(p.name), time_, &v), "paramGetValueAtTime",
         p.name);
-  return v;
+  return within(v, p.range.min, p.range.max, p.label);
 }
 
 int ParamValues::get(const IntParam& p) const {
-  return get_int(p.name);
+  return int(within(get_int(p.name), p.min, p.max, p.label));
 }
 
 bool ParamValues::get(const BoolParam& p) const {
@@ -137,7 +158,11 @@ bool ParamValues::get(const BoolParam& p) const {
 }
 
 int ParamValues::get(const ChoiceParam& p) const {
-  return get_int(p.name);
+  const int v = get_int(p.name);
+  if (v < 0 || v >= int(p.options.size()))
+    throw_bad_input(fmt::format("{}: option {} does not exist (the menu has {})", p.label, v,
+                                p.options.size()));
+  return v;
 }
 
 std::string ParamValues::get(const StringParam& p) const {
@@ -151,15 +176,20 @@ std::array<double, 2> ParamValues::get(const Double2DParam& p) const {
   std::array<double, 2> v{};
   check(param_suite().paramGetValueAtTime(handle(p.name), time_, &v[0], &v[1]),
         "paramGetValueAtTime", p.name);
+  finite(v, p.label);
   return v;
 }
 
 std::array<double, 3> ParamValues::get(const Double3DParam& p) const {
-  return get_double3(p.name);
+  std::array<double, 3> v = get_double3(p.name);
+  for (double x : v) within(x, p.range.min, p.range.max, p.label);
+  return v;
 }
 
 std::array<double, 3> ParamValues::get(const RgbParam& p) const {
-  return get_double3(p.name);
+  std::array<double, 3> v = get_double3(p.name);
+  finite(v, p.label);
+  return v;
 }
 
 }  // namespace crease::ofx

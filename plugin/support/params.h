@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cfloat>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -99,7 +100,10 @@ class ParamDefiner {
 };
 
 /// Reads an instance's parameter values at one time (paramGetValueAtTime, as render actions
-/// must). Throws HostError naming a parameter the host does not have or cannot read.
+/// must). Throws HostError naming a parameter the host does not have or cannot read, and a
+/// BadInput Error (nodes/error.h) naming its label when the value is outside the declared bounds
+/// (doubles, integers, each component of a 3D vector), a menu index is not one of the options,
+/// or a 2D value or a colour is not finite: hosts need not enforce the bounds themselves.
 class ParamValues {
  public:
   ParamValues(OfxParamSetHandle set, OfxTime time);
