@@ -13,6 +13,7 @@ add_library(crease_io STATIC
   examples_file.cpp
   frame_set.cpp
   image_file.cpp
+  input_file.cpp
   json_file.cpp
   landmarks_file.cpp
   light_file.cpp

@@ -5,10 +5,12 @@
 #include <cctype>
 #include <charconv>
 #include <cstring>
+#include <limits>
 
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
+#include "io/input_file.h"
 #include "io/text_list.h"
 #include "nodes/error.h"
 #include "nodes/image/copy_channels.h"
@@ -47,10 +49,8 @@ std::string join(const std::vector<std::string>& names) {
 }
 
 std::unique_ptr<OIIO::ImageInput> open_input(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw_bad_input(fmt::format("{}: no such file", path.string()));
-  if (fs::is_directory(path, ec))
-    throw_bad_input(fmt::format("{}: is a folder, not an image", path.string()));
+  // Image files have no size cap: their headers are checked against their size instead.
+  require_input_file(path, "image", std::numeric_limits<std::uintmax_t>::max());
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) {
     std::string why = OIIO::geterror();
@@ -58,6 +58,34 @@ std::unique_ptr<OIIO::ImageInput> open_input(const fs::path& path) {
                                 why.empty() ? "unknown format" : why));
   }
   return in;
+}
+
+// How far a file's codec can shrink its pixels, at most: 1 uncompressed; 4096 for the rest (zlib,
+// behind ZIP, ZIPS and PNG, stops near 1032:1, run-length codes and PIZ's Huffman runs below
+// that), except DWAA/DWAB, whose DCT then zlib have no such bound (0: not checked).
+double max_compression_ratio(const OIIO::ImageSpec& spec) {
+  const std::string codec = spec.get_string_attribute("compression");
+  if (codec == "none") return 1;
+  if (codec.rfind("dwa", 0) == 0) return 0;
+  return 4096;
+}
+
+// A header whose pixels the file cannot hold, even at its codec's best, is refused before
+// anything is allocated for them: such a header costs its claim in memory, and the reader finds
+// the file truncated only after that (100000×100000 in 160 KB).
+void check_claimed_size(const OIIO::ImageSpec& spec, const fs::path& path) {
+  const double ratio = max_compression_ratio(spec);
+  std::error_code ec;
+  const std::uintmax_t file_bytes = fs::file_size(path, ec);
+  if (ratio == 0 || ec) return;
+  const double stored = double(spec.width) * double(spec.height) * double(spec.pixel_bytes(true));
+  if (stored / ratio > double(file_bytes))
+    throw_bad_input(fmt::format(
+        "{}: the header claims {}×{} pixels of {} channels ({:.0f} bytes of pixel data), which a "
+        "file of {} bytes cannot hold ({})",
+        path.string(), spec.width, spec.height, spec.nchannels, stored, file_bytes,
+        ratio == 1 ? std::string("it is uncompressed")
+                   : fmt::format("its compression shrinks data {:g}:1 at most", ratio)));
 }
 
 ImageHeader header_from_spec(const OIIO::ImageSpec& spec, const std::string& format,
@@ -190,7 +218,10 @@ ImageFile read_image(const fs::path& path, const ReadOptions& options) {
   // Read only the contiguous run of channels that covers the request, then pick from it.
   int first = *std::min_element(picked.begin(), picked.end());
   int last = *std::max_element(picked.begin(), picked.end());
-  Image run(header.data_window, last - first + 1);
+  if (!in->seek_subimage(subimage, 0))
+    throw_bad_input(fmt::format("{}: cannot read subimage {}", path.string(), subimage));
+  check_claimed_size(in->spec(), path);
+  Image run = Image::uninitialized(header.data_window, last - first + 1);
   if (!in->read_image(subimage, 0, first, last + 1, OIIO::TypeDesc::FLOAT, run.data())) {
     std::string why = in->geterror();
     throw_bad_input(fmt::format("{}: cannot read its pixels; the file is truncated or corrupt ({})",

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "io/input_file.h"
 #include "nodes/error.h"
 
 namespace crease {
@@ -118,16 +119,7 @@ std::vector<std::string> JsonValue::string_list() const {
 }
 
 nlohmann::json read_json_file(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw_bad_input(fmt::format("{}: no such file", path.string()));
-  if (fs::is_directory(path, ec))
-    throw_bad_input(fmt::format("{}: is a folder, not a JSON file", path.string()));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_bad_input(fmt::format("{}: cannot be opened for reading", path.string()));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw_bad_input(fmt::format("{}: reading failed", path.string()));
-  const std::string text = buffer.str();
+  const std::string text = read_input_file(path, "JSON file");
 
   std::vector<Frame> frames;
   auto track = [&](int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {

@@ -9,6 +9,7 @@
 
 #include <fmt/format.h>
 
+#include "io/input_file.h"
 #include "nodes/error.h"
 #include "nodes/normals/light_direction.h"
 
@@ -25,12 +26,7 @@ struct Row {
 
 /// Every non-blank, non-comment line of `path` as finite numbers.
 std::vector<Row> read_rows(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw_bad_input(fmt::format("{}: no such file", path.string()));
-  if (fs::is_directory(path, ec))
-    throw_bad_input(fmt::format("{}: is a folder, not a lights file", path.string()));
-  std::ifstream in(path);
-  if (!in) throw_bad_input(fmt::format("{}: cannot be opened for reading", path.string()));
+  std::ifstream in = open_input_file(path, "lights file");
 
   std::vector<Row> rows;
   std::string text;

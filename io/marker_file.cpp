@@ -12,6 +12,7 @@
 
 #include <fmt/format.h>
 
+#include "io/input_file.h"
 #include "io/number_text.h"
 #include "nodes/error.h"
 
@@ -77,12 +78,7 @@ bool needs_quotes(const std::string& name) {
 
 Markers read_marker_file(const fs::path& path) {
   const std::string file = path.string();
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw_bad_input(fmt::format("{}: no such file", file));
-  if (fs::is_directory(path, ec))
-    throw_bad_input(fmt::format("{}: is a folder, not a markers file", file));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_bad_input(fmt::format("{}: cannot be opened for reading", file));
+  std::ifstream in = open_input_file(path, "markers file");
 
   int dimensions = 0;
   std::vector<std::string> names;

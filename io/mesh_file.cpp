@@ -8,6 +8,7 @@
 #include <fmt/format.h>
 #include <tiny_obj_loader.h>
 
+#include "io/input_file.h"
 #include "io/number_text.h"
 #include "io/obj_scan.h"
 #include "nodes/error.h"
@@ -18,16 +19,7 @@ namespace fs = std::filesystem;
 namespace {
 
 std::string read_text(const fs::path& path) {
-  std::error_code ec;
-  if (!fs::exists(path, ec)) throw_bad_input(fmt::format("{}: no such file", path.string()));
-  if (fs::is_directory(path, ec))
-    throw_bad_input(fmt::format("{}: is a folder, not an OBJ file", path.string()));
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw_bad_input(fmt::format("{}: cannot be opened for reading", path.string()));
-  std::ostringstream buffer;
-  buffer << in.rdbuf();
-  if (in.bad()) throw_bad_input(fmt::format("{}: reading failed", path.string()));
-  return buffer.str();
+  return read_input_file(path, "OBJ file");
 }
 
 }  // namespace

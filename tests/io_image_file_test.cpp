@@ -6,6 +6,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iterator>
 #include <optional>
 #include <string>
@@ -13,11 +14,18 @@
 #include <vector>
 
 #include <OpenImageIO/imageio.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "io/atomic_output.h"
 #include "io/image_file.h"
+#include "io/json_file.h"
+#include "io/light_file.h"
+#include "io/marker_file.h"
+#include "io/mesh_file.h"
+#include "io/pipeline_graph.h"
 #include "io/text_list.h"
 #include "nodes/error.h"
 #include "tests/expect_error.h"
@@ -586,6 +594,91 @@ TEST(ImageFile, TruncatedExr) {
     ASSERT_NO_THROW(read_image(path));
     fs::resize_file(path, fs::file_size(path) / 2);
     expect_bad_input(error_of([&] { read_image(path); }), path);
+  }
+}
+
+// Rewrites an EXR's dataWindow and displayWindow attributes (box2i: xmin, ymin, xmax, ymax, as
+// little-endian int32 after the name, the type name and a 4-byte size; OpenEXR file layout) so
+// that the header claims a width of `width` over the same rows.
+void claim_width(const fs::path& path, int width) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  for (const std::string name : {"dataWindow", "displayWindow"}) {
+    const std::string key = name + std::string(1, '\0') + "box2i" + std::string(1, '\0');
+    const std::size_t at = bytes.find(key);
+    ASSERT_NE(at, std::string::npos) << name;
+    const std::int32_t xmax = width - 1;
+    std::memcpy(&bytes[at + key.size() + 4 + 8], &xmax, 4);
+  }
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
+TEST(ImageFile, AHeaderClaimingMorePixelsThanTheFileCanHoldIsRefusedBeforeReading) {
+  // A 16×20000 file whose header says 20000×20000: 2.4 GB of half pixels (about 6.4 GB as the
+  // float buffer, which was allocated and filled before the reader found the file short). The
+  // file's own line-offset table is intact, so OpenEXR opens it.
+  TempDir dir;
+  for (const char* compression : {"none", "zip"}) {
+    SCOPED_TRACE(compression);
+    const fs::path path = dir / fmt::format("claim_{}.exr", compression);
+    const Image pixels(Rect::from_size(16, 20000), 3, 0.5f);
+    WriteOptions options;
+    options.type = PixelType::Half;
+    options.compression = compression;
+    write(path, pixels, make_header({"R", "G", "B"}, pixels.bounds()), options);
+    claim_width(path, 20000);
+    ASSERT_EQ(read_headers(path)[0].data_window, Rect::from_size(20000, 20000));
+    expect_bad_input(error_of([&] { read_image(path); }), path,
+                     {"20000×20000", "2400000000 bytes", "cannot hold"});
+  }
+}
+
+TEST(ImageFile, AConstantImageNearZlibsBestRatioStillReads) {
+  // 2048×2048 RGBA half of one value, ZIP: close to deflate's limit of about 1032:1, which the
+  // size check must allow (it allows 4096:1 for every codec but DWA).
+  TempDir dir;
+  const fs::path path = dir / "flat.exr";
+  const Image pixels(Rect::from_size(2048, 2048), 4, 0.25f);
+  WriteOptions options;
+  options.type = PixelType::Half;
+  options.compression = "zip";
+  write(path, pixels, make_header({"R", "G", "B", "A"}, pixels.bounds()), options);
+  EXPECT_GT(2048.0 * 2048 * 8 / double(fs::file_size(path)), 500.0);
+  const ImageFile back = read_image(path);
+  EXPECT_TRUE(same_pixels(back.pixels, pixels));
+}
+
+TEST(ImageFile, DevicesAndPipesAreNotImages) {
+  // /dev/zero reads forever and a FIFO with no writer blocks on open: neither is opened.
+  TempDir dir;
+  const fs::path fifo = dir / "pipe.exr";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  for (const fs::path& path : {fs::path("/dev/zero"), fifo})
+    expect_bad_input(error_of([&] { read_image(path); }), path, {"not a regular file"});
+}
+
+TEST(InputFile, EveryReaderRefusesDevicesPipesAndFolders) {
+  // Each reader of a text format read /dev/zero until it ran out of memory (the lights file
+  // forever); a FIFO with no writer blocked on open.
+  TempDir dir;
+  const fs::path fifo = dir / "pipe";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  fs::create_directory(dir / "folder");
+  const std::vector<std::pair<const char*, std::function<void(const fs::path&)>>> readers{
+      {"lights file", [](const fs::path& p) { read_light_file(p); }},
+      {"markers file", [](const fs::path& p) { read_marker_file(p); }},
+      {"JSON file", [](const fs::path& p) { read_json_file(p); }},
+      {"OBJ file", [](const fs::path& p) { read_mesh_file(p); }},
+      {"JSON file", [](const fs::path& p) { read_pipeline_graph(p); }},
+      {"image", [](const fs::path& p) { read_image(p); }}};
+  for (const auto& [what, read] : readers) {
+    SCOPED_TRACE(what);
+    for (const fs::path& path : {fs::path("/dev/zero"), fifo})
+      expect_bad_input(error_of([&] { read(path); }), path,
+                       {"is not a regular file", std::string(what)});
+    expect_bad_input(error_of([&] { read(dir / "folder"); }), dir / "folder",
+                     {"is a folder", std::string(what)});
   }
 }
 

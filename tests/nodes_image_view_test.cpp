@@ -9,7 +9,9 @@
 #include <vector>
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <tbb/global_control.h>
+#include <unistd.h>
 
 #include "nodes/error.h"
 #include "nodes/image/box_reduce.h"
@@ -300,18 +302,45 @@ TEST(Image, EmptyBoundsAndBadChannels) {
   EXPECT_EQ(error_kind_of([] { (void)Image(Rect{0, 0, 2, 2}, 0); }), ErrorKind::Processing);
 }
 
-TEST(Image, MoreThanMemoryHoldsIsATransientErrorGivingTheSize) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "AddressSanitizer aborts on an allocation this large instead of failing it";
-#else
-  // 2^20 × 2^20 pixels of 64 channels: 256 TiB, more than a 47-bit address space can map.
+TEST(Image, MoreThanTheMachinesMemoryIsBadInputGivingTheSize) {
+  // 2^20 × 2^20 pixels of 64 channels: 256 TiB, more than any machine this runs on has. No
+  // retry can make it fit, so it is not the transient out-of-memory, and nothing is allocated.
   std::string message;
   EXPECT_EQ(error_kind_of([] { (void)Image(Rect::from_size(1 << 20, 1 << 20), 64); }, &message),
-            ErrorKind::Transient);
+            ErrorKind::BadInput);
   EXPECT_NE(message.find("1048576×1048576"), std::string::npos) << message;
   EXPECT_NE(message.find("64 channels"), std::string::npos) << message;
-  // Its own type too, which the OpenFX bundle reports to the host as kOfxStatErrMemory.
-  EXPECT_THROW((void)Image(Rect::from_size(1 << 20, 1 << 20), 64), OutOfMemory);
+  EXPECT_NE(message.find("262144.0 GiB"), std::string::npos) << message;
+  EXPECT_NE(message.find("this machine's"), std::string::npos) << message;
+}
+
+TEST(Image, AFailedAllocationWithinTheMachinesMemoryIsTransient) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer reserves address space of its own; a limit on it aborts";
+#else
+  // An address-space limit makes a 4 GiB image fail to allocate although the machine could hold
+  // it: a passing condition (other processes, a smaller limit), so Transient, and OutOfMemory,
+  // which the OpenFX bundle reports to the host as kOfxStatErrMemory.
+  if (double(::sysconf(_SC_PHYS_PAGES)) * double(::sysconf(_SC_PAGE_SIZE)) < 8.0 * (1 << 30))
+    GTEST_SKIP() << "needs a machine with 8 GiB of memory or more";
+  rlimit old{};
+  ASSERT_EQ(::getrlimit(RLIMIT_AS, &old), 0);
+  rlimit tight = old;
+  tight.rlim_cur = rlim_t(2) << 30;  // 2 GiB: far above what the test process maps
+  ASSERT_EQ(::setrlimit(RLIMIT_AS, &tight), 0);
+  std::string message;
+  const ErrorKind kind =
+      error_kind_of([] { (void)Image(Rect::from_size(1 << 15, 1 << 13), 4); }, &message);
+  bool typed = false;
+  try {
+    (void)Image(Rect::from_size(1 << 15, 1 << 13), 4);
+  } catch (const OutOfMemory&) {
+    typed = true;
+  }
+  ASSERT_EQ(::setrlimit(RLIMIT_AS, &old), 0);
+  EXPECT_EQ(kind, ErrorKind::Transient) << message;
+  EXPECT_NE(message.find("32768×8192"), std::string::npos) << message;
+  EXPECT_TRUE(typed);
 #endif
 }
 

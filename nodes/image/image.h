@@ -19,7 +19,15 @@ class Image {
  public:
   Image() = default;
   /// Pixels covering `bounds` with `channels` channels each, every value set to `fill`.
+  ///
+  /// Throws a BadInput Error when the pixels would need more bytes than the machine's physical
+  /// memory (no retry on this machine can succeed, so it is not the Transient OutOfMemory: a
+  /// header or a setting asked for too much), and OutOfMemory when the allocation fails.
   Image(Rect bounds, int channels, float fill = 0.0f);
+  /// As above, but the values are left as the allocator gives them: for a buffer that a reader
+  /// fills at once, whose pages are then touched only as far as the reader gets (a truncated file
+  /// claiming a large image costs what it holds, not what it claims).
+  static Image uninitialized(Rect bounds, int channels);
   Image(const Image& other);
   Image& operator=(const Image& other);
   Image(Image&&) noexcept = default;
@@ -48,6 +56,8 @@ class Image {
   struct Free {
     void operator()(float* p) const;
   };
+  struct NoFill {};
+  Image(Rect bounds, int channels, NoFill);
   Rect bounds_;
   int channels_ = 1;
   std::unique_ptr<float[], Free> data_;
