@@ -50,11 +50,25 @@ struct Token {
   int padding = 0;
 };
 
+// A token's padding, refused beyond kMaxFramePadding: `%0999999999d` asked for a gigabyte of
+// zeros per path, and `%04294967297d` overflowed an int to a small width.
+int checked_padding(std::string_view token, std::string_view digits) {
+  std::uint64_t padding = 0;
+  const auto [end, ec] = std::from_chars(digits.data(), digits.data() + digits.size(), padding);
+  if (ec != std::errc() || end != digits.data() + digits.size() || padding > kMaxFramePadding)
+    throw_bad_input(fmt::format(
+        "the frame token '{}' pads to {} digits; frame tokens pad to at most {}",
+        token.size() > 40 ? std::string(token.substr(0, 40)) + "…" : std::string(token),
+        ec == std::errc() ? std::to_string(padding) : std::string("too many"), kMaxFramePadding));
+  return int(padding);
+}
+
 std::optional<Token> token_at(std::string_view path, std::size_t i) {
   const char c = path[i];
   if (c == '#' || c == '@') {
     std::size_t n = i;
     while (n < path.size() && path[n] == c) ++n;
+    if (n - i > kMaxFramePadding) checked_padding(path.substr(i, n - i), std::to_string(n - i));
     return Token{n - i, int(n - i)};
   }
   if (c == '%') {
@@ -64,7 +78,7 @@ std::optional<Token> token_at(std::string_view path, std::size_t i) {
     std::string_view width = path.substr(i + 1, n - i - 1);
     // %d or %0Nd; a width without the 0 flag would pad with spaces, which no file name wants.
     if (!width.empty() && (width[0] != '0' || width.size() < 2)) return std::nullopt;
-    int padding = width.empty() ? 0 : std::atoi(std::string(width.substr(1)).c_str());
+    const int padding = width.empty() ? 0 : checked_padding(path.substr(i, n - i + 1), width);
     return Token{n - i + 1, padding};
   }
   if (c == '$' && i + 1 < path.size() && path[i + 1] == 'F') {
@@ -73,7 +87,8 @@ std::optional<Token> token_at(std::string_view path, std::size_t i) {
     if (n == i + 2 && n < path.size() &&
         (std::isalpha(static_cast<unsigned char>(path[n])) || path[n] == '_'))
       return std::nullopt;
-    int padding = n == i + 2 ? 0 : std::atoi(std::string(path.substr(i + 2, n - i - 2)).c_str());
+    const int padding =
+        n == i + 2 ? 0 : checked_padding(path.substr(i, n - i), path.substr(i + 2, n - i - 2));
     return Token{n - i, padding};
   }
   return std::nullopt;

@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstddef>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -20,6 +21,9 @@ std::vector<int> parse_frame_set(std::string_view text);
 /// True when `path` holds a frame token (see expand_frame_path).
 bool has_frame_token(std::string_view path);
 
+/// The widest padding a frame token may ask for, in digits (an int frame has at most 10).
+inline constexpr std::size_t kMaxFramePadding = 16;
+
 /// `path` with every frame token replaced by `frame`. Tokens:
 /// - `#`, `##`, `####`...: one digit per `#`, zero-padded (Nuke's convention: `#` alone is
 ///   unpadded, `####` gives 0042).
@@ -30,7 +34,8 @@ bool has_frame_token(std::string_view path);
 /// - `$F`, `$F4` (Houdini: unpadded, or zero-padded to the digit's width); `$F` followed by a
 ///   letter (`$FPS`, `$FSTART`) is another Houdini variable and is left alone.
 /// Padding counts digits; a negative frame gets a `-` before its padded digits (`####`, -7:
-/// -0007). Characters that form no token are copied.
+/// -0007). Characters that form no token are copied. A token padding to more than
+/// kMaxFramePadding digits is a BadInput Error (here and in has_frame_token).
 std::string expand_frame_path(std::string_view path, int frame);
 
 }  // namespace crease

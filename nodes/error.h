@@ -1,6 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 
@@ -14,11 +15,29 @@ enum class ErrorKind {
   Transient,   ///< a passing condition (resource busy, interrupted); the same job may succeed later
 };
 
+/// The longest message an Error keeps, in bytes. A longer one (a 200 MB path or JSON value
+/// echoed whole) keeps its first and last kMaxMessageBytes / 2 bytes, where the file and the
+/// problem are, around "[… N bytes …]", cut at UTF-8 character boundaries.
+inline constexpr std::size_t kMaxMessageBytes = 4000;
+
+inline std::string shortened_message(const std::string& message) {
+  if (message.size() <= kMaxMessageBytes) return message;
+  const auto continuation = [&](std::size_t i) {
+    return (static_cast<unsigned char>(message[i]) & 0xC0) == 0x80;
+  };
+  std::size_t head = kMaxMessageBytes / 2, tail = message.size() - kMaxMessageBytes / 2;
+  while (head > 0 && continuation(head)) --head;
+  while (tail < message.size() && continuation(tail)) ++tail;
+  return message.substr(0, head) + "[… " + std::to_string(tail - head) + " bytes …]" +
+         message.substr(tail);
+}
+
 /// The one error type every Crease module throws. The message names the file (when there is one)
-/// and the problem, in words a user can act on.
+/// and the problem, in words a user can act on; see kMaxMessageBytes for its length.
 class Error : public std::runtime_error {
  public:
-  Error(ErrorKind kind, const std::string& message) : std::runtime_error(message), kind_(kind) {}
+  Error(ErrorKind kind, const std::string& message)
+      : std::runtime_error(shortened_message(message)), kind_(kind) {}
   ErrorKind kind() const { return kind_; }
 
  private:

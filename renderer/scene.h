@@ -125,12 +125,16 @@ struct Adaptive {
   int min_samples = 16;
 };
 
+/// The most samples per pixel a render takes (SCENE.json, --spp, the Relight node): 2^20, far
+/// past where a pixel's noise stops mattering, and a bound on a typo's cost.
+inline constexpr int kMaxSamples = 1 << 20;
+
 struct Scene {
   Camera camera;
   std::vector<SceneMesh> meshes;
   std::vector<Material> materials;
   std::vector<Light> lights;
-  int samples = 16;                  ///< samples per pixel
+  int samples = 16;                  ///< samples per pixel, 1 to kMaxSamples
   int max_depth = 8;                 ///< scattering events per path (1: direct lighting only)
   Sampler sampler = Sampler::sobol;  ///< how a pixel's samples draw their numbers
   Adaptive adaptive;                 ///< off unless its threshold is set

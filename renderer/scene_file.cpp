@@ -23,7 +23,7 @@ SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
   Scene& scene = result.scene;
 
   scene.camera = read_scene_camera(root["camera"], reader);
-  if (root.has("samples")) scene.samples = whole_number(root["samples"], 1, 1 << 20);
+  if (root.has("samples")) scene.samples = whole_number(root["samples"], 1, kMaxSamples);
   if (root.has("max_depth")) scene.max_depth = whole_number(root["max_depth"], 1, 1024);
   if (root.has("sampler")) {
     const std::string sampler = root["sampler"].string();

@@ -185,12 +185,20 @@ TEST(CliUsage, NumbersOutOfRangeSayWhatIsExpectedInOneLine) {
   for (const auto& [args, message] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"--threads", "-3", "info", "x.exr"}, "--threads: must be 0 or more, got -3"},
            {{"render", "scene.json", "-o", "out.exr", "--spp", "0"},
-            "--spp: must be positive, got 0"},
+            "--spp: must be 1 to 1048576, got 0"},
            {{"sfs", "photo.exr", "-o", "n.exr", "--gradient-sigma", "abc"},
             "--gradient-sigma: expected a number, got 'abc'"},
            // Beyond 1e5 the Gaussian's radius overflowed an int and the process crashed.
            {{"sfs", "photo.exr", "-o", "n.exr", "--gradient-sigma", "1e9"},
-            "--gradient-sigma: must be 0 to 100, got 1e9"}}) {
+            "--gradient-sigma: must be 0 to 100, got 1e9"},
+           // Stated maxima for what costs time per unit (passes, taps, samples).
+           {{"render", "scene.json", "-o", "out.exr", "--spp", "1000000000"},
+            "--spp: must be 1 to 1048576, got 1000000000"},
+           {{"diff", "a.exr", "b.exr", "-o", "d.exr", "--highpass", "100000"},
+            "--highpass: must be 0 to 2048, got 100000"},
+           {{"bake", "n.exr", "--mesh", "m.obj", "--camera", "c.json", "-o", "uv.exr", "--size",
+             "64", "--padding", "1000000"},
+            "--padding: must be 0 to 4096, got 1000000"}}) {
     RunResult r = crease(args);
     EXPECT_EQ(r.code, 2) << r;
     EXPECT_NE(r.err.find(message), std::string::npos) << r;
@@ -499,6 +507,35 @@ TEST(CliBadInput, MissingInputFile) {
   fs::path in = dir / "missing.exr", out = dir / "out.exr";
   expect_bad_input(dir, {"convert", in.string(), "-o", out.string()}, in.string(), "no such file",
                    dir.path());
+}
+
+// True when `text` is well-formed UTF-8 (no sequence cut short, no stray continuation byte).
+bool valid_utf8(const std::string& text) {
+  for (std::size_t i = 0; i < text.size();) {
+    const auto byte = static_cast<unsigned char>(text[i]);
+    const std::size_t length = byte < 0x80 ? 1 : byte >> 5 == 6 ? 2 : byte >> 4 == 14 ? 3 : 4;
+    if (byte >= 0x80 && (byte >> 6) == 2) return false;
+    if (i + length > text.size()) return false;
+    for (std::size_t k = 1; k < length; ++k)
+      if ((static_cast<unsigned char>(text[i + k]) >> 6) != 2) return false;
+    i += length;
+  }
+  return true;
+}
+
+TEST(CliBadInput, AHugeValueIsCutInTheMessageKeepingItsEnds) {
+  // A 100 KB file name (two-byte characters) was echoed whole. The message keeps its start and
+  // its end ("…: no such file"), says how much it left out, and stays well-formed UTF-8.
+  std::string name = "/tmp/start-";
+  for (int i = 0; i < 50000; ++i) name += "\xc3\xa9";  // é
+  name += "-end.exr";
+  RunResult r = crease({"info", name});
+  EXPECT_EQ(r.code, 2) << r.err.size();
+  EXPECT_LT(r.err.size(), 4200u);
+  EXPECT_NE(r.err.find("crease: error: /tmp/start-"), std::string::npos) << r.err.substr(0, 200);
+  EXPECT_NE(r.err.find("-end.exr: no such file"), std::string::npos);
+  EXPECT_NE(r.err.find(" bytes …]"), std::string::npos);
+  EXPECT_TRUE(valid_utf8(r.err));
 }
 
 TEST(CliBadInput, TruncatedExr) {

@@ -4,6 +4,7 @@
 // must be BadInput and name the file and the line or JSON location.
 #include <cmath>
 #include <fstream>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -556,6 +557,29 @@ TEST(FrameTokens, ExpandEveryConvention) {
   }
   EXPECT_TRUE(has_frame_token("a.$F"));
   EXPECT_FALSE(has_frame_token("a.$FSTART.exr"));
+}
+
+TEST(FrameTokens, PaddingBeyondSixteenDigitsIsBadInputNamingTheToken) {
+  // 16 digits are the most a token may ask for; beyond, every convention is refused, including
+  // widths that overflow an int (4294967297 once read as 1).
+  EXPECT_EQ(expand_frame_path("a.%016d.exr", 7), "a.0000000000000007.exr");
+  EXPECT_EQ(expand_frame_path("a.$F16.exr", 7), "a.0000000000000007.exr");
+  EXPECT_EQ(expand_frame_path("a." + std::string(16, '#') + ".exr", 7), "a.0000000000000007.exr");
+  for (const std::string& token :
+       {std::string("%017d"), std::string("%0999999999d"), std::string("%04294967297d"),
+        std::string("%099999999999999999999999d"), std::string("$F17"), std::string("$F999999999"),
+        std::string(17, '#'), std::string(100000, '@')}) {
+    SCOPED_TRACE(token.substr(0, 30));
+    for (const auto& call : std::vector<std::function<void()>>{
+             [&] { (void)expand_frame_path("shot/a." + token + ".exr", 3); },
+             [&] { (void)has_frame_token("shot/a." + token + ".exr"); }}) {
+      std::string message;
+      EXPECT_EQ(test::error_kind_of(call, &message), ErrorKind::BadInput);
+      EXPECT_NE(message.find("frame tokens pad to at most 16"), std::string::npos) << message;
+      EXPECT_NE(message.find(token.substr(0, 10)), std::string::npos) << message;
+      EXPECT_LT(message.size(), 200u);
+    }
+  }
 }
 
 }  // namespace

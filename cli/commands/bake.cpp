@@ -114,7 +114,7 @@ void add_bake_command(CLI::App& app, CommandContext& context) {
       ->excludes(inverse);
   sub->add_option("--padding", o->padding,
                   "Texels of padding around what was seen (RGB extrapolated, A = 0); 0 = none")
-      ->check(kNonNegative)
+      ->check(in_range(0, kMaxUvPadding))
       ->capture_default_str()
       ->excludes(inverse);
   sub->add_option("--min-facing", o->bake.min_facing,

@@ -58,7 +58,7 @@ void add_diff_command(CLI::App& app, CommandContext& context) {
                   "Where the detail applies: the file's first channel, soft (0..1), covering the "
                   "maps");
   sub->add_option("--highpass", o->highpass, setting_text::kHighpass)
-      ->check(kNonNegative)
+      ->check(in_range(0, kMaxHighpassRadius))
       ->capture_default_str();
   sub->add_option("--channels", o->channels,
                   "Channels or layer holding the normals, e.g. 'N' or 'N.x,N.y,N.z' (default: "

@@ -16,6 +16,7 @@
 #include "method/setting_text.h"
 #include "nodes/error.h"
 #include "renderer/lookdev_file.h"
+#include "renderer/scene.h"
 
 namespace crease {
 namespace {
@@ -75,7 +76,7 @@ void add_lookdev_command(CLI::App& app, CommandContext& context) {
       ->required();
   sub->add_option("--spp", o->run.samples,
                   std::string(setting_text::kSamples) + " (default: the scene's \"samples\")")
-      ->check(kPositive);
+      ->check(in_range(1, renderer::kMaxSamples));
   sub->add_flag("--preview", o->run.preview, setting_text::kPreview);
   sub->add_option("--graph", o->graph,
                   "Write the renders as a pipeline graph (GRAPH.json, one frame per camera, "

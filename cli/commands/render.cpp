@@ -19,6 +19,7 @@
 #include "renderer/integrator.h"
 #include "renderer/render_output.h"
 #include "renderer/render_scene.h"
+#include "renderer/scene.h"
 #include "renderer/scene_file.h"
 
 namespace crease {
@@ -110,7 +111,7 @@ void add_render_command(CLI::App& app, CommandContext& context) {
       ->required();
   sub->add_option("--spp", o->samples,
                   std::string(setting_text::kSamples) + " (default: the scene's \"samples\")")
-      ->check(kPositive);
+      ->check(in_range(1, renderer::kMaxSamples));
   sub->add_option("--frames", o->frames,
                   "Frame set (1001-1100, 1-100x2, 1,5,10-20): frame tokens in the paths");
   sub->add_flag("--preview", o->preview, setting_text::kPreview);

@@ -37,7 +37,7 @@ const CLI::Validator kNonNegative(
     "NONNEGATIVE");
 
 CLI::Validator in_range(double min, double max) {
-  const std::string wanted = fmt::format("{:g} to {:g}", min, max);
+  const std::string wanted = fmt::format("{:.15g} to {:.15g}", min, max);
   return CLI::Validator(
       [min, max, wanted](std::string& text) {
         return check_number(

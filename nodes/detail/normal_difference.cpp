@@ -143,9 +143,9 @@ void normal_difference(const ImageView& dst, const ConstImageView& expression,
     throw_processing(fmt::format("{}: the destination needs 4 channels", kOp));
   if (expression.channels() < 3 || neutral.channels() < 3)
     throw_processing(fmt::format("{}: normal maps need 3 channels (xyz)", kOp));
-  if (options.highpass_radius < 0)
-    throw_bad_input(fmt::format("{}: the high-pass radius is {}; it must be 0 (off) or positive",
-                                kOp, options.highpass_radius));
+  if (options.highpass_radius < 0 || options.highpass_radius > kMaxHighpassRadius)
+    throw_bad_input(fmt::format("{}: the high-pass radius is {}; it must be 0 (off) to {}", kOp,
+                                options.highpass_radius, kMaxHighpassRadius));
 
   if (options.highpass_radius == 0) {
     parallel_rows(region, [&](int y0, int y1) {

@@ -5,12 +5,17 @@
 
 namespace crease {
 
+/// The widest high-pass, in pixels: a band of wrinkles 2048 px wide is a head turned, not detail,
+/// and the filter's cost grows with the radius.
+inline constexpr int kMaxHighpassRadius = 2048;
+
 struct NormalDifferenceOptions {
   /// 0: no high-pass. R > 0: subtract from D its low-pass, a validity-weighted Gaussian of
   /// standard deviation σ = R/3 pixels truncated at R pixels (3σ), removing the slow drift that
   /// head pose and lighting put into a difference and keeping the wrinkle band. A sinusoid of
   /// period P keeps 1 − exp(−2π²σ²/P²) of its amplitude: 89% at P = R, 42% at P = 2R, 13% at
-  /// P = 4R; a linear ramp is removed exactly wherever the filter window is fully valid.
+  /// P = 4R; a linear ramp is removed exactly wherever the filter window is fully valid. At most
+  /// kMaxHighpassRadius.
   int highpass_radius = 0;
 };
 

@@ -4,6 +4,8 @@
 #include <array>
 #include <vector>
 
+#include <fmt/format.h>
+
 #include "nodes/error.h"
 #include "nodes/image/parallel.h"
 
@@ -15,7 +17,9 @@ void pad_uv_islands(const ImageView& dst, const ConstImageView& src, const Rect&
   require_covers(src, region, "UV padding", "source");
   if (dst.channels() < 4 || src.channels() < 4)
     throw_processing("UV padding: needs RGBA images (RGB = vector, A = validity)");
-  if (options.texels < 0) throw_processing("UV padding: the number of texels must be ≥ 0");
+  if (options.texels < 0 || options.texels > kMaxUvPadding)
+    throw_bad_input(fmt::format("UV padding: {} texels; padding is 0 to {} texels", options.texels,
+                                kMaxUvPadding));
   if (region.empty()) return;
 
   // Work on the region grown by the padding: a texel's result depends on the source within that

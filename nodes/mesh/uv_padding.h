@@ -5,8 +5,12 @@
 
 namespace crease {
 
+/// The most rings of padding: a border far wider than any island's texture filtering reads, and
+/// a bound on the passes (each is one sweep over the region).
+inline constexpr int kMaxUvPadding = 4096;
+
 struct UvPaddingOptions {
-  int texels = 4;  ///< rings of padding around the measured texels; 0 copies
+  int texels = 4;  ///< rings of padding around the measured texels, 0 to kMaxUvPadding; 0 copies
 };
 
 /// Dilates a UV-space vector map (RGB = a vector, A = validity, see nodes/mesh/uv_layout.h) into
@@ -23,7 +27,7 @@ struct UvPaddingOptions {
 /// `dst` (≥ 4 channels, the first four written) over `region`; `src` must cover `region` and is
 /// read up to `texels` beyond it (never beyond its bounds), so tiles give the same bits as the
 /// whole and the result is the same for any thread count. `dst` must not share memory with
-/// `src`.
+/// `src`. Throws a BadInput Error for `texels` outside 0 to kMaxUvPadding.
 void pad_uv_islands(const ImageView& dst, const ConstImageView& src, const Rect& region,
                     const UvPaddingOptions& options = {});
 

@@ -18,7 +18,8 @@ constexpr const char* kMask = "Mask";
 constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 
 // The parameters (then NormalChannels').
-const IntParam kHighpass{"highpass", "High-pass radius", setting_text::kHighpass, 0, 0, 10000, 100};
+const IntParam kHighpass{
+    "highpass", "High-pass radius", setting_text::kHighpass, 0, 0, kMaxHighpassRadius, 100};
 const DoubleParam kMix{"mix",
                        "Mix",
                        "Scales the validity (A) with the mask: where the detail applies",

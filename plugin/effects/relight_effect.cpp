@@ -57,8 +57,9 @@ const StringParam kSceneFile{
     "scene_file", "SCENE.json",
     std::string(text::kSceneFile) + "; frame tokens (####, %04d, $F4, @) take the host's frame",
     true};
-const IntParam kSamples{
-    "samples", "Samples", std::string(text::kSamples) + " (0: the scene's)", 0, 0, 1 << 20, 256};
+const IntParam kSamples{"samples", "Samples", std::string(text::kSamples) + " (0: the scene's)",
+                        0,         0,         renderer::kMaxSamples,
+                        256};
 const DoubleParam kDetailStrength{"detail_strength",
                                   "Detail strength",
                                   "Weight of the Detail input (1 = as measured)",
