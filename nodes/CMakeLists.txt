@@ -5,6 +5,9 @@
 add_library(crease_nodes STATIC)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
 
+# What every subject shares: UTF-8 decoding (text drawn into images, text checked for files).
+target_sources(crease_nodes PRIVATE utf8.cpp)
+
 # Image basics: views, images, channels, luminance, the gradient, sampling, text, the contact sheet,
 # image differences (ꟻLIP, relative RMSE, PSNR).
 target_sources(crease_nodes PRIVATE

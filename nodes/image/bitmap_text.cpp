@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "nodes/error.h"
+#include "nodes/utf8.h"
 
 namespace crease {
 namespace {
@@ -154,35 +155,15 @@ struct CodePoint {
   std::size_t end;
 };
 
-// UTF-8 as code points; a byte that does not begin a well-formed sequence (overlong forms,
-// surrogates and values beyond U+10FFFF included) becomes U+FFFD on its own.
+// UTF-8 as code points (nodes/utf8.h): a byte that does not begin a well-formed sequence is
+// U+FFFD on its own.
 std::vector<CodePoint> decode(std::string_view text) {
   std::vector<CodePoint> out;
   out.reserve(text.size());
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const auto b = static_cast<unsigned char>(text[i]);
-    int length = 0;
-    char32_t value = 0, minimum = 0;
-    if (b < 0x80) {
-      length = 1, value = b;
-    } else if (b >= 0xC2 && b <= 0xDF) {
-      length = 2, value = b & 0x1Fu, minimum = 0x80;
-    } else if (b >= 0xE0 && b <= 0xEF) {
-      length = 3, value = b & 0x0Fu, minimum = 0x800;
-    } else if (b >= 0xF0 && b <= 0xF4) {
-      length = 4, value = b & 0x07u, minimum = 0x10000;
-    }
-    bool ok = length > 0 && i + std::size_t(length) <= text.size();
-    for (int k = 1; ok && k < length; ++k) {
-      const auto next = static_cast<unsigned char>(text[i + std::size_t(k)]);
-      ok = (next & 0xC0u) == 0x80u;
-      value = value << 6 | (next & 0x3Fu);
-    }
-    ok = ok && value >= minimum && value <= 0x10FFFF && !(value >= 0xD800 && value <= 0xDFFF);
-    if (!ok) length = 1, value = 0xFFFD;
-    i += std::size_t(length);
-    out.push_back({value, i});
+  for (std::size_t i = 0; i < text.size();) {
+    const Utf8CodePoint point = utf8_code_point(text, i);
+    i = point.end;
+    out.push_back({point.value, i});
   }
   return out;
 }
