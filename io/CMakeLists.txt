@@ -18,6 +18,7 @@ add_library(crease_io STATIC
   light_file.cpp
   marker_file.cpp
   mesh_file.cpp
+  message_value.cpp
   number_text.cpp
   obj_scan.cpp
   pipeline_graph.cpp

@@ -11,6 +11,7 @@
 
 #include <fmt/format.h>
 
+#include "io/message_value.h"
 #include "io/text_list.h"
 #include "nodes/error.h"
 
@@ -39,9 +40,9 @@ std::optional<std::int64_t> take_number(std::string_view& s) {
 
 [[noreturn]] void bad_set(std::string_view text, std::string_view item, std::string_view why) {
   throw_bad_input(
-      fmt::format("frame set '{}': '{}' {}; frame sets look like 1001-1100, 1-100x2 or "
+      fmt::format("frame set {}: {} {}; frame sets look like 1001-1100, 1-100x2 or "
                   "1,5,10-20",
-                  text, item, why));
+                  quote_for_message(text), quote_for_message(item), why));
 }
 
 /// A frame token at `path[i]`: its length in characters and its padding, or nullopt.
@@ -112,7 +113,8 @@ std::vector<int> parse_frame_set(std::string_view text) {
         step = *by;
       }
     }
-    if (!s.empty()) bad_set(text, item, fmt::format("has '{}' after its frames", s));
+    if (!s.empty())
+      bad_set(text, item, fmt::format("has {} after its frames", quote_for_message(s)));
     constexpr std::int64_t lo = std::numeric_limits<int>::min(),
                            hi = std::numeric_limits<int>::max();
     if (*first < lo || *first > hi || last < lo || last > hi)

@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 
 #include "io/json_file.h"
+#include "io/message_value.h"
 #include "nodes/error.h"
 
 namespace crease {
@@ -125,11 +126,11 @@ PipelineGraph read_pipeline_graph(const fs::path& file) {
     step.where = at.where();
     step.name = at["name"].string("a step name (a string)");
     if (!valid_step_name(step.name))
-      at["name"].fail(
-          fmt::format("'{}' is not a step name: use letters, digits, _, - and .", step.name));
+      at["name"].fail(fmt::format("{} is not a step name: use letters, digits, _, - and .",
+                                  quote_for_message(step.name)));
     if (!names.insert(step.name).second)
-      at["name"].fail(
-          fmt::format("two steps are named '{}'; step names must be unique", step.name));
+      at["name"].fail(fmt::format("two steps are named {}; step names must be unique",
+                                  quote_for_message(step.name)));
     step.op = op_words(at["op"]);
     step.inputs = file_arguments(at, "inputs");
     step.outputs = file_arguments(at, "outputs");

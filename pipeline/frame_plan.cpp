@@ -9,6 +9,7 @@
 #include <fmt/format.h>
 
 #include "io/frame_set.h"
+#include "io/message_value.h"
 #include "nodes/error.h"
 
 namespace crease {
@@ -44,9 +45,9 @@ void require_frame_tokens(const PipelineGraph& graph, std::size_t frame_count) {
       for (const std::string& pattern : output.values)
         if (!has_frame_token(pattern))
           fail(graph, output.where,
-               fmt::format("'{}' has no frame token (####, @, %04d or $F4) but the run has {} "
+               fmt::format("{} has no frame token (####, @, %04d or $F4) but the run has {} "
                            "frames: every frame would write the same file",
-                           pattern, frame_count));
+                           quote_for_message(pattern), frame_count));
 }
 
 /// Where each file of the frame is written: path → (step, output argument).
@@ -66,7 +67,7 @@ std::map<fs::path, Producer> producers(const PipelineGraph& graph,
           fail(graph, graph.steps[s].outputs[a].where,
                fmt::format("frame {} writes {}, which {} also writes; every file must have one "
                            "writer",
-                           frame, path.string(), other.where));
+                           frame, quote_for_message(path.string()), other.where));
         }
       }
   return made;
@@ -112,7 +113,7 @@ FramePlan plan_frame(const PipelineGraph& graph, int frame, bool force) {
           fail(graph, graph.steps[s].inputs[a].where,
                fmt::format("frame {}: the step reads {}, which it writes itself "
                            "(Crease never overwrites an input)",
-                           frame, path.string()));
+                           frame, quote_for_message(path.string())));
         if (std::find(read_from[s].begin(), read_from[s].end(), p) == read_from[s].end()) {
           read_from[s].push_back(p);
           readers_of[p].push_back(s);
@@ -167,8 +168,9 @@ FramePlan plan_frame(const PipelineGraph& graph, int frame, bool force) {
           const fs::path& path = planned.files.inputs[a][v];
           if (!made.count(path) && !file_exists(path))
             fail(graph, step.inputs[a].where,
-                 fmt::format("'{}' is no step's output and does not exist (frame {}: {})",
-                             step.inputs[a].values[v], frame, path.string()));
+                 fmt::format("{} is no step's output and does not exist (frame {}: {})",
+                             quote_for_message(step.inputs[a].values[v]), frame,
+                             quote_for_message(path.string())));
         }
     }
     plan.steps.push_back(std::move(planned));
