@@ -7,6 +7,7 @@ add_library(crease_pipeline STATIC
   farm_job.cpp
   frame_chunks.cpp
   frame_plan.cpp
+  job_text.cpp
   opencue_job.cpp
   slurm_job.cpp)
 target_link_libraries(crease_pipeline PUBLIC crease_io)

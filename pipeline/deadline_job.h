@@ -17,8 +17,14 @@ struct DeadlineFiles {
 /// runs `crease run` on the frames between <STARTFRAME> and <ENDFRAME>, the first and last frame
 /// of its chunk, which Deadline substitutes in the plugin's Arguments. Retries: Deadline requeues
 /// a failed task until it has failed FailureDetectionTaskErrors times, so that is
-/// job.max_retries + 1. Arguments are quoted with double quotes where they hold spaces; a path
-/// holding a double quote cannot be written (BadInput).
+/// job.max_retries + 1. Arguments are quoted with double quotes where they hold spaces.
+///
+/// The files are Key=Value lines without escapes, so throws BadInput, naming the value (the graph
+/// path, --executable...), for one holding a control character (a line break would add a key),
+/// bytes that are not UTF-8, anything shaped like the plugin's tokens, `<WORD>` (<STARTFRAME%4>,
+/// <QUOTE>: Deadline would replace it in the path), a double quote (the plugin's Arguments have
+/// no escape for one) or a space together with a final backslash (the backslash would escape
+/// the closing quote).
 DeadlineFiles deadline_job_files(const FarmJob& job);
 
 }  // namespace crease

@@ -46,12 +46,15 @@ std::vector<std::string> task_command_by_range(const FarmJob& job, const std::st
   return words;
 }
 
-std::string shell_quote(const std::string& word) {
-  const bool plain = !word.empty() && std::all_of(word.begin(), word.end(), [](char c) {
+bool plain_shell_word(std::string_view word) {
+  return !word.empty() && std::all_of(word.begin(), word.end(), [](char c) {
     return std::isalnum(static_cast<unsigned char>(c)) ||
            std::string_view("/._-+=:,@%").find(c) != std::string_view::npos;
   });
-  if (plain) return word;
+}
+
+std::string shell_quote(const std::string& word) {
+  if (plain_shell_word(word)) return word;
   std::string quoted = "'";
   for (char c : word) quoted += c == '\'' ? std::string("'\\''") : std::string(1, c);
   return quoted + "'";

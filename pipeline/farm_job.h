@@ -3,6 +3,7 @@
 
 #include <filesystem>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace crease {
@@ -37,8 +38,14 @@ std::vector<std::string> task_command_by_index(const FarmJob& job, const std::st
 std::vector<std::string> task_command_by_range(const FarmJob& job, const std::string& first,
                                                const std::string& last, const std::string& threads);
 
-/// `word` quoted for a POSIX shell: as it is when it holds only characters no shell treats
-/// specially, otherwise in single quotes (a quote inside becomes '\'').
+/// True when `word` is not empty and holds only ASCII letters, digits and `/._-+=:,@%`: no POSIX
+/// shell and no `#SBATCH` line gives any of them a meaning, so it needs no quotes in either.
+bool plain_shell_word(std::string_view word);
+
+/// `word` quoted for a POSIX shell: as it is when it is a plain word, otherwise in single quotes
+/// (a quote inside becomes '\''), inside which a shell expands nothing: $, `, ;, spaces, * and
+/// line breaks are all plain text there. The engines refuse control characters before they get
+/// here (job_text.h), since a line break would still end a line of the files around the command.
 std::string shell_quote(const std::string& word);
 
 /// `words` as one shell command line: each quoted, except those listed in `expanded`, which the

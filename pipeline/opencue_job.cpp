@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 
 #include "pipeline/frame_chunks.h"
+#include "pipeline/job_text.h"
 
 namespace crease {
 
@@ -40,6 +41,18 @@ std::string xml_escape(const std::string& text) {
 }
 
 std::string opencue_job_spec(const FarmJob& job, const OpenCueOwner& owner) {
+  // Every value is checked, though only the graph and the executable reach the command: no show,
+  // shot, user or name needs a control character or a #TOKEN#, and the rule is simpler whole.
+  for (const JobText& value : {JobText{"the job name (--name)", job.name},
+                               {"the graph path", job.graph.string()},
+                               {"--executable", job.executable.string()},
+                               {"--show", owner.show},
+                               {"--shot", owner.shot},
+                               {"--user", owner.user}}) {
+    require_no_control_characters(value);
+    require_unicode_text(value, "OpenCue's job spec (XML)");
+    refuse_substitution_tokens(value, '#', '#', "OpenCue");
+  }
   // The tokens are plain words for the shell once OpenCue has put the frame numbers in.
   const std::string command = shell_command(
       task_command_by_range(job, "#FRAME_START#", "#FRAME_END#", kThreads), {kThreads});

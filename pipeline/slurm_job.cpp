@@ -2,6 +2,7 @@
 #include "pipeline/slurm_job.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cstdlib>
 #include <map>
 #include <sstream>
@@ -9,8 +10,11 @@
 #include <fmt/format.h>
 
 #include "io/frame_set.h"
+#include "io/message_value.h"
 #include "io/text_list.h"
+#include "nodes/error.h"
 #include "pipeline/frame_chunks.h"
+#include "pipeline/job_text.h"
 
 namespace crease {
 
@@ -41,24 +45,72 @@ std::map<std::string, std::string> key_values(const std::string& line) {
   return values;
 }
 
+/// One `#SBATCH --OPTION=VALUE` line. sbatch splits these lines into words itself (not bash,
+/// for which they are comments): blanks separate words, double or single quotes group them, a
+/// backslash makes the next character plain, and an unquoted # ends the line. So a value that is
+/// not a plain word goes in double quotes with each backslash and double quote escaped, which
+/// POSIX shells read the same way. sbatch also takes "hetjob" or "packjob" anywhere in an
+/// `#SBATCH` line (in any case, quoted or not) to start another component of a heterogeneous
+/// job, so a value holding either is refused.
+std::string sbatch_directive(std::string_view option, const JobText& value) {
+  std::string lower = value.text;
+  std::transform(lower.begin(), lower.end(), lower.begin(),
+                 [](unsigned char c) { return char(std::tolower(c)); });
+  for (const char* word : {"hetjob", "packjob"})
+    if (lower.find(word) != std::string::npos)
+      throw_bad_input(
+          fmt::format("{} {}: sbatch reads '{}' in an #SBATCH line as the start of "
+                      "another job; choose another value",
+                      value.what, quote_for_message(value.text), word));
+  if (plain_shell_word(value.text)) return fmt::format("#SBATCH --{}={}\n", option, value.text);
+  std::string quoted = "\"";
+  for (char c : value.text) {
+    if (c == '\\' || c == '"') quoted += '\\';
+    quoted += c;
+  }
+  return fmt::format("#SBATCH --{}={}\"\n", option, quoted);
+}
+
+/// `value` as plain text in an sbatch filename pattern (--output): each % doubled, since %x, %A,
+/// %j... are replaced. A backslash anywhere in a pattern turns every replacement off, which would
+/// send all tasks' logs to one file, so a value holding one is refused.
+std::string filename_pattern_text(const JobText& value) {
+  if (value.text.find('\\') != std::string::npos)
+    throw_bad_input(
+        fmt::format("{} {}: holds a backslash, which turns off sbatch's %x/%A/%a "
+                    "names in --output (every task would write one log)",
+                    value.what, quote_for_message(value.text)));
+  std::string text;
+  for (char c : value.text) text += c == '%' ? std::string("%%") : std::string(1, c);
+  return text;
+}
+
 }  // namespace
 
 std::string slurm_batch_script(const FarmJob& job) {
+  const JobText name{"the job name (--name)", job.name},
+      graph{"the graph path", job.graph.string()},
+      executable{"--executable", job.executable.string()},
+      folder{"the job folder (--out)", job.folder.string()},
+      partition{"--partition", job.partition};
+  for (const JobText* value : {&name, &graph, &executable, &folder, &partition})
+    require_no_control_characters(*value);
   const std::string command =
       shell_command(task_command_by_index(job, kIndex, kThreads), {kIndex, kThreads});
   std::string script = "#!/bin/bash\n";
+  // Comments for bash, ended only by a line break, which the values cannot hold.
   script += fmt::format(
       "# Crease farm job {}: {} over frames {}, {} task(s) of {} frame(s).\n"
       "# Written by `crease farm submit`; submit it with `sbatch {}.sbatch`.\n",
-      job.name, job.graph.string(), frame_set_text(job.frames), job.task_count(), job.chunk,
-      job.name);
-  script += fmt::format("#SBATCH --job-name={}\n", job.name);
+      job.name, graph.text, frame_set_text(job.frames), job.task_count(), job.chunk, job.name);
+  script += sbatch_directive("job-name", name);
   script += fmt::format("#SBATCH --array=0-{}\n", job.task_count() - 1);
-  script += fmt::format("#SBATCH --output={}/logs/%x-%A_%a.log\n", job.folder.string());
+  script += sbatch_directive("output",
+                             {folder.what, filename_pattern_text(folder) + "/logs/%x-%A_%a.log"});
   script += "#SBATCH --open-mode=append\n";
   script += "#SBATCH --requeue\n";
-  script += fmt::format("#SBATCH --chdir={}\n", job.folder.string());
-  if (!job.partition.empty()) script += fmt::format("#SBATCH --partition={}\n", job.partition);
+  script += sbatch_directive("chdir", folder);
+  if (!job.partition.empty()) script += sbatch_directive("partition", partition);
   if (job.cpus > 0) script += fmt::format("#SBATCH --cpus-per-task={}\n", job.cpus);
   script += fmt::format(
       R"SH(

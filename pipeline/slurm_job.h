@@ -20,6 +20,15 @@ namespace crease {
 /// killed by a signal (above 128: the OOM killer, a lost node); bad input (2) and processing
 /// errors (1) fail at once. A requeued task waits Slurm's requeue delay (AuthInfo's cred_expire,
 /// 120 s by default) before it can start again.
+///
+/// Values: the command's words are quoted for bash (shell_quote), and the `#SBATCH` lines' values
+/// (job name, folder, partition) for sbatch, which splits those lines itself: a value that is not
+/// a plain word goes in double quotes, its backslashes and double quotes escaped. Throws BadInput,
+/// naming the value (the graph path, --partition...), for one holding a control character (a
+/// line break would end a comment or an `#SBATCH` line and start a shell command), a partition,
+/// name or folder holding "hetjob" or "packjob" (sbatch would start another job there), or a
+/// folder holding a backslash (it turns off the %-names of the log files in --output; a % is
+/// written as %%).
 std::string slurm_batch_script(const FarmJob& job);
 
 /// One array task, or a group of tasks Slurm reports together (pending ones not yet split off).

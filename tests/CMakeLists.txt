@@ -13,6 +13,11 @@ function(crease_test name)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endfunction()
 
+# Debian's python3 first: the lookdev report's browser test needs Debian's selenium and PIL
+# (scripts/setup); the farm's tests read job files back with Python's shlex and XML parser.
+find_program(CREASE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
+find_program(CREASE_SYSTEM_PYTHON3 python3 REQUIRED)
+
 # Style is checked like any other property: every C++ file as .clang-format says.
 find_program(CLANG_FORMAT clang-format)
 if(CLANG_FORMAT)
@@ -99,6 +104,11 @@ crease_test(renderer_sampling_test SOURCES renderer_sampling_test.cpp LIBS creas
 
 # Pipelines and the farm.
 crease_test(pipeline_test SOURCES pipeline_test.cpp LIBS crease_program crease_pipeline)
+# Hostile paths and names in every engine's job files, read back by Python's shlex and XML parser.
+crease_test(pipeline_hostile_values_test SOURCES pipeline_hostile_values_test.cpp
+            LIBS crease_program crease_pipeline)
+target_compile_definitions(pipeline_hostile_values_test PRIVATE
+                           CREASE_PYTHON3="${CREASE_SYSTEM_PYTHON3}")
 crease_test(cli_run_test SOURCES cli_run_test.cpp ${PROJECT_SOURCE_DIR}/cli/runtime/termination.cpp
             LIBS crease_program crease_pipeline)
 add_dependencies(cli_run_test crease)
@@ -158,13 +168,8 @@ add_dependencies(cli_demo_test crease)
 crease_test(lookdev_report_test SOURCES lookdev_display_lut_test.cpp lookdev_report_data_test.cpp
             LIBS crease_lookdev crease_io ZLIB::ZLIB Imath::Imath nlohmann_json::nlohmann_json)
 # The page in headless Chromium (selenium + chromedriver), against `crease convert`; skipped
-# (77) when the browser, its driver, selenium, PIL or oiiotool are missing. Debian's python3
-# first: selenium and PIL are Debian packages (scripts/setup).
-find_program(CREASE_SYSTEM_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-find_program(CREASE_SYSTEM_PYTHON3 python3)
-if(CREASE_SYSTEM_PYTHON3)
-  add_test(NAME lookdev_report_browser_test
-           COMMAND ${CREASE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/lookdev_report_test.py
-                   $<TARGET_FILE:crease>)
-  set_tests_properties(lookdev_report_browser_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
-endif()
+# (77) when the browser, its driver, selenium, PIL or oiiotool are missing.
+add_test(NAME lookdev_report_browser_test
+         COMMAND ${CREASE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/lookdev_report_test.py
+                 $<TARGET_FILE:crease>)
+set_tests_properties(lookdev_report_browser_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)

@@ -518,5 +518,58 @@ TEST_F(CliFarm, BadJobsAreBadInputBeforeAnyFileIsWritten) {
   EXPECT_EQ(r.code, 2) << r;
 }
 
+TEST_F(CliFarm, ValuesNoEngineFileCanCarryAreBadInputBeforeAnyFileIsWritten) {
+  auto submit_with = [&](const std::string& engine, const std::vector<std::string>& more) {
+    std::vector<std::string> args{
+        "farm", "submit",   graph.string(), "--frames",  "1-5",   "--chunk",
+        "2",    "--engine", engine,         "--dry-run", "--out", (dir / "job").string()};
+    args.insert(args.end(), more.begin(), more.end());
+    return run_crease(args);
+  };
+  // A line break in --partition used to end its #SBATCH line and start a shell command.
+  RunResult r = submit_with("slurm", {"--partition", "render\nrm -rf ~"});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("--partition 'render\\nrm -rf ~'"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(dir / "job"));
+  // Cuebot and Deadline would put frame numbers in for their tokens in the executable's path.
+  r = submit_with("opencue", {"--executable", "/opt/#FRAME_START#/crease"});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("'#FRAME_START#', which OpenCue would replace"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(dir / "job"));
+  r = submit_with("deadline", {"--executable", "/opt/<STARTFRAME>/crease"});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("'<STARTFRAME>'"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(dir / "job"));
+  // A long value is cut in the message, not echoed whole (twice: the set and its bad item).
+  const std::string junk = "1-5," + std::string(100'000, 'x');
+  r = run_crease({"farm", "submit", graph.string(), "--frames", junk, "--chunk", "2"});
+  EXPECT_EQ(r.code, 2) << r.err.substr(0, 500);
+  EXPECT_LT(r.err.size(), 1000u) << r.err.substr(0, 500);
+  EXPECT_NE(r.err.find("(100004 bytes)"), std::string::npos) << r.err.substr(0, 500);
+}
+
+TEST_F(CliFarm, SlurmJobFolderMayHoldSpacesAndPercentSigns) {
+  run_locally();
+  const fs::path folder = dir / "job 50% #1";
+  const RunResult r = run_crease({"farm", "submit", graph.string(), "--frames", "1-5", "--chunk",
+                                  "2", "--dry-run", "--out", folder.string(), "--name", "shot"});
+  ASSERT_EQ(r.code, 0) << r;
+  const std::string script = file_bytes(folder / "shot.sbatch");
+  EXPECT_NE(script.find("#SBATCH --chdir=\"" + folder.string() + "\"\n"), std::string::npos)
+      << script;
+  EXPECT_NE(script.find("#SBATCH --output=\"" + (dir / "job 50%% #1").string() +
+                        "/logs/%x-%A_%a.log\"\n"),
+            std::string::npos)
+      << script;
+  for (int task = 0; task < 3; ++task)
+    EXPECT_EQ(shell(fmt::format("bash '{}' > /dev/null 2>&1", (folder / "shot.sbatch").string()),
+                    fmt::format("SLURM_ARRAY_JOB_ID=5 SLURM_ARRAY_TASK_ID={} "
+                                "SLURM_CPUS_PER_TASK=1",
+                                task)),
+              0)
+        << task;
+  expect_same_as_local();
+}
+
 }  // namespace
 }  // namespace crease

@@ -6,6 +6,9 @@
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <pwd.h>
@@ -17,6 +20,7 @@
 #include "cli/runtime/step_command.h"
 #include "io/atomic_output.h"
 #include "io/frame_set.h"
+#include "io/message_value.h"
 #include "io/pipeline_graph.h"
 #include "nodes/error.h"
 #include "pipeline/deadline_job.h"
@@ -98,6 +102,23 @@ void submit_to_slurm(const FarmJob& job, const fs::path& script) {
              job.chunk, id);
 }
 
+/// The files of one engine's job: each file's name in the job folder and its text.
+using JobFiles = std::vector<std::pair<std::string, std::string>>;
+
+/// The job's files for `o.engine`, made before anything is written: an engine refuses a value it
+/// cannot carry (pipeline/job_text.h) by throwing, and then no file and no folder appear.
+JobFiles engine_files(const SubmitOptions& o, const FarmJob& job, const std::string& stem) {
+  if (o.engine == "slurm") return {{job.name + ".sbatch", slurm_batch_script(job)}};
+  if (o.engine == "opencue") {
+    const OpenCueOwner owner{o.show, o.shot.empty() ? job_name_from(stem) : o.shot,
+                             o.user.empty() ? user_name() : o.user};
+    return {{job.name + ".opencue.xml", opencue_job_spec(job, owner)}};
+  }
+  const DeadlineFiles files = deadline_job_files(job);
+  return {{job.name + ".job_info.job", files.job_info},
+          {job.name + ".plugin_info.job", files.plugin_info}};
+}
+
 void submit(const SubmitOptions& o) {
   // The same checks `crease run` makes, before anything reaches the farm.
   const PipelineGraph graph = read_pipeline_graph(o.graph);
@@ -130,48 +151,33 @@ void submit(const SubmitOptions& o) {
   job.partition = o.partition;
   job.folder = o.out.empty() ? graph_path.parent_path() / (stem + ".farm")
                              : fs::absolute(o.out).lexically_normal();
-  if (job.folder.string().find_first_of(" \t\n") != std::string::npos)
-    throw_bad_input(
-        fmt::format("{}: job folders with spaces cannot be written into #SBATCH "
-                    "lines; give --out",
-                    job.folder.string()));
+  const JobFiles files = engine_files(o, job, stem);
+
   std::error_code ec;
   fs::create_directories(job.folder / "logs", ec);
   if (ec)
-    throw_bad_input(
-        fmt::format("{}: cannot create the job folder: {}", job.folder.string(), ec.message()));
-
+    throw_bad_input(fmt::format("{}: cannot create the job folder: {}",
+                                quote_for_message(job.folder.string()), ec.message()));
   std::size_t complete = 0;
   for (int frame : job.frames) complete += frame_complete(graph, frame) ? 1 : 0;
   if (complete > 0)
     fmt::print(stderr, "crease farm: {} of {} frames are already complete; their tasks skip them\n",
                complete, job.frames.size());
+  for (const auto& [name, text] : files) write_job_file(job.folder / name, text);
 
-  if (o.engine == "slurm") {
-    const fs::path script = job.folder / (job.name + ".sbatch");
-    write_job_file(script, slurm_batch_script(job));
-    if (o.dry_run)
-      fmt::print(stderr, "crease farm: dry run; submit with: sbatch {}\n", script.string());
-    else
-      submit_to_slurm(job, script);
-  } else if (o.engine == "opencue") {
-    const OpenCueOwner owner{o.show, o.shot.empty() ? job_name_from(stem) : o.shot,
-                             o.user.empty() ? user_name() : o.user};
-    write_job_file(job.folder / (job.name + ".opencue.xml"), opencue_job_spec(job, owner));
-  } else {
-    const DeadlineFiles files = deadline_job_files(job);
-    const fs::path job_info = job.folder / (job.name + ".job_info.job");
-    const fs::path plugin_info = job.folder / (job.name + ".plugin_info.job");
-    write_job_file(job_info, files.job_info);
-    write_job_file(plugin_info, files.plugin_info);
-    fmt::print(stderr, "crease farm: submit with: deadlinecommand {} {}\n", job_info.string(),
-               plugin_info.string());
-  }
+  const fs::path first_file = job.folder / files.front().first;
+  if (o.engine == "slurm" && o.dry_run)
+    fmt::print(stderr, "crease farm: dry run; submit with: sbatch {}\n", first_file.string());
+  else if (o.engine == "slurm")
+    submit_to_slurm(job, first_file);
+  else if (o.engine == "deadline")
+    fmt::print(stderr, "crease farm: submit with: deadlinecommand {} {}\n", first_file.string(),
+               (job.folder / files.back().first).string());
 }
 
 void status(const std::string& job_id) {
   if (job_id.empty() || job_id.find_first_not_of("0123456789_") != std::string::npos)
-    throw_bad_input(fmt::format("'{}' is not a Slurm job id", job_id));
+    throw_bad_input(fmt::format("{} is not a Slurm job id", quote_for_message(job_id)));
   // scontrol knows live jobs and those finished within MinJobAge; sacct (when the cluster keeps
   // accounting) knows the rest.
   const ProgramResult live = run_program({"scontrol", "show", "job", "--oneliner", job_id});
