@@ -186,11 +186,20 @@ StepFiles step_files(const PipelineGraph& graph, const PipelineStep& step, int f
 
 std::vector<FramePlan> plan_frames(const PipelineGraph& graph, const std::vector<int>& frames,
                                    bool force) {
-  require_frame_tokens(graph, frames.size());
   std::vector<FramePlan> plans;
   plans.reserve(frames.size());
-  for (int frame : frames) plans.push_back(plan_frame(graph, frame, force));
+  for_each_frame_plan(graph, frames, force,
+                      [&](FramePlan& plan) { plans.push_back(std::move(plan)); });
   return plans;
+}
+
+void for_each_frame_plan(const PipelineGraph& graph, const std::vector<int>& frames, bool force,
+                         const std::function<void(FramePlan&)>& visit) {
+  require_frame_tokens(graph, frames.size());
+  for (int frame : frames) {
+    FramePlan plan = plan_frame(graph, frame, force);
+    visit(plan);
+  }
 }
 
 bool frame_complete(const PipelineGraph& graph, int frame) {

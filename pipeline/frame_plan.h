@@ -3,6 +3,7 @@
 
 #include <cstddef>
 #include <filesystem>
+#include <functional>
 #include <vector>
 
 #include "io/pipeline_graph.h"
@@ -46,6 +47,14 @@ struct FramePlan {
 /// to other steps' outputs by the expanded, normalised path, per frame.
 std::vector<FramePlan> plan_frames(const PipelineGraph& graph, const std::vector<int>& frames,
                                    bool force);
+
+/// plan_frames one frame at a time: `visit` gets each frame's plan, in the set's order, to keep
+/// (move it away) or to drop when it returns. The same checks and the same plans, with one frame's
+/// in memory rather than the whole set's (about a kilobyte a frame and step): what `crease farm
+/// submit` checks a set of millions of frames with. Throws as plan_frames does, at the first frame
+/// with a problem; `visit` has seen the frames before it.
+void for_each_frame_plan(const PipelineGraph& graph, const std::vector<int>& frames, bool force,
+                         const std::function<void(FramePlan&)>& visit);
 
 /// True when every output of every step exists at `frame`: what `crease run`'s exit status and
 /// a farm task's "is this frame done" both mean by a finished frame.

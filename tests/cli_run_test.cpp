@@ -540,6 +540,12 @@ TEST_F(CliFarm, ValuesNoEngineFileCanCarryAreBadInputBeforeAnyFileIsWritten) {
   EXPECT_EQ(r.code, 2) << r;
   EXPECT_NE(r.err.find("'<STARTFRAME>'"), std::string::npos) << r;
   EXPECT_FALSE(fs::exists(dir / "job"));
+  // Every frame is checked before a job is submitted, so a job has a bound of frames.
+  r = run_crease({"farm", "submit", graph.string(), "--frames", "1-10000000", "--chunk", "1000",
+                  "--dry-run", "--out", (dir / "job").string()});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("10000000 frames; a job takes at most 1000000"), std::string::npos) << r;
+  EXPECT_FALSE(fs::exists(dir / "job"));
   // A long value is cut in the message, not echoed whole (twice: the set and its bad item).
   const std::string junk = "1-5," + std::string(100'000, 'x');
   r = run_crease({"farm", "submit", graph.string(), "--frames", junk, "--chunk", "2"});

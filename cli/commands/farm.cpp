@@ -2,6 +2,7 @@
 // `crease farm submit GRAPH.json --frames SET --chunk N [--engine slurm|opencue|deadline]
 // [--dry-run]` and `crease farm status JOBID`: a pipeline graph handed to a farm's own engine.
 // The engine-neutral job (pipeline/farm_job.h) is built here; each engine only writes its files.
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
@@ -33,6 +34,12 @@ namespace crease {
 namespace fs = std::filesystem;
 
 namespace {
+
+/// Submitting checks every frame's plan (a few microseconds a frame and step, one plan in memory
+/// at a time): 4 s for a million frames of a one-step graph, and the frame set's text, not its
+/// frames, is what the engines' files hold. More frames than this in one job is a mistake more
+/// often than a job, and would take minutes to check.
+constexpr std::size_t kMaxJobFrames = 1'000'000;
 
 struct SubmitOptions {
   std::string graph, frames, engine = "slurm", partition, name, out, executable;
@@ -126,11 +133,25 @@ void submit(const SubmitOptions& o) {
   if (o.frames.empty()) throw_bad_input("--frames: give the frames to render, e.g. 1001-1100");
   FarmJob job;
   job.frames = parse_frame_set(o.frames);
+  if (job.frames.size() > kMaxJobFrames)
+    throw_bad_input(fmt::format(
+        "--frames {}: {} frames; a job takes at most {} (every frame's files are checked before "
+        "it is submitted): submit the set as several jobs",
+        quote_for_message(o.frames), job.frames.size(), kMaxJobFrames));
   job.chunk = o.chunk;
   chunk_count(job.frames.size(), o.chunk);  // checks the chunk
-  const std::vector<FramePlan> plans = plan_frames(graph, job.frames, false);
-  for (const PlannedStep& planned : plans.front().steps)
-    commands.check(planned.step, planned.files);
+  // Frame by frame, keeping one plan at a time: a set of millions of frames is checked in the
+  // memory of one. With --force off a step runs only when an output of its own, or of a step it
+  // reads from, is missing, so a frame where no step would run is complete.
+  std::size_t complete = 0;
+  bool first = true;
+  for_each_frame_plan(graph, job.frames, false, [&](FramePlan& plan) {
+    if (first)
+      for (const PlannedStep& planned : plan.steps) commands.check(planned.step, planned.files);
+    first = false;
+    const auto runs = [](const PlannedStep& planned) { return planned.run; };
+    if (std::none_of(plan.steps.begin(), plan.steps.end(), runs)) ++complete;
+  });
   if (o.engine != "slurm" && !o.dry_run)
     throw_bad_input(fmt::format(
         "--engine {}: Crease writes this engine's job files, your site's tools submit them ({}); "
@@ -158,8 +179,6 @@ void submit(const SubmitOptions& o) {
   if (ec)
     throw_bad_input(fmt::format("{}: cannot create the job folder: {}",
                                 quote_for_message(job.folder.string()), ec.message()));
-  std::size_t complete = 0;
-  for (int frame : job.frames) complete += frame_complete(graph, frame) ? 1 : 0;
   if (complete > 0)
     fmt::print(stderr, "crease farm: {} of {} frames are already complete; their tasks skip them\n",
                complete, job.frames.size());
@@ -220,7 +239,9 @@ void add_farm_command(CLI::App& app, CommandContext&) {
       "Submit GRAPH.json over a frame set, one task per chunk of frames, each running "
       "`crease run` on its chunk; Slurm: a job array with capped retries");
   sub->add_option("graph", o->graph, "GRAPH.json (its tasks read it when they start)")->required();
-  sub->add_option("--frames", o->frames, "Frames: 1001-1100, 1-100x2, 1,5,10-20")->required();
+  sub->add_option("--frames", o->frames,
+                  "Frames: 1001-1100, 1-100x2, 1,5,10-20 (at most a million in one job)")
+      ->required();
   sub->add_option("--chunk", o->chunk, "Frames per task")->required()->check(kPositive);
   sub->add_option("--engine", o->engine, "slurm (default), opencue or deadline")
       ->check(CLI::IsMember({"slurm", "opencue", "deadline"}));
