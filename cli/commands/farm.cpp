@@ -36,9 +36,9 @@ namespace fs = std::filesystem;
 namespace {
 
 /// Submitting checks every frame's plan (a few microseconds a frame and step, one plan in memory
-/// at a time): 4 s for a million frames of a one-step graph, and the frame set's text, not its
-/// frames, is what the engines' files hold. More frames than this in one job is a mistake more
-/// often than a job, and would take minutes to check.
+/// at a time): 4 to 6 s for a million frames of a one-step graph, while the engines' files hold
+/// only the frame set's text. More frames than this in one job is a mistake more often than a
+/// job, and would take minutes to check.
 constexpr std::size_t kMaxJobFrames = 1'000'000;
 
 struct SubmitOptions {
