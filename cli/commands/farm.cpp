@@ -2,10 +2,14 @@
 // `crease farm submit GRAPH.json --frames SET --chunk N [--engine slurm|opencue|deadline]
 // [--dry-run]` and `crease farm status JOBID`: a pipeline graph handed to a farm's own engine.
 // The engine-neutral job (pipeline/farm_job.h) is built here; each engine only writes its files.
+#include <algorithm>
 #include <cctype>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
 
 #include <fmt/format.h>
 #include <pwd.h>
@@ -17,6 +21,7 @@
 #include "cli/runtime/step_command.h"
 #include "io/atomic_output.h"
 #include "io/frame_set.h"
+#include "io/message_value.h"
 #include "io/pipeline_graph.h"
 #include "nodes/error.h"
 #include "pipeline/deadline_job.h"
@@ -29,6 +34,12 @@ namespace crease {
 namespace fs = std::filesystem;
 
 namespace {
+
+/// Submitting checks every frame's plan (a few microseconds a frame and step, one plan in memory
+/// at a time): 4 to 6 s for a million frames of a one-step graph, while the engines' files hold
+/// only the frame set's text. More frames than this in one job is a mistake more often than a
+/// job, and would take minutes to check.
+constexpr std::size_t kMaxJobFrames = 1'000'000;
 
 struct SubmitOptions {
   std::string graph, frames, engine = "slurm", partition, name, out, executable;
@@ -98,6 +109,23 @@ void submit_to_slurm(const FarmJob& job, const fs::path& script) {
              job.chunk, id);
 }
 
+/// The files of one engine's job: each file's name in the job folder and its text.
+using JobFiles = std::vector<std::pair<std::string, std::string>>;
+
+/// The job's files for `o.engine`, made before anything is written: an engine refuses a value it
+/// cannot carry (pipeline/job_text.h) by throwing, and then no file and no folder appear.
+JobFiles engine_files(const SubmitOptions& o, const FarmJob& job, const std::string& stem) {
+  if (o.engine == "slurm") return {{job.name + ".sbatch", slurm_batch_script(job)}};
+  if (o.engine == "opencue") {
+    const OpenCueOwner owner{o.show, o.shot.empty() ? job_name_from(stem) : o.shot,
+                             o.user.empty() ? user_name() : o.user};
+    return {{job.name + ".opencue.xml", opencue_job_spec(job, owner)}};
+  }
+  const DeadlineFiles files = deadline_job_files(job);
+  return {{job.name + ".job_info.job", files.job_info},
+          {job.name + ".plugin_info.job", files.plugin_info}};
+}
+
 void submit(const SubmitOptions& o) {
   // The same checks `crease run` makes, before anything reaches the farm.
   const PipelineGraph graph = read_pipeline_graph(o.graph);
@@ -105,11 +133,25 @@ void submit(const SubmitOptions& o) {
   if (o.frames.empty()) throw_bad_input("--frames: give the frames to render, e.g. 1001-1100");
   FarmJob job;
   job.frames = parse_frame_set(o.frames);
+  if (job.frames.size() > kMaxJobFrames)
+    throw_bad_input(fmt::format(
+        "--frames {}: {} frames; a job takes at most {} (every frame's files are checked before "
+        "it is submitted): submit the set as several jobs",
+        quote_for_message(o.frames), job.frames.size(), kMaxJobFrames));
   job.chunk = o.chunk;
   chunk_count(job.frames.size(), o.chunk);  // checks the chunk
-  const std::vector<FramePlan> plans = plan_frames(graph, job.frames, false);
-  for (const PlannedStep& planned : plans.front().steps)
-    commands.check(planned.step, planned.files);
+  // Frame by frame, keeping one plan at a time: a set of millions of frames is checked in the
+  // memory of one. With --force off a step runs only when an output of its own, or of a step it
+  // reads from, is missing, so a frame where no step would run is complete.
+  std::size_t complete = 0;
+  bool first = true;
+  for_each_frame_plan(graph, job.frames, false, [&](FramePlan& plan) {
+    if (first)
+      for (const PlannedStep& planned : plan.steps) commands.check(planned.step, planned.files);
+    first = false;
+    const auto runs = [](const PlannedStep& planned) { return planned.run; };
+    if (std::none_of(plan.steps.begin(), plan.steps.end(), runs)) ++complete;
+  });
   if (o.engine != "slurm" && !o.dry_run)
     throw_bad_input(fmt::format(
         "--engine {}: Crease writes this engine's job files, your site's tools submit them ({}); "
@@ -130,48 +172,31 @@ void submit(const SubmitOptions& o) {
   job.partition = o.partition;
   job.folder = o.out.empty() ? graph_path.parent_path() / (stem + ".farm")
                              : fs::absolute(o.out).lexically_normal();
-  if (job.folder.string().find_first_of(" \t\n") != std::string::npos)
-    throw_bad_input(
-        fmt::format("{}: job folders with spaces cannot be written into #SBATCH "
-                    "lines; give --out",
-                    job.folder.string()));
+  const JobFiles files = engine_files(o, job, stem);
+
   std::error_code ec;
   fs::create_directories(job.folder / "logs", ec);
   if (ec)
-    throw_bad_input(
-        fmt::format("{}: cannot create the job folder: {}", job.folder.string(), ec.message()));
-
-  std::size_t complete = 0;
-  for (int frame : job.frames) complete += frame_complete(graph, frame) ? 1 : 0;
+    throw_bad_input(fmt::format("{}: cannot create the job folder: {}",
+                                quote_for_message(job.folder.string()), ec.message()));
   if (complete > 0)
     fmt::print(stderr, "crease farm: {} of {} frames are already complete; their tasks skip them\n",
                complete, job.frames.size());
+  for (const auto& [name, text] : files) write_job_file(job.folder / name, text);
 
-  if (o.engine == "slurm") {
-    const fs::path script = job.folder / (job.name + ".sbatch");
-    write_job_file(script, slurm_batch_script(job));
-    if (o.dry_run)
-      fmt::print(stderr, "crease farm: dry run; submit with: sbatch {}\n", script.string());
-    else
-      submit_to_slurm(job, script);
-  } else if (o.engine == "opencue") {
-    const OpenCueOwner owner{o.show, o.shot.empty() ? job_name_from(stem) : o.shot,
-                             o.user.empty() ? user_name() : o.user};
-    write_job_file(job.folder / (job.name + ".opencue.xml"), opencue_job_spec(job, owner));
-  } else {
-    const DeadlineFiles files = deadline_job_files(job);
-    const fs::path job_info = job.folder / (job.name + ".job_info.job");
-    const fs::path plugin_info = job.folder / (job.name + ".plugin_info.job");
-    write_job_file(job_info, files.job_info);
-    write_job_file(plugin_info, files.plugin_info);
-    fmt::print(stderr, "crease farm: submit with: deadlinecommand {} {}\n", job_info.string(),
-               plugin_info.string());
-  }
+  const fs::path first_file = job.folder / files.front().first;
+  if (o.engine == "slurm" && o.dry_run)
+    fmt::print(stderr, "crease farm: dry run; submit with: sbatch {}\n", first_file.string());
+  else if (o.engine == "slurm")
+    submit_to_slurm(job, first_file);
+  else if (o.engine == "deadline")
+    fmt::print(stderr, "crease farm: submit with: deadlinecommand {} {}\n", first_file.string(),
+               (job.folder / files.back().first).string());
 }
 
 void status(const std::string& job_id) {
   if (job_id.empty() || job_id.find_first_not_of("0123456789_") != std::string::npos)
-    throw_bad_input(fmt::format("'{}' is not a Slurm job id", job_id));
+    throw_bad_input(fmt::format("{} is not a Slurm job id", quote_for_message(job_id)));
   // scontrol knows live jobs and those finished within MinJobAge; sacct (when the cluster keeps
   // accounting) knows the rest.
   const ProgramResult live = run_program({"scontrol", "show", "job", "--oneliner", job_id});
@@ -214,7 +239,9 @@ void add_farm_command(CLI::App& app, CommandContext&) {
       "Submit GRAPH.json over a frame set, one task per chunk of frames, each running "
       "`crease run` on its chunk; Slurm: a job array with capped retries");
   sub->add_option("graph", o->graph, "GRAPH.json (its tasks read it when they start)")->required();
-  sub->add_option("--frames", o->frames, "Frames: 1001-1100, 1-100x2, 1,5,10-20")->required();
+  sub->add_option("--frames", o->frames,
+                  "Frames: 1001-1100, 1-100x2, 1,5,10-20 (at most a million in one job)")
+      ->required();
   sub->add_option("--chunk", o->chunk, "Frames per task")->required()->check(kPositive);
   sub->add_option("--engine", o->engine, "slurm (default), opencue or deadline")
       ->check(CLI::IsMember({"slurm", "opencue", "deadline"}));
