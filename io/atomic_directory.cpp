@@ -2,6 +2,8 @@
 #include "io/atomic_directory.h"
 
 #include <algorithm>
+#include <fstream>
+#include <set>
 #include <system_error>
 
 #include <fmt/format.h>
@@ -18,6 +20,29 @@ namespace {
 fs::path hidden_sibling(const fs::path& target, const char* kind) {
   return target.parent_path() /
          fmt::format(".{}.crease-{}-{}", target.filename().string(), kind, ::getpid());
+}
+
+// Every entry under `folder` (symbolic links not followed), as generic relative paths, sorted.
+std::set<std::string> entries_under(const fs::path& folder) {
+  std::set<std::string> entries;
+  std::error_code ec;
+  for (auto it = fs::recursive_directory_iterator(folder, ec);
+       !ec && it != fs::recursive_directory_iterator(); it.increment(ec))
+    entries.insert(it->path().lexically_relative(folder).generic_string());
+  return entries;
+}
+
+// The first entry of an existing target that its manifest does not list, or "" when the folder
+// is entirely an earlier output; `missing` when there is no readable manifest.
+std::string first_foreign_entry(const fs::path& target, const std::string& stamp, bool& missing) {
+  std::ifstream in(target / AtomicDirectory::kManifestName);
+  missing = !in;
+  std::set<std::string> written{AtomicDirectory::kManifestName};
+  for (std::string line; std::getline(in, line);) written.insert(line);
+  if (!missing && !written.count(stamp)) missing = true;
+  for (const std::string& entry : entries_under(target))
+    if (!written.count(entry)) return entry;
+  return {};
 }
 
 }  // namespace
@@ -44,12 +69,20 @@ AtomicDirectory::AtomicDirectory(fs::path target, std::string stamp) : stamp_(st
           "{}: cannot write the output folder here: it exists and is not a folder; name a "
           "folder that does not exist yet",
           target_.string()));
-    if (!fs::is_empty(target_, ec) && !fs::exists(target_ / stamp_, ec))
-      throw_bad_input(fmt::format(
-          "{}: cannot write the output folder here: it holds other files (it has no {}, so it "
-          "is not an earlier output of this command, which would be replaced); name a new "
-          "folder",
-          target_.string(), stamp_));
+    if (!fs::is_empty(target_, ec)) {
+      bool no_manifest = false;
+      const std::string foreign = first_foreign_entry(target_, stamp_, no_manifest);
+      if (no_manifest)
+        throw_bad_input(fmt::format(
+            "{}: cannot write the output folder here: it holds files and is not an earlier "
+            "output of this command (it has no {} listing {}); name a new folder, or empty it",
+            target_.string(), kManifestName, stamp_));
+      if (!foreign.empty())
+        throw_bad_input(fmt::format(
+            "{}: cannot replace this earlier output: it holds {}, which the command did not "
+            "write there; move it out, or name a new folder",
+            target_.string(), foreign));
+    }
   }
   temporary_ = hidden_sibling(target_, "tmp");
   fs::remove_all(temporary_, ec);
@@ -71,6 +104,13 @@ void AtomicDirectory::commit() {
   std::error_code ec;
   if (!fs::exists(temporary_ / stamp_, ec))
     throw_processing(fmt::format("{}: the output is incomplete (no {})", target_.string(), stamp_));
+  {
+    const std::set<std::string> written = entries_under(temporary_);
+    std::ofstream manifest(temporary_ / kManifestName);
+    for (const std::string& entry : written) manifest << entry << '\n';
+    if (!manifest.flush())
+      throw_processing(fmt::format("{}: could not write {}", target_.string(), kManifestName));
+  }
   untrack_temporary_folder(temporary_);
   const fs::path previous = hidden_sibling(target_, "old");
   const bool replacing = fs::exists(target_, ec);

@@ -12,14 +12,21 @@ namespace crease {
 /// commit() renames onto the target.
 ///
 /// The target may be a folder that does not exist, an empty folder, or a previous output of the
-/// same command (recognised by its `stamp` file, e.g. summary.json), which commit() replaces;
-/// anything else (a file, a folder of other things, the working folder or one holding it) is
-/// refused at construction with BadInput, as is a parent folder that does not exist or is not
-/// writable. Destroying it without commit()
+/// same command, which commit() replaces. A previous output is recognised by its `stamp` file
+/// (e.g. summary.json) and by Crease's list of what it wrote there, kManifestName, which commit()
+/// writes: the folder is replaced only if everything in it is on that list (a file someone added
+/// since, or a folder that merely holds a file named like the stamp, is never deleted). Anything
+/// else (a file, a folder of other things, the working folder or one holding it) is refused at
+/// construction with BadInput naming what it holds, as is a parent folder that does not exist or
+/// is not writable. Destroying it without commit()
 /// removes the temporary folder and everything in it, and so does a termination signal
 /// (remove_unfinished_temporaries).
 class AtomicDirectory {
  public:
+  /// The hidden file in a committed folder that lists, one relative path per line, every file
+  /// and folder the command wrote there.
+  static constexpr const char* kManifestName = ".crease-written";
+
   AtomicDirectory(std::filesystem::path target, std::string stamp);
   ~AtomicDirectory();
   AtomicDirectory(const AtomicDirectory&) = delete;

@@ -2,6 +2,7 @@
 // AtomicDirectory: a folder of outputs appears whole or not at all, and replaces only an earlier
 // output of the same kind.
 #include <fstream>
+#include <iterator>
 
 #include <gtest/gtest.h>
 
@@ -55,9 +56,19 @@ TEST(AtomicDirectory, AppearsOnlyOnCommit) {
 
 TEST(AtomicDirectory, ReplacesAnEarlierOutputOrAnEmptyFolder) {
   test::TempDir dir;
-  fs::create_directories(dir / "earlier");
-  touch(dir / "earlier" / "stamp.json");
-  touch(dir / "earlier" / "old.txt");
+  {
+    AtomicDirectory first(dir / "earlier", "stamp.json");
+    touch(first.temporary() / "stamp.json");
+    fs::create_directories(first.temporary() / "sub");
+    touch(first.temporary() / "sub" / "old.txt");
+    first.commit();
+  }
+  {
+    std::ifstream manifest(dir / "earlier" / AtomicDirectory::kManifestName);
+    const std::string listed((std::istreambuf_iterator<char>(manifest)),
+                             std::istreambuf_iterator<char>());
+    EXPECT_EQ(listed, "stamp.json\nsub\nsub/old.txt\n");
+  }
   fs::create_directories(dir / "empty");
   for (const char* name : {"earlier", "empty"}) {
     AtomicDirectory out(dir / name, "stamp.json");
@@ -65,8 +76,33 @@ TEST(AtomicDirectory, ReplacesAnEarlierOutputOrAnEmptyFolder) {
     touch(out.temporary() / "new.txt");
     out.commit();
     EXPECT_TRUE(fs::exists(dir / name / "new.txt")) << name;
-    EXPECT_FALSE(fs::exists(dir / name / "old.txt")) << name;
+    EXPECT_FALSE(fs::exists(dir / name / "sub")) << name;
   }
+  EXPECT_EQ(hidden_entries(dir.path()), 0);
+}
+
+TEST(AtomicDirectory, NeverDeletesWhatTheCommandDidNotWrite) {
+  // A folder that merely holds a file named like the stamp was taken for an earlier output and
+  // replaced, with every other file in it. Now only what the manifest lists is replaced.
+  test::TempDir dir;
+  fs::create_directories(dir / "shoot");
+  touch(dir / "shoot" / "stamp.json");
+  touch(dir / "shoot" / "take1.exr", "a day's work");
+  test::expect_bad_input([&] { AtomicDirectory(dir / "shoot", "stamp.json"); },
+                         {"shoot", "is not an earlier output", ".crease-written"});
+  EXPECT_EQ(read(dir / "shoot" / "take1.exr"), "a day's work");
+
+  // An earlier output to which someone added a file since: refused, naming the file.
+  {
+    AtomicDirectory first(dir / "out", "stamp.json");
+    touch(first.temporary() / "stamp.json");
+    first.commit();
+  }
+  fs::create_directories(dir / "out" / "notes");
+  touch(dir / "out" / "notes" / "todo.txt", "keep");
+  test::expect_bad_input([&] { AtomicDirectory(dir / "out", "stamp.json"); },
+                         {"out", "notes", "did not write"});
+  EXPECT_EQ(read(dir / "out" / "notes" / "todo.txt"), "keep");
   EXPECT_EQ(hidden_entries(dir.path()), 0);
 }
 
@@ -78,7 +114,7 @@ TEST(AtomicDirectory, RefusesFilesOtherFoldersAndMissingParents) {
   fs::create_directories(dir / "photos");
   touch(dir / "photos" / "mine.jpg");
   test::expect_bad_input([&] { AtomicDirectory(dir / "photos", "stamp.json"); },
-                         {"photos", "holds other files", "stamp.json"});
+                         {"photos", "is not an earlier output", "stamp.json"});
   EXPECT_TRUE(fs::exists(dir / "photos" / "mine.jpg"));
   test::expect_bad_input([&] { AtomicDirectory(dir / "missing" / "out", "stamp.json"); },
                          {"does not exist"});
