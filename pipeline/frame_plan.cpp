@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <map>
+#include <optional>
 #include <string>
 #include <system_error>
 
@@ -20,6 +21,27 @@ namespace {
 bool file_exists(const fs::path& path) {
   std::error_code ec;
   return fs::exists(path, ec);
+}
+
+// True when an existing input was modified after the oldest output (make's rule): the outputs
+// were made from older inputs, such as an upstream step's output redone by a run in which this
+// step then failed, or a plate replaced since. Called once every output exists.
+bool outputs_older_than_inputs(const StepFiles& files) {
+  std::error_code ec;
+  std::optional<fs::file_time_type> oldest;
+  for (const auto& paths : files.outputs)
+    for (const fs::path& path : paths) {
+      const fs::file_time_type t = fs::last_write_time(path, ec);
+      if (ec) return true;
+      if (!oldest || t < *oldest) oldest = t;
+    }
+  if (!oldest) return false;
+  for (const auto& paths : files.inputs)
+    for (const fs::path& path : paths) {
+      const fs::file_time_type t = fs::last_write_time(path, ec);
+      if (!ec && t > *oldest) return true;
+    }
+  return false;
 }
 
 std::vector<std::vector<fs::path>> expand(const PipelineGraph& graph,
@@ -160,6 +182,7 @@ FramePlan plan_frame(const PipelineGraph& graph, int frame, bool force) {
     for (std::size_t p : planned.after) run = run || plan.steps[p].run;
     for (const auto& paths : planned.files.outputs)
       for (const fs::path& path : paths) run = run || !file_exists(path);
+    run = run || outputs_older_than_inputs(planned.files);
     planned.run = run;
     if (run) {
       const PipelineStep& step = graph.steps[s];

@@ -42,8 +42,10 @@ struct FramePlan {
 /// - a cycle (the message lists the steps in it);
 /// - an input that no step writes and that does not exist on disk (checked for the steps that
 ///   will run: a finished frame whose plate has since been archived is not an error).
-/// A step runs when `force` is set, when one of its outputs is missing, or when a step it reads
-/// from runs (its inputs are being remade); otherwise it is skipped. A step's inputs are matched
+/// A step runs when `force` is set, when one of its outputs is missing, when a step it reads
+/// from runs (its inputs are being remade), or when one of its inputs was modified after its
+/// oldest output (make's rule: an output left from before its inputs were remade is stale, not
+/// a result); otherwise it is skipped. A step's inputs are matched
 /// to other steps' outputs by the expanded, normalised path, per frame.
 std::vector<FramePlan> plan_frames(const PipelineGraph& graph, const std::vector<int>& frames,
                                    bool force);

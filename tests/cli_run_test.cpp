@@ -6,6 +6,7 @@
 // bitwise equal to a local run.
 #include "tests/cli_run.h"
 
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstdlib>
@@ -275,6 +276,56 @@ TEST_F(CliRun, AFailingFrameLeavesTheOthersDone) {
   EXPECT_TRUE(fs::exists(out(3)));
   EXPECT_FALSE(test::has_temporary(dir / "out"));
   EXPECT_FALSE(test::has_temporary(dir / "work"));
+}
+
+TEST_F(CliRun, AFailedStepIsAFailureEvenWhereAnOldOutputExists) {
+  ASSERT_EQ(run({"--frames", "1-2"}).code, 0);
+  // --force: frame 2's plate is now broken; its old outputs exist but are not what the step
+  // would make, so the run fails (it exited 0: "every output exists").
+  const fs::file_time_type plate_time = fs::last_write_time(dir / "plates/face.0002.exr");
+  write_text(dir / "plates/face.0002.exr", "not an image");
+  RunResult r = run({"--frames", "1-2", "--force"});
+  EXPECT_EQ(r.code, 2) << r;
+  EXPECT_NE(r.err.find("1 of 2 frames unfinished: 2"), std::string::npos) << r;
+
+  // Without --force: the upstream step is redone (its output was removed) and the downstream
+  // one fails (its input, the neutral, is broken but older than its output, so nothing else
+  // would have asked for it to run): a failure, although the stale output is still there.
+  test::write_rgba_exr(dir / "plates/face.0002.exr", normals(2), kWindow);
+  fs::last_write_time(dir / "plates/face.0002.exr", plate_time);
+  ASSERT_EQ(run({"--frames", "1-2", "--force"}).code, 0);
+  const fs::file_time_type old = fs::last_write_time(out(1)) - std::chrono::hours(1);
+  for (int f = 1; f <= 2; ++f) {
+    fs::last_write_time(out(f), old);
+    fs::last_write_time(detail(f), old);
+  }
+  const std::string neutral = file_bytes(dir / "plates/neutral.exr");
+  write_text(dir / "plates/neutral.exr", neutral.substr(0, neutral.size() / 2));
+  fs::last_write_time(dir / "plates/neutral.exr", old - std::chrono::hours(1));
+  for (const char* plate : {"plates/face.0001.exr", "plates/face.0002.exr"})
+    fs::last_write_time(dir / plate, old - std::chrono::hours(1));
+  fs::remove(detail(1));
+  r = run({"--frames", "1-2"});
+  EXPECT_NE(r.code, 0) << r;
+  EXPECT_NE(r.err.find("frame 1, step detail (diff)"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("frame 2 detail (diff) skipped"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("1 of 2 frames unfinished: 1"), std::string::npos) << r;
+  EXPECT_TRUE(fs::exists(out(1)));  // stale, and not counted as done
+
+  // The neutral mended: the next run redoes frame 1's steps. An apply whose detail map is newer
+  // than its output is redone although every output exists (make's rule).
+  write_text(dir / "plates/neutral.exr", neutral);
+  fs::last_write_time(dir / "plates/neutral.exr", old - std::chrono::hours(1));
+  r = run({"--frames", "1-2"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("frame 1 detail (diff) done"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("frame 1 applied (apply) done"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("frame 2 applied (apply) skipped"), std::string::npos) << r;
+  fs::last_write_time(detail(2), fs::last_write_time(out(2)) + std::chrono::seconds(5));
+  r = run({"--frames", "1-2"});
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_NE(r.err.find("frame 2 detail (diff) skipped"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("frame 2 applied (apply) done"), std::string::npos) << r;
 }
 
 // ---------------------------------------------------------------------------------------------

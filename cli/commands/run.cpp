@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <optional>
+#include <set>
 #include <string>
 
 #include <fmt/format.h>
@@ -124,6 +125,7 @@ void run_graph(const RunOptions& o, const CommandContext& context) {
   Progress progress("run", std::int64_t(plans.size() * graph.steps.size()), context.quiet);
   std::size_t units = 0, ran = 0, skipped = 0;
   std::vector<ErrorKind> failures;
+  std::set<int> failed_frames;  // with a step that failed or could not run
   for (const FramePlan& plan : plans) {
     std::vector<Outcome> outcomes;
     for (const PlannedStep& planned : plan.steps) {
@@ -141,9 +143,11 @@ void run_graph(const RunOptions& o, const CommandContext& context) {
       } else if (blocker != planned.after.end()) {
         outcome = Outcome::Blocked;
         what = fmt::format("not run: {} failed", graph.steps[plan.steps[*blocker].step].name);
+        failed_frames.insert(plan.frame);
       } else if (auto failure = try_step(commands, planned)) {
         outcome = Outcome::Failed;
         failures.push_back(failure->kind);
+        failed_frames.insert(plan.frame);
         what = "FAILED";
         fmt::print(stderr, "crease run: {}, step {}: {}\n", frame_name(plan.frame), step.label(),
                    failure->message);
@@ -161,10 +165,13 @@ void run_graph(const RunOptions& o, const CommandContext& context) {
     }
   }
 
-  // Done means every requested frame's outputs exist, whoever made them.
+  // Done means no requested step failed and every requested frame's outputs exist (another
+  // task may have made some). A failed step whose old output exists is a failure all the same:
+  // that output is not what the step would now make from its inputs.
   std::vector<int> incomplete;
-  for (int frame : frames)
-    if (!frame_complete(graph, frame)) incomplete.push_back(frame);
+  for (std::size_t f = 0; f < plans.size(); ++f)
+    if (failed_frames.count(plans[f].frame) || !frame_complete(graph, plans[f].frame))
+      incomplete.push_back(plans[f].frame);
   if (!context.quiet)
     fmt::print(stderr, "crease run: {} frame{}, {} step run{} done, {} skipped, {} failed\n",
                frames.size(), frames.size() == 1 ? "" : "s", ran, ran == 1 ? "" : "s", skipped,
