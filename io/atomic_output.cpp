@@ -3,6 +3,7 @@
 
 #include <atomic>
 #include <fstream>
+#include <map>
 #include <mutex>
 #include <set>
 #include <system_error>
@@ -38,7 +39,8 @@ fs::path temporary_name(const fs::path& target) {
 struct LiveTemporaries {
   std::mutex mutex;
   std::set<fs::path> paths;
-  std::set<fs::path> folders;  ///< AtomicDirectory's, removed with everything in them
+  std::map<fs::path, fs::path> targets;  ///< of each temporary in `paths`
+  std::set<fs::path> folders;            ///< AtomicDirectory's, removed with everything in them
 };
 
 LiveTemporaries& live_temporaries() {
@@ -104,7 +106,13 @@ AtomicOutput::AtomicOutput(fs::path target, const std::vector<fs::path>& inputs)
   temporary_ = temporary_name(target_);
   LiveTemporaries& live = live_temporaries();
   std::lock_guard lock(live.mutex);
+  for (const auto& [temporary, other] : live.targets)
+    if (same_file(target_, other))
+      throw_bad_input(fmt::format(
+          "{}: is also another output of this command ('{}'); give each output its own name",
+          target_.string(), other.string()));
   live.paths.insert(temporary_);
+  live.targets.emplace(temporary_, target_);
 }
 
 AtomicOutput::~AtomicOutput() {
@@ -115,6 +123,7 @@ AtomicOutput::~AtomicOutput() {
     fs::remove(temporary_, ec);
   }
   live.paths.erase(temporary_);
+  live.targets.erase(temporary_);
 }
 
 void AtomicOutput::commit() {
@@ -124,6 +133,21 @@ void AtomicOutput::commit() {
     ::fsync(fd);
     ::close(fd);
   }
+  finished_ = true;
+  if (!held_) rename_into_place();
+}
+
+void AtomicOutput::hold() {
+  held_ = true;
+}
+
+void AtomicOutput::release() {
+  if (!finished_)
+    throw_processing(fmt::format("{}: released before it was written", target_.string()));
+  if (!committed_) rename_into_place();
+}
+
+void AtomicOutput::rename_into_place() {
   LiveTemporaries& live = live_temporaries();
   std::lock_guard lock(live.mutex);
   std::error_code ec;
@@ -133,6 +157,7 @@ void AtomicOutput::commit() {
                                  target_.string(), ec.message()));
   committed_ = true;
   live.paths.erase(temporary_);
+  live.targets.erase(temporary_);
 }
 
 void AtomicOutput::commit_text(std::string_view text) {

@@ -13,8 +13,10 @@
 #include <fmt/format.h>
 
 #include "io/input_file.h"
+#include "io/message_value.h"
 #include "io/number_text.h"
 #include "nodes/error.h"
+#include "nodes/utf8.h"
 
 namespace crease {
 namespace fs = std::filesystem;
@@ -114,6 +116,14 @@ Markers read_marker_file(const fs::path& path) {
                                   dimensions == 2 ? "name,x,y" : "name,x,y,z"));
     if (fields[0].empty())
       throw_bad_input(fmt::format("{}:{}: the marker has no name", file, line));
+    // Names go into JSON reports and on screen, which hold text, not arbitrary bytes.
+    for (std::size_t at = 0; at < fields[0].size();) {
+      const Utf8CodePoint c = utf8_code_point(fields[0], at);
+      if (!c.well_formed)
+        throw_bad_input(fmt::format("{}:{}: the marker name {} is not UTF-8 text (byte {})", file,
+                                    line, quote_for_message(fields[0]), at + 1));
+      at = c.end;
+    }
     auto [it, inserted] = first_line.emplace(fields[0], line);
     if (!inserted)
       throw_bad_input(fmt::format("{}:{}: the marker '{}' appears twice (first on line {})", file,

@@ -158,7 +158,7 @@ TEST(DemoOutput, ABadOutputFolderIsBadInputBeforeAnyWork) {
   test::write_text(dir / "photos" / "mine.jpg", "x");
   r = test::run_crease({"demo", "--quick", "--out", (dir / "photos").string()});
   EXPECT_EQ(r.code, 2) << r;
-  EXPECT_NE(r.err.find("holds other files"), std::string::npos) << r;
+  EXPECT_NE(r.err.find("is not an earlier output"), std::string::npos) << r;
   r = test::run_crease({"sample-capture", "--out", (dir / "missing" / "capture").string()});
   EXPECT_EQ(r.code, 2) << r;
   EXPECT_NE(r.err.find("does not exist"), std::string::npos) << r;

@@ -313,6 +313,27 @@ TEST(CliTriangulate, BadInputNamesTheFile) {
   write_text(dir / "other.csv", "name,x,y\nzz,1,2\n");
   expect_bad_input(triangulate((dir / "other.csv").string(), cams), out,
                    {"other.csv", "no marker could be triangulated"});
+
+  // A name that is not UTF-8 failed the JSON report after the markers were written: now the
+  // file is refused, and neither output appears.
+  std::string bytes;
+  {
+    std::ifstream in(dir / "left.csv");
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  bytes.replace(bytes.find("m00"), 3,
+                "m\xff"
+                "0");
+  write_text(dir / "latin.csv", bytes);
+  std::vector<std::string> args = triangulate((dir / "latin.csv").string(), cams);
+  args.insert(args.end(), {"--report", (dir / "report.json").string()});
+  expect_bad_input(args, out, {"latin.csv:2:", "not UTF-8", "\\xff"});
+  EXPECT_FALSE(fs::exists(dir / "report.json"));
+
+  // Two outputs naming one file.
+  args = triangulate(l, cams);
+  args.insert(args.end(), {"--report", out});
+  expect_bad_input(args, out, {"is also another output"});
 }
 
 }  // namespace

@@ -802,8 +802,10 @@ TEST(AtomicOutput, TemporaryBesideTargetAndHidden) {
   EXPECT_EQ(out.temporary().filename().string().front(), '.');
   EXPECT_EQ(out.temporary().extension(), ".exr");  // formats chosen by extension still work
   EXPECT_NE(out.temporary(), out.target());
-  AtomicOutput other(dir / "frame.1001.exr", {});
-  EXPECT_NE(other.temporary(), out.temporary());  // two writers never share a temporary
+  // Two processes writing one target never share a temporary: its name holds the process id
+  // (within one process a second live writer of a target is refused, see below).
+  EXPECT_NE(out.temporary().filename().string().find(std::to_string(::getpid())),
+            std::string::npos);
 }
 
 TEST(AtomicOutput, WithoutCommitLeavesNothing) {
@@ -858,6 +860,55 @@ TEST(AtomicOutput, CommitWithoutTemporaryFailsAndLeavesNothing) {
   ASSERT_TRUE(e.has_value());
   EXPECT_TRUE(contains(e->what(), (dir / "out.exr").string())) << e->what();
   EXPECT_FALSE(fs::exists(dir / "out.exr"));
+}
+
+TEST(AtomicOutput, HeldOutputsAppearTogetherOrNotAtAll) {
+  TempDir dir;
+  const fs::path a = dir / "a.csv", b = dir / "b.json";
+  {
+    // The first is written, the second fails: neither appears.
+    AtomicOutput first(a, {}), second(b, {});
+    first.hold();
+    second.hold();
+    first.commit_text("markers\n");
+    EXPECT_TRUE(fs::exists(first.temporary()));
+    EXPECT_FALSE(fs::exists(a));
+  }
+  EXPECT_FALSE(fs::exists(a));
+  EXPECT_FALSE(fs::exists(b));
+  EXPECT_TRUE(fs::is_empty(dir.path()));
+  {
+    AtomicOutput first(a, {}), second(b, {});
+    first.hold();
+    second.hold();
+    first.commit_text("markers\n");
+    second.commit_text("{}\n");
+    EXPECT_FALSE(fs::exists(a));
+    first.release();
+    second.release();
+  }
+  EXPECT_TRUE(fs::exists(a));
+  EXPECT_TRUE(fs::exists(b));
+  // Releasing what was never written is an error, and leaves nothing.
+  {
+    AtomicOutput unwritten(dir / "c.csv", {});
+    unwritten.hold();
+    EXPECT_EQ(test::error_kind_of([&] { unwritten.release(); }), ErrorKind::Processing);
+  }
+  EXPECT_FALSE(fs::exists(dir / "c.csv"));
+}
+
+TEST(AtomicOutput, TwoLiveOutputsMayNotShareATarget) {
+  TempDir dir;
+  AtomicOutput first(dir / "n.exr", {});
+  expect_bad_input(error_of([&] { AtomicOutput(dir / "n.exr", {}); }), dir / "n.exr",
+                   {"is also another output"});
+  fs::create_directory(dir / "sub");
+  expect_bad_input(error_of([&] { AtomicOutput((dir / "sub" / ".." / "n.exr"), {}); }),
+                   dir / "sub" / ".." / "n.exr", {"is also another output"});
+  first.commit_text("x");
+  // Once the first is in place, a later output of the same name (the next step of a run) is fine.
+  AtomicOutput later(dir / "n.exr", {});
 }
 
 TEST(AtomicOutput, WriteImageGoesThroughIt) {

@@ -54,7 +54,12 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
       throw Error(e.kind(), fmt::format("--aov: {}", e.what()));
     }
   }();
+  // The EXR and the PNG appear together or not at all.
   AtomicOutput out(output, file.inputs);
+  std::optional<AtomicOutput> png_out;
+  if (!png.empty()) png_out.emplace(png, file.inputs);
+  out.hold();
+  if (png_out) png_out->hold();
   const int passes = o.preview ? 1 : (o.samples > 0 ? o.samples : file.scene.samples);
   Progress progress("render", passes + 3, context.quiet);
   progress.step(fmt::format("{}read {} ({} meshes, {} lights)", label, scene_path,
@@ -76,10 +81,9 @@ void render_frame(const RenderCommandOptions& o, std::optional<int> frame,
     progress.step(fmt::format("{}sample pass {}/{}", label, done, total));
   });
   renderer::write_render(out, pixels, layout, context.command_line);
-  if (!png.empty()) {
-    AtomicOutput png_out(png, {scene_path});
-    write_display_image(png_out, pixels, context.command_line);
-  }
+  if (png_out) write_display_image(*png_out, pixels, context.command_line);
+  out.release();
+  if (png_out) png_out->release();
   progress.step(fmt::format("{}wrote {}{}", label, output, png.empty() ? "" : " and " + png));
 }
 

@@ -206,6 +206,8 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
   AtomicOutput out(o.output, inputs);
   std::optional<AtomicOutput> albedo_out;
   if (!o.albedo_output.empty()) albedo_out.emplace(o.albedo_output, inputs);
+  out.hold();  // the normals and the albedo appear together or not at all
+  if (albedo_out) albedo_out->hold();
   const ColourConfig& config = ColourConfig::current();
   Progress progress(
       "sfs", std::int64_t(n) + 2 + !o.mask.empty() + denoise.has_value() + albedo_out.has_value(),
@@ -255,6 +257,8 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
     progress.step(fmt::format("wrote {}", o.albedo_output));
   }
   write_image(out, normals, header, write);
+  out.release();
+  if (albedo_out) albedo_out->release();
   progress.step(fmt::format("wrote {}", o.output));
 }
 
@@ -295,6 +299,8 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   AtomicOutput out(o.output, inputs);
   std::optional<AtomicOutput> depth_out;
   if (!o.depth_output.empty()) depth_out.emplace(o.depth_output, inputs);
+  out.hold();  // the normals and the depth appear together or not at all
+  if (depth_out) depth_out->hold();
   const ColourConfig& config = ColourConfig::current();
   Progress progress("sfs",
                     4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light +
@@ -412,6 +418,8 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   WriteOptions write;
   write.command = context.command_line;
   write_image(out, normals, header, write);
+  out.release();
+  if (depth_out) depth_out->release();
   progress.step(fmt::format("wrote {}", o.output));
 }
 

@@ -35,9 +35,10 @@ void run_triangulate(const TriangulateOptions& o, const CommandContext& context)
   AtomicOutput out(o.output, inputs);
   std::optional<AtomicOutput> report;
   if (!o.report.empty()) {
-    std::vector<std::filesystem::path> not_these = inputs;
-    not_these.emplace_back(o.output);
-    report.emplace(o.report, not_these);
+    report.emplace(o.report, inputs);
+    // The markers and the report appear together or not at all.
+    out.hold();
+    report->hold();
   }
   Progress progress("triangulate", report ? 3 : 2, context.quiet);
   const CameraPair cameras = read_camera_pair_file(o.cameras);
@@ -71,6 +72,8 @@ void run_triangulate(const TriangulateOptions& o, const CommandContext& context)
   progress.step(fmt::format("wrote {}", o.output));
   if (report) {
     write_triangulation_report(*report, result);
+    out.release();
+    report->release();
     progress.step(fmt::format("wrote {}", o.report));
   }
 }
