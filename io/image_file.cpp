@@ -88,6 +88,30 @@ void check_claimed_size(const OIIO::ImageSpec& spec, const fs::path& path) {
                    : fmt::format("its compression shrinks data {:g}:1 at most", ratio)));
 }
 
+// OpenImageIO ignores a compression it does not know (the file is written with its default), so
+// a typo would pass unnoticed: the names are checked here for the formats whose list is fixed.
+void require_known_compression(const std::string& compression, const std::string& format,
+                               const std::string& target) {
+  if (format != "openexr") return;
+  static const std::vector<std::string> kExr{"none",  "rle", "zips", "zip",  "piz",
+                                             "pxr24", "b44", "b44a", "dwaa", "dwab"};
+  const std::string name = compression.substr(0, compression.find(':'));
+  const std::string level = compression.find(':') == std::string::npos
+                                ? ""
+                                : compression.substr(compression.find(':') + 1);
+  const bool known = std::find(kExr.begin(), kExr.end(), name) != kExr.end();
+  const bool level_ok =
+      compression.find(':') == std::string::npos ||
+      ((name == "zip" || name == "zips" || name.rfind("dwa", 0) == 0) &&
+       std::all_of(level.begin(), level.end(), [](unsigned char c) { return std::isdigit(c); }) &&
+       !level.empty() && level.size() <= 6);
+  if (!known || !level_ok)
+    throw_bad_input(fmt::format(
+        "{}: compression '{}' is not one OpenEXR has ({}; a level after ':' for zip, zips, dwaa "
+        "and dwab, e.g. dwaa:45)",
+        target, compression, join(kExr)));
+}
+
 ImageHeader header_from_spec(const OIIO::ImageSpec& spec, const std::string& format,
                              const fs::path& path) {
   if (spec.deep) throw_bad_input(fmt::format("{}: deep images are not supported", path.string()));
@@ -288,7 +312,10 @@ void write_image(AtomicOutput& out, const ConstImageView& pixels, const ImageHea
       spec.alpha_channel = c;
   for (const OIIO::ParamValue& p : header.metadata)
     spec.attribute(p.name().string(), p.type(), p.data());
-  if (!options.compression.empty()) spec.attribute("compression", options.compression);
+  if (!options.compression.empty()) {
+    require_known_compression(options.compression, output->format_name(), target);
+    spec.attribute("compression", options.compression);
+  }
   if (options.tile_size > 0 && output->supports("tiles")) {
     spec.tile_width = spec.tile_height = options.tile_size;
     spec.tile_depth = 1;

@@ -40,6 +40,8 @@ WeightVector read_vector(const JsonValue& weights, const std::vector<std::string
   }
   double sum = 0;
   for (double c : v.values) sum += c;
+  if (!std::isfinite(sum))
+    weights.fail(fmt::format("the weights sum to more than a number can hold ({})", sum));
   if (options.normalize) {
     if (!(sum > 0)) weights.fail("every weight is 0, so they cannot be normalized to sum to 1");
     for (double& c : v.values) c /= sum;

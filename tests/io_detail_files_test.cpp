@@ -253,6 +253,8 @@ TEST(WeightsFile, ErrorsNameTheFileAndPlace) {
       {"weights.smile: the weight -0.2 is negative"});
   bad(R"({"weights": {"neutral": 0.5, "smile": 0.4}})", {"sum to 0.9"});
   bad(R"({"weights": {"neutral": 0}})", {"every weight is 0"}, true);
+  // A sum past what a double holds made every normalized weight 0 (or NaN).
+  bad(R"({"weights": {"neutral": 1e308, "smile": 1e308}})", {"more than a number can hold"}, true);
   bad(R"({"weights": {"neutral": "1"}})", {"weights.neutral: expected a number"});
   bad(R"({"weights": [1, 0]})", {"weights: expected an object of name: weight"});
   bad(R"({"weight": {"neutral": 1}})", {"unknown key weight", "weights, residual, regions"});

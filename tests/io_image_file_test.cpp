@@ -710,6 +710,17 @@ TEST(ImageFile, CompressionIsApplied) {
   EXPECT_EQ(read_headers(dir / "zip.exr")[0].metadata.get_string("compression"), "zip");
   EXPECT_EQ(read_headers(dir / "none.exr")[0].metadata.get_string("compression"), "none");
   EXPECT_LT(fs::file_size(dir / "zip.exr") * 4, fs::file_size(dir / "none.exr"));
+  // OpenImageIO wrote an unknown name with its default; a typo is bad input, nothing written.
+  for (const char* bogus : {"bogus", "zip:fast", "piz:9", "dwaa:"}) {
+    WriteOptions typo;
+    typo.compression = bogus;
+    expect_bad_input(error_of([&] { write(dir / "typo.exr", pixels, header, typo); }),
+                     dir / "typo.exr", {std::string("compression '") + bogus + "'", "dwaa:45"});
+    EXPECT_FALSE(fs::exists(dir / "typo.exr"));
+  }
+  WriteOptions level;
+  level.compression = "dwaa:45";
+  write(dir / "dwaa.exr", pixels, header, level);
   EXPECT_TRUE(same_pixels(read_image(dir / "zip.exr").pixels, pixels));
 }
 
