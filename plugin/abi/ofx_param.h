@@ -58,6 +58,7 @@ inline constexpr const char* kOfxParamTypeDouble2D = "OfxParamTypeDouble2D";
 inline constexpr const char* kOfxParamTypeDouble3D = "OfxParamTypeDouble3D";
 inline constexpr const char* kOfxParamTypeString = "OfxParamTypeString";
 inline constexpr const char* kOfxParamTypeGroup = "OfxParamTypeGroup";
+inline constexpr const char* kOfxParamTypePage = "OfxParamTypePage";
 
 // Parameter properties.
 inline constexpr const char* kOfxParamPropType = "OfxParamPropType";
@@ -70,6 +71,7 @@ inline constexpr const char* kOfxParamPropHint = "OfxParamPropHint";
 inline constexpr const char* kOfxParamPropScriptName = "OfxParamPropScriptName";
 inline constexpr const char* kOfxParamPropAnimates = "OfxParamPropAnimates";
 inline constexpr const char* kOfxParamPropParent = "OfxParamPropParent";
+inline constexpr const char* kOfxParamPropPageChild = "OfxParamPropPageChild";
 inline constexpr const char* kOfxParamPropChoiceOption = "OfxParamPropChoiceOption";
 inline constexpr const char* kOfxParamPropDimensionLabel = "OfxParamPropDimensionLabel";
 inline constexpr const char* kOfxParamPropDoubleType = "OfxParamPropDoubleType";

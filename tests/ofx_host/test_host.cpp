@@ -45,7 +45,7 @@ OfxHost& ofx_host() {
   return host;
 }
 
-void describe_host(PropertyStore& p) {
+void describe_host(PropertyStore& p, const std::vector<std::string>& contexts) {
   p.set_strings(kOfxPropType, {kOfxTypeImageEffectHost});
   p.set_strings(kOfxPropName, {"org.crease.TestHost"});
   p.set_strings(kOfxPropLabel, {"Crease test host"});
@@ -58,8 +58,7 @@ void describe_host(PropertyStore& p) {
   p.set_ints(kOfxImageEffectPropSupportsMultipleClipPARs, {0});
   p.set_strings(kOfxImageEffectPropSupportedComponents,
                 {kOfxImageComponentRGBA, kOfxImageComponentRGB, kOfxImageComponentAlpha});
-  p.set_strings(kOfxImageEffectPropSupportedContexts,
-                {kOfxImageEffectContextGeneral, kOfxImageEffectContextFilter});
+  p.set_strings(kOfxImageEffectPropSupportedContexts, contexts);
   p.set_strings(kOfxImageEffectPropSupportedPixelDepths,
                 {kOfxBitDepthByte, kOfxBitDepthShort, kOfxBitDepthHalf, kOfxBitDepthFloat});
 }
@@ -144,9 +143,9 @@ void make_instance(HostEffect& instance, HostEffect& context, const NodeRun& run
                    const RenderMode& mode, Runner& runner) {
   PropertyStore& p = instance.props;
   p.set_strings(kOfxPropType, {kOfxTypeImageEffectInstance});
-  p.set_strings(kOfxImageEffectPropContext, {kOfxImageEffectContextGeneral});
+  p.set_strings(kOfxImageEffectPropContext, {run.context});
   p.set_ints(kOfxPropIsInteractive, {run.interactive ? 1 : 0});
-  p.set_doubles(kOfxImageEffectPropProjectPixelAspectRatio, {1.0});
+  p.set_doubles(kOfxImageEffectPropProjectPixelAspectRatio, {run.project_par});
   p.set_doubles(kOfxImageEffectPropProjectSize,
                 {run.project.x2 - run.project.x1, run.project.y2 - run.project.y1});
   p.set_doubles("OfxImageEffectPropProjectOffset", {run.project.x1, run.project.y1});
@@ -318,13 +317,14 @@ OfxPlugin* image_effect_plugin(const std::string& id) {
   return nullptr;
 }
 
-// Describe and DescribeInContext (General) as a host sends them after Load; false when either
+// Describe and DescribeInContext (`name`) as a host sends them after Load; false when either
 // fails (the runner's result says which).
-bool describe_general(Runner& runner, HostEffect& descriptor, HostEffect& context) {
+bool describe_in(Runner& runner, HostEffect& descriptor, HostEffect& context,
+                 const std::string& name) {
   descriptor.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
   context.props.set_strings(kOfxPropType, {kOfxTypeImageEffect});
   PropertyStore context_in;
-  context_in.set_strings(kOfxImageEffectPropContext, {kOfxImageEffectContextGeneral});
+  context_in.set_strings(kOfxImageEffectPropContext, {name});
   return runner.send(kOfxActionDescribe, &descriptor, nullptr, nullptr) &&
          runner.send(kOfxImageEffectActionDescribeInContext, &context, &context_in, nullptr);
 }
@@ -371,7 +371,7 @@ std::vector<std::string> bundle_plugins() {
   return ids;
 }
 
-PluginDeclaration declare_plugin(const std::string& id) {
+PluginDeclaration declare_plugin(const std::string& id, const std::string& context_name) {
   PluginDeclaration d;
   HostState& st = host_state();
   {
@@ -381,7 +381,7 @@ PluginDeclaration declare_plugin(const std::string& id) {
   }
   st.missing_suites.clear();
   st.abort = false;
-  describe_host(st.host_props);
+  describe_host(st.host_props, NodeRun().host_contexts);
   OfxPlugin* plugin = image_effect_plugin(id);
   if (!plugin) {
     d.status = -1;
@@ -396,7 +396,7 @@ PluginDeclaration declare_plugin(const std::string& id) {
   Runner runner(plugin, result);
   if (runner.send(kOfxActionLoad, nullptr, nullptr, nullptr)) {
     HostEffect descriptor, context;
-    if (describe_general(runner, descriptor, context)) {
+    if (describe_in(runner, descriptor, context, context_name)) {
       d.label = descriptor.props.get_string(kOfxPropLabel);
       d.description = descriptor.props.get_string(kOfxPropPluginDescription);
       d.grouping = descriptor.props.get_string(kOfxImageEffectPluginPropGrouping);
@@ -416,6 +416,8 @@ PluginDeclaration declare_plugin(const std::string& id) {
         q.type = p.type;
         q.label = p.props.get_string(kOfxPropLabel);
         q.hint = p.props.get_string(kOfxParamPropHint);
+        q.parent = p.props.get_string(kOfxParamPropParent);
+        q.page_children = p.props.get_strings(kOfxParamPropPageChild);
         if (p.type == kOfxParamTypeString)
           q.text = p.props.get_string(kOfxParamPropDefault);
         else
@@ -449,7 +451,7 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
   st.abort = run.abort;
   st.threads = mode.threads;
   st.scale = mode.scale;
-  describe_host(st.host_props);
+  describe_host(st.host_props, run.host_contexts);
 
   OfxPlugin* plugin = image_effect_plugin(run.plugin);
   if (!plugin) {
@@ -464,7 +466,7 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
     HostEffect descriptor, context;
     HostEffect instance;
     bool created = false;
-    if (describe_general(runner, descriptor, context)) {
+    if (describe_in(runner, descriptor, context, run.context)) {
       result.thread_safety = descriptor.props.get_string(kOfxImageEffectPluginRenderThreadSafety);
       for (auto& [name, c] : context.clips)
         result.clip_components[name] = c->props.get_strings(kOfxImageEffectPropSupportedComponents);
@@ -478,6 +480,17 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
       base.sloppy = mode.sloppy;
       base.sloppy_depth = mode.sloppy_depth;
       if (!mode.sloppy) clip_preferences(runner, instance, base);
+      // The output's pixels are its inputs' (a general context's default), or the project's
+      // without an input; known before the region of definition is asked for.
+      double par = run.project_par;
+      for (const auto& [name, c] : instance.clips)
+        if (name != kOfxImageEffectOutputClipName && c->connected) {
+          par = c->par;
+          break;
+        }
+      instance.clips[kOfxImageEffectOutputClipName]->props.set_doubles(
+          kOfxImagePropPixelAspectRatio, {par});
+      base.output_par = par;
       OfxRectD rod = default_rod(instance, run, mode.scale);
       if (!mode.sloppy) {
         PropertyStore in, out;
@@ -491,16 +504,6 @@ RunResult run_node(const NodeRun& run, const RenderMode& mode) {
           rod = read_rect(out, kOfxImageEffectPropRegionOfDefinition);
       }
       base.output_rod = rod;
-      // The output's pixels are its inputs' (a general context's default).
-      double par = 1;
-      for (const auto& [name, c] : instance.clips)
-        if (name != kOfxImageEffectOutputClipName && c->connected) {
-          par = c->par;
-          break;
-        }
-      instance.clips[kOfxImageEffectOutputClipName]->props.set_doubles(
-          kOfxImagePropPixelAspectRatio, {par});
-      base.output_par = par;
       const OfxRectI pixels = pixels_of(rod, mode.scale, par);
       const Rect rows{pixels.x1, run.output_top - pixels.y2, pixels.x2, run.output_top - pixels.y1};
       result.output =

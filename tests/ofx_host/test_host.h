@@ -52,6 +52,11 @@ struct NodeRun {
   std::map<std::string, std::string> strings;         ///< string parameters
   int output_top = 0;            ///< rows of the returned output: row = output_top − 1 − y
   OfxRectD project{0, 0, 0, 0};  ///< the frame a sloppy host uses with no input connected
+  double project_par = 1;  ///< the project's pixel aspect ratio: the output's without an input
+  std::string context = kOfxImageEffectContextGeneral;  ///< the context the instance runs in
+  /// The contexts the host offers (kOfxImageEffectPropSupportedContexts).
+  std::vector<std::string> host_contexts{kOfxImageEffectContextGeneral,
+                                         kOfxImageEffectContextFilter};
   std::set<std::string> missing_suites;
   bool interactive = false;
   bool abort = false;  ///< abort() answers yes throughout
@@ -86,9 +91,11 @@ std::string bundle_binary();
 /// The identifiers of every plug-in the bundle exports.
 std::vector<std::string> bundle_plugins();
 
-/// A parameter as a plug-in defines it (its descriptor's properties in the General context).
+/// A parameter as a plug-in defines it (its descriptor's properties in one context).
 struct DeclaredParam {
   std::string name, type, label, hint;
+  std::string parent;                      ///< kOfxParamPropParent: its group (empty: none)
+  std::vector<std::string> page_children;  ///< a page's kOfxParamPropPageChild
   std::vector<double> value;  ///< the default: one number per dimension (a choice's index)
   std::string text;           ///< a string parameter's default
   std::vector<double> min, max, display_min, display_max;  ///< empty when not set
@@ -104,7 +111,7 @@ struct DeclaredClip {
 };
 
 /// What a plug-in declares to a host: the OfxPlugin struct's identifier and version, the
-/// descriptor's properties (Describe), and its clips and parameters in the General context
+/// descriptor's properties (Describe), and its clips and parameters in one context
 /// (DescribeInContext), both in the order it defined them.
 struct PluginDeclaration {
   std::string identifier;
@@ -117,7 +124,8 @@ struct PluginDeclaration {
   std::string failed_action;
 };
 
-/// Loads `plugin` (an identifier) and sends Load, Describe, DescribeInContext (General), Unload.
-PluginDeclaration declare_plugin(const std::string& plugin);
+/// Loads `plugin` (an identifier) and sends Load, Describe, DescribeInContext (`context`), Unload.
+PluginDeclaration declare_plugin(const std::string& plugin,
+                                 const std::string& context = kOfxImageEffectContextGeneral);
 
 }  // namespace crease::test::ofx_host
