@@ -210,11 +210,14 @@ TEST(OpenFxDoc, EveryEffectHasASectionWithItsIdentifierVersionAndDescription) {
 TEST(OpenFxDoc, WhatEveryEffectDeclaresHoldsForEach) {
   const std::string doc = read_doc();
   for (const char* row :
-       {"| label, short label | `<Name>`; long label `Crease <Name>`; grouping `Crease` |",
+       {"| label, short label | `<Label>`, the name in words; long label `Crease <Label>`; "
+        "grouping `Crease` |",
         "| contexts | General only", "| pixel depths | byte, short, half, float"})
     EXPECT_NE(doc.find(row), std::string::npos) << kDoc << " lacks the row " << row;
   for (const PluginDeclaration& d : declarations()) {
-    EXPECT_EQ(d.identifier, "org.crease." + d.label);
+    std::string words = d.label;
+    std::erase(words, ' ');
+    EXPECT_EQ(d.identifier, "org.crease." + words);
     EXPECT_EQ(d.grouping, "Crease") << d.label;
     EXPECT_EQ(d.contexts, std::vector<std::string>{kOfxImageEffectContextGeneral}) << d.label;
     EXPECT_EQ(d.depths, (std::vector<std::string>{kOfxBitDepthByte, kOfxBitDepthShort,

@@ -112,7 +112,7 @@ class ApplyDetailEffect final : public Effect {
 }  // namespace
 
 const EffectDefinition kApplyDetailDefinition{
-    "ApplyDetail",
+    "Apply Detail",
     "org.crease.ApplyDetail",
     1,  // version 1.0
     0,

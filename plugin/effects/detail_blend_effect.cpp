@@ -277,7 +277,7 @@ class DetailBlendEffect final : public Effect {
 }  // namespace
 
 const EffectDefinition kDetailBlendDefinition{
-    "DetailBlend",
+    "Detail Blend",
     "org.crease.DetailBlend",
     1,  // version 1.0
     0,

@@ -100,7 +100,7 @@ class NormalDifferenceEffect final : public Effect {
 }  // namespace
 
 const EffectDefinition kNormalDifferenceDefinition{
-    "NormalDifference",
+    "Normal Difference",
     "org.crease.NormalDifference",
     1,  // version 1.0
     0,

@@ -178,7 +178,7 @@ class PhotometricStereoEffect final : public Effect {
 }  // namespace
 
 const EffectDefinition kPhotometricStereoDefinition{
-    "PhotometricStereo",
+    "Photometric Stereo",
     "org.crease.PhotometricStereo",
     1,  // version 1.0
     0,

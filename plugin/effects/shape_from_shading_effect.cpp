@@ -394,7 +394,7 @@ class ShapeFromShadingEffect final : public Effect {
 }  // namespace
 
 const EffectDefinition kShapeFromShadingDefinition{
-    "ShapeFromShading",
+    "Shape From Shading",
     "org.crease.ShapeFromShading",
     1,  // version 1.0
     0,

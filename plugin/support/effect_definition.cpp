@@ -50,9 +50,9 @@ void describe_effect(const EffectDescriptor& d, const EffectDefinition& node) {
     throw HostError(kOfxStatErrMissingHostFeature,
                     "the host offers no General context, in which every Crease node runs");
   const PropertySet& p = d.properties();
-  p.set_string(kOfxPropLabel, node.name);
-  p.set_string(kOfxPropShortLabel, node.name);
-  p.set_string(kOfxPropLongLabel, std::string("Crease ") + node.name);
+  p.set_string(kOfxPropLabel, node.label);
+  p.set_string(kOfxPropShortLabel, node.label);
+  p.set_string(kOfxPropLongLabel, std::string("Crease ") + node.label);
   p.set_string(kOfxImageEffectPluginPropGrouping, "Crease");
   p.set_string(kOfxPropPluginDescription, node.description);
   p.set_strings(kOfxImageEffectPropSupportedContexts, {kOfxImageEffectContextGeneral});

@@ -32,11 +32,14 @@ class EffectDescriptor {
 };
 
 /// A node of the bundle: what Describe and DescribeInContext declare and how an instance is
-/// made. The identifier is "org.crease." + name; every node is in the grouping "Crease", takes
-/// byte, short, half and float images (converted to float), tiles and any render scale, and
-/// does its own threading through the host's multithread suite.
+/// made. Every node is in the grouping "Crease", takes byte, short, half and float images
+/// (converted to float), tiles and any render scale, and does its own threading through the
+/// host's multithread suite.
 struct EffectDefinition {
-  const char* name;
+  /// What hosts show the user: words with spaces ("Normal Difference").
+  const char* label;
+  /// "org.crease." and the label's words run together ("org.crease.NormalDifference"): what
+  /// projects and scripts know the node by, so it never changes with the label.
   const char* identifier;
   /// The plug-in's version, major.minor (OfxPlugin's pluginVersionMajor and pluginVersionMinor,
   /// which hosts read before loading): each node has its own, set in its file.
