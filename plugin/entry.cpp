@@ -2,10 +2,12 @@
 // The bundle's exported entry points and the action dispatch, behind one exception barrier:
 // nothing thrown inside the plug-in crosses mainEntry; failures become a status and a message
 // the host shows.
+#include <algorithm>
 #include <array>
 #include <new>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "nodes/error.h"
 #include "plugin/effects/effect_list.h"
@@ -71,8 +73,9 @@ OfxStatus act(const EffectDefinition& node, const std::string& action, const voi
     return kOfxStatOK;
   }
   if (action == kOfxImageEffectActionDescribeInContext) {
-    const PropertySet in(in_args);
-    if (in.get_string(kOfxImageEffectPropContext) != kOfxImageEffectContextGeneral)
+    const std::vector<std::string> offered = contexts(node);
+    if (std::find(offered.begin(), offered.end(),
+                  PropertySet(in_args).get_string(kOfxImageEffectPropContext)) == offered.end())
       return kOfxStatErrUnsupported;
     node.describe_in_context(EffectDescriptor(effect));
     return kOfxStatOK;

@@ -4,6 +4,7 @@
 // tables list exactly the clips and parameters the effect declares, cell for cell (defaults,
 // ranges, choices, labels, hints), in the order a host shows them.
 // CREASE_PRINT_OPENFX_TABLES=1 prints the sections as the bundle declares them.
+#include <algorithm>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -212,14 +213,20 @@ TEST(OpenFxDoc, WhatEveryEffectDeclaresHoldsForEach) {
   for (const char* row :
        {"| label, short label | `<Label>`, the name in words; long label `Crease <Label>`; "
         "grouping `Crease` |",
-        "| contexts | General only", "| pixel depths | byte, short, half, float"})
+        "| contexts | General; Filter too for an effect with one main input, the clip `Source`",
+        "| pixel depths | byte, short, half, float"})
     EXPECT_NE(doc.find(row), std::string::npos) << kDoc << " lacks the row " << row;
   for (const PluginDeclaration& d : declarations()) {
     std::string words = d.label;
     std::erase(words, ' ');
     EXPECT_EQ(d.identifier, "org.crease." + words);
     EXPECT_EQ(d.grouping, "Crease") << d.label;
-    EXPECT_EQ(d.contexts, std::vector<std::string>{kOfxImageEffectContextGeneral}) << d.label;
+    const bool source = std::any_of(d.clips.begin(), d.clips.end(), [](const DeclaredClip& c) {
+      return c.name == kOfxImageEffectSimpleSourceClipName;
+    });
+    std::vector<std::string> contexts{kOfxImageEffectContextGeneral};
+    if (source) contexts.push_back(kOfxImageEffectContextFilter);
+    EXPECT_EQ(d.contexts, contexts) << d.label;
     EXPECT_EQ(d.depths, (std::vector<std::string>{kOfxBitDepthByte, kOfxBitDepthShort,
                                                   kOfxBitDepthHalf, kOfxBitDepthFloat}))
         << d.label;

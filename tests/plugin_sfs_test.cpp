@@ -121,6 +121,27 @@ TEST(PluginShapeFromShading, EqualsCreaseSfsInEveryModeWithAutoRangeAndDenoise) 
   EXPECT_EQ(worst[0], 0);
 }
 
+// A host offering only the Filter context (Source in, Output out) loads the node and renders it
+// as the General context does: as the program does.
+TEST(PluginShapeFromShading, AFilterOnlyHostRendersItAsTheCli) {
+  TempDir dir;
+  const Photo photo = bumpy_photo(kData, kLight);
+  test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = sfs_run(photo, mode);
+        run.context = kOfxImageEffectContextFilter;
+        run.host_contexts = {kOfxImageEffectContextFilter};
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        // The default gradient sigma, 1 full-resolution pixel, at the mode's scale.
+        return cli_sfs(
+            (dir / mode.name).string(), run,
+            {"--light", light_text(kLight), "--gradient-sigma", fmt::format("{}", mode.scale)});
+      },
+      0, 2);
+}
+
 // With Estimate light the node fits the light to the Mask's silhouette and shading, as
 // `crease sfs --estimate-light` does (on the image each mode holds), and ignores the light
 // parameter; without a Mask it fails with a message.

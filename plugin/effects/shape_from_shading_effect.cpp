@@ -33,7 +33,8 @@
 namespace crease::ofx {
 namespace {
 
-constexpr const char* kSource = "Source";
+// The Filter context's input, so that a host with only that context can run the node.
+constexpr const char* kSource = kOfxImageEffectSimpleSourceClipName;
 constexpr const char* kMask = "Mask";
 constexpr const char* kAlbedo = "Albedo";
 constexpr const char* kCalibration = "Calibration";
@@ -406,6 +407,7 @@ const EffectDefinition kShapeFromShadingDefinition{
     &describe,
     [](OfxImageEffectHandle h) -> std::unique_ptr<Effect> {
       return std::make_unique<ShapeFromShadingEffect>(h);
-    }};
+    },
+    /*filter=*/true};
 
 }  // namespace crease::ofx

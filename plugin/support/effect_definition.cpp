@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "plugin/support/effect_definition.h"
 
+#include <algorithm>
+
 #include "plugin/support/host.h"
 #include "plugin/support/status.h"
 
@@ -45,17 +47,29 @@ ParamDefiner EffectDescriptor::params() const {
   return ParamDefiner(set);
 }
 
+std::vector<std::string> contexts(const EffectDefinition& node) {
+  if (node.filter) return {kOfxImageEffectContextGeneral, kOfxImageEffectContextFilter};
+  return {kOfxImageEffectContextGeneral};
+}
+
 void describe_effect(const EffectDescriptor& d, const EffectDefinition& node) {
-  if (!host_capabilities().has_context(kOfxImageEffectContextGeneral))
-    throw HostError(kOfxStatErrMissingHostFeature,
-                    "the host offers no General context, in which every Crease node runs");
+  const std::vector<std::string> offered = contexts(node);
+  if (std::none_of(offered.begin(), offered.end(), [](const std::string& c) {
+        return host_capabilities().has_context(c.c_str());
+      })) {
+    std::string names;
+    for (const std::string& c : offered) names += (names.empty() ? "" : ", ") + c;
+    throw HostError(kOfxStatErrMissingHostFeature, "the host offers none of the contexts " +
+                                                       std::string(node.label) + " runs in (" +
+                                                       names + ")");
+  }
   const PropertySet& p = d.properties();
   p.set_string(kOfxPropLabel, node.label);
   p.set_string(kOfxPropShortLabel, node.label);
   p.set_string(kOfxPropLongLabel, std::string("Crease ") + node.label);
   p.set_string(kOfxImageEffectPluginPropGrouping, "Crease");
   p.set_string(kOfxPropPluginDescription, node.description);
-  p.set_strings(kOfxImageEffectPropSupportedContexts, {kOfxImageEffectContextGeneral});
+  p.set_strings(kOfxImageEffectPropSupportedContexts, offered);
   p.set_strings(kOfxImageEffectPropSupportedPixelDepths,
                 {kOfxBitDepthByte, kOfxBitDepthShort, kOfxBitDepthHalf, kOfxBitDepthFloat});
   p.set_int(kOfxImageEffectPropSupportsTiles, 1);

@@ -3,6 +3,8 @@
 
 #include <initializer_list>
 #include <memory>
+#include <string>
+#include <vector>
 
 #include "plugin/support/effect.h"
 #include "plugin/support/params.h"
@@ -32,9 +34,9 @@ class EffectDescriptor {
 };
 
 /// A node of the bundle: what Describe and DescribeInContext declare and how an instance is
-/// made. Every node is in the grouping "Crease", takes byte, short, half and float images
-/// (converted to float), tiles and any render scale, and does its own threading through the
-/// host's multithread suite.
+/// made. Every node is in the grouping "Crease", runs in the General context, takes byte, short,
+/// half and float images (converted to float), tiles and any render scale, and does its own
+/// threading through the host's multithread suite.
 struct EffectDefinition {
   /// What hosts show the user: words with spaces ("Normal Difference").
   const char* label;
@@ -48,11 +50,20 @@ struct EffectDefinition {
   const char* description;
   /// Truthful: every node's render is re-entrant (no state but mutex-guarded caches).
   const char* thread_safety;
+  /// Declares the clips and parameters, the same in every context the node offers.
   void (*describe_in_context)(const EffectDescriptor& descriptor);
   std::unique_ptr<Effect> (*create)(OfxImageEffectHandle handle);
+  /// Also offered in the Filter context, for hosts that have no other: the node's one main input
+  /// is the clip "Source" and every other input is optional, as that context requires.
+  bool filter = false;
 };
 
+/// The contexts `node` offers: General, and Filter where it has one main input.
+std::vector<std::string> contexts(const EffectDefinition& node);
+
 /// Declares what every node shares (labels, grouping, contexts, depths, tiles, threading).
+/// Throws HostError with kOfxStatErrMissingHostFeature when the host offers none of the node's
+/// contexts.
 void describe_effect(const EffectDescriptor& descriptor, const EffectDefinition& node);
 
 }  // namespace crease::ofx
