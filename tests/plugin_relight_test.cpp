@@ -123,6 +123,22 @@ TEST_F(PluginRelight, EqualsCreaseRenderInEveryMode) {
   EXPECT_EQ(worst[0], 0);
 }
 
+// At a pixel aspect ratio of 2 the node's frame is twice as wide in canonical coordinates and
+// the camera's pixels in pixel coordinates: the program's image, every pixel of it.
+TEST_F(PluginRelight, NonSquarePixelsAreTheCamerasPixels) {
+  const auto worst = test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = relight_run(mode);
+        run.inputs["Detail"].par = 2;
+        run.project_par = 2;
+        run.project = {0, 0, 2 * kWidth, kHeight};
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) { return cli(mode, run); }, 0, 4);
+  ASSERT_EQ(worst.size(), 4u);
+  EXPECT_EQ(worst[0], 0);
+}
+
 TEST_F(PluginRelight, InteractiveRendersAreThePreview) {
   const RenderMode mode = standard_modes()[0];
   NodeRun run = relight_run(mode);

@@ -188,7 +188,8 @@ class RelightEffect final : public Effect {
   std::optional<OfxRectD> region_of_definition(const FrameArgs& a) override {
     try {
       const crease::Camera& c = scene(params(a.time), a.time)->file.scene.camera;
-      return OfxRectD{0, 0, double(c.width), double(c.height)};
+      // The output's pixels are the camera's, whatever their aspect ratio: the program's image.
+      return to_canonical({0, 0, c.width, c.height}, {}, pixel_aspect_ratio(*this, kOutput));
     } catch (const Error&) {
       return std::nullopt;  // the render reports it
     }

@@ -18,13 +18,16 @@ ClipImage fetch_image(const Effect& effect, const char* name, const RenderArgs& 
     if (required) throw_bad_input(fmt::format("the {} input is not connected", name));
     return ClipImage(clip, args.time, nullptr);  // the host's answer for an unconnected clip
   }
-  // Pixels are x/par canonical units wide: the host's clip says what its pixels are.
-  const double par = clip.properties().get_double_or(kOfxImagePropPixelAspectRatio, 1.0);
+  const double par = pixel_aspect_ratio(effect, name);
   const OfxRectD region = pixels ? to_canonical(*pixels, args.scale, par) : OfxRectD{};
   ClipImage image(clip, args.time, pixels ? &region : nullptr);
   if (image.empty() && required)
     throw_bad_input(fmt::format("the {} input has no image at time {}", name, args.time));
   return image;
+}
+
+double pixel_aspect_ratio(const Effect& effect, const char* clip) {
+  return effect.clip(clip).properties().get_double_or(kOfxImagePropPixelAspectRatio, 1.0);
 }
 
 void require_vectors(const InputPixels& pixels, const char* clip) {

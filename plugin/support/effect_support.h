@@ -22,6 +22,11 @@ namespace crease::ofx {
 ClipImage fetch_image(const Effect& effect, const char* clip, const RenderArgs& args,
                       const std::optional<OfxRectI>& pixels, bool required);
 
+/// The width of `clip`'s pixels over their height, as the host says (1 when it does not): a
+/// pixel is that many canonical units wide. The output's says how wide a frame of the node's
+/// own (a camera's pixels, a file's) is in canonical coordinates.
+double pixel_aspect_ratio(const Effect& effect, const char* clip);
+
 /// Throws BadInput naming the clip unless it holds vectors (RGB or RGBA).
 void require_vectors(const InputPixels& pixels, const char* clip);
 
