@@ -125,9 +125,10 @@ class DetailBlendEffect final : public Effect {
     const ParamValues p = params(a.time);
     if (p.get(kSource) == kMarkers) {
       try {
-        const std::shared_ptr<const FileBlend> blend = file_blend(p);
-        const OfxRectI r = from_rows(blend->set.data_window, blend->top);
-        return OfxRectD{double(r.x1), double(r.y1), double(r.x2), double(r.y2)};
+        const double par = pixel_aspect_ratio(*this, kOutput);
+        const std::shared_ptr<const FileBlend> blend = file_blend(p, par);
+        // The output's pixels are the maps'.
+        return to_canonical(from_rows(blend->set.data_window, blend->top), {}, par);
       } catch (const Error&) {
         return std::nullopt;  // the render reports it
       }
@@ -172,7 +173,8 @@ class DetailBlendEffect final : public Effect {
 
  private:
   void render_from_files(const RenderArgs& a, const ParamValues& p) {
-    const std::shared_ptr<const FileBlend> blend = file_blend(p);
+    const std::shared_ptr<const FileBlend> blend =
+        file_blend(p, pixel_aspect_ratio(*this, kOutput));
     const int k = reduction_factor(a.scale);
     // The full-resolution pixels this window covers, in the maps' rows.
     const OfxRectI full_window{a.window.x1 * k, a.window.y1 * k, a.window.x2 * k, a.window.y2 * k};
@@ -208,9 +210,9 @@ class DetailBlendEffect final : public Effect {
     if (weight) multiply_channel(out.view(), *weight, region, {3});
   }
 
-  // The markers file with the offsets applied (canonical offsets: x right, y up; marker pixels
-  // run y down).
-  static Markers offset_markers(const ParamValues& p, const std::string& file) {
+  // The markers file with the offsets applied. The offsets are canonical (x right, y up), the
+  // markers in the maps' pixels (y down), each `par` canonical units wide.
+  static Markers offset_markers(const ParamValues& p, const std::string& file, double par) {
     Markers markers = read_marker_file(file);
     for (int i = 0; i < kOffsets; ++i) {
       const MarkerOffset& m = marker_offsets()[std::size_t(i)];
@@ -225,19 +227,20 @@ class DetailBlendEffect final : public Effect {
         throw_bad_input(
             fmt::format("marker {} offset: {} has no marker named '{}'", i + 1, file, name));
       const auto row = Eigen::Index(it - markers.names.begin());
-      markers.positions(row, 0) += offset[0];
+      markers.positions(row, 0) += offset[0] / par;
       markers.positions(row, 1) -= offset[1];
     }
     return markers;
   }
 
-  std::shared_ptr<const FileBlend> file_blend(const ParamValues& p) const {
+  // `par`: the output's pixel aspect ratio, by which the offsets' x is divided.
+  std::shared_ptr<const FileBlend> file_blend(const ParamValues& p, double par) const {
     const std::string examples = p.get(kExamplesFile);
     const std::string markers_file = p.get(kMarkersFile);
     if (examples.empty() || markers_file.empty())
       throw_bad_input("markers mode needs the EXAMPLES.json and the markers file");
     const bool similarity = p.get(kSimilarity);
-    const Markers markers = offset_markers(p, markers_file);
+    const Markers markers = offset_markers(p, markers_file, par);
     std::string key = fmt::format("{}\n{}\n{}", examples, markers_file, similarity);
     for (int r = 0; r < markers.positions.rows(); ++r)
       for (int c = 0; c < markers.positions.cols(); ++c)
