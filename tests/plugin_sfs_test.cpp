@@ -7,6 +7,7 @@
 #include <string>
 
 #include <Eigen/Core>
+#include <Eigen/LU>
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
@@ -370,7 +371,7 @@ TEST(PluginShapeFromShading, APriorDepthEqualsCreaseSfsPriorDepth) {
   EXPECT_TRUE(has_message(r, "camera file")) << describe(r);
 }
 
-// Four lights with their RGB intensities, and the photos they give.
+// Lights with their RGB intensities (by default four), and the photos they give.
 struct LightSet {
   std::vector<Eigen::Vector3f> directions{
       {0.5f, 0.3f, 0.81f}, {-0.45f, 0.35f, 0.82f}, {0.05f, -0.55f, 0.83f}, {0.3f, -0.1f, 0.95f}};
@@ -378,7 +379,12 @@ struct LightSet {
       {1.0f, 1.0f, 1.0f}, {0.8f, 0.9f, 1.1f}, {1.2f, 1.1f, 0.9f}, {0.6f, 0.6f, 0.7f}};
   std::vector<Image> photos;
   Image mask;
-  LightSet() {
+  LightSet() { shoot(); }
+  LightSet(std::vector<Eigen::Vector3f> d, std::vector<Eigen::Vector3f> e)
+      : directions(std::move(d)), intensities(std::move(e)) {
+    shoot();
+  }
+  void shoot() {
     for (std::size_t i = 0; i < directions.size(); ++i) {
       Photo p = bumpy_photo(kData, directions[i].normalized());
       for (int y = kData.y0; y < kData.y1; ++y)
@@ -472,6 +478,43 @@ TEST(PluginPhotometricStereo, AlbedoEqualsCreaseSfsAlbedoOutputInEveryMode) {
         return run_cli(args, p + "_a.exr");
       },
       0, 1);
+}
+
+// A fresh node (no parameter touched) with its three required photos connected works: the
+// default directions of those lights are far from coplanar, and the node equals the program
+// given them as its lights file.
+TEST(PluginPhotometricStereo, AFreshNodeWithThreePhotosWorksWithTheDefaultLights) {
+  const PluginDeclaration d = declare_plugin("org.crease.PhotometricStereo");
+  ASSERT_EQ(d.status, 0) << d.failed_action;
+  std::vector<Eigen::Vector3f> directions;
+  for (int i = 1; i <= 3; ++i)
+    for (const DeclaredParam& p : d.params)
+      if (p.name == fmt::format("light{}_direction", i)) {
+        ASSERT_EQ(p.value.size(), 3u) << p.name;
+        directions.push_back(
+            Eigen::Vector3f(float(p.value[0]), float(p.value[1]), float(p.value[2])));
+      }
+  ASSERT_EQ(directions.size(), 3u);
+  Eigen::Matrix3f m;
+  for (int i = 0; i < 3; ++i) m.col(i) = directions[std::size_t(i)].normalized();
+  EXPECT_GT(std::abs(m.determinant()), 0.3f) << "the default lights are nearly coplanar";
+
+  TempDir dir;
+  const LightSet set(directions, std::vector<Eigen::Vector3f>(3, Eigen::Vector3f::Ones()));
+  test::expect_matches_cli(
+      [&](const RenderMode& mode) {
+        NodeRun run = stereo_run(set, mode);
+        run.values.clear();  // a fresh node
+        return run;
+      },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        const std::string p = (dir / mode.name).string();
+        std::vector<std::string> args = stereo_cli_args(set, run, p);
+        args.push_back("-o");
+        args.push_back(p + "_n.exr");
+        return run_cli(args, p + "_n.exr");
+      },
+      0, 2);
 }
 
 TEST(PluginPhotometricStereo, TooFewPhotosOrAMissingLightAreErrorsWithMessages) {

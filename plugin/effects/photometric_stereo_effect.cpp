@@ -35,6 +35,12 @@ struct LightInput {
   Double3DParam direction;
   RgbParam intensity;
 };
+
+// The default directions, around the view axis and 45° to 55° off it: the three required
+// lights' (top, lower left, lower right) far from coplanar, so that a fresh node with its photos
+// connected solves; the optional ones fill the gaps between them.
+constexpr std::array<std::array<double, 3>, kLights> kDefaultDirections{
+    {{0, 1, 1}, {-1, -1, 1}, {1, -1, 1}, {-1, 1, 1}, {1, 1, 1}, {-1, 0, 1}, {1, 0, 1}, {0, -1, 1}}};
 const std::array<LightInput, kLights>& light_inputs() {
   static const std::array<LightInput, kLights> inputs = [] {
     std::array<LightInput, kLights> n;
@@ -45,7 +51,7 @@ const std::array<LightInput, kLights>& light_inputs() {
            fmt::format("Light {} direction", i + 1),
            "Toward the light of this input's photo, camera space (x right, y up, z toward the "
            "camera); normalised",
-           {0, 0, 1},
+           kDefaultDirections[std::size_t(i)],
            {-1e6, 1e6, -1, 1}},
           {fmt::format("light{}_intensity", i + 1),
            fmt::format("Light {} intensity", i + 1),
