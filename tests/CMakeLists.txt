@@ -149,7 +149,7 @@ add_dependencies(plugin_sfs_test crease)
 crease_test(plugin_relight_test SOURCES plugin_relight_test.cpp plugin_test_support.cpp
             synthetic_meshes.cpp LIBS crease_ofx_test_host crease_program crease_io)
 add_dependencies(plugin_relight_test crease)
-# The descriptors as a host sees them: labels, contexts.
+# The descriptors as a host sees them: labels, contexts, pages and groups.
 crease_test(plugin_descriptor_test SOURCES plugin_descriptor_test.cpp LIBS crease_ofx_test_host)
 # docs/openfx.md: every effect's inputs and parameters as the bundle declares them.
 crease_test(plugin_docs_test SOURCES plugin_docs_test.cpp LIBS crease_ofx_test_host)

@@ -35,7 +35,7 @@ void describe(const EffectDescriptor& d) {
   d.add_clip(kNeutral, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, true);
   d.add_mask_clip(kMask);
   d.add_output_clip();
-  const ParamDefiner p = d.params();
+  const ParamDefiner p = d.params().page(kControlsPage);
   p.add(kMode);
   p.add(kStrength);
   p.add(kMix);

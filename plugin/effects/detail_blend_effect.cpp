@@ -90,7 +90,7 @@ const std::array<MarkerOffset, kOffsets>& marker_offsets() {
 const DoubleParam kMix{"mix", "Mix", "Scales the validity (A) with the mask", 1.0, {0, 1, 0, 1}};
 
 void describe(const EffectDescriptor& d) {
-  const ParamDefiner p = d.params();
+  const ParamDefiner p = d.params().page(kControlsPage);
   p.add(kSource);
   for (const ExampleInput& e : example_inputs()) {
     d.add_clip(e.clip.c_str(), {kOfxImageComponentRGBA, kOfxImageComponentRGB}, true);

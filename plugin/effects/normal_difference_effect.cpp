@@ -31,7 +31,7 @@ void describe(const EffectDescriptor& d) {
   d.add_clip(kNeutral, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, false);
   d.add_mask_clip(kMask);
   d.add_output_clip();
-  const ParamDefiner p = d.params();
+  const ParamDefiner p = d.params().page(kControlsPage);
   p.add(kHighpass);
   p.add(kMix);
   NormalChannels::describe(p);

@@ -32,6 +32,7 @@ constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 // alive for the host (it may hold the pointers).
 struct LightInput {
   std::string clip;
+  GroupParam group;
   Double3DParam direction;
   RgbParam intensity;
 };
@@ -47,6 +48,8 @@ const std::array<LightInput, kLights>& light_inputs() {
     for (int i = 0; i < kLights; ++i)
       n[std::size_t(i)] = {
           fmt::format("Light{}", i + 1),
+          {fmt::format("light{}_group", i + 1), fmt::format("Light {}", i + 1),
+           fmt::format("The light of the Light{} input's photo", i + 1)},
           {fmt::format("light{}_direction", i + 1),
            fmt::format("Light {} direction", i + 1),
            "Toward the light of this input's photo, camera space (x right, y up, z toward the "
@@ -71,18 +74,23 @@ const ChoiceParam kOutputParam{
     {"normals", "albedo"},
     kNormals};
 
+const PageParam kLightsPage{"lights_page", "Lights"};
+
 void describe(const EffectDescriptor& d) {
-  const ParamDefiner p = d.params();
+  const ParamDefiner params = d.params();
+  const ParamDefiner lights = params.page(kLightsPage);
   for (int i = 0; i < kLights; ++i) {
     const LightInput& n = light_inputs()[std::size_t(i)];
     d.add_clip(n.clip.c_str(),
                {kOfxImageComponentRGBA, kOfxImageComponentRGB, kOfxImageComponentAlpha},
                i >= kRequired);
-    p.add(n.direction);
-    p.add(n.intensity);
+    const ParamDefiner light = lights.group(n.group);
+    light.add(n.direction);
+    light.add(n.intensity);
   }
   d.add_mask_clip(kMask);
   d.add_output_clip();
+  const ParamDefiner p = params.page(kControlsPage);
   p.add(kOutputParam);
   DenoiseParams::describe(p);
   NormalChannels::describe(p);

@@ -81,6 +81,7 @@ const DoubleParam kSceneLightGain{"scene_light_gain",
 
 enum SlotType { kDirectional = 0, kSphere = 1, kEnvironment = 2 };
 struct LightSlot {
+  GroupParam group;
   BoolParam enabled;
   ChoiceParam type;
   Double3DParam direction, position;
@@ -94,6 +95,7 @@ const std::array<LightSlot, kLightSlots>& light_slots() {
     for (int i = 1; i <= kLightSlots; ++i) {
       const std::string name = fmt::format("light{}", i), label = fmt::format("Light {}", i);
       s[std::size_t(i - 1)] = {
+          {name + "_group", label, fmt::format("A light added to the scene's (slot{})", i)},
           {name, label,
            "Add this light to the scene's (named slot1, slot2, slot3 for the light AOV)", false},
           {name + "_type",
@@ -145,19 +147,26 @@ const BoolParam kInteractivePreview{
     "interactive_preview", "Preview when interactive",
     std::string(text::kPreview) + ", while the host renders for a viewer", true};
 
+const PageParam kScenePage{"scene_page", "Scene"};
+const PageParam kLightsPage{"lights_page", "Lights"};
+const PageParam kOutputPage{"output_page", "Output"};
+
 void describe(const EffectDescriptor& d) {
   // A texture is looked up anywhere: the whole image, never tiles.
   d.add_clip(kDetail, {kOfxImageComponentRGBA, kOfxImageComponentRGB}, true, false);
   d.add_output_clip();
-  const ParamDefiner p = d.params();
-  p.add(kSceneFile);
-  p.add(kSamples);
-  p.add(kDetailStrength);
-  p.add(kDetailMode);
-  p.add(kDetailMaterial);
-  p.add(kSceneLights);
-  p.add(kSceneLightGain);
+  const ParamDefiner params = d.params();
+  const ParamDefiner scene = params.page(kScenePage);
+  scene.add(kSceneFile);
+  scene.add(kSamples);
+  scene.add(kDetailStrength);
+  scene.add(kDetailMode);
+  scene.add(kDetailMaterial);
+  const ParamDefiner lights = params.page(kLightsPage);
+  lights.add(kSceneLights);
+  lights.add(kSceneLightGain);
   for (const LightSlot& slot : light_slots()) {
+    const ParamDefiner p = lights.group(slot.group);
     p.add(slot.enabled);
     p.add(slot.type);
     p.add(slot.direction);
@@ -166,11 +175,12 @@ void describe(const EffectDescriptor& d) {
     p.add(slot.colour);
     p.add(slot.intensity);
   }
-  p.add(kOutputParam).set_int(kOfxParamPropAnimates, 0);
-  p.add(kOutputLight);
+  const ParamDefiner output = params.page(kOutputPage);
+  output.add(kOutputParam).set_int(kOfxParamPropAnimates, 0);
+  output.add(kOutputLight);
   d.properties().set_strings(kOfxImageEffectPropClipPreferencesSlaveParam,
                              {kOutputParam.name.c_str()});
-  p.add(kInteractivePreview);
+  output.add(kInteractivePreview);
 }
 
 /// A scene file read once, with its geometry built: relighting reuses both.

@@ -105,7 +105,7 @@ void describe(const EffectDescriptor& d) {
   // The refinement against it reads the whole prior.
   d.add_clip(kPriorDepth, colour, true, false);
   d.add_output_clip();
-  const ParamDefiner p = d.params();
+  const ParamDefiner p = d.params().page(kControlsPage);
   p.add(kLight);
   p.add(kEstimateLight);
   p.add(kRange);

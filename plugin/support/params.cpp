@@ -2,6 +2,7 @@
 #include "plugin/support/params.h"
 
 #include <cmath>
+#include <utility>
 
 #include <fmt/format.h>
 
@@ -34,8 +35,27 @@ void finite(std::span<const double> v, const std::string& label) {
 
 }  // namespace
 
+const PageParam kControlsPage{"controls_page", "Controls"};
+
 ParamDefiner::ParamDefiner(OfxParamSetHandle set) : set_(set) {
   if (!set) throw HostError(kOfxStatErrBadHandle, "the host gave a null parameter set");
+}
+
+ParamDefiner::ParamDefiner(OfxParamSetHandle set, Page page, std::string parent)
+    : set_(set), page_(std::move(page)), parent_(std::move(parent)) {}
+
+ParamDefiner ParamDefiner::page(const PageParam& p) const {
+  OfxPropertySetHandle props = nullptr;
+  check(param_suite().paramDefine(set_, kOfxParamTypePage, p.name.c_str(), &props), "paramDefine",
+        p.name);
+  PropertySet page(props);
+  page.set_string(kOfxPropLabel, p.label);
+  return ParamDefiner(set_, {page, std::make_shared<int>(0)}, {});
+}
+
+ParamDefiner ParamDefiner::group(const GroupParam& g) const {
+  define(kOfxParamTypeGroup, g.name, g.label, g.hint);
+  return ParamDefiner(set_, page_, g.name);
 }
 
 PropertySet ParamDefiner::define(const char* type, const std::string& name,
@@ -46,6 +66,8 @@ PropertySet ParamDefiner::define(const char* type, const std::string& name,
   p.set_string(kOfxPropLabel, label);
   p.set_string(kOfxParamPropHint, hint);
   p.set_string(kOfxParamPropScriptName, name);
+  if (!parent_.empty()) p.set_string(kOfxParamPropParent, parent_);
+  if (page_.props) page_.props.set_string(kOfxParamPropPageChild, name, (*page_.children)++);
   return p;
 }
 

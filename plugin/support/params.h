@@ -3,6 +3,7 @@
 
 #include <array>
 #include <cfloat>
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -77,12 +78,34 @@ struct RgbParam {
   std::array<double, 3> value;
 };
 
+/// A page of the host's controls (kOfxParamTypePage, a tab): the parameters defined on it.
+struct PageParam {
+  std::string name, label;
+};
+
+/// The page of a node's parameters that need no page of their own.
+extern const PageParam kControlsPage;
+
+/// A group of parameters (kOfxParamTypeGroup) that hosts show together under its label, such as
+/// one light's.
+struct GroupParam {
+  std::string name, label, hint;
+};
+
 /// Defines parameters on an effect descriptor (Describe/DescribeInContext), in the order of the
 /// calls (hosts show them so). Each call returns the new parameter's property set for anything
-/// further; every host call is checked.
+/// further; every host call is checked. A definer may put what it defines on a page and in a
+/// group: page() and group() return such definers.
 class ParamDefiner {
  public:
   explicit ParamDefiner(OfxParamSetHandle set);
+
+  /// Defines a page; what the returned definer defines is on it (kOfxParamPropPageChild, in
+  /// order), a group's members too, since hosts that show pages but not groups need them listed.
+  ParamDefiner page(const PageParam& p) const;
+  /// Defines a group (on this definer's page); what the returned definer defines is in it
+  /// (kOfxParamPropParent) and on the same page.
+  ParamDefiner group(const GroupParam& g) const;
 
   PropertySet add(const DoubleParam& p) const;
   PropertySet add(const IntParam& p) const;
@@ -94,9 +117,17 @@ class ParamDefiner {
   PropertySet add(const RgbParam& p) const;
 
  private:
+  /// A page's property set and how many children it has so far (shared by the definers on it).
+  struct Page {
+    PropertySet props;
+    std::shared_ptr<int> children;
+  };
+  ParamDefiner(OfxParamSetHandle set, Page page, std::string parent);
   PropertySet define(const char* type, const std::string& name, const std::string& label,
                      const std::string& hint) const;
   OfxParamSetHandle set_;
+  Page page_;           ///< null props: no page
+  std::string parent_;  ///< the group; empty: none
 };
 
 /// Reads an instance's parameter values at one time (paramGetValueAtTime, as render actions
