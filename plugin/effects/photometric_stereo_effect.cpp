@@ -32,20 +32,29 @@ constexpr const char* kOutput = kOfxImageEffectOutputClipName;
 // alive for the host (it may hold the pointers).
 struct LightInput {
   std::string clip;
+  GroupParam group;
   Double3DParam direction;
   RgbParam intensity;
 };
+
+// The default directions, around the view axis and 45° to 55° off it: the three required
+// lights' (top, lower left, lower right) far from coplanar, so that a fresh node with its photos
+// connected solves; the optional ones fill the gaps between them.
+constexpr std::array<std::array<double, 3>, kLights> kDefaultDirections{
+    {{0, 1, 1}, {-1, -1, 1}, {1, -1, 1}, {-1, 1, 1}, {1, 1, 1}, {-1, 0, 1}, {1, 0, 1}, {0, -1, 1}}};
 const std::array<LightInput, kLights>& light_inputs() {
   static const std::array<LightInput, kLights> inputs = [] {
     std::array<LightInput, kLights> n;
     for (int i = 0; i < kLights; ++i)
       n[std::size_t(i)] = {
           fmt::format("Light{}", i + 1),
+          {fmt::format("light{}_group", i + 1), fmt::format("Light {}", i + 1),
+           fmt::format("The light of the Light{} input's photo", i + 1)},
           {fmt::format("light{}_direction", i + 1),
            fmt::format("Light {} direction", i + 1),
            "Toward the light of this input's photo, camera space (x right, y up, z toward the "
            "camera); normalised",
-           {0, 0, 1},
+           kDefaultDirections[std::size_t(i)],
            {-1e6, 1e6, -1, 1}},
           {fmt::format("light{}_intensity", i + 1),
            fmt::format("Light {} intensity", i + 1),
@@ -65,18 +74,23 @@ const ChoiceParam kOutputParam{
     {"normals", "albedo"},
     kNormals};
 
+const PageParam kLightsPage{"lights_page", "Lights"};
+
 void describe(const EffectDescriptor& d) {
-  const ParamDefiner p = d.params();
+  const ParamDefiner params = d.params();
+  const ParamDefiner lights = params.page(kLightsPage);
   for (int i = 0; i < kLights; ++i) {
     const LightInput& n = light_inputs()[std::size_t(i)];
     d.add_clip(n.clip.c_str(),
                {kOfxImageComponentRGBA, kOfxImageComponentRGB, kOfxImageComponentAlpha},
                i >= kRequired);
-    p.add(n.direction);
-    p.add(n.intensity);
+    const ParamDefiner light = lights.group(n.group);
+    light.add(n.direction);
+    light.add(n.intensity);
   }
   d.add_mask_clip(kMask);
   d.add_output_clip();
+  const ParamDefiner p = params.page(kControlsPage);
   p.add(kOutputParam);
   DenoiseParams::describe(p);
   NormalChannels::describe(p);
@@ -178,7 +192,7 @@ class PhotometricStereoEffect final : public Effect {
 }  // namespace
 
 const EffectDefinition kPhotometricStereoDefinition{
-    "PhotometricStereo",
+    "Photometric Stereo",
     "org.crease.PhotometricStereo",
     1,  // version 1.0
     0,

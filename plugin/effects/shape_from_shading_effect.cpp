@@ -33,7 +33,8 @@
 namespace crease::ofx {
 namespace {
 
-constexpr const char* kSource = "Source";
+// The Filter context's input, so that a host with only that context can run the node.
+constexpr const char* kSource = kOfxImageEffectSimpleSourceClipName;
 constexpr const char* kMask = "Mask";
 constexpr const char* kAlbedo = "Albedo";
 constexpr const char* kCalibration = "Calibration";
@@ -104,7 +105,7 @@ void describe(const EffectDescriptor& d) {
   // The refinement against it reads the whole prior.
   d.add_clip(kPriorDepth, colour, true, false);
   d.add_output_clip();
-  const ParamDefiner p = d.params();
+  const ParamDefiner p = d.params().page(kControlsPage);
   p.add(kLight);
   p.add(kEstimateLight);
   p.add(kRange);
@@ -394,7 +395,7 @@ class ShapeFromShadingEffect final : public Effect {
 }  // namespace
 
 const EffectDefinition kShapeFromShadingDefinition{
-    "ShapeFromShading",
+    "Shape From Shading",
     "org.crease.ShapeFromShading",
     1,  // version 1.0
     0,
@@ -406,6 +407,7 @@ const EffectDefinition kShapeFromShadingDefinition{
     &describe,
     [](OfxImageEffectHandle h) -> std::unique_ptr<Effect> {
       return std::make_unique<ShapeFromShadingEffect>(h);
-    }};
+    },
+    /*filter=*/true};
 
 }  // namespace crease::ofx
