@@ -21,6 +21,16 @@ if(CREASE_WERROR)
   target_compile_options(crease_options INTERFACE -Werror)
 endif()
 
+if(CREASE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "CREASE_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
+  endif()
+  target_compile_options(crease_options INTERFACE
+    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
+    -fno-omit-frame-pointer -Wno-unknown-warning-option)
+  target_link_options(crease_options INTERFACE -fsanitize=address,undefined)
+endif()
+
 if(CREASE_SANITIZE)
   target_compile_options(crease_options INTERFACE
     -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)

@@ -175,3 +175,5 @@ add_test(NAME lookdev_report_browser_test
          COMMAND ${CREASE_SYSTEM_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/lookdev_report_test.py
                  $<TARGET_FILE:crease>)
 set_tests_properties(lookdev_report_browser_test PROPERTIES TIMEOUT 120 SKIP_RETURN_CODE 77)
+# Every parser's fuzz target, replaying its corpus.
+add_subdirectory(fuzz)

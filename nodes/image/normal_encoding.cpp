@@ -29,7 +29,9 @@ void decode_normals(const ImageView& dst, const ConstImageView& src, const Rect&
   require_permutation(encoding, "decode_normals");
   if (dst.channels() < 4 || src.channels() < 3)
     throw_processing("decode_normals: needs an RGB or RGBA source and an RGBA destination");
-  const auto& [channel, sign, packed] = encoding;
+  const auto& channel = encoding.channel;
+  const auto& sign = encoding.sign;
+  const bool packed = encoding.packed;
   parallel_rows(region, [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y)
       for (int x = region.x0; x < region.x1; ++x) {
@@ -53,7 +55,9 @@ void encode_normals(const ImageView& normals, const Rect& region, const NormalEn
   require_covers(normals, region, "encode_normals", "normals");
   require_permutation(encoding, "encode_normals");
   if (normals.channels() < 3) throw_processing("encode_normals: needs RGB normals");
-  const auto& [channel, sign, packed] = encoding;
+  const auto& channel = encoding.channel;
+  const auto& sign = encoding.sign;
+  const bool packed = encoding.packed;
   parallel_rows(region, [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y)
       for (int x = region.x0; x < region.x1; ++x) {

@@ -10,7 +10,13 @@ SfsNormalRow sfs_normal_row(SfsIsa isa) {
 }
 
 SfsIsa sfs_fastest_isa() {
-  static const SfsIsa isa = __builtin_cpu_supports("x86-64-v4") ? SfsIsa::avx512 : SfsIsa::avx2;
+  // x86-64-v4 is these five AVX-512 subsets (spelled out: clang 14 knows no level names here).
+  static const SfsIsa isa =
+      __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512bw") &&
+              __builtin_cpu_supports("avx512cd") && __builtin_cpu_supports("avx512dq") &&
+              __builtin_cpu_supports("avx512vl")
+          ? SfsIsa::avx512
+          : SfsIsa::avx2;
   return isa;
 }
 

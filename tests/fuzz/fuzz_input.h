@@ -1,0 +1,47 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <string>
+#include <string_view>
+
+#include <unistd.h>
+
+#include "nodes/error.h"
+
+namespace crease::fuzz {
+
+/// The bytes libFuzzer gives, written to a file named `name` in a folder of this process's own
+/// (the readers take paths, as the CLI does), then `read` called on it. A crease::Error is the
+/// reader refusing the input, which is what bad input must get; anything else that escapes (a
+/// library's exception, a crash, a sanitizer's report, an allocation past libFuzzer's limit)
+/// is a finding, and aborts so that libFuzzer keeps the input.
+inline void read_as_file(const std::uint8_t* data, std::size_t size, std::string_view name,
+                         const std::function<void(const std::filesystem::path&)>& read) {
+  static const std::filesystem::path folder = [] {
+    std::filesystem::path f =
+        std::filesystem::temp_directory_path() / ("crease-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(f);
+    return f;
+  }();
+  const std::filesystem::path path = folder / std::string(name);
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
+  }
+  try {
+    read(path);
+  } catch (const Error&) {
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "escaped: %s\n", e.what());
+    std::abort();
+  }
+}
+
+}  // namespace crease::fuzz
