@@ -276,13 +276,16 @@ TEST(PluginDetailBlend, ExampleInputsWithWeightsEqualCreaseBlendWeights) {
       0, 2);
 }
 
-TEST(PluginDetailBlend, MarkersModeEqualsCreaseBlendMarkersWithOffsets) {
+// The node in markers mode with "mouth" moved by (1.5, 2) canonical (x right, y up) against
+// `crease blend --markers` on the frame with the marker moved by hand: at `par` a pixel is `par`
+// canonical units wide, so 1.5 canonical is 1.5 / par px right, and 2 px up, which in the file's
+// rows (y down) is y − 2. The mouth is at x = 26.2 in the frame.
+void expect_markers_mode_matches_the_cli(double par) {
   TempDir dir;
   const ExpressionSpace space(dir.path());
-  // The node moves "mouth" by (1.5, 2) canonical (x right, y up): 1.5 px right, 2 px up, which
-  // in the file's rows (y down) is y − 2.
   const fs::path offset_frame = test::write_text(
-      dir / "moved.csv", space.csv({{20.1, 8.0}, {27.7, 27.9}, {25.9, 39.3}, {27.0, 20.1}}));
+      dir / "moved.csv",
+      space.csv({{20.1, 8.0}, {26.2 + 1.5 / par, 27.9}, {25.9, 39.3}, {27.0, 20.1}}));
   const fs::path full = dir / "full.exr";
   const test::RunResult cli = test::run_crease(
       {"blend", space.examples.string(), "--markers", offset_frame.string(), "-o", full.string()});
@@ -297,7 +300,8 @@ TEST(PluginDetailBlend, MarkersModeEqualsCreaseBlendMarkersWithOffsets) {
         run.strings["marker1_name"] = "mouth";
         run.values["marker1_offset"] = {1.5, 2.0};
         run.output_top = test::top_at_scale(kTop, mode);
-        run.project = {0, 0, 64, kTop};
+        run.project = {0, 0, 64 * par, kTop};
+        run.project_par = par;
         return run;
       },
       [&](const RenderMode& mode, const NodeRun&) {
@@ -312,40 +316,13 @@ TEST(PluginDetailBlend, MarkersModeEqualsCreaseBlendMarkersWithOffsets) {
   EXPECT_EQ(worst[0], 0);
 }
 
-// At a pixel aspect ratio of 2 an offset of (1.5, 2) canonical moves the marker 0.75 pixels
-// right (a pixel is 2 canonical units wide) and 2 up, and the frame is the maps' pixels.
+TEST(PluginDetailBlend, MarkersModeEqualsCreaseBlendMarkersWithOffsets) {
+  expect_markers_mode_matches_the_cli(1.0);
+}
+
+// At a pixel aspect ratio of 2 the offset's x is divided by 2, and the frame is the maps' pixels.
 TEST(PluginDetailBlend, MarkerOffsetsAreCanonicalAtNonSquarePixels) {
-  TempDir dir;
-  const ExpressionSpace space(dir.path());
-  const fs::path offset_frame = test::write_text(
-      dir / "moved.csv", space.csv({{20.1, 8.0}, {26.95, 27.9}, {25.9, 39.3}, {27.0, 20.1}}));
-  const fs::path full = dir / "full.exr";
-  const test::RunResult cli = test::run_crease(
-      {"blend", space.examples.string(), "--markers", offset_frame.string(), "-o", full.string()});
-  ASSERT_EQ(cli.code, 0) << cli;
-  const auto worst = test::expect_matches_cli(
-      [&](const RenderMode& mode) {
-        NodeRun run;
-        run.plugin = "org.crease.DetailBlend";
-        run.values["source"] = {1};
-        run.strings["examples_file"] = space.examples.string();
-        run.strings["markers_file"] = space.frame.string();
-        run.strings["marker1_name"] = "mouth";
-        run.values["marker1_offset"] = {1.5, 2.0};
-        run.output_top = test::top_at_scale(kTop, mode);
-        run.project = {0, 0, 128, kTop};
-        run.project_par = 2;
-        return run;
-      },
-      [&](const RenderMode& mode, const NodeRun&) {
-        if (mode.scale == 1) return full;
-        const fs::path half = dir / (mode.name + "_half.exr");
-        test::write_exr(half, test::half_resolution(test::read_rgba(full)));
-        return half;
-      },
-      0, 2);
-  ASSERT_EQ(worst.size(), 4u);
-  EXPECT_EQ(worst[0], 0);
+  expect_markers_mode_matches_the_cli(2.0);
 }
 
 TEST(PluginDetailBlend, BadFilesAndMarkersAreErrorsWithMessages) {
