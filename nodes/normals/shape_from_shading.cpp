@@ -38,9 +38,10 @@ void shade_row(const SfsFormula& formula, const float* intensity, std::ptrdiff_t
     const float a = kAlbedo ? albedo[x * as] : 1.0f;
     const float s = kAlbedo ? i / a : i;
     const bool inside = !kMask || mask[x * ms] > 0.5f;
-    const bool usable = inside & finite(i) & (a > 0) & finite(s);
+    // Bitwise on ints, not && on bools: no branch per pixel, so the loop vectorises.
+    const int usable = int(inside) & int(finite(i)) & int(a > 0) & int(finite(s));
     shading[x] = usable ? s : f.imin;
-    if (kAlbedo) lit[x] = usable & (i < f.saturation) & (s > f.imin) ? 1.0f : 0.0f;
+    if (kAlbedo) lit[x] = (usable & int(i < f.saturation) & int(s > f.imin)) ? 1.0f : 0.0f;
   }
 }
 
