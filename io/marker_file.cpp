@@ -139,6 +139,9 @@ Markers read_marker_file(const fs::path& path) {
                                     axis, fields[0], fields[std::size_t(c)]));
       values.push_back(*v);
     }
+    if (names.size() == std::size_t(kMaxMarkers))
+      throw_bad_input(fmt::format("{}:{}: more than {} markers; a markers file holds at most {}",
+                                  file, line, kMaxMarkers, kMaxMarkers));
     names.push_back(fields[0]);
   }
   if (in.bad()) throw_bad_input(fmt::format("{}: reading failed", file));

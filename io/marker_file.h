@@ -17,8 +17,13 @@ namespace crease {
 /// Throws BadInput naming the file and line (`neutral.csv:4: ...`) for: a missing or unreadable
 /// file, a first line that is not one of the two headers, a row with the wrong number of fields,
 /// an empty name, a coordinate that is not a finite number (NaN, inf, text), a name that appears
-/// twice (naming the line of the first), an unterminated quote, and a file with no markers.
+/// twice (naming the line of the first), an unterminated quote, a file with no markers, and one
+/// with more than kMaxMarkers.
 Markers read_marker_file(const std::filesystem::path& path);
+
+/// The most markers a file may hold: a face carries tens to a few hundred, and the naming and
+/// solving steps cost more than linear time in the count (a 10⁶-marker layout ran for minutes).
+inline constexpr int kMaxMarkers = 10000;
 
 /// Writes `markers` as a markers CSV (2 or 3 columns, as markers.dimensions()) through `out`
 /// and commits it. Coordinates are written in the shortest form that reads back to the same

@@ -134,6 +134,22 @@ TEST(MarkerFile, ErrorsNameTheFileAndLine) {
   expect_bad_input([&] { read_marker_file(dir.path()); }, {"is a folder"});
 }
 
+TEST(MarkerFile, AtMostTenThousandMarkers) {
+  // A 10⁶-marker layout kept `markers detect` busy for minutes: the file is refused at the row
+  // past the limit, and a file of exactly the limit reads.
+  TempDir dir;
+  std::string text = "name,x,y\n";
+  for (int i = 0; i < kMaxMarkers; ++i) text += fmt::format("m{},{},{}\n", i, i % 100, i / 100);
+  const fs::path full = write(dir / "full.csv", text);
+  EXPECT_EQ(read_marker_file(full).size(), kMaxMarkers);
+  const fs::path over = write(dir / "over.csv", text + "one_more,1,2\n");
+  std::string message;
+  EXPECT_EQ(test::error_kind_of([&] { read_marker_file(over); }, &message), ErrorKind::BadInput);
+  EXPECT_NE(message.find(fmt::format("over.csv:{}: more than 10000 markers", kMaxMarkers + 2)),
+            std::string::npos)
+      << message;
+}
+
 TEST(MarkerFile, WriterRefusesWhatCouldNotBeReadBack) {
   TempDir dir;
   auto attempt = [&](const Markers& m) {
