@@ -22,7 +22,7 @@ namespace crease {
 Markers read_marker_file(const std::filesystem::path& path);
 
 /// The most markers a file may hold: a face carries tens to a few hundred, and the naming and
-/// solving steps cost more than linear time in the count (a 10⁶-marker layout ran for minutes).
+/// solving steps cost more than linear time in the count (a 10⁶-marker layout had not finished after 30 s).
 inline constexpr int kMaxMarkers = 10000;
 
 /// Writes `markers` as a markers CSV (2 or 3 columns, as markers.dimensions()) through `out`
