@@ -21,8 +21,8 @@ namespace crease {
 /// with more than kMaxMarkers.
 Markers read_marker_file(const std::filesystem::path& path);
 
-/// The most markers a file may hold: a face carries tens to a few hundred, and the naming and
-/// solving steps cost more than linear time in the count (a 10⁶-marker layout had not finished after 30 s).
+/// The most markers a file may hold: a face carries tens to a few hundred, and `markers detect`
+/// with a 10⁶-marker layout had not finished after 30 s.
 inline constexpr int kMaxMarkers = 10000;
 
 /// Writes `markers` as a markers CSV (2 or 3 columns, as markers.dimensions()) through `out`
