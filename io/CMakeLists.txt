@@ -11,6 +11,7 @@ add_library(crease_io STATIC
   data_image_file.cpp
   display_image.cpp
   examples_file.cpp
+  exr_structure.cpp
   frame_set.cpp
   image_file.cpp
   input_file.cpp

@@ -10,6 +10,7 @@
 #include <OpenImageIO/imageio.h>
 #include <fmt/format.h>
 
+#include "io/exr_structure.h"
 #include "io/input_file.h"
 #include "io/text_list.h"
 #include "nodes/error.h"
@@ -51,6 +52,12 @@ std::string join(const std::vector<std::string>& names) {
 std::unique_ptr<OIIO::ImageInput> open_input(const fs::path& path) {
   // Image files have no size cap: their headers are checked against their size instead.
   require_input_file(path, "image", std::numeric_limits<std::uintmax_t>::max());
+  check_exr_structure(path);
+  // Only the reader the name implies: by default OpenImageIO offers a file its reader refuses to
+  // every other reader in turn (TIFF, DICOM, FITS, …), parsers of bytes nobody meant as their
+  // format, whose errors then replace the one that names the real problem.
+  static const bool by_name_only = OIIO::attribute("try_all_readers", 0);
+  (void)by_name_only;
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) {
     std::string why = OIIO::geterror();

@@ -576,6 +576,21 @@ TEST(ImageFile, TextFileNamedExr) {
   expect_bad_input(error_of([&] { read_headers(path); }), path);
 }
 
+// A file is read by the reader its name implies and no other: a real PNG named .exr is not an
+// OpenEXR file, and no other reader is offered the bytes.
+TEST(ImageFile, AnImageIsReadOnlyByTheFormatItsNameSays) {
+  TempDir dir;
+  write_png(dir / "real.png", 6, 4, 3, std::vector<std::uint8_t>(6 * 4 * 3, 100));
+  ASSERT_NO_THROW(read_image(dir / "real.png"));
+  fs::copy_file(dir / "real.png", dir / "named.exr");
+  const std::optional<Error> why = error_of([&] { read_image(dir / "named.exr"); });
+  expect_bad_input(why, dir / "named.exr");
+  ASSERT_TRUE(why);
+  EXPECT_NE(std::string(why->what()).find("not an OpenEXR file"), std::string::npos) << why->what();
+  fs::copy_file(dir / "real.png", dir / "named.unknown");
+  expect_bad_input(error_of([&] { read_headers(dir / "named.unknown"); }), dir / "named.unknown");
+}
+
 TEST(ImageFile, FolderIsNotAnImage) {
   TempDir dir;
   fs::create_directory(dir / "folder.exr");

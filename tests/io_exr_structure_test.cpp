@@ -1,0 +1,194 @@
+// SPDX-License-Identifier: Apache-2.0
+// check_exr_structure against files OpenImageIO writes (scanline, tiled, multi-part: all pass)
+// and the same files with one claim rewritten by hand to exceed what the file holds.
+#include <cstdint>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
+
+#include <OpenImageIO/imageio.h>
+#include <gtest/gtest.h>
+
+#include "io/exr_structure.h"
+#include "io/image_file.h"
+#include "nodes/error.h"
+#include "tests/expect_error.h"
+#include "tests/test_support.h"
+
+namespace crease {
+namespace {
+namespace fs = std::filesystem;
+using test::contains;
+using test::error_of;
+using test::TempDir;
+
+using Bytes = std::string;
+
+Bytes load(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  return Bytes(std::istreambuf_iterator<char>(in), {});
+}
+void save(const fs::path& p, const Bytes& b) {
+  std::ofstream(p, std::ios::binary) << b;
+}
+
+void put_int32(Bytes& b, std::size_t at, std::int32_t v) {
+  for (int i = 0; i < 4; ++i) b[at + std::size_t(i)] = char((std::uint32_t(v) >> (8 * i)) & 0xff);
+}
+Bytes int32(std::int32_t v) {
+  Bytes b(4, '\0');
+  put_int32(b, 0, v);
+  return b;
+}
+
+// Where the value of attribute `name` of type `type` starts (after its size), or npos.
+std::size_t value_of(const Bytes& b, const std::string& name, const std::string& type) {
+  const std::string key = name + '\0' + type + '\0';
+  const std::size_t at = b.find(key);
+  return at == Bytes::npos ? at : at + key.size() + 4;
+}
+
+// An RGB half image of w × h written by OpenImageIO (tiled when `tile` > 0), `parts` subimages.
+fs::path write_exr(const fs::path& path, int w, int h, const std::string& compression, int tile,
+                   int parts = 1) {
+  std::vector<OIIO::ImageSpec> specs;
+  for (int p = 0; p < parts; ++p) {
+    OIIO::ImageSpec spec(w, h, 3, OIIO::TypeDesc::HALF);
+    spec.attribute("compression", compression);
+    spec.attribute("oiio:subimagename", "part" + std::to_string(p));
+    if (tile > 0) spec.tile_width = spec.tile_height = tile;
+    specs.push_back(spec);
+  }
+  auto out = OIIO::ImageOutput::create(path.string());
+  EXPECT_TRUE(out->open(path.string(), int(specs.size()), specs.data())) << out->geterror();
+  std::vector<float> pixels(std::size_t(w * h * 3), 0.25f);
+  for (int p = 0; p < parts; ++p) {
+    if (p > 0) {
+      EXPECT_TRUE(
+          out->open(path.string(), specs[std::size_t(p)], OIIO::ImageOutput::AppendSubimage));
+    }
+    EXPECT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, pixels.data())) << out->geterror();
+  }
+  out->close();
+  return path;
+}
+
+void expect_refused(const fs::path& p, const std::vector<std::string>& words) {
+  const std::optional<Error> e = error_of([&] { check_exr_structure(p); });
+  ASSERT_TRUE(e) << p << " was not refused";
+  EXPECT_EQ(e->kind(), ErrorKind::BadInput);
+  EXPECT_TRUE(contains(e->what(), p.string())) << e->what();
+  for (const auto& w : words) EXPECT_TRUE(contains(e->what(), w)) << w << ": " << e->what();
+  // The image reader refuses it with the same message before OpenEXR sees it.
+  const std::optional<Error> r = error_of([&] { read_headers(p); });
+  ASSERT_TRUE(r);
+  EXPECT_EQ(std::string(r->what()), std::string(e->what()));
+}
+
+TEST(ExrStructure, FilesOpenImageIOWritesPass) {
+  TempDir dir;
+  for (const auto& [name, compression, tile, parts] :
+       std::vector<std::tuple<std::string, std::string, int, int>>{{"scan_none.exr", "none", 0, 1},
+                                                                   {"scan_zip.exr", "zip", 0, 1},
+                                                                   {"scan_dwab.exr", "dwab", 0, 1},
+                                                                   {"tiled.exr", "piz", 16, 1},
+                                                                   {"parts.exr", "zip", 0, 3}}) {
+    const fs::path p = write_exr(dir / name, 61, 47, compression, tile, parts);
+    EXPECT_NO_THROW(check_exr_structure(p)) << name;
+    EXPECT_NO_THROW(read_image(p)) << name;
+  }
+}
+
+TEST(ExrStructure, FilesThatAreNotExrAreNotLookedAt) {
+  TempDir dir;
+  save(dir / "a.exr", "this is not an image\n");
+  save(dir / "empty.exr", "");
+  EXPECT_NO_THROW(check_exr_structure(dir / "a.exr"));
+  EXPECT_NO_THROW(check_exr_structure(dir / "empty.exr"));
+  EXPECT_NO_THROW(check_exr_structure(dir / "missing.exr"));
+}
+
+TEST(ExrStructure, AnAttributeLargerThanTheRestOfTheFileIsRefused) {
+  TempDir dir;
+  Bytes b = load(write_exr(dir / "ok.exr", 16, 16, "zip", 0));
+  const std::size_t at = value_of(b, "channels", "chlist");
+  ASSERT_NE(at, Bytes::npos);
+  for (std::int32_t size : {2000000000, -5}) {
+    put_int32(b, at - 4, size);
+    save(dir / "bomb.exr", b);
+    expect_refused(dir / "bomb.exr", {"'channels'", "claims " + std::to_string(size) + " bytes"});
+  }
+}
+
+TEST(ExrStructure, AnOffsetTableLargerThanTheFileIsRefused) {
+  TempDir dir;
+  // 1 × 2²⁸ scanlines uncompressed: 2²⁸ chunks, 2 GiB of offsets, in a file of a few hundred
+  // bytes.
+  Bytes b = load(write_exr(dir / "scan.exr", 16, 16, "none", 0));
+  std::size_t at = value_of(b, "dataWindow", "box2i");
+  ASSERT_NE(at, Bytes::npos);
+  put_int32(b, at + 12, (1 << 28) - 1);
+  save(dir / "tall.exr", b);
+  expect_refused(dir / "tall.exr", {"268435456 chunks"});
+
+  // ZIP's 16 lines a chunk: the same window is 2²⁴ chunks.
+  b = load(write_exr(dir / "zip.exr", 16, 16, "zip", 0));
+  put_int32(b, value_of(b, "dataWindow", "box2i") + 12, (1 << 28) - 1);
+  save(dir / "tall_zip.exr", b);
+  expect_refused(dir / "tall_zip.exr", {"16777216 chunks"});
+
+  // Tiles of 1 × 1 over 2³¹ × 2³¹ pixels: 2⁶² tiles, whose count overflows no counter.
+  b = load(write_exr(dir / "tiled.exr", 32, 32, "zip", 16));
+  at = value_of(b, "tiles", "tiledesc");
+  ASSERT_NE(at, Bytes::npos);
+  put_int32(b, at, 1);
+  put_int32(b, at + 4, 1);
+  at = value_of(b, "dataWindow", "box2i");
+  put_int32(b, at, -(1 << 30));
+  put_int32(b, at + 4, -(1 << 30));
+  put_int32(b, at + 8, (1 << 30) - 1);
+  put_int32(b, at + 12, (1 << 30) - 1);
+  save(dir / "tiny_tiles.exr", b);
+  expect_refused(dir / "tiny_tiles.exr", {"4611686018427387904 chunks"});
+
+  // A multi-part file's chunkCount.
+  b = load(write_exr(dir / "parts.exr", 16, 16, "zip", 0, 2));
+  at = value_of(b, "chunkCount", "int");
+  ASSERT_NE(at, Bytes::npos);
+  put_int32(b, at, 1 << 30);
+  save(dir / "parts_bomb.exr", b);
+  expect_refused(dir / "parts_bomb.exr", {"chunks"});
+}
+
+// Built by hand: the magic number, version 2, then one attribute.
+Bytes one_attribute(const std::string& name, const std::string& type, const Bytes& value) {
+  return Bytes("\x76\x2f\x31\x01", 4) + int32(2) + name + '\0' + type + '\0' +
+         int32(std::int32_t(value.size())) + value + '\0';
+}
+
+TEST(ExrStructure, APreviewClaimingMorePixelsThanItHoldsIsRefused) {
+  TempDir dir;
+  save(dir / "preview.exr", one_attribute("preview", "preview", int32(65535) + int32(65535)));
+  expect_refused(dir / "preview.exr", {"65535×65535 pixels in 8 bytes"});
+  // A preview whose pixels are all there passes (and the file then fails in OpenEXR for its
+  // missing attributes, not here).
+  save(dir / "small.exr",
+       one_attribute("preview", "preview", int32(2) + int32(1) + Bytes(8, '\x7f')));
+  EXPECT_NO_THROW(check_exr_structure(dir / "small.exr"));
+}
+
+TEST(ExrStructure, OverlongAndUnterminatedNamesAreRefused) {
+  TempDir dir;
+  save(dir / "long.exr", one_attribute(std::string(40, 'n'), "int", int32(1)));
+  expect_refused(dir / "long.exr", {"longer than 31 bytes"});
+  save(dir / "cut.exr", Bytes("\x76\x2f\x31\x01", 4) + int32(2) + "channe");
+  expect_refused(dir / "cut.exr", {"ends inside an attribute name"});
+}
+
+}  // namespace
+}  // namespace crease
