@@ -5,8 +5,9 @@
 # Running another program with its output captured: `crease farm` and the CLI tests share it.
 add_library(crease_program STATIC runtime/program.cpp)
 target_link_libraries(crease_program PUBLIC crease_options)
-add_executable(crease
-  main.cpp
+# Every subcommand and what runs them, as a library: the program is main.cpp on it, and the
+# fuzz target of pipeline steps (tests/fuzz) parses step command lines with the same code.
+add_library(crease_cli STATIC
   runtime/command_list.cpp
   runtime/command_runner.cpp
   runtime/number_checks.cpp
@@ -33,7 +34,9 @@ add_executable(crease
   commands/sfs.cpp
   commands/solve.cpp
   commands/triangulate.cpp)
-target_link_libraries(crease PRIVATE
+target_link_libraries(crease_cli PUBLIC
   crease_method crease_lookdev crease_renderer crease_pipeline crease_program crease_sample crease_evaluation
   crease_io CLI11::CLI11 nlohmann_json::nlohmann_json fmt::fmt)
+add_executable(crease main.cpp)
+target_link_libraries(crease PRIVATE crease_cli)
 install(TARGETS crease RUNTIME DESTINATION bin)

@@ -21,20 +21,31 @@ if(CREASE_WERROR)
   target_compile_options(crease_options INTERFACE -Werror)
 endif()
 
+# The sanitizer build: AddressSanitizer and UBSan, with the debug assertions on (-UNDEBUG over
+# the build type's -DNDEBUG) but not Eigen's own (EIGEN_NO_DEBUG: a check on every coefficient
+# access inside its sparse factorisations, which the suite runs for minutes), and line tables
+# only for debug information (all a report's stack needs). CREASE_FUZZ adds libFuzzer's coverage
+# instrumentation to every target, so the same build holds the test suite and the fuzz targets.
+if(CREASE_FUZZ AND NOT CREASE_SANITIZE)
+  message(FATAL_ERROR "CREASE_FUZZ is part of the sanitizer build: add -DCREASE_SANITIZE=ON")
+endif()
+if(CREASE_SANITIZE)
+  target_compile_options(crease_options INTERFACE
+    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+    -UNDEBUG -DEIGEN_NO_DEBUG)
+  target_link_options(crease_options INTERFACE -fsanitize=address,undefined)
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    target_compile_options(crease_options INTERFACE -gline-tables-only)
+  else()
+    target_compile_options(crease_options INTERFACE -g1)
+  endif()
+endif()
 if(CREASE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "CREASE_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
   endif()
-  target_compile_options(crease_options INTERFACE
-    -fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=undefined
-    -fno-omit-frame-pointer -Wno-unknown-warning-option)
-  target_link_options(crease_options INTERFACE -fsanitize=address,undefined)
-endif()
-
-if(CREASE_SANITIZE)
-  target_compile_options(crease_options INTERFACE
-    -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
-  target_link_options(crease_options INTERFACE -fsanitize=address,undefined)
+  target_compile_options(crease_options INTERFACE -fsanitize=fuzzer-no-link
+                                                  -Wno-unknown-warning-option)
 endif()
 target_include_directories(crease_options INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(crease_options INTERFACE

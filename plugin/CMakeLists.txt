@@ -27,8 +27,12 @@ set_target_properties(crease_ofx PROPERTIES
   LIBRARY_OUTPUT_DIRECTORY ${CREASE_OFX_BUNDLE_DIR}/Contents/Linux-x86-64
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(crease_ofx PRIVATE crease_method crease_renderer crease_io crease_nodes Imath::Imath fmt::fmt)
-target_link_options(crease_ofx PRIVATE
-  -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map -Wl,--no-undefined)
+target_link_options(crease_ofx PRIVATE -Wl,--version-script=${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
+# Every symbol resolved at link time; except under clang's sanitizers, whose runtime lives in the
+# program that loads the bundle (the test host), not in a library the bundle could name.
+if(NOT (CREASE_SANITIZE AND CMAKE_CXX_COMPILER_ID STREQUAL "Clang"))
+  target_link_options(crease_ofx PRIVATE -Wl,--no-undefined)
+endif()
 set_property(TARGET crease_ofx APPEND PROPERTY LINK_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/exports.map)
 
 # Install: NAME.ofx.bundle/Contents/Linux-x86-64/NAME.ofx, the OCIO config in Contents/Resources

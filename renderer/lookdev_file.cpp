@@ -36,7 +36,8 @@ void read_material_overrides(const JsonValue& overrides, LookdevVariant& variant
                              const std::vector<SceneMesh>& meshes, const Reader& reader) {
   if (!overrides.json().is_object())
     overrides.fail("expected an object of material names and their overrides");
-  for (const auto& [name, json] : overrides.json().items()) {
+  for (const auto& item : overrides.json().items()) {
+    const std::string& name = item.key();
     const JsonValue o = overrides[name];
     auto it = std::find_if(variant.materials.begin(), variant.materials.end(),
                            [&](const Material& m) { return m.name == name; });

@@ -167,6 +167,11 @@ crease_test(nodes_contact_sheet_test SOURCES nodes_contact_sheet_test.cpp LIBS c
 crease_test(cli_demo_test SOURCES cli_demo_test.cpp
             LIBS crease_program crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_demo_test crease)
+# The longest tests start first (CTest runs higher COST first when it has no timings of its own,
+# as in a fresh build), so that the short ones share the other cores with them instead of
+# leaving them to run alone at the end.
+set_tests_properties(cli_demo_test PROPERTIES COST 1000)
+set_tests_properties(nodes_sfs_refinement_test PROPERTIES COST 500)
 # The lookdev HTML report: its baked display views, its data files, and the page in a browser.
 crease_test(lookdev_report_test SOURCES lookdev_display_lut_test.cpp lookdev_report_data_test.cpp
             LIBS crease_lookdev crease_io ZLIB::ZLIB Imath::Imath nlohmann_json::nlohmann_json)

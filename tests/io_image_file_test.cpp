@@ -687,7 +687,9 @@ TEST(InputFile, EveryReaderRefusesDevicesPipesAndFolders) {
       {"OBJ file", [](const fs::path& p) { read_mesh_file(p); }},
       {"JSON file", [](const fs::path& p) { read_pipeline_graph(p); }},
       {"image", [](const fs::path& p) { read_image(p); }}};
-  for (const auto& [what, read] : readers) {
+  for (const auto& reader : readers) {
+    const char* what = reader.first;
+    const auto& read = reader.second;
     SCOPED_TRACE(what);
     for (const fs::path& path : {fs::path("/dev/zero"), fifo})
       expect_bad_input(error_of([&] { read(path); }), path,

@@ -314,8 +314,18 @@ TEST(Image, MoreThanTheMachinesMemoryIsBadInputGivingTheSize) {
   EXPECT_NE(message.find("this machine's"), std::string::npos) << message;
 }
 
-TEST(Image, AFailedAllocationWithinTheMachinesMemoryIsTransient) {
+// GCC says __SANITIZE_ADDRESS__; clang 14 only __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define CREASE_TEST_ADDRESS_SANITIZER
+#endif
+#endif
 #if defined(__SANITIZE_ADDRESS__)
+#define CREASE_TEST_ADDRESS_SANITIZER
+#endif
+
+TEST(Image, AFailedAllocationWithinTheMachinesMemoryIsTransient) {
+#if defined(CREASE_TEST_ADDRESS_SANITIZER)
   GTEST_SKIP() << "AddressSanitizer reserves address space of its own; a limit on it aborts";
 #else
   // An address-space limit makes a 4 GiB image fail to allocate although the machine could hold

@@ -354,8 +354,9 @@ TEST_F(PluginRelight, ValuesBeyondTheDeclaredBoundsAreErrorsNamingTheParameter) 
     run.values[name] = value;
     const RunResult r = run_node(run, mode);
     EXPECT_EQ(r.status, 1) << describe(r);
+    const std::string& wanted = message;
     EXPECT_TRUE(std::any_of(r.messages.begin(), r.messages.end(), [&](const std::string& m) {
-      return m.find(message) != std::string::npos;
+      return m.find(wanted) != std::string::npos;
     })) << describe(r);
   }
 }

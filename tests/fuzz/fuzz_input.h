@@ -17,24 +17,34 @@
 
 namespace crease::fuzz {
 
-/// The bytes libFuzzer gives, written to a file named `name` in a folder of this process's own
-/// (the readers take paths, as the CLI does), then `read` called on it. A crease::Error is the
-/// reader refusing the input, which is what bad input must get; anything else that escapes (a
-/// library's exception, a crash, a sanitizer's report, an allocation past libFuzzer's limit)
-/// is a finding, and aborts so that libFuzzer keeps the input.
+/// This process's own folder for the files a target reads.
+inline const std::filesystem::path& folder() {
+  static const std::filesystem::path f = [] {
+    std::filesystem::path p =
+        std::filesystem::temp_directory_path() / ("crease-fuzz-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(p);
+    return p;
+  }();
+  return f;
+}
+
+/// Writes `bytes` to `name` in folder(); returns the path.
+inline std::filesystem::path write_file(std::string_view name, std::string_view bytes) {
+  const std::filesystem::path path = folder() / std::string(name);
+  std::ofstream out(path, std::ios::binary | std::ios::trunc);
+  out.write(bytes.data(), std::streamsize(bytes.size()));
+  return path;
+}
+
+/// The bytes libFuzzer gives, written to a file named `name` in folder() (the readers take
+/// paths, as the CLI does), then `read` called on it. A crease::Error is the reader refusing
+/// the input, which is what bad input must get; anything else that escapes (a library's
+/// exception, a crash, a sanitizer's report, an allocation past libFuzzer's limit) is a
+/// finding, and aborts so that libFuzzer keeps the input.
 inline void read_as_file(const std::uint8_t* data, std::size_t size, std::string_view name,
                          const std::function<void(const std::filesystem::path&)>& read) {
-  static const std::filesystem::path folder = [] {
-    std::filesystem::path f =
-        std::filesystem::temp_directory_path() / ("crease-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(f);
-    return f;
-  }();
-  const std::filesystem::path path = folder / std::string(name);
-  {
-    std::ofstream out(path, std::ios::binary | std::ios::trunc);
-    out.write(reinterpret_cast<const char*>(data), std::streamsize(size));
-  }
+  const std::filesystem::path path =
+      write_file(name, std::string_view(reinterpret_cast<const char*>(data), size));
   try {
     read(path);
   } catch (const Error&) {

@@ -1,8 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 // A fuzz target without libFuzzer: every file named (or in a folder named) on the command line
-// goes through LLVMFuzzerTestOneInput once. The regular builds (GCC, and its sanitizer build)
-// run each target's corpus so: the seeds, and every input a fuzzing run found, kept as a
-// regression test.
+// goes through LLVMFuzzerTestOneInput once. The Release build runs each target's corpus so (the
+// sanitizer build runs its libFuzzer programs over it): the seeds, and every input a fuzzing run
+// found, kept as a regression test.
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
