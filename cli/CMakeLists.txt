@@ -40,3 +40,4 @@ target_link_libraries(crease_cli PUBLIC
 add_executable(crease main.cpp)
 target_link_libraries(crease PRIVATE crease_cli)
 install(TARGETS crease RUNTIME DESTINATION bin)
+crease_fuzz_coverage(TARGETS crease_cli)

@@ -44,9 +44,26 @@ if(CREASE_FUZZ)
   if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
     message(FATAL_ERROR "CREASE_FUZZ needs clang (CXX=clang++): libFuzzer is clang's")
   endif()
-  target_compile_options(crease_options INTERFACE -fsanitize=fuzzer-no-link
-                                                  -Wno-unknown-warning-option)
+  target_compile_options(crease_options INTERFACE -Wno-unknown-warning-option)
 endif()
+
+# libFuzzer's coverage instrumentation (with CREASE_FUZZ) on the code that parses files: the
+# targets and source files named. Not on everything: it calls back on every comparison, and
+# the sanitizer suite's numeric code ran three times slower with it (nodes_sfs_refinement_test
+# 253 s, 81 s without), while the fuzz targets need coverage only where input bytes decide.
+#   crease_fuzz_coverage(TARGETS t... SOURCES f...)
+function(crease_fuzz_coverage)
+  if(NOT CREASE_FUZZ)
+    return()
+  endif()
+  cmake_parse_arguments(arg "" "" "TARGETS;SOURCES" ${ARGN})
+  foreach(target IN LISTS arg_TARGETS)
+    target_compile_options(${target} PRIVATE -fsanitize=fuzzer-no-link)
+  endforeach()
+  if(arg_SOURCES)
+    set_property(SOURCE ${arg_SOURCES} APPEND PROPERTY COMPILE_OPTIONS -fsanitize=fuzzer-no-link)
+  endif()
+endfunction()
 target_include_directories(crease_options INTERFACE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(crease_options INTERFACE
   CREASE_VERSION="${PROJECT_VERSION}")

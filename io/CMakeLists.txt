@@ -31,3 +31,4 @@ target_link_libraries(crease_io
   PUBLIC crease_nodes OpenImageIO::OpenImageIO nlohmann_json::nlohmann_json
   PRIVATE OpenColorIO::OpenColorIO tinyobjloader::tinyobjloader_double ${CMAKE_DL_LIBS})
 target_compile_definitions(crease_io PRIVATE CREASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+crease_fuzz_coverage(TARGETS crease_io)

@@ -10,6 +10,7 @@
 #include <fmt/format.h>
 
 #include "io/input_file.h"
+#include "io/message_value.h"
 #include "nodes/error.h"
 
 namespace crease {
@@ -150,13 +151,10 @@ nlohmann::json read_json_file(const fs::path& path) {
     }
     return true;
   };
-  try {
-    return nlohmann::json::parse(text, track);
-  } catch (const nlohmann::json::parse_error& e) {
-    // e.byte counts from 1 and points at the character that broke the syntax.
-    std::size_t end = std::min(text.size(), e.byte > 0 ? e.byte - 1 : 0);
+  // Line and column (from 1) of byte `end` (from 0).
+  const auto place = [&](std::size_t end) {
     std::size_t line = 1, column = 1;
-    for (std::size_t i = 0; i < end; ++i) {
+    for (std::size_t i = 0; i < std::min(end, text.size()); ++i) {
       if (text[i] == '\n') {
         ++line;
         column = 1;
@@ -164,8 +162,25 @@ nlohmann::json read_json_file(const fs::path& path) {
         ++column;
       }
     }
-    throw_bad_input(fmt::format("{}:{}:{}: not valid JSON: {}", path.string(), line, column,
+    return fmt::format("{}:{}:{}", path.string(), line, column);
+  };
+  try {
+    return nlohmann::json::parse(text, track);
+  } catch (const nlohmann::json::parse_error& e) {
+    // e.byte counts from 1 and points at the character that broke the syntax.
+    throw_bad_input(fmt::format("{}: not valid JSON: {}", place(e.byte > 0 ? e.byte - 1 : 0),
                                 parse_problem(e.what())));
+  } catch (const nlohmann::json::out_of_range& e) {
+    // The one range error of parsing, 406: a number beyond a double's range ("1E400"). It
+    // carries the number's text, not its place: the place is that text's first occurrence.
+    const std::string what = e.what();
+    const std::size_t open = what.find('\''), close = what.rfind('\'');
+    const std::string number =
+        open != std::string::npos && close > open ? what.substr(open + 1, close - open - 1) : "";
+    const std::size_t at = number.empty() ? std::string::npos : text.find(number);
+    throw_bad_input(fmt::format("{}: not valid JSON: the number {} is beyond a double's range",
+                                at == std::string::npos ? path.string() : place(at),
+                                quote_for_message(number)));
   }
 }
 

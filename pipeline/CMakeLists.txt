@@ -11,3 +11,4 @@ add_library(crease_pipeline STATIC
   opencue_job.cpp
   slurm_job.cpp)
 target_link_libraries(crease_pipeline PUBLIC crease_io)
+crease_fuzz_coverage(TARGETS crease_pipeline)

@@ -26,3 +26,4 @@ add_library(crease_renderer STATIC
 target_link_libraries(crease_renderer
   PUBLIC crease_io crease_nodes
   PRIVATE embree OpenSubdiv::osdCPU)
+crease_fuzz_coverage(SOURCES lookdev_file.cpp scene_file.cpp scene_json.cpp)

@@ -25,14 +25,19 @@ using nlohmann::json;
 class Demo : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    folder_ = new fs::path(fs::temp_directory_path() /
+    // The demo's folder sits alone in a folder of this test's, so that the check for left-over
+    // temporaries beside it sees only the demo's (other tests write theirs in /tmp meanwhile).
+    parent_ = new fs::path(fs::temp_directory_path() /
                            ("crease-cli-demo-test-" + std::to_string(::getpid())));
-    fs::remove_all(*folder_);
+    fs::remove_all(*parent_);
+    fs::create_directories(*parent_);
+    folder_ = new fs::path(*parent_ / "demo");
     run_ = new test::RunResult(test::run_crease({"demo", "--quick", "--out", folder_->string()}));
     if (run_->code == 0) summary_ = new json(json::parse(std::ifstream(*folder_ / "summary.json")));
   }
   static void TearDownTestSuite() {
-    fs::remove_all(*folder_);
+    fs::remove_all(*parent_);
+    delete parent_;
     delete folder_;
     delete run_;
     delete summary_;
@@ -46,6 +51,7 @@ class Demo : public ::testing::Test {
   static const std::string& run_output() { return run_->out; }
 
  private:
+  static inline fs::path* parent_ = nullptr;
   static inline fs::path* folder_ = nullptr;
   static inline test::RunResult* run_ = nullptr;
   static inline json* summary_ = nullptr;

@@ -183,6 +183,17 @@ TEST(JsonFile, SyntaxErrorsGiveLineAndColumn) {
   expect_bad_input([&] { read_json_file(empty); }, {empty.string() + ":1:1:"});
 }
 
+// A number beyond a double's range is bad input at its place, as a syntax error is (nlohmann
+// reports it as a range error, without a place).
+TEST(JsonFile, ANumberBeyondADoublesRangeIsBadInputAtItsPlace) {
+  TempDir dir;
+  fs::path path = write(dir / "huge.json", "{\"steps\": [],\n \"x\": 1E4444}\n");
+  expect_bad_input([&] { read_json_file(path); },
+                   {path.string() + ":2:7:", "not valid JSON", "'1E4444'", "beyond a double"});
+  fs::path negative = write(dir / "negative.json", "[-2e999]");
+  expect_bad_input([&] { read_json_file(negative); }, {negative.string() + ":1:2:", "'-2e999'"});
+}
+
 TEST(JsonFile, RepeatedKeysAreErrorsWithTheirPath) {
   TempDir dir;
   fs::path path = write(dir / "dup.json", R"({"a": [{"x": 1}, {"y": 2, "y": 3}]})");
