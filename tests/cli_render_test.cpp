@@ -19,6 +19,7 @@
 #include "renderer/scene_file.h"
 #include "tests/cli_run.h"
 #include "tests/synthetic_meshes.h"
+#include "tests/test_files.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -271,6 +272,26 @@ TEST_F(CliRender, EnvironmentThatIsNotTwoToOneIsBadInput) {
   expect_bad(scene_json("cube.obj", R"({"type": "lambert"})",
                         R"([{"type": "environment", "map": "sky.exr"}])"),
              {"lights[0].map", "8x8"});
+}
+
+// An environment map bomb: a 16 × 50000 file whose header claims 100000 × 50000 (2:1, as an
+// environment must be; 40 GB of half pixels) is refused from its header, before any pixel is
+// allocated, naming the map and the scene's key.
+TEST_F(CliRender, EnvironmentMapHeaderBombIsBadInput) {
+  const fs::path sky = dir / "sky.exr";
+  ImageHeader header;
+  header.display_window = Rect::from_size(16, 50000);
+  header.channel_names = {"R", "G", "B", "A"};
+  WriteOptions options;
+  options.type = PixelType::Half;
+  {
+    AtomicOutput out(sky, {});
+    write_image(out, Image(header.display_window, 4, 0.5f), header, options);
+  }
+  test::claim_exr_width(sky, 100000);
+  expect_bad(scene_json("cube.obj", R"({"type": "lambert"})",
+                        R"([{"type": "environment", "map": "sky.exr"}])"),
+             {"lights[0].map", "sky.exr", "100000×50000", "cannot hold"});
 }
 
 TEST_F(CliRender, EnvironmentWithAnInfinitePixelIsBadInput) {

@@ -29,6 +29,7 @@
 #include "io/text_list.h"
 #include "nodes/error.h"
 #include "tests/expect_error.h"
+#include "tests/test_files.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -612,23 +613,6 @@ TEST(ImageFile, TruncatedExr) {
   }
 }
 
-// Rewrites an EXR's dataWindow and displayWindow attributes (box2i: xmin, ymin, xmax, ymax, as
-// little-endian int32 after the name, the type name and a 4-byte size; OpenEXR file layout) so
-// that the header claims a width of `width` over the same rows.
-void claim_width(const fs::path& path, int width) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  in.close();
-  for (const std::string name : {"dataWindow", "displayWindow"}) {
-    const std::string key = name + std::string(1, '\0') + "box2i" + std::string(1, '\0');
-    const std::size_t at = bytes.find(key);
-    ASSERT_NE(at, std::string::npos) << name;
-    const std::int32_t xmax = width - 1;
-    std::memcpy(&bytes[at + key.size() + 4 + 8], &xmax, 4);
-  }
-  std::ofstream(path, std::ios::binary) << bytes;
-}
-
 TEST(ImageFile, AHeaderClaimingMorePixelsThanTheFileCanHoldIsRefusedBeforeReading) {
   // A 16×20000 file whose header says 20000×20000: 2.4 GB of half pixels (about 6.4 GB as the
   // float buffer, which was allocated and filled before the reader found the file short). The
@@ -642,7 +626,7 @@ TEST(ImageFile, AHeaderClaimingMorePixelsThanTheFileCanHoldIsRefusedBeforeReadin
     options.type = PixelType::Half;
     options.compression = compression;
     write(path, pixels, make_header({"R", "G", "B"}, pixels.bounds()), options);
-    claim_width(path, 20000);
+    test::claim_exr_width(path, 20000);
     ASSERT_EQ(read_headers(path)[0].data_window, Rect::from_size(20000, 20000));
     expect_bad_input(error_of([&] { read_image(path); }), path,
                      {"20000×20000", "2400000000 bytes", "cannot hold"});

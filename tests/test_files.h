@@ -3,8 +3,12 @@
 
 // Writing the small input files tests hand to Crease.
 
+#include <cstdint>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <stdexcept>
 #include <string>
 
 #include "io/atomic_output.h"
@@ -35,6 +39,24 @@ inline std::filesystem::path write_rgba_exr(const std::filesystem::path& path, c
   AtomicOutput out(path, {});
   write_image(out, pixels, header, {});
   return path;
+}
+
+/// Rewrites an EXR's dataWindow and displayWindow attributes (box2i: xmin, ymin, xmax, ymax, as
+/// little-endian int32 after the name, the type name and a 4-byte size; OpenEXR file layout) so
+/// that the header claims a width of `width` over the same rows: a header bomb whose own offset
+/// table is intact, so OpenEXR opens it.
+inline void claim_exr_width(const std::filesystem::path& path, int width) {
+  std::ifstream in(path, std::ios::binary);
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  in.close();
+  for (const std::string name : {"dataWindow", "displayWindow"}) {
+    const std::string key = name + std::string(1, '\0') + "box2i" + std::string(1, '\0');
+    const std::size_t at = bytes.find(key);
+    if (at == std::string::npos) throw std::runtime_error(path.string() + " has no " + name);
+    const std::int32_t xmax = width - 1;
+    std::memcpy(&bytes[at + key.size() + 4 + 8], &xmax, 4);
+  }
+  std::ofstream(path, std::ios::binary) << bytes;
 }
 
 /// Writes `mesh` as an OBJ (io/mesh_file.h).
