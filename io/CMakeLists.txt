@@ -12,6 +12,7 @@ add_library(crease_io STATIC
   display_image.cpp
   examples_file.cpp
   exr_structure.cpp
+  png_structure.cpp
   frame_set.cpp
   image_file.cpp
   input_file.cpp

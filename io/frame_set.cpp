@@ -103,6 +103,27 @@ std::string padded(int frame, int digits) {
   return text.append(magnitude);
 }
 
+/// `frames` in order, each once. A dense set (its span at most four times its count, as ranges
+/// and their overlaps make) is sorted by marking each frame in a table of the span, in time
+/// linear in both: under the sanitizers, sorting the 9,001,108 frames of
+/// "71,5-9001112,5,71,5-9000" by comparison took 9.1 s (the fuzzer's timeout, with others
+/// running), and the table 0.57 s.
+void sort_unique(std::vector<int>& frames) {
+  if (frames.empty()) return;
+  const auto [lo, hi] = std::minmax_element(frames.begin(), frames.end());
+  const std::int64_t first = *lo, span = std::int64_t(*hi) - first + 1;
+  if (span <= 4 * std::int64_t(frames.size())) {
+    std::vector<bool> present(std::size_t(span), false);
+    for (int f : frames) present[std::size_t(f - first)] = true;
+    frames.clear();
+    for (std::int64_t i = 0; i < span; ++i)
+      if (present[std::size_t(i)]) frames.push_back(int(first + i));
+    return;
+  }
+  std::sort(frames.begin(), frames.end());
+  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+}
+
 }  // namespace
 
 std::vector<int> parse_frame_set(std::string_view text) {
@@ -139,8 +160,7 @@ std::vector<int> parse_frame_set(std::string_view text) {
       bad_set(text, item, fmt::format("makes more than {} frames", kMaxFrames));
     for (std::int64_t f = *first; f <= last; f += step) frames.push_back(int(f));
   }
-  std::sort(frames.begin(), frames.end());
-  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  sort_unique(frames);
   return frames;
 }
 

@@ -12,6 +12,7 @@
 
 #include "io/exr_structure.h"
 #include "io/input_file.h"
+#include "io/png_structure.h"
 #include "io/text_list.h"
 #include "nodes/error.h"
 #include "nodes/image/copy_channels.h"
@@ -53,6 +54,7 @@ std::unique_ptr<OIIO::ImageInput> open_input(const fs::path& path) {
   // Image files have no size cap: their headers are checked against their size instead.
   require_input_file(path, "image", std::numeric_limits<std::uintmax_t>::max());
   check_exr_structure(path);
+  check_png_structure(path);
   // Only the reader the name implies: by default OpenImageIO offers a file its reader refuses to
   // every other reader in turn (TIFF, DICOM, FITS, …), parsers of bytes nobody meant as their
   // format, whose errors then replace the one that names the real problem.

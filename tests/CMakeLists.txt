@@ -40,6 +40,7 @@ crease_test(nodes_heat_map_test SOURCES nodes_heat_map_test.cpp LIBS crease_node
 crease_test(nodes_bitmap_text_test SOURCES nodes_bitmap_text_test.cpp LIBS crease_nodes)
 crease_test(io_image_file_test SOURCES io_image_file_test.cpp LIBS crease_io)
 crease_test(io_exr_structure_test SOURCES io_exr_structure_test.cpp LIBS crease_io)
+crease_test(io_png_structure_test SOURCES io_png_structure_test.cpp LIBS crease_io)
 crease_test(io_colour_test SOURCES io_colour_test.cpp LIBS crease_io)
 
 # The shipped OCIO config must pass OpenColorIO's own validation.

@@ -6,6 +6,8 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <random>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -538,6 +540,26 @@ TEST(FrameSet, ParsesRangesStepsAndLists) {
   EXPECT_EQ(parse_frame_set("-10--8"), (std::vector<int>{-10, -9, -8}));
   EXPECT_EQ(parse_frame_set("-2-2"), range(-2, 2));
   EXPECT_EQ(parse_frame_set("0001-0003"), range(1, 3));
+}
+
+// Random sets of ranges, steps and single frames, dense and sparse, against a std::set of the
+// frames each item names: the same frames, in order, each once.
+TEST(FrameSet, RandomSetsHoldEachNamedFrameOnceInOrder) {
+  std::mt19937 rng(11);
+  for (int trial = 0; trial < 300; ++trial) {
+    const int spread = trial % 3 == 0 ? 2000000000 : (trial % 3 == 1 ? 500 : 40);
+    std::uniform_int_distribution<int> start(-spread / 2, spread / 2), length(0, 60), step(1, 4),
+        items(1, 6);
+    std::string text;
+    std::set<int> expected;
+    for (int i = 0, n = items(rng); i < n; ++i) {
+      const int a = start(rng), len = length(rng), by = step(rng);
+      const int b = a + len;
+      text += fmt::format("{}{}-{}x{}", i ? "," : "", a, b, by);
+      for (std::int64_t f = a; f <= b; f += by) expected.insert(int(f));
+    }
+    EXPECT_EQ(parse_frame_set(text), std::vector<int>(expected.begin(), expected.end())) << text;
+  }
 }
 
 TEST(FrameSet, MalformedSetsAreErrorsQuotingThem) {
