@@ -19,6 +19,14 @@ option(CREASE_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(CREASE_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(CREASE_BUILD_BENCH "Build the Google Benchmark programs" ON)
 option(CREASE_FUZZ "Build the libFuzzer targets too (clang; with CREASE_SANITIZE)" OFF)
+# The sanitizer build leaves the Python package out: an extension module under ASan needs the
+# sanitizer runtime preloaded into the interpreter.
+if(CREASE_SANITIZE)
+  set(_python_default OFF)
+else()
+  set(_python_default ON)
+endif()
+option(CREASE_PYTHON "Build the crease Python package (pybind11)" ${_python_default})
 # One fixed instruction set for every build, so that farm machines produce the same pixels:
 # -march=native would let each machine pick its own vector width and FMA contractions.
 set(CREASE_ARCH "x86-64-v3" CACHE STRING "Target instruction set (-march); the same on every farm machine")
@@ -36,6 +44,9 @@ add_subdirectory(pipeline)
 add_subdirectory(sample)
 add_subdirectory(cli)
 add_subdirectory(plugin)
+if(CREASE_PYTHON)
+  add_subdirectory(python)
+endif()
 
 install(DIRECTORY ocio_config/ DESTINATION share/crease/ocio_config)
 

@@ -20,8 +20,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// The shipped config, relative to the binary holding this code (the crease program or the OFX
-// bundle's shared object), then in the source tree for uninstalled builds.
+// The shipped config, relative to the binary holding this code (the crease program, the OFX
+// bundle's shared object or the Python package's extension module), then in the source tree for
+// uninstalled builds.
 fs::path shipped_config() {
   Dl_info info{};
   std::vector<fs::path> candidates;
@@ -29,6 +30,7 @@ fs::path shipped_config() {
     fs::path dir = fs::absolute(info.dli_fname).parent_path();
     candidates.push_back(dir / "../share/crease/ocio_config/config.ocio");  // bin/crease
     candidates.push_back(dir / "../Resources/ocio_config/config.ocio");     // OFX bundle
+    candidates.push_back(dir / "ocio_config/config.ocio");                  // Python package
   }
   candidates.push_back(fs::path(CREASE_SOURCE_DIR) / "ocio_config/config.ocio");
   for (const fs::path& p : candidates)

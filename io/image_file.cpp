@@ -221,6 +221,13 @@ const char* to_string(PixelType type) {
   }
 }
 
+PixelType pixel_type_named(const std::string& name, const std::string& what) {
+  for (PixelType t : {PixelType::UInt8, PixelType::UInt16, PixelType::Half, PixelType::Float})
+    if (name == to_string(t)) return t;
+  throw_bad_input(fmt::format(
+      "{}: unknown pixel type \"{}\"; expected uint8, uint16, half or float", what, name));
+}
+
 ImageHeader derived_header(const ImageHeader& input, std::vector<std::string> channel_names,
                            std::string colorspace) {
   ImageHeader h = input;

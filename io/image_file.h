@@ -15,6 +15,9 @@ namespace crease {
 /// How a file stores its samples (what `crease info` reports and what an output may ask for).
 enum class PixelType { UInt8, UInt16, Half, Float, Other };
 const char* to_string(PixelType type);
+/// The type to_string() names ("uint8", "uint16", "half" or "float"). Throws BadInput naming
+/// `what` (the option or argument) for any other name.
+PixelType pixel_type_named(const std::string& name, const std::string& what);
 
 /// Everything about one subimage (EXR part) of a file except its pixels.
 ///

@@ -74,8 +74,13 @@ nlohmann::ordered_json vector_json(const std::vector<std::string>& names, const 
 
 Weights read_weights_file(const fs::path& path, const std::vector<std::string>& names,
                           const WeightsReadOptions& options) {
-  const nlohmann::json document = read_json_file(path);
-  const JsonValue root(path, document, "");
+  return weights_from_json(read_json_file(path), path, names, options);
+}
+
+Weights weights_from_json(const nlohmann::json& document, const fs::path& source,
+                          const std::vector<std::string>& names,
+                          const WeightsReadOptions& options) {
+  const JsonValue root(source, document, "");
   root.require_object({"weights", "residual", "regions"});
   Weights w;
   w.names = names;

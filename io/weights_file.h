@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "io/atomic_output.h"
 
 namespace crease {
@@ -52,6 +54,12 @@ struct WeightsReadOptions {
 /// ..."; line:column for a syntax error), also for a missing file, unknown keys, a repeated key
 /// and a residual that is not a finite number ≥ 0.
 Weights read_weights_file(const std::filesystem::path& path, const std::vector<std::string>& names,
+                          const WeightsReadOptions& options = {});
+
+/// The same contents already parsed (a Python dict, say): validated as read_weights_file does,
+/// with `source` naming them in messages in the file's place.
+Weights weights_from_json(const nlohmann::json& document, const std::filesystem::path& source,
+                          const std::vector<std::string>& names,
                           const WeightsReadOptions& options = {});
 
 /// Writes `weights` through `out` and commits it: names in `weights.names` order, values and

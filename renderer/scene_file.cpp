@@ -13,13 +13,18 @@ namespace fs = std::filesystem;
 using namespace scene_json;
 
 SceneFile read_scene_file(const fs::path& path, std::optional<int> frame) {
+  SceneFile result = read_scene_json(read_json_file(path), path, path.parent_path(), frame);
+  result.inputs.insert(result.inputs.begin(), path);
+  return result;
+}
+
+SceneFile read_scene_json(const nlohmann::json& document, const fs::path& source,
+                          const fs::path& folder, std::optional<int> frame) {
   SceneFile result;
-  result.inputs.push_back(path);
-  const nlohmann::json document = read_json_file(path);
-  const JsonValue root(path, document, "");
+  const JsonValue root(source, document, "");
   root.require_object({"camera", "meshes", "materials", "lights", "samples", "max_depth", "sampler",
                        "adaptive", "aovs"});
-  const Reader reader{path.parent_path(), frame, &result.inputs};
+  const Reader reader{folder, frame, &result.inputs};
   Scene& scene = result.scene;
 
   scene.camera = read_scene_camera(root["camera"], reader);

@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "renderer/scene.h"
 
 namespace crease::renderer {
@@ -55,5 +57,11 @@ struct SceneFile {
 /// both or neither of level and edge_px (scheme none ignores them), and an environment map that is
 /// not 2:1 or has a pixel that is not finite.
 SceneFile read_scene_file(const std::filesystem::path& path, std::optional<int> frame = {});
+
+/// The same scene already parsed (a Python dict, say): `source` names it in messages in the
+/// file's place, and file names in it are relative to `folder`. `inputs` lists the files it
+/// names.
+SceneFile read_scene_json(const nlohmann::json& document, const std::filesystem::path& source,
+                          const std::filesystem::path& folder, std::optional<int> frame = {});
 
 }  // namespace crease::renderer

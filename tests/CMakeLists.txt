@@ -168,6 +168,18 @@ crease_test(nodes_contact_sheet_test SOURCES nodes_contact_sheet_test.cpp LIBS c
 crease_test(cli_demo_test SOURCES cli_demo_test.cpp
             LIBS crease_program crease_io nlohmann_json::nlohmann_json)
 add_dependencies(cli_demo_test crease)
+# The Python package: pytest on the interpreter it was built for, each binding against the
+# crease program's own output on the same files.
+if(CREASE_PYTHON)
+  foreach(_suite arrays images detail expression render)
+    add_test(NAME python_${_suite}_test
+             COMMAND ${CREASE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
+                     ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${_suite}.py)
+    set_tests_properties(python_${_suite}_test PROPERTIES TIMEOUT 300 ENVIRONMENT
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;CREASE_EXE=$<TARGET_FILE:crease>")
+  endforeach()
+endif()
+
 # The longest tests start first (CTest runs higher COST first when it has no timings of its own,
 # as in a fresh build), so that the short ones share the other cores with them instead of
 # leaving them to run alone at the end.

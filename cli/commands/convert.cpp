@@ -19,13 +19,6 @@ struct ConvertOptions {
   int tile = 0;
 };
 
-PixelType parse_type(const std::string& name) {
-  if (name == "uint8") return PixelType::UInt8;
-  if (name == "uint16") return PixelType::UInt16;
-  if (name == "half") return PixelType::Half;
-  return PixelType::Float;
-}
-
 void run_convert(const ConvertOptions& o, const CommandContext& context) {
   AtomicOutput out(o.output, {o.input});
   const ColourConfig& config = ColourConfig::current();
@@ -63,7 +56,7 @@ void run_convert(const ConvertOptions& o, const CommandContext& context) {
   write.type = o.half ? PixelType::Half
                : o.type.empty()
                    ? (header.channel_types.empty() ? PixelType::Float : header.channel_types[0])
-                   : parse_type(o.type);
+                   : pixel_type_named(o.type, "--type");
   if (write.type == PixelType::Other) write.type = PixelType::Float;
   write.tile_size = o.tile;
   write.compression = o.compression;

@@ -1,0 +1,32 @@
+// SPDX-License-Identifier: Apache-2.0
+#pragma once
+
+// Python values as the structures Crease's file formats describe, so that a dict passed to a
+// binding is validated exactly as the file it stands for (WEIGHTS.json, SCENE.json, a markers
+// CSV) would be.
+
+#include <filesystem>
+#include <string>
+
+#include <nlohmann/json.hpp>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+
+#include "nodes/capture/markers.h"
+
+namespace crease::python {
+
+/// A dict, list, str, int, float, bool or None (and numpy scalars, os.PathLike as a str) as
+/// JSON. Throws BadInput naming `where` for a non-str key or a value of another type.
+nlohmann::json json_value(const pybind11::handle& value, const std::string& where);
+
+/// Whether `value` names a file: a str or an os.PathLike.
+bool is_path(const pybind11::handle& value);
+std::filesystem::path path_of(const pybind11::handle& value);
+
+/// Markers from a markers CSV's path (read_marker_file) or a dict of name to (x, y) or
+/// (x, y, z), every entry of one dimension. Throws BadInput naming `role` for anything else, a
+/// non-finite coordinate, an empty dict or one of more than kMaxMarkers markers.
+Markers markers_value(const pybind11::handle& value, const std::string& role);
+
+}  // namespace crease::python
