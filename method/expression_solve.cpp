@@ -28,7 +28,7 @@ WeightVector weight_vector(const SimplexLeastSquaresResult& r, std::string mask 
 }  // namespace
 
 ExampleSolver::ExampleSolver(const ExampleSet& set, bool similarity)
-    : set_(set), whole_(marker_space(set, similarity, false)) {
+    : set_(set), weight_names_(set.weight_names()), whole_(marker_space(set, similarity, false)) {
   if (!set.regions.empty()) regional_.emplace(marker_space(set, similarity, true));
 }
 
@@ -36,7 +36,7 @@ ExampleSolver::Solved ExampleSolver::solve(const Markers& frame, const std::stri
                                            double lambda, const Solved* previous) const {
   Solved s;
   s.whole = whole_.solve(frame, what, lambda, previous ? &previous->whole : nullptr);
-  s.weights.names = set_.weight_names();
+  s.weights.names = weight_names_;
   s.weights.global = weight_vector(s.whole.regions.front());
   if (regional_) {
     s.regional = regional_->solve(frame, what, lambda, previous ? &previous->regional : nullptr);

@@ -3,6 +3,7 @@
 
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "io/examples_file.h"
 #include "io/weights_file.h"
@@ -31,6 +32,7 @@ class ExampleSolver {
 
  private:
   const ExampleSet& set_;
+  std::vector<std::string> weight_names_;  // set_.weight_names(), made once
   ExpressionSolver whole_;
   std::optional<ExpressionSolver> regional_;
 };

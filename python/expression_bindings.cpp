@@ -90,7 +90,10 @@ class PyExpressionSpace {
     if (lambda != 0 && previous == nullptr)
       throw_bad_input("solve: lambda keeps the weights near the previous frame's; give previous=");
     const Markers frame = frame_markers(markers, marker_names(), "markers");
-    const std::string what = is_path(markers) ? path_of(markers).string() : "markers";
+    // An array first: asking one for __fspath__ costs a failed attribute lookup on every frame.
+    const std::string what = !py::isinstance<py::array>(markers) && is_path(markers)
+                                 ? path_of(markers).string()
+                                 : "markers";
     py::gil_scoped_release release;
     return {solver_.solve(frame, what, lambda, previous ? &previous->solved : nullptr)};
   }

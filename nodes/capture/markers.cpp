@@ -11,6 +11,9 @@ namespace crease {
 
 Eigen::MatrixXd positions_by_name(const Markers& markers, const std::vector<std::string>& names,
                                   const std::string& what) {
+  // The usual case, markers listed in the order asked for (files of one layout, an array in a
+  // space's marker order): no lookup, whose map of names cost more than the QP it feeds.
+  if (markers.names == names) return markers.positions;
   std::unordered_map<std::string, int> row;
   for (int i = 0; i < markers.size(); ++i) row.emplace(markers.names[i], i);
   Eigen::MatrixXd out(Eigen::Index(names.size()), markers.positions.cols());
