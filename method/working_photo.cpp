@@ -3,6 +3,9 @@
 
 #include <algorithm>
 #include <limits>
+#include <utility>
+
+#include <fmt/format.h>
 
 #include "io/colour.h"
 #include "nodes/image/channel_arithmetic.h"
@@ -81,6 +84,19 @@ Image shading_of(const Image& luminance, const ConstImageView& albedo) {
   Image shading = luminance;
   if (!albedo.empty()) divide_channel(shading, albedo, shading.bounds());
   return shading;
+}
+
+Image read_photo_mask(const std::string& path, const Rect& need, const std::string& photo_path) {
+  Image mask = std::move(read_image(path).pixels);
+  const Rect& b = mask.bounds();
+  if (!b.contains(need))
+    throw_bad_input(
+        fmt::format("{}: its pixels [{},{})x[{},{}) do not cover those of {} "
+                    "[{},{})x[{},{})",
+                    path, b.x0, b.x1, b.y0, b.y1, photo_path, need.x0, need.x1, need.y0, need.y1));
+  if (count_above(mask, need, 0.5f) == 0)
+    throw_bad_input(fmt::format("{}: selects no pixel of {}", path, photo_path));
+  return mask;
 }
 
 }  // namespace crease

@@ -19,6 +19,11 @@ ImageFile read_working_photo(const std::string& path, const std::string& colorsp
                              const std::string& channels, std::optional<float> saturation,
                              bool clip = true);
 
+/// A photo's subject mask (channel 0 > 0.5 is the subject), which is data: read as stored, no
+/// colour transform. Throws BadInput naming both files unless it covers `need` (the photo's
+/// pixels) and selects at least one of them.
+Image read_photo_mask(const std::string& path, const Rect& need, const std::string& photo_path);
+
 /// Marks the pixels of a working-space photo whose intensity is unknown: every colour channel
 /// (the first three, or fewer) becomes NaN, which every node skips, where `top_code` (optional,
 /// channel 0 > 0) marks a stored value at the file's or host's top code, or where a colour channel

@@ -21,6 +21,7 @@ pybind11_add_module(crease_python MODULE NO_EXTRAS
   python_values.cpp
   image_bindings.cpp
   detail_bindings.cpp
+  normals_bindings.cpp
   expression_bindings.cpp
   render_bindings.cpp)
 set_target_properties(crease_python PROPERTIES

@@ -11,6 +11,7 @@ PYBIND11_MODULE(_crease, m) {
   crease::python::add_errors(m);
   crease::python::bind_images(m);
   crease::python::bind_detail(m);
+  crease::python::bind_normals(m);
   crease::python::bind_expression(m);
   crease::python::bind_render(m);
 }

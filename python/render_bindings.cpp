@@ -14,7 +14,7 @@
 #include "nodes/error.h"
 #include "python/bindings.h"
 #include "python/image_arrays.h"
-#include "python/pass_callback.h"
+#include "python/progress_callback.h"
 #include "python/python_values.h"
 #include "renderer/aov.h"
 #include "renderer/integrator.h"
@@ -55,7 +55,7 @@ py::dict render(const py::handle& scene_value, std::optional<int> spp, bool prev
   } else {
     throw_bad_input("render: expected a SCENE.json path or a dict of its contents");
   }
-  const PassCallback on_pass(progress);
+  const ProgressCallback on_pass(progress);
 
   std::shared_ptr<Image> pixels;
   std::vector<std::pair<std::string, renderer::Aov>> groups;
@@ -78,7 +78,7 @@ py::dict render(const py::handle& scene_value, std::optional<int> spp, bool prev
     options.samples = spp.value_or(0);
     options.preview = preview;
     pixels = std::make_shared<Image>(renderer::render_image(
-        scene, layout, options, [&](int done, int total) { on_pass(done, total); }));
+        scene, layout, options, [&](int done, int total) { on_pass.passes(done, total); }));
     for (const renderer::Aov& aov : layout.aovs())
       groups.emplace_back(aov.kind == renderer::AovKind::Light
                               ? file.scene.lights[std::size_t(aov.light)].name

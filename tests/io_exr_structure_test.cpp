@@ -18,6 +18,7 @@
 #include "io/image_file.h"
 #include "nodes/error.h"
 #include "tests/expect_error.h"
+#include "tests/test_files.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -28,14 +29,6 @@ using test::error_of;
 using test::TempDir;
 
 using Bytes = std::string;
-
-Bytes load(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return Bytes(std::istreambuf_iterator<char>(in), {});
-}
-void save(const fs::path& p, const Bytes& b) {
-  std::ofstream(p, std::ios::binary) << b;
-}
 
 void put_int32(Bytes& b, std::size_t at, std::int32_t v) {
   for (int i = 0; i < 4; ++i) b[at + std::size_t(i)] = char((std::uint32_t(v) >> (8 * i)) & 0xff);
@@ -106,8 +99,8 @@ TEST(ExrStructure, FilesOpenImageIOWritesPass) {
 
 TEST(ExrStructure, FilesThatAreNotExrAreNotLookedAt) {
   TempDir dir;
-  save(dir / "a.exr", "this is not an image\n");
-  save(dir / "empty.exr", "");
+  test::write_bytes(dir / "a.exr", "this is not an image\n");
+  test::write_bytes(dir / "empty.exr", "");
   EXPECT_NO_THROW(check_exr_structure(dir / "a.exr"));
   EXPECT_NO_THROW(check_exr_structure(dir / "empty.exr"));
   EXPECT_NO_THROW(check_exr_structure(dir / "missing.exr"));
@@ -115,12 +108,12 @@ TEST(ExrStructure, FilesThatAreNotExrAreNotLookedAt) {
 
 TEST(ExrStructure, AnAttributeLargerThanTheRestOfTheFileIsRefused) {
   TempDir dir;
-  Bytes b = load(write_exr(dir / "ok.exr", 16, 16, "zip", 0));
+  Bytes b = test::read_bytes(write_exr(dir / "ok.exr", 16, 16, "zip", 0));
   const std::size_t at = value_of(b, "channels", "chlist");
   ASSERT_NE(at, Bytes::npos);
   for (std::int32_t size : {2000000000, -5}) {
     put_int32(b, at - 4, size);
-    save(dir / "bomb.exr", b);
+    test::write_bytes(dir / "bomb.exr", b);
     expect_refused(dir / "bomb.exr", {"'channels'", "claims " + std::to_string(size) + " bytes"});
   }
 }
@@ -129,21 +122,21 @@ TEST(ExrStructure, AnOffsetTableLargerThanTheFileIsRefused) {
   TempDir dir;
   // 1 × 2²⁸ scanlines uncompressed: 2²⁸ chunks, 2 GiB of offsets, in a file of a few hundred
   // bytes.
-  Bytes b = load(write_exr(dir / "scan.exr", 16, 16, "none", 0));
+  Bytes b = test::read_bytes(write_exr(dir / "scan.exr", 16, 16, "none", 0));
   std::size_t at = value_of(b, "dataWindow", "box2i");
   ASSERT_NE(at, Bytes::npos);
   put_int32(b, at + 12, (1 << 28) - 1);
-  save(dir / "tall.exr", b);
+  test::write_bytes(dir / "tall.exr", b);
   expect_refused(dir / "tall.exr", {"268435456 chunks"});
 
   // ZIP's 16 lines a chunk: the same window is 2²⁴ chunks.
-  b = load(write_exr(dir / "zip.exr", 16, 16, "zip", 0));
+  b = test::read_bytes(write_exr(dir / "zip.exr", 16, 16, "zip", 0));
   put_int32(b, value_of(b, "dataWindow", "box2i") + 12, (1 << 28) - 1);
-  save(dir / "tall_zip.exr", b);
+  test::write_bytes(dir / "tall_zip.exr", b);
   expect_refused(dir / "tall_zip.exr", {"16777216 chunks"});
 
   // Tiles of 1 × 1 over 2³¹ × 2³¹ pixels: 2⁶² tiles, whose count overflows no counter.
-  b = load(write_exr(dir / "tiled.exr", 32, 32, "zip", 16));
+  b = test::read_bytes(write_exr(dir / "tiled.exr", 32, 32, "zip", 16));
   at = value_of(b, "tiles", "tiledesc");
   ASSERT_NE(at, Bytes::npos);
   put_int32(b, at, 1);
@@ -153,15 +146,15 @@ TEST(ExrStructure, AnOffsetTableLargerThanTheFileIsRefused) {
   put_int32(b, at + 4, -(1 << 30));
   put_int32(b, at + 8, (1 << 30) - 1);
   put_int32(b, at + 12, (1 << 30) - 1);
-  save(dir / "tiny_tiles.exr", b);
+  test::write_bytes(dir / "tiny_tiles.exr", b);
   expect_refused(dir / "tiny_tiles.exr", {"4611686018427387904 chunks"});
 
   // A multi-part file's chunkCount.
-  b = load(write_exr(dir / "parts.exr", 16, 16, "zip", 0, 2));
+  b = test::read_bytes(write_exr(dir / "parts.exr", 16, 16, "zip", 0, 2));
   at = value_of(b, "chunkCount", "int");
   ASSERT_NE(at, Bytes::npos);
   put_int32(b, at, 1 << 30);
-  save(dir / "parts_bomb.exr", b);
+  test::write_bytes(dir / "parts_bomb.exr", b);
   expect_refused(dir / "parts_bomb.exr", {"chunks"});
 }
 
@@ -173,20 +166,21 @@ Bytes one_attribute(const std::string& name, const std::string& type, const Byte
 
 TEST(ExrStructure, APreviewClaimingMorePixelsThanItHoldsIsRefused) {
   TempDir dir;
-  save(dir / "preview.exr", one_attribute("preview", "preview", int32(65535) + int32(65535)));
+  test::write_bytes(dir / "preview.exr",
+                    one_attribute("preview", "preview", int32(65535) + int32(65535)));
   expect_refused(dir / "preview.exr", {"65535×65535 pixels in 8 bytes"});
   // A preview whose pixels are all there passes (and the file then fails in OpenEXR for its
   // missing attributes, not here).
-  save(dir / "small.exr",
-       one_attribute("preview", "preview", int32(2) + int32(1) + Bytes(8, '\x7f')));
+  test::write_bytes(dir / "small.exr",
+                    one_attribute("preview", "preview", int32(2) + int32(1) + Bytes(8, '\x7f')));
   EXPECT_NO_THROW(check_exr_structure(dir / "small.exr"));
 }
 
 TEST(ExrStructure, OverlongAndUnterminatedNamesAreRefused) {
   TempDir dir;
-  save(dir / "long.exr", one_attribute(std::string(40, 'n'), "int", int32(1)));
+  test::write_bytes(dir / "long.exr", one_attribute(std::string(40, 'n'), "int", int32(1)));
   expect_refused(dir / "long.exr", {"longer than 31 bytes"});
-  save(dir / "cut.exr", Bytes("\x76\x2f\x31\x01", 4) + int32(2) + "channe");
+  test::write_bytes(dir / "cut.exr", Bytes("\x76\x2f\x31\x01", 4) + int32(2) + "channe");
   expect_refused(dir / "cut.exr", {"ends inside an attribute name"});
 }
 

@@ -14,6 +14,7 @@
 #include "io/png_structure.h"
 #include "nodes/error.h"
 #include "tests/expect_error.h"
+#include "tests/test_files.h"
 #include "tests/test_support.h"
 
 namespace crease {
@@ -23,14 +24,6 @@ using test::expect_bad_input;
 using test::TempDir;
 
 using Bytes = std::string;
-
-Bytes load(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  return Bytes(std::istreambuf_iterator<char>(in), {});
-}
-void save(const fs::path& p, const Bytes& b) {
-  std::ofstream(p, std::ios::binary) << b;
-}
 
 Bytes big_endian(std::uint32_t v) {
   return {char(v >> 24), char((v >> 16) & 0xff), char((v >> 8) & 0xff), char(v & 0xff)};
@@ -62,9 +55,9 @@ TEST(PngStructure, AChunkClaimingMoreThanTheFileHoldsIsRefused) {
   // The fuzzer's file: a tEXt chunk whose length field reads 0x796d0000 (2037186560 bytes).
   TempDir dir;
   const fs::path path = small_png(dir);
-  Bytes b = load(path);
+  Bytes b = test::read_bytes(path);
   b.insert(kAfterHeader, big_endian(0x796d0000) + "tEXtSoftware");
-  save(path, b);
+  test::write_bytes(path, b);
   const std::string at = std::to_string(kAfterHeader);
   expect_bad_input([&] { check_png_structure(path); }, {path.string(), "chunk 'tEXt' at byte " + at,
                                                         "claims 2037186560 bytes", "left"});
@@ -75,9 +68,9 @@ TEST(PngStructure, AChunkClaimingMoreThanTheFileHoldsIsRefused) {
 TEST(PngStructure, ALengthBeyondTheFormatsIsRefused) {
   TempDir dir;
   const fs::path path = small_png(dir);
-  Bytes b = load(path);
+  Bytes b = test::read_bytes(path);
   b.insert(kAfterHeader, big_endian(0xfffffff0u) + "zTXt");
-  save(path, b);
+  test::write_bytes(path, b);
   expect_bad_input([&] { read_image(path); }, {path.string(), "zTXt", "4294967280 bytes",
                                                "more than the format's 2147483647"});
 }
@@ -85,10 +78,10 @@ TEST(PngStructure, ALengthBeyondTheFormatsIsRefused) {
 TEST(PngStructure, ATruncatedFileIsRefusedAtTheChunkItEndsIn) {
   TempDir dir;
   const fs::path path = small_png(dir);
-  Bytes b = load(path);
+  Bytes b = test::read_bytes(path);
   const std::size_t idat = b.find("IDAT");
   ASSERT_NE(idat, Bytes::npos);
-  save(path, b.substr(0, idat + 6));
+  test::write_bytes(path, b.substr(0, idat + 6));
   expect_bad_input([&] { read_image(path); },
                    {path.string(), "chunk 'IDAT' at byte " + std::to_string(idat - 4), "left"});
 }
@@ -96,7 +89,7 @@ TEST(PngStructure, ATruncatedFileIsRefusedAtTheChunkItEndsIn) {
 TEST(PngStructure, OtherFilesAreNotLookedAt) {
   TempDir dir;
   const fs::path path = dir.path() / "not.png";
-  save(path, "GIF89a, not a PNG");
+  test::write_bytes(path, "GIF89a, not a PNG");
   EXPECT_NO_THROW(check_png_structure(path));
   EXPECT_NO_THROW(check_png_structure(dir.path() / "missing.png"));
 }

@@ -41,14 +41,21 @@ inline std::filesystem::path write_rgba_exr(const std::filesystem::path& path, c
   return path;
 }
 
+/// A file's bytes, and a file of `bytes`: for tests that rewrite what a writer wrote.
+inline std::string read_bytes(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+inline void write_bytes(const std::filesystem::path& path, const std::string& bytes) {
+  std::ofstream(path, std::ios::binary) << bytes;
+}
+
 /// Rewrites an EXR's dataWindow and displayWindow attributes (box2i: xmin, ymin, xmax, ymax, as
 /// little-endian int32 after the name, the type name and a 4-byte size; OpenEXR file layout) so
 /// that the header claims a width of `width` over the same rows: a header bomb whose own offset
 /// table is intact, so OpenEXR opens it.
 inline void claim_exr_width(const std::filesystem::path& path, int width) {
-  std::ifstream in(path, std::ios::binary);
-  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  in.close();
+  std::string bytes = read_bytes(path);
   for (const std::string name : {"dataWindow", "displayWindow"}) {
     const std::string key = name + std::string(1, '\0') + "box2i" + std::string(1, '\0');
     const std::size_t at = bytes.find(key);
@@ -56,7 +63,7 @@ inline void claim_exr_width(const std::filesystem::path& path, int width) {
     const std::int32_t xmax = width - 1;
     std::memcpy(&bytes[at + key.size() + 4 + 8], &xmax, 4);
   }
-  std::ofstream(path, std::ios::binary) << bytes;
+  write_bytes(path, bytes);
 }
 
 /// Writes `mesh` as an OBJ (io/mesh_file.h).

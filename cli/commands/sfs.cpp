@@ -25,8 +25,8 @@
 #include "method/light_choice.h"
 #include "method/prior_shape.h"
 #include "method/setting_text.h"
+#include "method/single_light_normals.h"
 #include "method/working_photo.h"
-#include "nodes/image/channel_arithmetic.h"
 #include "nodes/image/gradient.h"
 #include "nodes/mesh/depth_map.h"
 #include "nodes/normals/bilateral_normals.h"
@@ -60,13 +60,6 @@ struct SfsOptions {
   std::string lights, light_intensities, albedo_output;
 };
 
-/// A photo as the nodes see it: scene-linear luminance in the working space.
-struct Photo {
-  std::string path;
-  ImageHeader header;
-  Image luminance;
-};
-
 std::vector<float> parse_numbers(const std::string& text, std::size_t count,
                                  const std::string& what, const char* form) {
   std::vector<float> values;
@@ -90,79 +83,15 @@ Eigen::Vector3f parse_light(const std::string& text) {
   return given_light({v[0], v[1], v[2]}, what);
 }
 
-std::string light_text(const Eigen::Vector3f& s) {
-  return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
-}
-
-Photo read_photo(const std::string& path, const std::string& colorspace,
-                 const std::string& channels, std::optional<float> saturation) {
-  ImageFile file = read_working_photo(path, colorspace, channels, saturation);
-  Image grey = working_luminance(file.pixels);
-  return {path, std::move(file.header), std::move(grey)};
-}
-
-// An albedo map: its colour's luminance in the working space, covering the photo.
-Image read_albedo(const std::string& path, const Photo& photo) {
-  Image albedo = working_luminance(read_working_photo(path, "", "", std::nullopt, false).pixels);
-  if (!albedo.bounds().contains(photo.luminance.bounds()))
-    throw_bad_input(fmt::format("{}: its pixels do not cover those of {}", path, photo.path));
-  return albedo;
-}
-
-// A mask (channel 0 > 0.5 is the subject), which is data: no colour transform.
-Image read_mask(const std::string& path, const Rect& need, const std::string& photo_path) {
-  Image mask = std::move(read_image(path).pixels);
-  const Rect& b = mask.bounds();
-  if (!b.contains(need))
-    throw_bad_input(
-        fmt::format("{}: its pixels [{},{})x[{},{}) do not cover those of {} "
-                    "[{},{})x[{},{})",
-                    path, b.x0, b.x1, b.y0, b.y1, photo_path, need.x0, need.x1, need.y0, need.y1));
-  if (count_above(mask, need, 0.5f) == 0)
-    throw_bad_input(fmt::format("{}: selects no pixel of {}", path, photo_path));
-  return mask;
-}
-
-// Imin and Imax (method/intensity_range_choice.h): from a calibration sphere; else --range
-// (auto: the subject's percentiles), with Imax from a calibration card if one is given.
-ChosenIntensityRange intensity_range_of(const SfsOptions& o, const Photo& photo, const Image& mask,
-                                        const Image& albedo, const Eigen::Vector3f& light) {
-  IntensityRangeChoice choice;
-  if (o.range != "auto") {
-    const std::vector<float> v =
-        parse_numbers(o.range, 2, fmt::format("--range {}", o.range), "auto or IMIN,IMAX");
-    choice.given = {v[0], v[1]};
-  }
-  std::optional<Photo> target;
-  Image target_mask;
-  if (!o.calibration.empty()) {
-    target = read_photo(o.calibration, o.colorspace, "", o.saturation);
-    if (!o.calibration_mask.empty())
-      target_mask = read_mask(o.calibration_mask, target->luminance.bounds(), target->path);
-    choice.target =
-        o.calibration_target == "sphere" ? CalibrationTarget::Sphere : CalibrationTarget::Card;
-    choice.target_luminance = target->luminance;
-    choice.target_mask = target_mask;
-  }
-  choice.names = {
-      photo.path,     o.calibration,        fmt::format("--range {}", o.range),
-      "drop --range", "--calibration-mask", o.mask.empty() ? "the image" : "the mask " + o.mask};
-  return choose_intensity_range(choice, photo.luminance, mask, albedo, light);
-}
-
 BilateralNormalsOptions denoise_options(const std::string& text) {
   const std::string what = fmt::format("--denoise {}", text);
-  const char* form = "SPATIAL[,RANGE] (spatial sigma in pixels, range sigma in degrees)";
   std::vector<float> v =
-      parse_numbers(text, text.find(',') == std::string::npos ? 1 : 2, what, form);
+      parse_numbers(text, text.find(',') == std::string::npos ? 1 : 2, what,
+                    "SPATIAL[,RANGE] (spatial sigma in pixels, range sigma in degrees)");
   BilateralNormalsOptions d;
   d.spatial_sigma = v[0];
   if (v.size() > 1) d.range_sigma_deg = v[1];
-  if (!(d.spatial_sigma > 0) || !(d.spatial_sigma <= kMaxBilateralRadius) ||
-      !(d.range_sigma_deg >= 0) || !std::isfinite(d.range_sigma_deg))
-    throw_bad_input(fmt::format("{}: expected {} with positive sigmas, the spatial one at most {}",
-                                what, form, kMaxBilateralRadius));
-  return d;
+  return checked_denoise(d, what);
 }
 
 // The edge-preserving filter of the normals, in place, as one unit of progress.
@@ -226,7 +155,7 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
   const Rect frame = photos.front().pixels.bounds();
   Image mask;
   if (!o.mask.empty()) {
-    mask = read_mask(o.mask, frame, o.images.front());
+    mask = read_photo_mask(o.mask, frame, o.images.front());
     progress.step(fmt::format("read mask {}", o.mask));
   }
 
@@ -271,28 +200,37 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     throw_bad_input("sfs: give the light (--light X,Y,Z) or --estimate-light");
   if (!o.light.empty() && o.estimate_light)
     throw_bad_input("sfs: --light and --estimate-light exclude each other");
-  if (o.estimate_light && o.mask.empty())
-    throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
-  // The prior: a mesh the camera sees, or its depth already rendered.
-  const std::string& prior = o.prior.empty() ? o.prior_depth : o.prior;
-  const std::string prior_flag = o.prior.empty() ? "--prior-depth" : "--prior";
-  if (!o.prior.empty() && !o.prior_depth.empty())
-    throw_bad_input("sfs: --prior and --prior-depth exclude each other (one prior shape)");
-  if (!prior.empty() && o.camera.empty())
-    throw_bad_input(
-        fmt::format("sfs: {} {} needs --camera (the photo's camera JSON)", prior_flag, prior));
-  if (!prior.empty() && o.refine)
-    throw_bad_input(
-        fmt::format("sfs: {} and --refine exclude each other (both refine the shape)", prior_flag));
+  SingleLightRequest r;
+  r.photo = o.images.front();
+  r.colorspace = o.colorspace;
+  r.channels = o.channels;
+  r.saturation = o.saturation;
+  r.mask = o.mask;
+  r.albedo = o.albedo;
+  if (!o.light.empty()) r.light = parse_light(o.light);
+  if (o.range != "auto") {
+    const std::vector<float> v =
+        parse_numbers(o.range, 2, fmt::format("--range {}", o.range), "auto or IMIN,IMAX");
+    r.range = std::array<float, 2>{v[0], v[1]};
+  }
+  r.calibration = o.calibration;
+  r.calibration_mask = o.calibration_mask;
+  r.calibration_target =
+      o.calibration_target == "sphere" ? CalibrationTarget::Sphere : CalibrationTarget::Card;
+  r.gradient_sigma = o.gradient_sigma;
+  if (!o.denoise.empty()) r.denoise = denoise_options(o.denoise);
+  r.refine = o.refine;
+  r.refine_iterations = o.refine_iterations;
+  r.prior = o.prior;
+  r.prior_depth = o.prior_depth;
+  r.camera = o.camera;
+  r.prior_iterations = o.prior_iterations;
+  r.albedo_sigma = o.albedo_sigma;
+  check_single_light_request(r);
   require_exr_output(o.output, "normal maps");
   if (!o.depth_output.empty()) require_exr_output(o.depth_output, "depth maps");
-  const std::optional<BilateralNormalsOptions> denoise =
-      o.denoise.empty() ? std::nullopt : std::optional(denoise_options(o.denoise));
-  std::optional<Eigen::Vector3f> given;
-  if (!o.light.empty()) given = parse_light(o.light);
 
-  const std::string& input = o.images.front();
-  std::vector<std::filesystem::path> inputs{input};
+  std::vector<std::filesystem::path> inputs{r.photo};
   for (const std::string* extra : {&o.mask, &o.albedo, &o.calibration, &o.calibration_mask,
                                    &o.prior, &o.prior_depth, &o.camera})
     if (!extra->empty()) inputs.emplace_back(*extra);
@@ -302,122 +240,31 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   out.hold();  // the normals and the depth appear together or not at all
   if (depth_out) depth_out->hold();
   const ColourConfig& config = ColourConfig::current();
-  Progress progress("sfs",
-                    4 + !o.mask.empty() + !o.albedo.empty() + o.estimate_light +
-                        denoise.has_value() + o.refine + 2 * !prior.empty() + depth_out.has_value(),
-                    context.quiet);
+  Progress progress("sfs", single_light_steps(r) + 1 + depth_out.has_value(), context.quiet);
+  const SingleLightResult result =
+      single_light_normals(r, {[&](const std::string& what) { progress.step(what); },
+                               [&](const std::string& what) { progress.note(what); }});
+  if (!result.light_given)
+    fmt::print(stderr, "sfs: estimated light {} ({:.1f}° from the view axis)\n",
+               light_text(result.light),
+               std::acos(std::clamp(result.light.z(), -1.0f, 1.0f)) * 180 / std::numbers::pi);
 
-  const Photo photo = read_photo(input, o.colorspace, o.channels, o.saturation);
-  const Rect frame = photo.luminance.bounds();
-  progress.step(fmt::format("read {}", input));
-  Image mask;
-  if (!o.mask.empty()) {
-    mask = read_mask(o.mask, frame, input);
-    progress.step(fmt::format("read mask {}", o.mask));
-  }
-  Image albedo;
-  if (!o.albedo.empty()) {
-    albedo = read_albedo(o.albedo, photo);
-    progress.step(fmt::format("read albedo {}", o.albedo));
-  }
-
-  Eigen::Vector3f light;
-  if (given) {
-    light = *given;
-  } else {
-    light = estimated_light(photo.luminance, mask, albedo,
-                            fmt::format("{} with mask {}", input, o.mask));
-    fmt::print(stderr, "sfs: estimated light {} ({:.1f}° from the view axis)\n", light_text(light),
-               std::acos(std::clamp(light.z(), -1.0f, 1.0f)) * 180 / std::numbers::pi);
-    progress.step(fmt::format("estimated light {}", light_text(light)));
-  }
-
-  const ChosenIntensityRange chosen = intensity_range_of(o, photo, mask, albedo, light);
-  const IntensityRange& range = chosen.range;
-  progress.step(
-      fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, chosen.source));
-
-  Image normals(frame, 4);
-  if (prior.empty()) {
-    ShapeFromShadingOptions sfs;
-    sfs.light = light;
-    sfs.imin = range.imin;
-    sfs.imax = range.imax;
-    sfs.gradient.sigma = o.gradient_sigma;
-    sfs.albedo = albedo;
-    shape_from_shading(normals, photo.luminance, mask, frame, sfs);
-    progress.step("shape from shading");
-  } else {
-    const Camera camera = read_camera_file(o.camera);
-    Image prior_depth;
-    if (!o.prior.empty()) {
-      prior_depth = Image(frame, 1);
-      const MeshShading mesh(read_mesh_file(o.prior), o.prior);
-      if (Rect::from_size(camera.width, camera.height) != frame)
-        throw_bad_input(fmt::format("{}: its {}x{} image is not the {}x{} pixels of {}", o.camera,
-                                    camera.width, camera.height, frame.width(), frame.height(),
-                                    input));
-      depth_map(prior_depth, DepthBuffer(mesh, camera), frame);
-      progress.step(fmt::format("read {} and its depth in {}", o.prior, o.camera));
-    } else {
-      prior_depth = std::move(read_image(o.prior_depth).pixels);
-      progress.step(fmt::format("read {}", o.prior_depth));
-    }
-    // The model has one albedo scale: an albedo map is divided out of the photo first.
-    const Image shading = shading_of(photo.luminance, albedo);
-    PriorShape settings;
-    settings.albedo_sigma = o.albedo_sigma;
-    settings.iterations = o.prior_iterations;
-    settings.progress = [&](const PriorRefinementProgress& p) {
-      progress.note(
-          fmt::format("refine against {}: iteration {}, energy {:.6g}, brightness rms {:.4g}",
-                      prior, p.iteration, p.energy, p.brightness_rms));
-    };
-    Image depth(frame, 1);
-    refine_prior_shape(
-        normals, depth, shading, prior_depth, mask, camera, light, range, settings,
-        fmt::format("sfs {} with {} {} seen by --camera {}", input, prior_flag, prior, o.camera));
-    progress.step(
-        fmt::format("refined against {} ({} iterations at most)", prior, o.prior_iterations));
-    if (depth_out) {
-      ImageHeader depth_header = derived_header(photo.header, {"Z"}, config.data_space());
-      WriteOptions write;
-      write.command = context.command_line;
-      write_image(*depth_out, depth, depth_header, write);
-      progress.step(fmt::format("wrote {}", o.depth_output));
-    }
-  }
-
-  if (o.refine) {
-    // The refinement's model has one albedo: an albedo map is divided out of the photo first.
-    const Image shading = shading_of(photo.luminance, albedo);
-    SfsRefinementOptions refinement;
-    refinement.light = light.cast<double>();
-    refinement.ambient = range.imin;
-    refinement.albedo = range.imax - range.imin;
-    refinement.iterations = o.refine_iterations;
-    refinement.progress = [&](const SfsRefinementProgress& p) {
-      progress.note(fmt::format("refine: level {} (1/{} resolution), iteration {}, energy {:.6g}",
-                                p.level, 1 << p.level, p.iteration, p.energy));
-    };
-    Image refined(frame, 4);
-    refine_shape_from_shading(refined, normals, shading, mask, frame, refinement);
-    normals = std::move(refined);
-    progress.step(
-        fmt::format("refine ({} iterations at the finest level at most)", o.refine_iterations));
-  }
-
-  if (denoise) {
-    denoise_normals(normals, *denoise, progress);
-  }
-
-  ImageHeader header = derived_header(photo.header, {"R", "G", "B", "A"}, config.data_space());
-  header.metadata.attribute("crease:light", light_text(light));
-  header.metadata.attribute("crease:light_source", given ? "given" : "estimated");
-  header.metadata.attribute("crease:range", fmt::format("{:g},{:g}", range.imin, range.imax));
   WriteOptions write;
   write.command = context.command_line;
-  write_image(out, normals, header, write);
+  if (depth_out) {
+    if (result.depth.empty())
+      throw_bad_input("sfs: --depth-output is for --prior or --prior-depth");
+    write_image(*depth_out, result.depth,
+                derived_header(result.photo_header, {"Z"}, config.data_space()), write);
+    progress.step(fmt::format("wrote {}", o.depth_output));
+  }
+  ImageHeader header =
+      derived_header(result.photo_header, {"R", "G", "B", "A"}, config.data_space());
+  header.metadata.attribute("crease:light", light_text(result.light));
+  header.metadata.attribute("crease:light_source", result.light_given ? "given" : "estimated");
+  header.metadata.attribute("crease:range",
+                            fmt::format("{:g},{:g}", result.range.imin, result.range.imax));
+  write_image(out, result.normals, header, write);
   out.release();
   if (depth_out) depth_out->release();
   progress.step(fmt::format("wrote {}", o.output));

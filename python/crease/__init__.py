@@ -23,6 +23,7 @@ from ._crease import (
     read_image,
     read_vector_image,
     render,
+    sfs,
     write_image,
     write_vector_image,
 )
@@ -41,6 +42,7 @@ __all__ = [
     "read_image",
     "read_vector_image",
     "render",
+    "sfs",
     "write_image",
     "write_vector_image",
 ]

@@ -107,6 +107,33 @@ def blend(
 ) -> Pixels:
     """Σ c_i D_i over EXAMPLES.json, from weights or from markers solved as crease solve does."""
 
+def sfs(
+    photo: PathLike,
+    *,
+    light: Sequence[float] | None = None,
+    mask: PathLike | None = None,
+    range: Sequence[float] | None = None,
+    calibration: PathLike | None = None,
+    calibration_mask: PathLike | None = None,
+    calibration_target: str = "sphere",
+    albedo: PathLike | None = None,
+    denoise: Sequence[float] | None = None,
+    gradient_sigma: float = 1.0,
+    saturation: float | None = None,
+    colorspace: str = "",
+    channels: str = "",
+    refine: bool = False,
+    refine_iterations: int = 120,
+    prior: PathLike | None = None,
+    prior_depth: PathLike | None = None,
+    camera: PathLike | None = None,
+    prior_iterations: int = 8,
+    albedo_sigma: float = 6.0,
+    progress: Callable[[str], object] | None = None,
+) -> dict[str, Any]:
+    """Normals from one photo under one light, as crease sfs makes them: "normals", "depth",
+    "light", "light_source", "range", "range_source"."""
+
 class Weights:
     """One frame's expression-space weights (c_i ≥ 0, Σ c_i = 1)."""
 

@@ -1,0 +1,231 @@
+// SPDX-License-Identifier: Apache-2.0
+#include "method/single_light_normals.h"
+
+#include <cmath>
+#include <utility>
+
+#include <fmt/format.h>
+
+#include "io/camera_file.h"
+#include "io/image_file.h"
+#include "io/mesh_file.h"
+#include "method/light_choice.h"
+#include "method/prior_shape.h"
+#include "method/working_photo.h"
+#include "nodes/error.h"
+#include "nodes/mesh/depth_map.h"
+#include "nodes/normals/shape_from_shading.h"
+
+namespace crease {
+namespace {
+
+/// A photo as the nodes see it: scene-linear luminance in the working space.
+struct Photo {
+  std::string path;
+  ImageHeader header;
+  Image luminance;
+};
+
+Photo read_photo(const std::string& path, const std::string& colorspace,
+                 const std::string& channels, std::optional<float> saturation) {
+  ImageFile file = read_working_photo(path, colorspace, channels, saturation);
+  Image grey = working_luminance(file.pixels);
+  return {path, std::move(file.header), std::move(grey)};
+}
+
+// An albedo map: its colour's luminance in the working space, covering the photo.
+Image read_albedo(const std::string& path, const Photo& photo) {
+  Image albedo = working_luminance(read_working_photo(path, "", "", std::nullopt, false).pixels);
+  if (!albedo.bounds().contains(photo.luminance.bounds()))
+    throw_bad_input(fmt::format("{}: its pixels do not cover those of {}", path, photo.path));
+  return albedo;
+}
+
+std::string range_text(const std::array<float, 2>& range) {
+  return fmt::format("{:g},{:g}", range[0], range[1]);
+}
+
+// Imin and Imax (method/intensity_range_choice.h): from a calibration sphere; else the given
+// range (auto: the subject's percentiles), with Imax from a calibration card if one is given.
+ChosenIntensityRange intensity_range_of(const SingleLightRequest& r, const Photo& photo,
+                                        const Image& mask, const Image& albedo,
+                                        const Eigen::Vector3f& light) {
+  IntensityRangeChoice choice;
+  choice.given = r.range;
+  std::optional<Photo> target;
+  Image target_mask;
+  if (!r.calibration.empty()) {
+    target = read_photo(r.calibration, r.colorspace, "", r.saturation);
+    if (!r.calibration_mask.empty())
+      target_mask = read_photo_mask(r.calibration_mask, target->luminance.bounds(), target->path);
+    choice.target = r.calibration_target;
+    choice.target_luminance = target->luminance;
+    choice.target_mask = target_mask;
+  }
+  choice.names = {photo.path,
+                  r.calibration,
+                  fmt::format("--range {}", r.range ? range_text(*r.range) : "auto"),
+                  "drop --range",
+                  "--calibration-mask",
+                  r.mask.empty() ? "the image" : "the mask " + r.mask};
+  return choose_intensity_range(choice, photo.luminance, mask, albedo, light);
+}
+
+void report(const std::function<void(const std::string&)>& hook, const std::string& what) {
+  if (hook) hook(what);
+}
+
+}  // namespace
+
+void check_single_light_request(const SingleLightRequest& r) {
+  if (!r.light && r.mask.empty())
+    throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
+  const std::string& prior = r.prior.empty() ? r.prior_depth : r.prior;
+  const std::string prior_flag = r.prior.empty() ? "--prior-depth" : "--prior";
+  if (!r.prior.empty() && !r.prior_depth.empty())
+    throw_bad_input("sfs: --prior and --prior-depth exclude each other (one prior shape)");
+  if (!prior.empty() && r.camera.empty())
+    throw_bad_input(
+        fmt::format("sfs: {} {} needs --camera (the photo's camera JSON)", prior_flag, prior));
+  if (!prior.empty() && r.refine)
+    throw_bad_input(
+        fmt::format("sfs: {} and --refine exclude each other (both refine the shape)", prior_flag));
+}
+
+int single_light_steps(const SingleLightRequest& r) {
+  const bool prior = !r.prior.empty() || !r.prior_depth.empty();
+  return 2 + (prior ? 2 : 1) + !r.mask.empty() + !r.albedo.empty() + !r.light +
+         r.denoise.has_value() + r.refine;
+}
+
+BilateralNormalsOptions checked_denoise(const BilateralNormalsOptions& d, const std::string& what) {
+  if (!(d.spatial_sigma > 0) || !(d.spatial_sigma <= kMaxBilateralRadius) ||
+      !(d.range_sigma_deg >= 0) || !std::isfinite(d.range_sigma_deg))
+    throw_bad_input(
+        fmt::format("{}: expected SPATIAL[,RANGE] (spatial sigma in pixels, range "
+                    "sigma in degrees) with positive sigmas, the spatial one at most {}",
+                    what, kMaxBilateralRadius));
+  return d;
+}
+
+std::string light_text(const Eigen::Vector3f& s) {
+  return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
+}
+
+SingleLightResult single_light_normals(const SingleLightRequest& r,
+                                       const SingleLightProgress& progress) {
+  check_single_light_request(r);
+  const std::string& input = r.photo;
+  const std::string& prior = r.prior.empty() ? r.prior_depth : r.prior;
+  const std::string prior_flag = r.prior.empty() ? "--prior-depth" : "--prior";
+
+  SingleLightResult result;
+  const Photo photo = read_photo(input, r.colorspace, r.channels, r.saturation);
+  const Rect frame = photo.luminance.bounds();
+  report(progress.step, fmt::format("read {}", input));
+  Image mask;
+  if (!r.mask.empty()) {
+    mask = read_photo_mask(r.mask, frame, input);
+    report(progress.step, fmt::format("read mask {}", r.mask));
+  }
+  Image albedo;
+  if (!r.albedo.empty()) {
+    albedo = read_albedo(r.albedo, photo);
+    report(progress.step, fmt::format("read albedo {}", r.albedo));
+  }
+
+  result.light_given = r.light.has_value();
+  if (r.light) {
+    result.light = *r.light;
+  } else {
+    result.light = estimated_light(photo.luminance, mask, albedo,
+                                   fmt::format("{} with mask {}", input, r.mask));
+    report(progress.step, fmt::format("estimated light {}", light_text(result.light)));
+  }
+  const Eigen::Vector3f& light = result.light;
+
+  const ChosenIntensityRange chosen = intensity_range_of(r, photo, mask, albedo, light);
+  result.range = chosen.range;
+  result.range_source = chosen.source;
+  const IntensityRange& range = result.range;
+  report(progress.step,
+         fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, chosen.source));
+
+  Image normals(frame, 4);
+  if (prior.empty()) {
+    ShapeFromShadingOptions sfs;
+    sfs.light = light;
+    sfs.imin = range.imin;
+    sfs.imax = range.imax;
+    sfs.gradient.sigma = r.gradient_sigma;
+    sfs.albedo = albedo;
+    shape_from_shading(normals, photo.luminance, mask, frame, sfs);
+    report(progress.step, "shape from shading");
+  } else {
+    const Camera camera = read_camera_file(r.camera);
+    Image prior_depth;
+    if (!r.prior.empty()) {
+      prior_depth = Image(frame, 1);
+      const MeshShading mesh(read_mesh_file(r.prior), r.prior);
+      if (Rect::from_size(camera.width, camera.height) != frame)
+        throw_bad_input(fmt::format("{}: its {}x{} image is not the {}x{} pixels of {}", r.camera,
+                                    camera.width, camera.height, frame.width(), frame.height(),
+                                    input));
+      depth_map(prior_depth, DepthBuffer(mesh, camera), frame);
+      report(progress.step, fmt::format("read {} and its depth in {}", r.prior, r.camera));
+    } else {
+      prior_depth = std::move(read_image(r.prior_depth).pixels);
+      report(progress.step, fmt::format("read {}", r.prior_depth));
+    }
+    // The model has one albedo scale: an albedo map is divided out of the photo first.
+    const Image shading = shading_of(photo.luminance, albedo);
+    PriorShape settings;
+    settings.albedo_sigma = r.albedo_sigma;
+    settings.iterations = r.prior_iterations;
+    settings.progress = [&](const PriorRefinementProgress& p) {
+      report(progress.note,
+             fmt::format("refine against {}: iteration {}, energy {:.6g}, brightness rms {:.4g}",
+                         prior, p.iteration, p.energy, p.brightness_rms));
+    };
+    result.depth = Image(frame, 1);
+    refine_prior_shape(
+        normals, result.depth, shading, prior_depth, mask, camera, light, range, settings,
+        fmt::format("sfs {} with {} {} seen by --camera {}", input, prior_flag, prior, r.camera));
+    report(progress.step,
+           fmt::format("refined against {} ({} iterations at most)", prior, r.prior_iterations));
+  }
+
+  if (r.refine) {
+    // The refinement's model has one albedo: an albedo map is divided out of the photo first.
+    const Image shading = shading_of(photo.luminance, albedo);
+    SfsRefinementOptions refinement;
+    refinement.light = light.cast<double>();
+    refinement.ambient = range.imin;
+    refinement.albedo = range.imax - range.imin;
+    refinement.iterations = r.refine_iterations;
+    refinement.progress = [&](const SfsRefinementProgress& p) {
+      report(progress.note,
+             fmt::format("refine: level {} (1/{} resolution), iteration {}, energy {:.6g}", p.level,
+                         1 << p.level, p.iteration, p.energy));
+    };
+    Image refined(frame, 4);
+    refine_shape_from_shading(refined, normals, shading, mask, frame, refinement);
+    normals = std::move(refined);
+    report(progress.step,
+           fmt::format("refine ({} iterations at the finest level at most)", r.refine_iterations));
+  }
+
+  if (r.denoise) {
+    const BilateralNormalsOptions& d = *r.denoise;
+    Image filtered(frame, 4);
+    bilateral_normals(filtered, normals, frame, d);
+    normals = std::move(filtered);
+    report(progress.step,
+           fmt::format("denoise spatial {:g} px, range {:g}°", d.spatial_sigma, d.range_sigma_deg));
+  }
+  result.normals = std::move(normals);
+  result.photo_header = photo.header;
+  return result;
+}
+
+}  // namespace crease

@@ -1,0 +1,105 @@
+# SPDX-License-Identifier: Apache-2.0
+"""crease.sfs gives the bits crease sfs writes, and normals near an analytic sphere's."""
+
+import numpy as np
+import pytest
+
+import crease
+from conftest import bits, run_cli
+
+
+@pytest.fixture(scope="module")
+def sphere(tmp_path_factory):
+    """A Lambertian sphere (albedo 0.8) photographed under a light, linear ACEScg, with its
+    silhouette; returns (folder, true normals (h, w, 3), inside (h, w))."""
+    folder = tmp_path_factory.mktemp("sphere")
+    h, w, radius = 72, 96, 30.0
+    y, x = np.mgrid[0:h, 0:w]
+    nx, ny = (x + 0.5 - w / 2) / radius, -(y + 0.5 - h / 2) / radius  # y up in camera space
+    inside = nx**2 + ny**2 < 0.98
+    nz = np.sqrt(np.clip(1 - nx**2 - ny**2, 0, 1))
+    normals = np.stack([nx, ny, nz], axis=2) * inside[..., None]
+    for name, light in [("front", [0, 0, 1]), ("side", [0.3, 0.25, 0.92])]:
+        s = np.array(light) / np.linalg.norm(light)
+        grey = 0.05 + 0.8 * np.clip(normals @ s, 0, None) * inside
+        crease.write_image(folder / f"{name}.exr",
+                           np.repeat(grey[..., None], 3, axis=2).astype(np.float32),
+                           colorspace="ACEScg")
+    crease.write_image(folder / "mask.exr", inside.astype(np.float32)[..., None])
+    return folder, normals, inside
+
+
+def cli_normals(folder, *args):
+    run_cli("sfs", *args, "-o", folder / "n.exr")
+    return crease.read_vector_image(folder / "n.exr")
+
+
+@pytest.mark.parametrize("options, flags", [
+    ({"light": (0.3, 0.25, 0.92)}, ["--light", "0.3,0.25,0.92"]),
+    ({"light": (0.3, 0.25, 0.92), "range": (0.05, 0.85)}, ["--light", "0.3,0.25,0.92",
+                                                           "--range", "0.05,0.85"]),
+    ({"light": (0.3, 0.25, 0.92), "refine": True, "refine_iterations": 4},
+     ["--light", "0.3,0.25,0.92", "--refine", "--refine-iterations", "4"]),
+    ({"light": (0.3, 0.25, 0.92), "denoise": (2, 30), "gradient_sigma": 1.5},
+     ["--light", "0.3,0.25,0.92", "--denoise", "2,30", "--gradient-sigma", "1.5"]),
+    ({}, ["--estimate-light"]),
+])
+def test_sfs_is_the_clis(sphere, tmp_path, options, flags):
+    folder, _, _ = sphere
+    cli = cli_normals(tmp_path, folder / "side.exr", "--mask", folder / "mask.exr", *flags)
+    ours = crease.sfs(folder / "side.exr", mask=folder / "mask.exr", **options)
+    assert np.array_equal(bits(ours["normals"]), bits(cli.pixels))
+    m = cli.metadata
+    assert m["crease:light"] == ",".join(f"{v:.6f}" for v in ours["light"])
+    assert m["crease:light_source"] == ours["light_source"]
+    assert ours["light_source"] == ("given" if "light" in options else "estimated")
+    assert m["crease:range"] == "{:g},{:g}".format(*ours["range"])
+    assert ours["depth"] is None
+
+
+def test_frontal_light_recovers_the_spheres_normals(sphere):
+    # Under a frontal light the photo is 0.05 + 0.8 n_z, and the gradient points along the
+    # tilt: the formula's normals are the sphere's up to the gradient's blur at the rim.
+    folder, truth, inside = sphere
+    r = crease.sfs(folder / "front.exr", light=(0, 0, 1), mask=folder / "mask.exr",
+                   range=(0.05, 0.85))
+    n = r["normals"]
+    valid = (n[..., 3] > 0.5) & inside
+    assert valid.sum() > 0.9 * inside.sum()
+    cos = np.clip(np.sum(n[..., :3] * truth, axis=2), -1, 1)
+    error = np.degrees(np.arccos(cos[valid]))
+    assert np.median(error) < 2.0, np.median(error)
+    assert r["range"] == pytest.approx((0.05, 0.85))
+
+
+def test_an_estimated_light_is_near_the_true_one(sphere):
+    folder, _, _ = sphere
+    r = crease.sfs(folder / "side.exr", mask=folder / "mask.exr")
+    s = np.array([0.3, 0.25, 0.92]) / np.linalg.norm([0.3, 0.25, 0.92])
+    assert np.degrees(np.arccos(np.dot(r["light"], s))) < 5
+
+
+def test_progress_reports_each_stage(sphere):
+    folder, _, _ = sphere
+    seen = []
+    crease.sfs(folder / "side.exr", light=(0.3, 0.25, 0.92), mask=folder / "mask.exr",
+               refine=True, refine_iterations=2, progress=seen.append)
+    assert seen[0].startswith("read ") and any("refine: level 0" in s for s in seen)
+    assert seen[-1].startswith("refine (")
+
+
+def test_bad_requests_are_bad_input(sphere):
+    folder, _, _ = sphere
+    photo = folder / "side.exr"
+    with pytest.raises(crease.BadInput, match="light"):
+        crease.sfs(photo, light=(0, 0, -1))
+    with pytest.raises(crease.BadInput, match="needs --mask"):
+        crease.sfs(photo)
+    with pytest.raises(crease.BadInput, match="needs --camera"):
+        crease.sfs(photo, light=(0, 0, 1), prior=folder / "face.obj")
+    with pytest.raises(crease.BadInput, match="gradient_sigma"):
+        crease.sfs(photo, light=(0, 0, 1), gradient_sigma=float("nan"))
+    with pytest.raises(crease.BadInput, match="denoise"):
+        crease.sfs(photo, light=(0, 0, 1), denoise=(0, 30))
+    with pytest.raises(crease.BadInput, match="missing.exr"):
+        crease.sfs(folder / "missing.exr", light=(0, 0, 1))
