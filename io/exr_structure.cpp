@@ -7,6 +7,7 @@
 #include <cstring>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <optional>
 #include <string>
 
@@ -30,6 +31,18 @@ constexpr std::uint32_t kTiledFlag = 0x200, kLongNamesFlag = 0x400, kMultiPartFl
 constexpr std::array<int, 10> kLinesPerChunk = {1, 1, 1, 16, 32, 16, 32, 32, 32, 256};
 
 constexpr std::uintmax_t kMost = std::numeric_limits<std::uintmax_t>::max();
+
+// The value sizes of the attribute types whose values have one size (the OpenEXR file layout's
+// predefined types).
+const std::map<std::string, std::int32_t> kFixedSizes = {
+    {"box2i", 16},    {"box2f", 16},   {"compression", 1},
+    {"lineOrder", 1}, {"envmap", 1},   {"deepImageState", 1},
+    {"float", 4},     {"double", 8},   {"int", 4},
+    {"v2i", 8},       {"v2f", 8},      {"v2d", 16},
+    {"v3i", 12},      {"v3f", 12},     {"v3d", 24},
+    {"m33f", 36},     {"m33d", 72},    {"m44f", 64},
+    {"m44d", 128},    {"tiledesc", 9}, {"rational", 8},
+    {"timecode", 8},  {"keycode", 28}, {"chromaticities", 32}};
 
 // a × b and a + b, at most kMost: a 2³² × 2³² window of 1×1 tiles overflows 64 bits.
 std::uintmax_t product(std::uintmax_t a, std::uintmax_t b) {
@@ -108,7 +121,25 @@ bool read_header(Reader& r, std::size_t max_name, Part& part) {
       r.fail(fmt::format("attribute {} claims {} bytes and {} are left", quote_for_message(name),
                          size, r.left()));
     const std::uintmax_t value_end = r.at() + std::uintmax_t(size);
-    if (name == "dataWindow" && type == "box2i" && size == 16) {
+    // OpenEXR reads a value of a fixed-size type by its type, not by its size, and a channel
+    // list entry by entry up to its empty name: a size that disagrees would put the rest of the
+    // header where this check does not look (a fuzzer's file claimed 100000 × 100000 pixels
+    // behind a channel list 3 bytes short, and cost 1.9 GB).
+    if (const auto fixed = kFixedSizes.find(type);
+        fixed != kFixedSizes.end() && size != fixed->second)
+      r.fail(fmt::format("attribute {} of type {} has {} bytes, not {}", quote_for_message(name),
+                         type, size, fixed->second));
+    if (type == "chlist") {
+      for (;;) {
+        const std::string channel = r.name(255, "a channel name");
+        if (channel.empty() || r.at() + 16 > value_end) {
+          if (channel.empty() && r.at() == value_end) break;
+          r.fail(fmt::format("channel list {} does not end where its size ({} bytes) says",
+                             quote_for_message(name), size));
+        }
+        r.skip(16);
+      }
+    } else if (name == "dataWindow" && type == "box2i" && size == 16) {
       std::array<std::int32_t, 4> box;
       for (auto& v : box) v = r.int32("dataWindow");
       part.data_window = box;

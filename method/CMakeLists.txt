@@ -7,6 +7,8 @@ add_library(crease_method STATIC
   expression_solve.cpp
   intensity_range_choice.cpp
   light_choice.cpp
+  normal_denoise.cpp
+  photometric_normals.cpp
   prior_shape.cpp
   single_light_normals.cpp
   working_photo.cpp)

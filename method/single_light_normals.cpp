@@ -98,16 +98,6 @@ int single_light_steps(const SingleLightRequest& r) {
          r.denoise.has_value() + r.refine;
 }
 
-BilateralNormalsOptions checked_denoise(const BilateralNormalsOptions& d, const std::string& what) {
-  if (!(d.spatial_sigma > 0) || !(d.spatial_sigma <= kMaxBilateralRadius) ||
-      !(d.range_sigma_deg >= 0) || !std::isfinite(d.range_sigma_deg))
-    throw_bad_input(
-        fmt::format("{}: expected SPATIAL[,RANGE] (spatial sigma in pixels, range "
-                    "sigma in degrees) with positive sigmas, the spatial one at most {}",
-                    what, kMaxBilateralRadius));
-  return d;
-}
-
 std::string light_text(const Eigen::Vector3f& s) {
   return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
 }
@@ -216,12 +206,9 @@ SingleLightResult single_light_normals(const SingleLightRequest& r,
   }
 
   if (r.denoise) {
-    const BilateralNormalsOptions& d = *r.denoise;
-    Image filtered(frame, 4);
-    bilateral_normals(filtered, normals, frame, d);
-    normals = std::move(filtered);
-    report(progress.step,
-           fmt::format("denoise spatial {:g} px, range {:g}°", d.spatial_sigma, d.range_sigma_deg));
+    denoise_normals(normals, *r.denoise);
+    report(progress.step, fmt::format("denoise spatial {:g} px, range {:g}°",
+                                      r.denoise->spatial_sigma, r.denoise->range_sigma_deg));
   }
   result.normals = std::move(normals);
   result.photo_header = photo.header;

@@ -10,6 +10,7 @@
 
 #include "io/image_file.h"
 #include "method/intensity_range_choice.h"
+#include "method/normal_denoise.h"
 #include "nodes/image/image.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/intensity_range.h"
@@ -75,10 +76,6 @@ int single_light_steps(const SingleLightRequest& request);
 /// BadInput naming the file and the option for anything wrong with the inputs.
 SingleLightResult single_light_normals(const SingleLightRequest& request,
                                        const SingleLightProgress& progress = {});
-
-/// `d` unless its sigmas are out of range (positive, the spatial one at most
-/// kMaxBilateralRadius, the range one finite): then BadInput naming `what`.
-BilateralNormalsOptions checked_denoise(const BilateralNormalsOptions& d, const std::string& what);
 
 /// "x,y,z" with six decimals: how a light is printed and stamped (crease:light).
 std::string light_text(const Eigen::Vector3f& light);

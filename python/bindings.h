@@ -11,7 +11,7 @@ namespace crease::python {
 
 void bind_images(pybind11::module_& m);      // read_image, write_image, ImageFile
 void bind_detail(pybind11::module_& m);      // diff, apply, blend
-void bind_normals(pybind11::module_& m);     // sfs
+void bind_normals(pybind11::module_& m);     // sfs, photometric_stereo
 void bind_expression(pybind11::module_& m);  // ExpressionSpace: solve, solve_sequence
 void bind_render(pybind11::module_& m);      // render
 

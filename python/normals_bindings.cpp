@@ -1,18 +1,23 @@
 // SPDX-License-Identifier: Apache-2.0
-// crease.sfs: normals from one photo under one light, as `crease sfs PHOTO` makes them
-// (method/single_light_normals.h): the formula, the refinement, the refinement against a prior
-// shape, a given or an estimated light.
+// crease.sfs and crease.photometric_stereo: normals from one photo under one light, as `crease
+// sfs PHOTO` makes them (method/single_light_normals.h: the formula, the refinement, the
+// refinement against a prior shape, a given or an estimated light), and from three or more under
+// known lights, as `crease sfs PHOTOS --lights FILE` does (method/photometric_normals.h).
 #include <array>
 #include <cmath>
 #include <optional>
 #include <string>
 #include <tuple>
+#include <vector>
 
 #include <fmt/format.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include "io/light_file.h"
 #include "method/light_choice.h"
+#include "method/normal_denoise.h"
+#include "method/photometric_normals.h"
 #include "method/single_light_normals.h"
 #include "nodes/error.h"
 #include "nodes/image/gradient.h"
@@ -34,6 +39,15 @@ std::string path_text(const std::optional<fs::path>& path) {
 void require_in(double value, double lo, double hi, const char* what) {
   if (!(value >= lo && value <= hi))
     throw_bad_input(fmt::format("{}: expected {} to {}, got {}", what, lo, hi, value));
+}
+
+std::optional<BilateralNormalsOptions> denoise_of(const std::optional<std::array<float, 2>>& d) {
+  if (!d) return std::nullopt;
+  BilateralNormalsOptions o;
+  o.spatial_sigma = (*d)[0];
+  o.range_sigma_deg = (*d)[1];
+  return checked_denoise(o,
+                         fmt::format("denoise ({:g}, {:g})", o.spatial_sigma, o.range_sigma_deg));
 }
 
 py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& light,
@@ -67,13 +81,7 @@ py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& l
       calibration_target == "sphere" ? CalibrationTarget::Sphere : CalibrationTarget::Card;
   require_in(gradient_sigma, 0, kMaxGradientSigma, "gradient_sigma");
   r.gradient_sigma = gradient_sigma;
-  if (denoise) {
-    BilateralNormalsOptions d;
-    d.spatial_sigma = (*denoise)[0];
-    d.range_sigma_deg = (*denoise)[1];
-    r.denoise =
-        checked_denoise(d, fmt::format("denoise ({:g}, {:g})", d.spatial_sigma, d.range_sigma_deg));
-  }
+  r.denoise = denoise_of(denoise);
   if (refine_iterations < 1) throw_bad_input("refine_iterations: expected at least 1");
   r.refine = refine;
   r.refine_iterations = refine_iterations;
@@ -101,6 +109,78 @@ py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& l
   d["light_source"] = result.light_given ? "given" : "estimated";
   d["range"] = py::make_tuple(result.range.imin, result.range.imax);
   d["range_source"] = result.range_source;
+  return d;
+}
+
+/// Lights as a lights file's path (io/light_file.h) or a list of (x, y, z) or (x, y, z, r, g, b),
+/// direction toward the light and RGB intensity.
+std::vector<PhotometricLight> lights_of(const py::handle& value, std::string& name) {
+  if (is_path(value)) {
+    name = path_of(value).string();
+    return read_light_file(path_of(value));
+  }
+  name = "lights";
+  std::vector<PhotometricLight> lights;
+  std::vector<std::vector<float>> rows;
+  try {
+    rows = value.cast<std::vector<std::vector<float>>>();
+  } catch (const py::cast_error&) {
+    throw_bad_input("lights: expected a lights file's path or a list of (x, y, z[, r, g, b])");
+  }
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::vector<float>& v = rows[i];
+    if (v.size() != 3 && v.size() != 6)
+      throw_bad_input(
+          fmt::format("lights[{}]: expected (x, y, z) or (x, y, z, r, g, b), got {} "
+                      "numbers",
+                      i, v.size()));
+    PhotometricLight light;
+    light.direction = {v[0], v[1], v[2]};
+    if (v.size() == 6) light.intensity = {v[3], v[4], v[5]};
+    lights.push_back(light);
+  }
+  return lights;
+}
+
+py::dict photometric(const std::vector<fs::path>& photos, const py::handle& lights,
+                     const py::handle& light_intensities, const std::optional<fs::path>& mask,
+                     const std::optional<std::array<float, 2>>& denoise,
+                     const std::string& colorspace, const std::string& channels,
+                     std::optional<float> saturation, const py::object& progress) {
+  PhotometricRequest r;
+  for (const fs::path& p : photos) r.photos.push_back(p.string());
+  r.lights = lights_of(lights, r.lights_name);
+  if (!light_intensities.is_none()) {
+    if (is_path(light_intensities)) {
+      read_light_intensities(path_of(light_intensities), r.lights);
+    } else {
+      std::vector<std::array<float, 3>> rgb;
+      try {
+        rgb = light_intensities.cast<std::vector<std::array<float, 3>>>();
+      } catch (const py::cast_error&) {
+        throw_bad_input("light_intensities: expected a file's path or a list of (r, g, b)");
+      }
+      if (rgb.size() != r.lights.size())
+        throw_bad_input(
+            fmt::format("light_intensities: {} for {} lights", rgb.size(), r.lights.size()));
+      for (std::size_t i = 0; i < rgb.size(); ++i)
+        r.lights[i].intensity = {rgb[i][0], rgb[i][1], rgb[i][2]};
+    }
+  }
+  r.mask = path_text(mask);
+  r.colorspace = colorspace;
+  r.channels = channels;
+  r.saturation = saturation;
+  r.denoise = denoise_of(denoise);
+  const ProgressCallback report(progress);
+  PhotometricResult result;
+  {
+    py::gil_scoped_release release;
+    result = photometric_normals(r, [&](const std::string& what) { report.message(what); });
+  }
+  py::dict d;
+  d["normals"] = image_array(std::move(result.normals));
+  d["albedo"] = image_array(std::move(result.albedo));
   return d;
 }
 
@@ -134,6 +214,21 @@ called with each stage's and iteration's description; it may raise to stop.
 Returns a dict: "normals" (height, width, 4: xyz, validity), "depth" (with a prior: the
 refined camera z, else None), "light", "light_source" ("given" or "estimated"), "range"
 (Imin, Imax) and "range_source". The GIL is released; Ctrl-C stops it at the next report.)");
+
+  m.def("photometric_stereo", &photometric, py::arg("photos"), py::arg("lights"), py::kw_only(),
+        py::arg("light_intensities") = py::none(), py::arg("mask") = std::nullopt,
+        py::arg("denoise") = std::nullopt, py::arg("colorspace") = "", py::arg("channels") = "",
+        py::arg("saturation") = std::nullopt, py::arg("progress") = py::none(),
+        R"(Normals and albedo from three or more photos under known lights, as crease sfs
+PHOTOS --lights FILE makes them.
+
+lights: a lights file (one "x y z [r g b]" line per photo) or a list of (x, y, z) or (x, y, z,
+r, g, b): toward the light, camera space, and its RGB intensity. light_intensities: RGB
+intensities kept apart (a file of "r g b" lines, as DiLiGenT has, or a list). mask, denoise,
+colorspace, channels, saturation: as sfs's. progress: called with each stage's description.
+
+Returns a dict: "normals" (height, width, 4: xyz, validity) and "albedo" (height, width, 3, the
+photos' working colour space). The GIL is released.)");
 }
 
 }  // namespace crease::python

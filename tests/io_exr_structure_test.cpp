@@ -118,6 +118,35 @@ TEST(ExrStructure, AnAttributeLargerThanTheRestOfTheFileIsRefused) {
   }
 }
 
+// OpenEXR reads a channel list up to its empty name and a box2i as 16 bytes, whatever their
+// sizes say: a size that disagrees hides the rest of the header from a reader that goes by
+// sizes (the fuzzer's file: a channel list 3 bytes short in front of a 100000² dataWindow).
+TEST(ExrStructure, AChannelListWhoseSizeDisagreesIsRefused) {
+  TempDir dir;
+  Bytes b = test::read_bytes(write_exr(dir / "ok.exr", 16, 16, "zip", 0));
+  const std::size_t at = value_of(b, "channels", "chlist");
+  ASSERT_NE(at, Bytes::npos);
+  std::int32_t size;
+  std::memcpy(&size, &b[at - 4], 4);
+  for (std::int32_t wrong : {size - 3, size + 2}) {
+    Bytes c = b;
+    put_int32(c, at - 4, wrong);
+    test::write_bytes(dir / "short.exr", c);
+    expect_refused(dir / "short.exr", {"channel list 'channels' does not end where its size (" +
+                                       std::to_string(wrong) + " bytes) says"});
+  }
+}
+
+TEST(ExrStructure, AFixedSizeValueOfAnotherSizeIsRefused) {
+  TempDir dir;
+  Bytes b = test::read_bytes(write_exr(dir / "ok.exr", 16, 16, "zip", 0));
+  const std::size_t at = value_of(b, "dataWindow", "box2i");
+  ASSERT_NE(at, Bytes::npos);
+  put_int32(b, at - 4, 12);
+  test::write_bytes(dir / "box.exr", b);
+  expect_refused(dir / "box.exr", {"'dataWindow' of type box2i has 12 bytes, not 16"});
+}
+
 TEST(ExrStructure, AnOffsetTableLargerThanTheFileIsRefused) {
   TempDir dir;
   // 1 × 2²⁸ scanlines uncompressed: 2²⁸ chunks, 2 GiB of offsets, in a file of a few hundred

@@ -23,6 +23,8 @@
 #include "io/text_list.h"
 #include "method/intensity_range_choice.h"
 #include "method/light_choice.h"
+#include "method/normal_denoise.h"
+#include "method/photometric_normals.h"
 #include "method/prior_shape.h"
 #include "method/setting_text.h"
 #include "method/single_light_normals.h"
@@ -94,15 +96,6 @@ BilateralNormalsOptions denoise_options(const std::string& text) {
   return checked_denoise(d, what);
 }
 
-// The edge-preserving filter of the normals, in place, as one unit of progress.
-void denoise_normals(Image& normals, const BilateralNormalsOptions& denoise, Progress& progress) {
-  Image filtered(normals.bounds(), 4);
-  bilateral_normals(filtered, normals, normals.bounds(), denoise);
-  normals = std::move(filtered);
-  progress.step(fmt::format("denoise spatial {:g} px, range {:g}°", denoise.spatial_sigma,
-                            denoise.range_sigma_deg));
-}
-
 // `crease sfs IMG1 IMG2 IMG3 ... --lights FILE`: photometric stereo, normals and albedo from
 // photos under known lights (nodes/normals/photometric_stereo.h), colour kept in the working space.
 void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) {
@@ -121,13 +114,19 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
         "sfs: --light, --estimate-light, --range, --calibration, --albedo, --refine and --prior "
         "are for one image; photometric stereo takes its lights from --lights");
   require_exr_output(o.output, "normal maps");
-  std::vector<PhotometricLight> lights = read_light_file(o.lights);
-  if (!o.light_intensities.empty()) read_light_intensities(o.light_intensities, lights);
-  if (lights.size() != n)
+  PhotometricRequest r;
+  r.photos = o.images;
+  r.lights = read_light_file(o.lights);
+  if (!o.light_intensities.empty()) read_light_intensities(o.light_intensities, r.lights);
+  r.lights_name = o.lights;
+  r.mask = o.mask;
+  r.colorspace = o.colorspace;
+  r.channels = o.channels;
+  r.saturation = o.saturation;
+  if (!o.denoise.empty()) r.denoise = denoise_options(o.denoise);
+  if (r.lights.size() != n)
     throw_bad_input(fmt::format("{}: {} lights for {} images; give one line per image", o.lights,
-                                lights.size(), n));
-  const std::optional<BilateralNormalsOptions> denoise =
-      o.denoise.empty() ? std::nullopt : std::optional(denoise_options(o.denoise));
+                                r.lights.size(), n));
 
   std::vector<std::filesystem::path> inputs(o.images.begin(), o.images.end());
   for (const std::string* extra : {&o.lights, &o.light_intensities, &o.mask})
@@ -138,54 +137,22 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
   out.hold();  // the normals and the albedo appear together or not at all
   if (albedo_out) albedo_out->hold();
   const ColourConfig& config = ColourConfig::current();
-  Progress progress(
-      "sfs", std::int64_t(n) + 2 + !o.mask.empty() + denoise.has_value() + albedo_out.has_value(),
-      context.quiet);
-
-  std::vector<ImageFile> photos;
-  for (const std::string& path : o.images) {
-    photos.push_back(read_working_photo(path, o.colorspace, o.channels, o.saturation));
-    const ImageFile& first = photos.front();
-    if (photos.back().pixels.bounds() != first.pixels.bounds() ||
-        photos.back().pixels.channels() != first.pixels.channels())
-      throw_bad_input(
-          fmt::format("{}: its size or channels differ from those of {}", path, o.images.front()));
-    progress.step(fmt::format("read {}", path));
-  }
-  const Rect frame = photos.front().pixels.bounds();
-  Image mask;
-  if (!o.mask.empty()) {
-    mask = read_photo_mask(o.mask, frame, o.images.front());
-    progress.step(fmt::format("read mask {}", o.mask));
-  }
-
-  std::vector<ConstImageView> views;
-  for (const ImageFile& photo : photos) views.push_back(photo.pixels);
-  Image normals(frame, 4), albedo(frame, 3);
-  try {
-    photometric_stereo(normals, albedo, views, lights, mask, frame);
-  } catch (const Error& e) {
-    if (e.kind() != ErrorKind::BadInput) throw;
-    throw_bad_input(fmt::format("sfs with lights {} (images counted from 1 in the order given): {}",
-                                o.lights, e.what()));
-  }
-  progress.step(fmt::format("photometric stereo, {} images", n));
-  if (denoise) {
-    denoise_normals(normals, *denoise, progress);
-  }
+  Progress progress("sfs", photometric_steps(r) + 1 + albedo_out.has_value(), context.quiet);
+  const PhotometricResult result =
+      photometric_normals(r, [&](const std::string& what) { progress.step(what); });
 
   ImageHeader header =
-      derived_header(photos.front().header, {"R", "G", "B", "A"}, config.data_space());
+      derived_header(result.photo_header, {"R", "G", "B", "A"}, config.data_space());
   header.metadata.attribute("crease:lights", o.lights);
   WriteOptions write;
   write.command = context.command_line;
   if (albedo_out) {
-    write_image(*albedo_out, albedo,
-                derived_header(photos.front().header, {"R", "G", "B"}, config.working_space()),
+    write_image(*albedo_out, result.albedo,
+                derived_header(result.photo_header, {"R", "G", "B"}, config.working_space()),
                 write);
     progress.step(fmt::format("wrote {}", o.albedo_output));
   }
-  write_image(out, normals, header, write);
+  write_image(out, result.normals, header, write);
   out.release();
   if (albedo_out) albedo_out->release();
   progress.step(fmt::format("wrote {}", o.output));

@@ -134,6 +134,21 @@ def sfs(
     """Normals from one photo under one light, as crease sfs makes them: "normals", "depth",
     "light", "light_source", "range", "range_source"."""
 
+def photometric_stereo(
+    photos: Sequence[PathLike],
+    lights: PathLike | Sequence[Sequence[float]],
+    *,
+    light_intensities: PathLike | Sequence[Sequence[float]] | None = None,
+    mask: PathLike | None = None,
+    denoise: Sequence[float] | None = None,
+    colorspace: str = "",
+    channels: str = "",
+    saturation: float | None = None,
+    progress: Callable[[str], object] | None = None,
+) -> dict[str, Pixels]:
+    """Normals and albedo from three or more photos under known lights, as crease sfs
+    PHOTOS --lights FILE makes them: "normals" and "albedo"."""
+
 class Weights:
     """One frame's expression-space weights (c_i ≥ 0, Σ c_i = 1)."""
 

@@ -103,3 +103,53 @@ def test_bad_requests_are_bad_input(sphere):
         crease.sfs(photo, light=(0, 0, 1), denoise=(0, 30))
     with pytest.raises(crease.BadInput, match="missing.exr"):
         crease.sfs(folder / "missing.exr", light=(0, 0, 1))
+
+
+LIGHTS = [(0.0, 0.0, 1.0), (0.5, 0.0, 0.87), (0.0, 0.5, 0.87), (-0.4, -0.3, 0.87)]
+
+
+@pytest.fixture(scope="module")
+def stack(sphere):
+    """Four photos of the sphere (albedo 0.8, no ambient) under LIGHTS, and their lights file."""
+    folder, normals, inside = sphere
+    paths = []
+    for i, light in enumerate(LIGHTS):
+        s = np.array(light) / np.linalg.norm(light)
+        grey = 0.8 * np.clip(normals @ s, 0, None) * inside
+        paths.append(folder / f"ps{i}.exr")
+        crease.write_image(paths[-1], np.repeat(grey[..., None], 3, axis=2).astype(np.float32),
+                           colorspace="ACEScg")
+    (folder / "lights.txt").write_text("".join(f"{x} {y} {z}\n" for x, y, z in LIGHTS))
+    return paths, folder / "lights.txt"
+
+
+def test_photometric_stereo_is_the_clis(sphere, stack, tmp_path):
+    folder, truth, inside = sphere
+    paths, lights = stack
+    run_cli("sfs", *paths, "--lights", lights, "--mask", folder / "mask.exr", "--albedo-output",
+            tmp_path / "a.exr", "-o", tmp_path / "n.exr")
+    ours = crease.photometric_stereo(paths, lights, mask=folder / "mask.exr")
+    assert np.array_equal(bits(ours["normals"]),
+                          bits(crease.read_vector_image(tmp_path / "n.exr").pixels))
+    assert np.array_equal(bits(ours["albedo"]), bits(crease.read_image(tmp_path / "a.exr").pixels))
+    # The same lights as a list (the file's text and the list's doubles may round apart in the
+    # last bit of a float).
+    as_list = crease.photometric_stereo(paths, LIGHTS, mask=folder / "mask.exr")
+    assert np.allclose(as_list["normals"], ours["normals"], atol=1e-6)
+    # Where every light reaches the surface the solve is exact: the sphere's own normals.
+    lit = inside & np.all([truth @ (np.array(l) / np.linalg.norm(l)) > 0.05 for l in LIGHTS],
+                          axis=0)
+    n = ours["normals"]
+    cos = np.clip(np.sum(n[..., :3] * truth, axis=2), -1, 1)[lit]
+    assert np.degrees(np.arccos(cos)).max() < 0.5
+    assert np.allclose(ours["albedo"][lit], 0.8, atol=2e-3)
+
+
+def test_photometric_stereo_refuses_what_does_not_fit(stack):
+    paths, lights = stack
+    with pytest.raises(crease.BadInput, match="at least three images"):
+        crease.photometric_stereo(paths[:2], LIGHTS[:2])
+    with pytest.raises(crease.BadInput, match="3 lights for 4 images"):
+        crease.photometric_stereo(paths, LIGHTS[:3])
+    with pytest.raises(crease.BadInput, match=r"lights\[1\]"):
+        crease.photometric_stereo(paths, [(0, 0, 1), (1, 2), (0, 1, 1), (1, 0, 1)])
