@@ -94,52 +94,86 @@ void check_single_light_request(const SingleLightRequest& r) {
 
 int single_light_steps(const SingleLightRequest& r) {
   const bool prior = !r.prior.empty() || !r.prior_depth.empty();
-  return 2 + (prior ? 2 : 1) + !r.mask.empty() + !r.albedo.empty() + !r.light +
-         r.denoise.has_value() + r.refine;
+  return single_light_choice_steps(r) + (prior ? 2 : 1) + r.denoise.has_value() + r.refine;
 }
 
 std::string light_text(const Eigen::Vector3f& s) {
   return fmt::format("{:.6f},{:.6f},{:.6f}", s.x(), s.y(), s.z());
 }
 
-SingleLightResult single_light_normals(const SingleLightRequest& r,
-                                       const SingleLightProgress& progress) {
+namespace {
+
+/// What single_light_normals starts from: the photo, its mask and albedo read, the light and the
+/// range chosen.
+struct Prepared {
+  Photo photo;
+  Image mask, albedo;
+  SingleLightChoice choice;
+};
+
+Prepared prepare(const SingleLightRequest& r, const SingleLightProgress& progress) {
   check_single_light_request(r);
   const std::string& input = r.photo;
-  const std::string& prior = r.prior.empty() ? r.prior_depth : r.prior;
-  const std::string prior_flag = r.prior.empty() ? "--prior-depth" : "--prior";
-
-  SingleLightResult result;
-  const Photo photo = read_photo(input, r.colorspace, r.channels, r.saturation);
+  Prepared p{read_photo(input, r.colorspace, r.channels, r.saturation), {}, {}, {}};
+  const Photo& photo = p.photo;
   const Rect frame = photo.luminance.bounds();
   report(progress.step, fmt::format("read {}", input));
-  Image mask;
   if (!r.mask.empty()) {
-    mask = read_photo_mask(r.mask, frame, input);
+    p.mask = read_photo_mask(r.mask, frame, input);
     report(progress.step, fmt::format("read mask {}", r.mask));
   }
-  Image albedo;
   if (!r.albedo.empty()) {
-    albedo = read_albedo(r.albedo, photo);
+    p.albedo = read_albedo(r.albedo, photo);
     report(progress.step, fmt::format("read albedo {}", r.albedo));
   }
 
-  result.light_given = r.light.has_value();
+  SingleLightChoice& choice = p.choice;
+  choice.light_given = r.light.has_value();
   if (r.light) {
-    result.light = *r.light;
+    choice.light = *r.light;
   } else {
-    result.light = estimated_light(photo.luminance, mask, albedo,
+    choice.light = estimated_light(photo.luminance, p.mask, p.albedo,
                                    fmt::format("{} with mask {}", input, r.mask));
-    report(progress.step, fmt::format("estimated light {}", light_text(result.light)));
+    report(progress.step, fmt::format("estimated light {}", light_text(choice.light)));
   }
-  const Eigen::Vector3f& light = result.light;
 
-  const ChosenIntensityRange chosen = intensity_range_of(r, photo, mask, albedo, light);
-  result.range = chosen.range;
-  result.range_source = chosen.source;
+  const ChosenIntensityRange chosen = intensity_range_of(r, photo, p.mask, p.albedo, choice.light);
+  choice.range = chosen.range;
+  choice.range_source = chosen.source;
+  report(progress.step, fmt::format("range Imin {:g} Imax {:g} ({})", choice.range.imin,
+                                    choice.range.imax, chosen.source));
+  return p;
+}
+
+}  // namespace
+
+int single_light_choice_steps(const SingleLightRequest& r) {
+  return 2 + !r.mask.empty() + !r.albedo.empty() + !r.light;
+}
+
+SingleLightChoice single_light_choice(const SingleLightRequest& r,
+                                      const SingleLightProgress& progress) {
+  return prepare(r, progress).choice;
+}
+
+SingleLightResult single_light_normals(const SingleLightRequest& r,
+                                       const SingleLightProgress& progress) {
+  const Prepared prepared = prepare(r, progress);
+  const std::string& input = r.photo;
+  const std::string& prior = r.prior.empty() ? r.prior_depth : r.prior;
+  const std::string prior_flag = r.prior.empty() ? "--prior-depth" : "--prior";
+  const Photo& photo = prepared.photo;
+  const Rect frame = photo.luminance.bounds();
+  const Image& mask = prepared.mask;
+  const Image& albedo = prepared.albedo;
+
+  SingleLightResult result;
+  result.light = prepared.choice.light;
+  result.light_given = prepared.choice.light_given;
+  result.range = prepared.choice.range;
+  result.range_source = prepared.choice.range_source;
+  const Eigen::Vector3f& light = result.light;
   const IntensityRange& range = result.range;
-  report(progress.step,
-         fmt::format("range Imin {:g} Imax {:g} ({})", range.imin, range.imax, chosen.source));
 
   Image normals(frame, 4);
   if (prior.empty()) {

@@ -72,6 +72,25 @@ void check_single_light_request(const SingleLightRequest& request);
 /// How many steps single_light_normals reports for `request`.
 int single_light_steps(const SingleLightRequest& request);
 
+/// The light and the intensity range single_light_normals shades with, chosen as it chooses them
+/// and with the same reports: the photo, its mask and its albedo read, the light estimated
+/// (estimated_light) unless the request gives it, the range from the request's range,
+/// calibration or the subject's percentiles (choose_intensity_range). The light is camera space
+/// (x right, y up, z toward the camera), from the surface toward the light; the range is in the
+/// working space's luminance. Throws as single_light_normals does; the request's shape options
+/// (refine, prior, denoise) are checked and otherwise unused.
+struct SingleLightChoice {
+  Eigen::Vector3f light = Eigen::Vector3f::Zero();
+  bool light_given = true;  ///< false: estimated
+  IntensityRange range;
+  std::string range_source;  ///< choose_intensity_range's words
+};
+SingleLightChoice single_light_choice(const SingleLightRequest& request,
+                                      const SingleLightProgress& progress = {});
+
+/// How many steps single_light_choice reports for `request`.
+int single_light_choice_steps(const SingleLightRequest& request);
+
 /// The normals (and, with a prior, the depth). Throws what the readers and the nodes throw:
 /// BadInput naming the file and the option for anything wrong with the inputs.
 SingleLightResult single_light_normals(const SingleLightRequest& request,

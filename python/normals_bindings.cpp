@@ -1,8 +1,9 @@
 // SPDX-License-Identifier: Apache-2.0
-// crease.sfs and crease.photometric_stereo: normals from one photo under one light, as `crease
-// sfs PHOTO` makes them (method/single_light_normals.h: the formula, the refinement, the
-// refinement against a prior shape, a given or an estimated light), and from three or more under
-// known lights, as `crease sfs PHOTOS --lights FILE` does (method/photometric_normals.h).
+// crease.sfs, crease.estimate_light and crease.photometric_stereo: normals from one photo under
+// one light, as `crease sfs PHOTO` makes them (method/single_light_normals.h: the formula, the
+// refinement, the refinement against a prior shape, a given or an estimated light), that light
+// and intensity range alone, and normals from three or more photos under known lights, as
+// `crease sfs PHOTOS --lights FILE` makes them (method/photometric_normals.h).
 #include <array>
 #include <cmath>
 #include <optional>
@@ -50,17 +51,13 @@ std::optional<BilateralNormalsOptions> denoise_of(const std::optional<std::array
                          fmt::format("denoise ({:g}, {:g})", o.spatial_sigma, o.range_sigma_deg));
 }
 
-py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& light,
-             const std::optional<fs::path>& mask, const std::optional<std::array<float, 2>>& range,
-             const std::optional<fs::path>& calibration,
-             const std::optional<fs::path>& calibration_mask, const std::string& calibration_target,
-             const std::optional<fs::path>& albedo,
-             const std::optional<std::array<float, 2>>& denoise, float gradient_sigma,
-             std::optional<float> saturation, const std::string& colorspace,
-             const std::string& channels, bool refine, int refine_iterations,
-             const std::optional<fs::path>& prior, const std::optional<fs::path>& prior_depth,
-             const std::optional<fs::path>& camera, int prior_iterations, double albedo_sigma,
-             const py::object& progress) {
+/// The request's photo, light and intensity range, as sfs and estimate_light take them.
+SingleLightRequest light_request(
+    const fs::path& photo, const std::optional<std::array<float, 3>>& light,
+    const std::optional<fs::path>& mask, const std::optional<std::array<float, 2>>& range,
+    const std::optional<fs::path>& calibration, const std::optional<fs::path>& calibration_mask,
+    const std::string& calibration_target, const std::optional<fs::path>& albedo,
+    std::optional<float> saturation, const std::string& colorspace, const std::string& channels) {
   SingleLightRequest r;
   r.photo = photo.string();
   r.colorspace = colorspace;
@@ -79,6 +76,55 @@ py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& l
     throw_bad_input("calibration_mask is the mask of calibration=; give the calibration photo");
   r.calibration_target =
       calibration_target == "sphere" ? CalibrationTarget::Sphere : CalibrationTarget::Card;
+  return r;
+}
+
+/// The light and the range as the results of sfs and estimate_light give them.
+void put_choice(py::dict& d, const Eigen::Vector3f& light, bool light_given,
+                const IntensityRange& range, const std::string& range_source) {
+  d["light"] = py::make_tuple(light.x(), light.y(), light.z());
+  d["light_source"] = light_given ? "given" : "estimated";
+  d["range"] = py::make_tuple(range.imin, range.imax);
+  d["range_source"] = range_source;
+}
+
+py::dict estimate(const fs::path& photo, const std::optional<fs::path>& mask,
+                  const std::optional<std::array<float, 2>>& range,
+                  const std::optional<fs::path>& calibration,
+                  const std::optional<fs::path>& calibration_mask,
+                  const std::string& calibration_target, const std::optional<fs::path>& albedo,
+                  std::optional<float> saturation, const std::string& colorspace,
+                  const std::string& channels, const py::object& progress) {
+  const SingleLightRequest r =
+      light_request(photo, std::nullopt, mask, range, calibration, calibration_mask,
+                    calibration_target, albedo, saturation, colorspace, channels);
+  check_single_light_request(r);
+  const ProgressCallback report(progress);
+  SingleLightChoice choice;
+  {
+    py::gil_scoped_release release;
+    const auto message = [&](const std::string& what) { report.message(what); };
+    choice = single_light_choice(r, {message, message});
+  }
+  py::dict d;
+  put_choice(d, choice.light, choice.light_given, choice.range, choice.range_source);
+  return d;
+}
+
+py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& light,
+             const std::optional<fs::path>& mask, const std::optional<std::array<float, 2>>& range,
+             const std::optional<fs::path>& calibration,
+             const std::optional<fs::path>& calibration_mask, const std::string& calibration_target,
+             const std::optional<fs::path>& albedo,
+             const std::optional<std::array<float, 2>>& denoise, float gradient_sigma,
+             std::optional<float> saturation, const std::string& colorspace,
+             const std::string& channels, bool refine, int refine_iterations,
+             const std::optional<fs::path>& prior, const std::optional<fs::path>& prior_depth,
+             const std::optional<fs::path>& camera, int prior_iterations, double albedo_sigma,
+             const py::object& progress) {
+  SingleLightRequest r =
+      light_request(photo, light, mask, range, calibration, calibration_mask, calibration_target,
+                    albedo, saturation, colorspace, channels);
   require_in(gradient_sigma, 0, kMaxGradientSigma, "gradient_sigma");
   r.gradient_sigma = gradient_sigma;
   r.denoise = denoise_of(denoise);
@@ -105,10 +151,7 @@ py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& l
   d["normals"] = image_array(std::move(result.normals));
   d["depth"] = result.depth.empty() ? py::object(py::none())
                                     : py::object(image_array(std::move(result.depth)));
-  d["light"] = py::make_tuple(result.light.x(), result.light.y(), result.light.z());
-  d["light_source"] = result.light_given ? "given" : "estimated";
-  d["range"] = py::make_tuple(result.range.imin, result.range.imax);
-  d["range_source"] = result.range_source;
+  put_choice(d, result.light, result.light_given, result.range, result.range_source);
   return d;
 }
 
@@ -214,6 +257,23 @@ called with each stage's and iteration's description; it may raise to stop.
 Returns a dict: "normals" (height, width, 4: xyz, validity), "depth" (with a prior: the
 refined camera z, else None), "light", "light_source" ("given" or "estimated"), "range"
 (Imin, Imax) and "range_source". The GIL is released; Ctrl-C stops it at the next report.)");
+
+  m.def("estimate_light", &estimate, py::arg("photo"), py::kw_only(),
+        py::arg("mask") = std::nullopt, py::arg("range") = std::nullopt,
+        py::arg("calibration") = std::nullopt, py::arg("calibration_mask") = std::nullopt,
+        py::arg("calibration_target") = "sphere", py::arg("albedo") = std::nullopt,
+        py::arg("saturation") = std::nullopt, py::arg("colorspace") = "", py::arg("channels") = "",
+        py::arg("progress") = py::none(),
+        R"(The light of one photo, estimated as crease sfs PHOTO --estimate-light estimates it,
+with the intensity range sfs would shade with.
+
+mask: the subject's silhouette file (channel 0 > 0.5), which the estimate needs. range,
+calibration, calibration_mask, calibration_target, albedo, saturation, colorspace, channels:
+as sfs's. progress: called with each stage's description; it may raise to stop.
+
+Returns a dict: "light" (x, y, z) unit, camera space (x right, y up, z toward the camera),
+toward the light; "light_source" ("estimated"); "range" (Imin, Imax) and "range_source", as
+sfs returns them. The GIL is released; Ctrl-C stops it at the next report.)");
 
   m.def("photometric_stereo", &photometric, py::arg("photos"), py::arg("lights"), py::kw_only(),
         py::arg("light_intensities") = py::none(), py::arg("mask") = std::nullopt,

@@ -134,6 +134,23 @@ def sfs(
     """Normals from one photo under one light, as crease sfs makes them: "normals", "depth",
     "light", "light_source", "range", "range_source"."""
 
+def estimate_light(
+    photo: PathLike,
+    *,
+    mask: PathLike | None = None,
+    range: Sequence[float] | None = None,
+    calibration: PathLike | None = None,
+    calibration_mask: PathLike | None = None,
+    calibration_target: str = "sphere",
+    albedo: PathLike | None = None,
+    saturation: float | None = None,
+    colorspace: str = "",
+    channels: str = "",
+    progress: Callable[[str], object] | None = None,
+) -> dict[str, Any]:
+    """The light of one photo as crease sfs --estimate-light estimates it, with the range sfs
+    would use: "light", "light_source", "range", "range_source"."""
+
 def photometric_stereo(
     photos: Sequence[PathLike],
     lights: PathLike | Sequence[Sequence[float]],

@@ -1,6 +1,10 @@
 # SPDX-License-Identifier: Apache-2.0
 """crease.sfs gives the bits crease sfs writes, and normals near an analytic sphere's."""
 
+import subprocess
+import sys
+import textwrap
+
 import numpy as np
 import pytest
 
@@ -79,6 +83,58 @@ def test_an_estimated_light_is_near_the_true_one(sphere):
     assert np.degrees(np.arccos(np.dot(r["light"], s))) < 5
 
 
+@pytest.mark.parametrize("options, flags", [
+    ({}, []),
+    ({"range": (0.05, 0.85)}, ["--range", "0.05,0.85"]),
+    ({"saturation": 0.8}, ["--saturation", "0.8"]),
+])
+def test_estimate_light_is_the_clis(sphere, tmp_path, options, flags):
+    # The light and the range crease sfs --estimate-light prints and stamps, and those of the
+    # sfs binding to the bit.
+    folder, _, _ = sphere
+    photo, mask = folder / "side.exr", folder / "mask.exr"
+    done = run_cli("sfs", photo, "--mask", mask, "--estimate-light", *flags, "-o",
+                   tmp_path / "n.exr")
+    ours = crease.estimate_light(photo, mask=mask, **options)
+    assert set(ours) == {"light", "light_source", "range", "range_source"}
+    text = ",".join(f"{v:.6f}" for v in ours["light"])
+    assert f"sfs: estimated light {text} (" in done.stderr
+    m = crease.read_vector_image(tmp_path / "n.exr").metadata
+    assert m["crease:light"] == text and m["crease:light_source"] == "estimated"
+    assert m["crease:range"] == "{:g},{:g}".format(*ours["range"])
+    full = crease.sfs(photo, mask=mask, **options)
+    for key in ours:
+        assert ours[key] == full[key], key
+    assert ours["light_source"] == "estimated"
+    assert np.linalg.norm(ours["light"]) == pytest.approx(1, abs=1e-6)
+    s = np.array([0.3, 0.25, 0.92]) / np.linalg.norm([0.3, 0.25, 0.92])
+    assert np.degrees(np.arccos(np.dot(ours["light"], s))) < 5
+
+
+def test_estimate_light_reports_and_refuses(sphere):
+    folder, _, _ = sphere
+    seen = []
+    crease.estimate_light(folder / "side.exr", mask=folder / "mask.exr", progress=seen.append)
+    assert seen[0] == f"read {folder / 'side.exr'}"
+    assert seen[2].startswith("estimated light ") and seen[3].startswith("range Imin ")
+    assert len(seen) == 4
+    with pytest.raises(crease.BadInput, match="--estimate-light needs --mask"):
+        crease.estimate_light(folder / "side.exr")
+    with pytest.raises(crease.BadInput, match="missing.exr"):
+        crease.estimate_light(folder / "side.exr", mask=folder / "missing.exr")
+    with pytest.raises(crease.BadInput, match="calibration_target"):
+        crease.estimate_light(folder / "side.exr", mask=folder / "mask.exr",
+                              calibration_target="cube")
+    # A black photo has no shading to estimate a light from: the CLI's words.
+    crease.write_image(folder / "black.exr", np.zeros((72, 96, 3), np.float32),
+                       colorspace="ACEScg")
+    done = run_cli("sfs", folder / "black.exr", "--mask", folder / "mask.exr",
+                   "--estimate-light", "-o", folder / "never.exr", expect=2)
+    with pytest.raises(crease.BadInput) as error:
+        crease.estimate_light(folder / "black.exr", mask=folder / "mask.exr")
+    assert done.stderr.strip() == f"crease: error: {error.value}"
+
+
 def test_progress_reports_each_stage(sphere):
     folder, _, _ = sphere
     seen = []
@@ -86,6 +142,32 @@ def test_progress_reports_each_stage(sphere):
                refine=True, refine_iterations=2, progress=seen.append)
     assert seen[0].startswith("read ") and any("refine: level 0" in s for s in seen)
     assert seen[-1].startswith("refine (")
+
+
+def test_ctrl_c_stops_sfs_at_a_report(sphere):
+    # SIGINT during the refinement's iterations: KeyboardInterrupt at the next report, long
+    # before the 100000 iterations asked for are done.
+    folder, _, _ = sphere
+    program = textwrap.dedent(f"""
+        import os, signal, crease
+        notes = []
+        def progress(what):
+            if what.startswith("refine: "):
+                notes.append(what)
+                if len(notes) == 2:
+                    os.kill(os.getpid(), signal.SIGINT)
+        try:
+            crease.sfs({str(folder / "side.exr")!r}, light=(0.3, 0.25, 0.92),
+                       mask={str(folder / "mask.exr")!r}, refine=True,
+                       refine_iterations=100000, progress=progress)
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted after", len(notes))
+    """)
+    done = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True,
+                          timeout=120, check=True)
+    assert done.stdout.startswith("interrupted after"), done.stdout + done.stderr
+    assert int(done.stdout.split()[-1]) <= 3
 
 
 def test_bad_requests_are_bad_input(sphere):
