@@ -23,13 +23,14 @@ pybind11_add_module(crease_python MODULE NO_EXTRAS
   detail_bindings.cpp
   normals_bindings.cpp
   expression_bindings.cpp
-  render_bindings.cpp)
+  render_bindings.cpp
+  run_bindings.cpp)
 set_target_properties(crease_python PROPERTIES
   OUTPUT_NAME _crease
   LIBRARY_OUTPUT_DIRECTORY ${CREASE_PYTHON_PACKAGE_DIR}
   CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 target_link_libraries(crease_python PRIVATE
-  crease_method crease_renderer crease_io crease_nodes crease_options fmt::fmt nlohmann_json::nlohmann_json)
+  crease_cli crease_method crease_renderer crease_io crease_nodes crease_options fmt::fmt nlohmann_json::nlohmann_json)
 
 # The pure-Python files, copied beside the module so the build tree is the package.
 set(_package_files __init__.py __init__.pyi py.typed)

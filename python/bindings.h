@@ -14,5 +14,6 @@ void bind_detail(pybind11::module_& m);      // diff, apply, blend
 void bind_normals(pybind11::module_& m);     // sfs, photometric_stereo
 void bind_expression(pybind11::module_& m);  // ExpressionSpace: solve, solve_sequence
 void bind_render(pybind11::module_& m);      // render
+void bind_run(pybind11::module_& m);         // run
 
 }  // namespace crease::python

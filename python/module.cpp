@@ -14,4 +14,5 @@ PYBIND11_MODULE(_crease, m) {
   crease::python::bind_normals(m);
   crease::python::bind_expression(m);
   crease::python::bind_render(m);
+  crease::python::bind_run(m);
 }

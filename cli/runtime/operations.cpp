@@ -16,10 +16,11 @@ struct ParsedOnly {};
 
 }  // namespace
 
-Operations::Operations() {
+Operations::Operations(bool with_run) {
   app_.name("crease");
   app_.require_subcommand(1);
   add_operation_commands(app_, context_);
+  if (with_run) add_run_command(app_, context_);
   require_finite_numbers(app_);
 }
 

@@ -22,7 +22,9 @@ namespace crease {
 /// add, that one line's crash spares the others, a farm's retry of the task gives too.
 class Operations {
  public:
-  Operations();
+  /// `with_run`: `crease run` as well, for a whole graph run in this process (the Python
+  /// package's crease.run); a graph's steps cannot name it (StepCommands refuses `run`).
+  explicit Operations(bool with_run = false);
   Operations(const Operations&) = delete;
   Operations& operator=(const Operations&) = delete;
 

@@ -218,3 +218,19 @@ def render(
     progress: Callable[[int, int], object] | None = None,
 ) -> dict[str, Any]:
     """Path-traces a scene as crease render does: "beauty", the AOVs and "lights" as arrays."""
+
+def run(
+    graph: PathLike,
+    *,
+    frames: str | Sequence[int] | None = None,
+    force: bool = False,
+    resume: bool = False,
+    threads: int | None = None,
+    chunk: int | None = None,
+    task: int | None = None,
+    first: int | None = None,
+    last: int | None = None,
+    quiet: bool = False,
+) -> None:
+    """Runs a pipeline graph as crease run does, in this process; raises the command's error
+    when a frame is unfinished."""
