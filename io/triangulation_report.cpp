@@ -8,7 +8,7 @@
 
 namespace crease {
 
-void write_triangulation_report(AtomicOutput& out, const StereoTriangulation& result) {
+nlohmann::ordered_json triangulation_report(const StereoTriangulation& result) {
   nlohmann::ordered_json markers = nlohmann::ordered_json::array();
   double sum = 0, worst = 0;
   for (const TriangulatedMarker& m : result.markers) {
@@ -33,7 +33,11 @@ void write_triangulation_report(AtomicOutput& out, const StereoTriangulation& re
   document["left_only"] = result.left_only;
   document["right_only"] = result.right_only;
   document["rejected"] = std::move(rejected);
-  write_json_text(out.temporary(), out.target().filename().string(), document);
+  return document;
+}
+
+void write_triangulation_report(AtomicOutput& out, const StereoTriangulation& result) {
+  write_json_text(out.temporary(), out.target().filename().string(), triangulation_report(result));
   out.commit();
 }
 

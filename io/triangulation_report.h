@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <nlohmann/json.hpp>
+
 #include "io/atomic_output.h"
 #include "nodes/capture/triangulation.h"
 
@@ -19,5 +21,8 @@ namespace crease {
 /// triangulated marker and both views, max_px the largest single-view error (0 with no markers).
 /// Numbers are written so that they read back to the same doubles.
 void write_triangulation_report(AtomicOutput& out, const StereoTriangulation& result);
+
+/// The report's contents, as write_triangulation_report writes them.
+nlohmann::ordered_json triangulation_report(const StereoTriangulation& result);
 
 }  // namespace crease

@@ -7,9 +7,11 @@ add_library(crease_method STATIC
   expression_solve.cpp
   intensity_range_choice.cpp
   light_choice.cpp
+  marker_detection.cpp
   normal_denoise.cpp
   photometric_normals.cpp
   prior_shape.cpp
   single_light_normals.cpp
+  stereo_markers.cpp
   working_photo.cpp)
 target_link_libraries(crease_method PUBLIC crease_io crease_nodes)

@@ -15,5 +15,6 @@ void bind_normals(pybind11::module_& m);     // sfs, photometric_stereo
 void bind_expression(pybind11::module_& m);  // ExpressionSpace: solve, solve_sequence
 void bind_render(pybind11::module_& m);      // render
 void bind_run(pybind11::module_& m);         // run
+void bind_capture(pybind11::module_& m);     // detect_markers, triangulate
 
 }  // namespace crease::python

@@ -15,4 +15,5 @@ PYBIND11_MODULE(_crease, m) {
   crease::python::bind_expression(m);
   crease::python::bind_render(m);
   crease::python::bind_run(m);
+  crease::python::bind_capture(m);
 }

@@ -118,4 +118,52 @@ Markers markers_value(const py::handle& value, const std::string& role) {
   return result;
 }
 
+py::object python_value(const nlohmann::ordered_json& value) {
+  switch (value.type()) {
+    case nlohmann::ordered_json::value_t::object: {
+      py::dict d;
+      for (const auto& [key, item] : value.items()) d[py::str(key)] = python_value(item);
+      return d;
+    }
+    case nlohmann::ordered_json::value_t::array: {
+      py::list l;
+      for (const auto& item : value) l.append(python_value(item));
+      return l;
+    }
+    case nlohmann::ordered_json::value_t::string:
+      return py::str(value.get<std::string>());
+    case nlohmann::ordered_json::value_t::boolean:
+      return py::bool_(value.get<bool>());
+    case nlohmann::ordered_json::value_t::number_integer:
+      return py::int_(value.get<long long>());
+    case nlohmann::ordered_json::value_t::number_unsigned:
+      return py::int_(value.get<unsigned long long>());
+    case nlohmann::ordered_json::value_t::number_float:
+      return py::float_(value.get<double>());
+    default:
+      return py::none();
+  }
+}
+
+py::dict markers_dict(const Markers& markers) {
+  py::dict d;
+  for (Eigen::Index r = 0; r < markers.positions.rows(); ++r) {
+    py::tuple point(markers.positions.cols());
+    for (Eigen::Index c = 0; c < markers.positions.cols(); ++c)
+      point[std::size_t(c)] = py::float_(markers.positions(r, c));
+    d[py::str(markers.names[std::size_t(r)])] = point;
+  }
+  return d;
+}
+
+py::array_t<double> markers_array(const Markers& markers) {
+  py::array_t<double> a(
+      {py::ssize_t(markers.positions.rows()), py::ssize_t(markers.positions.cols())});
+  auto view = a.mutable_unchecked<2>();
+  for (Eigen::Index r = 0; r < markers.positions.rows(); ++r)
+    for (Eigen::Index c = 0; c < markers.positions.cols(); ++c)
+      view(r, c) = markers.positions(r, c);
+  return a;
+}
+
 }  // namespace crease::python

@@ -29,4 +29,14 @@ std::filesystem::path path_of(const pybind11::handle& value);
 /// non-finite coordinate, an empty dict or one of more than kMaxMarkers markers.
 Markers markers_value(const pybind11::handle& value, const std::string& role);
 
+/// A JSON document as Python values: objects as dicts (in the document's order), arrays as
+/// lists, numbers as int or float (the same doubles), strings, bools and None.
+pybind11::object python_value(const nlohmann::ordered_json& value);
+
+/// `markers` as a dict of name to (x, y) or (x, y, z), in their order.
+pybind11::dict markers_dict(const Markers& markers);
+
+/// `markers`' positions as a float64 array (markers, 2 or 3), in their order.
+pybind11::array_t<double> markers_array(const Markers& markers);
+
 }  // namespace crease::python

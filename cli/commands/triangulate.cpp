@@ -12,6 +12,7 @@
 #include "io/camera_file.h"
 #include "io/marker_file.h"
 #include "io/triangulation_report.h"
+#include "method/stereo_markers.h"
 #include "nodes/error.h"
 
 namespace crease {
@@ -20,15 +21,6 @@ namespace {
 struct TriangulateOptions {
   std::string left, right, cameras, output, report;
 };
-
-Markers read_2d_markers(const std::string& path) {
-  Markers m = read_marker_file(path);
-  if (m.dimensions() != 2)
-    throw_bad_input(fmt::format(
-        "{}: holds 3D markers (name,x,y,z); triangulation needs 2D pixel positions (name,x,y)",
-        path));
-  return m;
-}
 
 void run_triangulate(const TriangulateOptions& o, const CommandContext& context) {
   const std::vector<std::filesystem::path> inputs{o.left, o.right, o.cameras};
@@ -42,8 +34,10 @@ void run_triangulate(const TriangulateOptions& o, const CommandContext& context)
   }
   Progress progress("triangulate", report ? 3 : 2, context.quiet);
   const CameraPair cameras = read_camera_pair_file(o.cameras);
-  const Markers left = read_2d_markers(o.left);
-  const Markers right = read_2d_markers(o.right);
+  const Markers left = read_marker_file(o.left);
+  require_2d_markers(left, o.left);
+  const Markers right = read_marker_file(o.right);
+  require_2d_markers(right, o.right);
   const StereoTriangulation result =
       triangulate_markers(left, right, cameras.left, cameras.right, o.cameras);
 
@@ -53,11 +47,7 @@ void run_triangulate(const TriangulateOptions& o, const CommandContext& context)
     fmt::print(stderr, "triangulate: '{}' is in {} only: left out\n", name, o.right);
   for (const RejectedMarker& r : result.rejected)
     fmt::print(stderr, "triangulate: '{}' is {}: left out\n", r.name, r.reason);
-  if (result.markers.empty())
-    throw_bad_input(
-        fmt::format("{} and {}: no marker could be triangulated (none is named in "
-                    "both and in front of both cameras)",
-                    o.left, o.right));
+  require_triangulated(result, o.left, o.right);
   std::size_t width = 6;
   for (const TriangulatedMarker& m : result.markers) width = std::max(width, m.name.size());
   fmt::print(stderr, "triangulate: {:<{}}  {:>9}  {:>9}  {:>9}  {:>9}\n", "marker", width,

@@ -19,6 +19,7 @@ from ._crease import (
     __version__,
     apply,
     blend,
+    detect_markers,
     diff,
     estimate_light,
     photometric_stereo,
@@ -27,6 +28,7 @@ from ._crease import (
     render,
     run,
     sfs,
+    triangulate,
     write_image,
     write_vector_image,
 )
@@ -41,6 +43,7 @@ __all__ = [
     "__version__",
     "apply",
     "blend",
+    "detect_markers",
     "diff",
     "estimate_light",
     "photometric_stereo",
@@ -49,6 +52,7 @@ __all__ = [
     "render",
     "run",
     "sfs",
+    "triangulate",
     "write_image",
     "write_vector_image",
 ]

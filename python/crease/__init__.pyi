@@ -234,3 +234,31 @@ def run(
 ) -> None:
     """Runs a pipeline graph as crease run does, in this process; raises the command's error
     when a frame is unfinished."""
+
+def detect_markers(
+    photos: PathLike | Sequence[PathLike],
+    *,
+    layout: PathLike | MarkerDict,
+    color: Sequence[float] = (0.0, 1.0, 0.0),
+    threshold: float = 0.5,
+    min_area: int = 5,
+    max_area: int = 5000,
+    min_roundness: float = 0.5,
+    margin: int = 2,
+    gate: float = 0.4,
+    max_rotation: float = 45.0,
+    colorspace: str = "",
+    progress: Callable[[str], object] | None = None,
+) -> Any:
+    """Dot markers found in a photo and named after a layout, as crease markers detect finds
+    them: a dict ("markers", "names", "positions", "not_found", "extra", "rms_px"), or a list of
+    them for a list of photos, tracked from photo to photo."""
+
+def triangulate(
+    left: PathLike | MarkerDict,
+    right: PathLike | MarkerDict,
+    *,
+    cameras: PathLike | Sequence[PathLike],
+) -> dict[str, Any]:
+    """3D markers from two views' 2D markers, as crease triangulate places them: "markers",
+    "names", "positions" and "report" (what --report writes)."""

@@ -117,3 +117,22 @@ def write_scene(folder, width=48, height=32, samples=4, lights=None):
     path = folder / "scene.json"
     path.write_text(json.dumps(scene))
     return path, scene
+
+
+@pytest.fixture(scope="session")
+def sample_capture(tmp_path_factory):
+    """`crease sample-capture` at 256 × 256 pixels, 2 samples (about 4 s): the photos, cameras,
+    layouts, generic face and landmarks, and their ground truth."""
+    folder = tmp_path_factory.mktemp("capture") / "sample"
+    run_cli("sample-capture", "--out", folder, "--photo-size", 256, "--uv-size", 32,
+            "--samples", 2)
+    return folder
+
+
+def read_markers_csv(path):
+    """A markers CSV as a dict of name to a tuple of floats (its shortest round-trip numbers read
+    back to the doubles written)."""
+    with open(path, encoding="utf-8") as f:
+        lines = f.read().splitlines()[1:]
+    return {name: tuple(float(v) for v in values)
+            for name, *values in (line.split(",") for line in lines)}
