@@ -6,7 +6,9 @@ add_library(crease_method STATIC
   expression_blend.cpp
   expression_solve.cpp
   intensity_range_choice.cpp
+  landmark_matching.cpp
   light_choice.cpp
+  map_baking.cpp
   marker_detection.cpp
   normal_denoise.cpp
   photometric_normals.cpp

@@ -25,7 +25,8 @@ pybind11_add_module(crease_python MODULE NO_EXTRAS
   expression_bindings.cpp
   render_bindings.cpp
   run_bindings.cpp
-  capture_bindings.cpp)
+  capture_bindings.cpp
+  mesh_bindings.cpp)
 set_target_properties(crease_python PROPERTIES
   OUTPUT_NAME _crease
   LIBRARY_OUTPUT_DIRECTORY ${CREASE_PYTHON_PACKAGE_DIR}

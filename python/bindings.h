@@ -16,5 +16,6 @@ void bind_expression(pybind11::module_& m);  // ExpressionSpace: solve, solve_se
 void bind_render(pybind11::module_& m);      // render
 void bind_run(pybind11::module_& m);         // run
 void bind_capture(pybind11::module_& m);     // detect_markers, triangulate
+void bind_mesh(pybind11::module_& m);        // fit, bake
 
 }  // namespace crease::python

@@ -16,4 +16,5 @@ PYBIND11_MODULE(_crease, m) {
   crease::python::bind_render(m);
   crease::python::bind_run(m);
   crease::python::bind_capture(m);
+  crease::python::bind_mesh(m);
 }

@@ -171,7 +171,7 @@ add_dependencies(cli_demo_test crease)
 # The Python package: pytest on the interpreter it was built for, each binding against the
 # crease program's own output on the same files.
 if(CREASE_PYTHON)
-  foreach(_suite arrays images detail expression normals render run capture)
+  foreach(_suite arrays images detail expression normals render run capture mesh)
     add_test(NAME python_${_suite}_test
              COMMAND ${CREASE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${_suite}.py)

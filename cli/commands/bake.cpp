@@ -12,8 +12,8 @@
 #include "io/camera_file.h"
 #include "io/data_image_file.h"
 #include "io/mesh_file.h"
+#include "method/map_baking.h"
 #include "nodes/error.h"
-#include "nodes/image/channel_arithmetic.h"
 #include "nodes/image/image.h"
 #include "nodes/mesh/uv_padding.h"
 
@@ -28,12 +28,6 @@ struct BakeCommandOptions {
   BakeOptions bake;
 };
 
-/// The share of `image`'s pixels with A > 0, for the progress line.
-double seen_fraction(const Image& image) {
-  const std::int64_t seen = count_above(image, image.bounds(), 0.0f, {3});
-  return double(seen) / double(std::max<std::int64_t>(1, image.bounds().area()));
-}
-
 void run_bake(const BakeCommandOptions& o, const CommandContext& context) {
   if (!o.inverse && o.size < 1)
     throw_bad_input("bake: give the UV layout's size with --size N (N x N texels)");
@@ -42,9 +36,7 @@ void run_bake(const BakeCommandOptions& o, const CommandContext& context) {
   Progress progress("bake", o.inverse ? 6 : 7, context.quiet);
 
   const Mesh mesh = read_mesh_file(o.mesh);
-  if (!mesh.has_uvs())
-    throw_bad_input(fmt::format(
-        "{}: the mesh has no texture coordinates (vt); baking needs a UV layout", o.mesh));
+  require_uv_layout(mesh, o.mesh);
   progress.step(fmt::format("read {} ({} vertices, {} faces)", o.mesh, mesh.vertex_count(),
                             mesh.face_count()));
   const Camera camera = read_camera_file(o.camera);
@@ -66,26 +58,18 @@ void run_bake(const BakeCommandOptions& o, const CommandContext& context) {
                     o.map, window_text(map.pixels.bounds()), window_text(display)));
   progress.step(fmt::format("read {}", o.map));
 
-  const BakeScene scene(mesh, camera, uv_size, o.mesh);
-  progress.step("depth buffer");
+  MapBake bake;
+  bake.step = [&](const std::string& what) { progress.step(what); };
+  bake.options = o.bake;
   ImageHeader like = map.header;
   if (o.inverse) {
-    Image result(image, 4);
-    bake_to_camera(result, map.pixels, scene, image, o.bake);
-    progress.step(
-        fmt::format("UV map to the camera, {:.1f}% of pixels seen", 100 * seen_fraction(result)));
+    const Image result = bake_uv_map(map.pixels, mesh, camera, o.mesh, bake);
     like.display_window = image;
     write_vector_image(out, result, like, context.command_line);
   } else {
-    const Rect layout = Rect::from_size(uv_size, uv_size);
-    Image baked(layout, 4);
-    bake_to_uv(baked, map.pixels, scene, layout, o.bake);
-    progress.step(fmt::format("baked to {}x{} texels, {:.1f}% seen", uv_size, uv_size,
-                              100 * seen_fraction(baked)));
-    Image padded(layout, 4);
-    pad_uv_islands(padded, baked, layout, {o.padding});
-    progress.step(fmt::format("padded by {} texel{}", o.padding, o.padding == 1 ? "" : "s"));
-    like.display_window = layout;
+    const Image padded =
+        bake_camera_map(map.pixels, mesh, camera, o.mesh, uv_size, o.padding, bake);
+    like.display_window = Rect::from_size(uv_size, uv_size);
     write_vector_image(out, padded, like, context.command_line);
   }
   progress.step(fmt::format("wrote {}", o.output));

@@ -1,8 +1,6 @@
 // SPDX-License-Identifier: Apache-2.0
 // `crease fit GENERIC.obj LANDMARKS.json MARKERS3D.csv -o FITTED.obj`: deforms the generic face
 // so that its landmarks land on the 3D markers (similarity, then a 3D thin-plate spline).
-#include <map>
-
 #include <fmt/format.h>
 
 #include "cli/runtime/command.h"
@@ -11,6 +9,7 @@
 #include "io/landmarks_file.h"
 #include "io/marker_file.h"
 #include "io/mesh_file.h"
+#include "method/landmark_matching.h"
 #include "nodes/error.h"
 #include "nodes/mesh/face_fit.h"
 
@@ -31,29 +30,9 @@ void run_fit(const FitCommandOptions& o, const CommandContext& context) {
   const std::vector<Landmark> landmarks =
       read_landmarks_file(o.landmarks, generic.vertex_count(), o.generic);
   const Markers markers = read_marker_file(o.markers);
-  if (markers.dimensions() != 3)
-    throw_bad_input(fmt::format(
-        "{}: holds 2D markers (name,x,y); the fit needs 3D markers (name,x,y,z), e.g. from "
-        "crease triangulate",
-        o.markers));
-  std::map<std::string, int> row;
-  for (int i = 0; i < markers.size(); ++i) row.emplace(markers.names[std::size_t(i)], i);
-  std::vector<FitLandmark> matched;
-  std::vector<std::string> unmatched;
-  for (const Landmark& l : landmarks) {
-    auto it = row.find(l.name);
-    if (it == row.end())
-      unmatched.push_back(l.name);
-    else
-      matched.push_back({l.name, l.vertex, markers.positions.row(it->second).transpose()});
-  }
-  const std::string without = unmatched.empty() ? std::string()
-                                                : fmt::format(" (landmarks without a marker: {})",
-                                                              fmt::join(unmatched, ", "));
-  if (matched.size() < 4)
-    throw_bad_input(fmt::format(
-        "{}: only {} of the {} landmarks in {} have a marker here{}; the fit needs at least 4",
-        o.markers, matched.size(), landmarks.size(), o.landmarks, without));
+  const MatchedLandmarks matching = match_landmarks(landmarks, markers, o.markers, o.landmarks);
+  const std::vector<FitLandmark>& matched = matching.matched;
+  const std::vector<std::string>& unmatched = matching.unmatched;
   progress.step(
       fmt::format("matched {} of {} landmarks to {}", matched.size(), landmarks.size(), o.markers));
 

@@ -262,3 +262,30 @@ def triangulate(
 ) -> dict[str, Any]:
     """3D markers from two views' 2D markers, as crease triangulate places them: "markers",
     "names", "positions" and "report" (what --report writes)."""
+
+def fit(
+    generic: PathLike,
+    landmarks: PathLike,
+    markers: PathLike | MarkerDict,
+    *,
+    lambda_: float = 0.0,
+    output: PathLike | None = None,
+    progress: Callable[[str], object] | None = None,
+) -> dict[str, Any]:
+    """The generic face fitted to 3D markers, as crease fit fits it: "vertices",
+    "face_vertex_counts", "face_vertex_indices", "uvs", "uv_indices" and "report"."""
+
+def bake(
+    mesh: PathLike,
+    map: Pixels,
+    *,
+    camera: PathLike,
+    size: int | None = None,
+    padding: int = 4,
+    inverse: bool = False,
+    min_facing: float = 0.2,
+    depth_tolerance: float = 0.001,
+    progress: Callable[[str], object] | None = None,
+) -> Pixels:
+    """A camera-space vector map baked into the mesh's UV layout (size x size x 4), or with
+    inverse a UV map moved back into the camera's image, as crease bake does."""
