@@ -42,8 +42,12 @@ endforeach()
 
 set(CREASE_PYTHON_INSTALL_DIR "${Python3_SITEARCH}" CACHE PATH
     "Where cmake --install puts the crease package (default: the interpreter's site-packages)")
-install(TARGETS crease_python LIBRARY DESTINATION ${CREASE_PYTHON_INSTALL_DIR}/crease)
+# The component "python" is the package alone: cmake --install build --component python (with
+# DESTDIR to stage it elsewhere, as tests/python/test_install.py does).
+install(TARGETS crease_python LIBRARY DESTINATION ${CREASE_PYTHON_INSTALL_DIR}/crease
+        COMPONENT python)
 list(TRANSFORM _package_files PREPEND crease/)
-install(FILES ${_package_files} DESTINATION ${CREASE_PYTHON_INSTALL_DIR}/crease)
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/ocio_config/ DESTINATION ${CREASE_PYTHON_INSTALL_DIR}/crease/ocio_config)
+install(FILES ${_package_files} DESTINATION ${CREASE_PYTHON_INSTALL_DIR}/crease COMPONENT python)
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/ocio_config/
+        DESTINATION ${CREASE_PYTHON_INSTALL_DIR}/crease/ocio_config COMPONENT python)
 set(CREASE_PYTHON_EXECUTABLE ${Python3_EXECUTABLE} CACHE INTERNAL "")

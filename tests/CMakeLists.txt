@@ -171,12 +171,12 @@ add_dependencies(cli_demo_test crease)
 # The Python package: pytest on the interpreter it was built for, each binding against the
 # crease program's own output on the same files.
 if(CREASE_PYTHON)
-  foreach(_suite arrays images detail expression normals render run capture mesh)
+  foreach(_suite arrays images detail expression normals render run capture mesh install)
     add_test(NAME python_${_suite}_test
              COMMAND ${CREASE_PYTHON_EXECUTABLE} -m pytest -q -p no:cacheprovider
                      ${CMAKE_CURRENT_SOURCE_DIR}/python/test_${_suite}.py)
     set_tests_properties(python_${_suite}_test PROPERTIES TIMEOUT 300 ENVIRONMENT
-      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;CREASE_EXE=$<TARGET_FILE:crease>")
+      "PYTHONPATH=${CMAKE_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;CREASE_EXE=$<TARGET_FILE:crease>;CREASE_BUILD_DIR=${CMAKE_BINARY_DIR}")
   endforeach()
 endif()
 
