@@ -15,15 +15,19 @@ int photometric_steps(const PhotometricRequest& r) {
   return int(r.photos.size()) + 1 + !r.mask.empty() + r.denoise.has_value();
 }
 
+void require_photometric_count(std::size_t photos) {
+  if (photos < 3)
+    throw_bad_input(
+        fmt::format("sfs: photometric stereo needs at least three images; {} given", photos));
+}
+
 PhotometricResult photometric_normals(const PhotometricRequest& r,
                                       const std::function<void(const std::string&)>& step) {
   const auto report = [&](const std::string& what) {
     if (step) step(what);
   };
   const std::size_t n = r.photos.size();
-  if (n < 3)
-    throw_bad_input(
-        fmt::format("sfs: photometric stereo needs at least three images; {} given", n));
+  require_photometric_count(n);
   if (r.lights.size() != n)
     throw_bad_input(fmt::format("{}: {} lights for {} images; give one line per image",
                                 r.lights_name, r.lights.size(), n));

@@ -36,6 +36,10 @@ struct PhotometricResult {
 /// mask, the solve and the filter).
 int photometric_steps(const PhotometricRequest& request);
 
+/// Throws BadInput for fewer than three photos: the check the command makes before it reads
+/// anything else, and photometric_normals makes again for its other callers.
+void require_photometric_count(std::size_t photos);
+
 /// The normals and albedo. Throws BadInput naming the files for fewer than three photos, a
 /// light count that is not the photos', photos of different sizes or channels, a bad mask, and
 /// what nodes/normals/photometric_stereo.h refuses (naming the lights, images counted from 1).

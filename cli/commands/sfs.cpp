@@ -105,9 +105,7 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
         fmt::format("sfs: {} images need --lights FILE (one 'x y z [r g b]' line "
                     "per image) for photometric stereo",
                     n));
-  if (n < 3)
-    throw_bad_input(
-        fmt::format("sfs: photometric stereo needs at least three images; {} given", n));
+  require_photometric_count(n);
   if (!o.light.empty() || o.estimate_light || !o.calibration.empty() || !o.albedo.empty() ||
       o.range != "auto" || o.refine || !o.prior.empty() || !o.prior_depth.empty())
     throw_bad_input(
@@ -124,9 +122,6 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
   r.channels = o.channels;
   r.saturation = o.saturation;
   if (!o.denoise.empty()) r.denoise = denoise_options(o.denoise);
-  if (r.lights.size() != n)
-    throw_bad_input(fmt::format("{}: {} lights for {} images; give one line per image", o.lights,
-                                r.lights.size(), n));
 
   std::vector<std::filesystem::path> inputs(o.images.begin(), o.images.end());
   for (const std::string* extra : {&o.lights, &o.light_intensities, &o.mask})
