@@ -4,6 +4,7 @@
 import json
 import os
 import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -25,6 +26,16 @@ def run_cli(*args, expect=0):
                           text=True, check=False)
     assert done.returncode == expect, done.stderr
     return done
+
+
+def reports_before_interrupt(program):
+    """Runs `program` in a fresh interpreter, which prints "interrupted after N" once a
+    KeyboardInterrupt raised through a call's progress reports stopped it (N: the reports it
+    saw); returns N."""
+    done = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True,
+                          timeout=120, check=True)
+    assert done.stdout.startswith("interrupted after"), done.stdout + done.stderr
+    return int(done.stdout.split()[-1])
 
 
 def unit_normals(height, width, seed, invalid=0):

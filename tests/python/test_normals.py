@@ -1,15 +1,13 @@
 # SPDX-License-Identifier: Apache-2.0
 """crease.sfs gives the bits crease sfs writes, and normals near an analytic sphere's."""
 
-import subprocess
-import sys
 import textwrap
 
 import numpy as np
 import pytest
 
 import crease
-from conftest import bits, run_cli
+from conftest import bits, reports_before_interrupt, run_cli
 
 
 @pytest.fixture(scope="module")
@@ -164,10 +162,7 @@ def test_ctrl_c_stops_sfs_at_a_report(sphere):
         except KeyboardInterrupt:
             print("interrupted after", len(notes))
     """)
-    done = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True,
-                          timeout=120, check=True)
-    assert done.stdout.startswith("interrupted after"), done.stdout + done.stderr
-    assert int(done.stdout.split()[-1]) <= 3
+    assert reports_before_interrupt(program) <= 3
 
 
 def test_bad_requests_are_bad_input(sphere):

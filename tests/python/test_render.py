@@ -2,7 +2,6 @@
 """crease.render gives the bits crease render writes, releases the GIL, reports progress and
 stops on Ctrl-C."""
 
-import subprocess
 import sys
 import textwrap
 import threading
@@ -11,7 +10,7 @@ import numpy as np
 import pytest
 
 import crease
-from conftest import bits, run_cli, write_scene
+from conftest import bits, reports_before_interrupt, run_cli, write_scene
 
 GROUPS = {"beauty": "R,G,B,A", "albedo": "albedo.R,albedo.G,albedo.B", "N": "N.x,N.y,N.z",
           "Z": "Z", "diffuse": "diffuse.R,diffuse.G,diffuse.B",
@@ -102,10 +101,7 @@ def test_ctrl_c_stops_a_render_between_passes(tmp_path):
         except KeyboardInterrupt:
             print("interrupted after", len(passes))
     """)
-    done = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True,
-                          timeout=120, check=True)
-    assert done.stdout.startswith("interrupted after"), done.stdout + done.stderr
-    assert int(done.stdout.split()[-1]) <= 3
+    assert reports_before_interrupt(program) <= 3
 
 
 def test_bad_scenes_are_bad_input(tmp_path):
