@@ -1,8 +1,10 @@
 // SPDX-License-Identifier: Apache-2.0
 // crease.run: a pipeline graph run in this process by `crease run` itself (cli/commands/run.cpp,
 // through cli/runtime/operations.h), each step the subcommand it names.
+#include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include <CLI/CLI.hpp>
@@ -14,6 +16,7 @@
 #include "cli/runtime/operations.h"
 #include "nodes/error.h"
 #include "python/bindings.h"
+#include "python/progress_callback.h"
 #include "python/python_values.h"
 
 namespace crease::python {
@@ -38,7 +41,7 @@ std::string frames_text(const py::handle& frames) {
 
 void run(const fs::path& graph, const py::handle& frames, bool force, bool resume,
          std::optional<int> threads, std::optional<int> chunk, std::optional<long> task,
-         std::optional<int> first, std::optional<int> last, bool quiet) {
+         std::optional<int> first, std::optional<int> last, bool quiet, py::object progress) {
   std::vector<std::string> args{"run"};
   if (!frames.is_none()) args.push_back("--frames=" + frames_text(frames));
   if (force) args.push_back("--force");
@@ -49,9 +52,12 @@ void run(const fs::path& graph, const py::handle& frames, bool force, bool resum
   if (first) args.push_back(fmt::format("--first={}", *first));
   if (last) args.push_back(fmt::format("--last={}", *last));
   args.insert(args.end(), {"--", graph.string()});
+  const ProgressCallback report(std::move(progress));
   py::gil_scoped_release release;
   try {
-    Operations(true).run(args, quiet);
+    Operations(true).run(args, quiet, [&](std::int64_t done, std::int64_t total) {
+      report.passes(int(done), int(total));
+    });
   } catch (const CLI::ParseError& e) {
     throw_bad_input(fmt::format("run: {}", e.what()));
   }
@@ -64,6 +70,7 @@ void bind_run(py::module_& m) {
         py::arg("force") = false, py::arg("resume") = false, py::arg("threads") = std::nullopt,
         py::arg("chunk") = std::nullopt, py::arg("task") = std::nullopt,
         py::arg("first") = std::nullopt, py::arg("last") = std::nullopt, py::arg("quiet") = false,
+        py::arg("progress") = py::none(),
         R"(Runs a pipeline graph as crease run GRAPH.json does, in this process: its steps in
 dependency order, frame after frame, each the crease subcommand it names; steps whose
 outputs exist are skipped unless force.
@@ -73,6 +80,9 @@ needed when the graph's paths hold frame tokens. threads: worker threads (defaul
 core). chunk with task: run chunk task (from 0) of the set cut into chunks of chunk frames;
 first with last: the set's frames from first to last. quiet: no progress lines on stderr
 (the command's --quiet); each failed step's message is printed there either way.
+progress: called as progress(done, total) after each step of each frame (skipped ones
+too), where Ctrl-C raises KeyboardInterrupt; an exception from it stops the run there,
+with every finished step's outputs in place (a second run skips them).
 
 Returns None once every requested frame's outputs exist. Raises the command's error when a
 frame is unfinished: crease.TransientError if a failure was transient (worth retrying),

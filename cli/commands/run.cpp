@@ -122,7 +122,8 @@ void run_graph(const RunOptions& o, const CommandContext& context) {
     return numbered ? fmt::format("frame {}", frame) : std::string("graph");
   };
   const bool progress_lines = !context.quiet && ::isatty(STDERR_FILENO) != 1;
-  Progress progress("run", std::int64_t(plans.size() * graph.steps.size()), context.quiet);
+  const auto progress_total = std::int64_t(plans.size() * graph.steps.size());
+  Progress progress("run", progress_total, context.quiet);
   std::size_t units = 0, ran = 0, skipped = 0;
   std::vector<ErrorKind> failures;
   std::set<int> failed_frames;  // with a step that failed or could not run
@@ -158,6 +159,7 @@ void run_graph(const RunOptions& o, const CommandContext& context) {
       outcomes.push_back(outcome);
       progress.step(fmt::format("{} {} {}", frame_name(plan.frame), step.label(), what));
       ++units;
+      if (context.progress) context.progress(std::int64_t(units), progress_total);
       if (progress_lines) {
         fmt::print(stderr, "PROGRESS {}%\n", 100 * units / (plans.size() * graph.steps.size()));
         std::fflush(stderr);

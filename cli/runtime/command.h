@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #pragma once
 
+#include <cstdint>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -12,6 +14,11 @@ namespace crease {
 struct CommandContext {
   std::string command_line;  ///< the whole invocation, recorded in every output's metadata
   bool quiet = false;        ///< no progress on stderr
+  /// When set, told (units done, units in all) after each unit of work a command counts (`run`:
+  /// each step of each frame, skipped or not). It may throw to stop the command there, between
+  /// units: every finished unit's outputs are in place, and the exception leaves the command as
+  /// thrown.
+  std::function<void(std::int64_t done, std::int64_t total)> progress;
 };
 
 /// Each subcommand lives in its own file and adds itself to the program with one of these.

@@ -1,6 +1,8 @@
 // SPDX-License-Identifier: Apache-2.0
 #include "cli/runtime/operations.h"
 
+#include <utility>
+
 #include <CLI/CLI.hpp>
 
 #include "cli/runtime/number_checks.h"
@@ -24,9 +26,11 @@ Operations::Operations(bool with_run) {
   require_finite_numbers(app_);
 }
 
-void Operations::run(const std::vector<std::string>& args, bool quiet) {
+void Operations::run(const std::vector<std::string>& args, bool quiet,
+                     std::function<void(std::int64_t, std::int64_t)> progress) {
   context_.command_line = operation_line(args);
   context_.quiet = quiet;
+  context_.progress = std::move(progress);
   parse(args);
 }
 

@@ -32,9 +32,11 @@ class Operations {
   CLI::App& app() { return app_; }
 
   /// Parses `args` (the op's words first, no program name) and runs the op, progress lines off
-  /// when `quiet`, the line recorded as operation_line(args). Throws CLI::ParseError for a line
-  /// the subcommands do not accept, and what the op throws.
-  void run(const std::vector<std::string>& args, bool quiet);
+  /// when `quiet`, the line recorded as operation_line(args), `progress` as the op's
+  /// CommandContext::progress. Throws CLI::ParseError for a line the subcommands do not accept,
+  /// and what the op (or `progress`) throws.
+  void run(const std::vector<std::string>& args, bool quiet,
+           std::function<void(std::int64_t, std::int64_t)> progress = {});
   /// Parses `args` without running anything: CLI::ParseError for what the subcommand objects to
   /// (a missing required argument, a value out of range).
   void check(const std::vector<std::string>& args);

@@ -231,9 +231,10 @@ def run(
     first: int | None = None,
     last: int | None = None,
     quiet: bool = False,
+    progress: Callable[[int, int], object] | None = None,
 ) -> None:
     """Runs a pipeline graph as crease run does, in this process; raises the command's error
-    when a frame is unfinished."""
+    when a frame is unfinished. progress(done, total) after each step of each frame."""
 
 def detect_markers(
     photos: PathLike | Sequence[PathLike],

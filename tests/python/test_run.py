@@ -2,12 +2,13 @@
 """crease.run runs a pipeline graph as crease run does: the same files, skips and errors."""
 
 import json
+import textwrap
 
 import numpy as np
 import pytest
 
 import crease
-from conftest import bits, run_cli, unit_normals
+from conftest import bits, reports_before_interrupt, run_cli, unit_normals
 
 GRAPH = {"steps": [
     {"name": "applied", "op": "apply",
@@ -86,3 +87,51 @@ def test_failures_are_the_clis_errors(tmp_path):
         crease.run(graph, frames=1.5)
     with pytest.raises(crease.BadInput, match="run: --threads"):
         crease.run(graph, frames="1", threads=-1)
+
+
+def test_progress_counts_steps_and_can_stop_the_run(tmp_path):
+    graph = shot(tmp_path)
+    reports = []
+    crease.run(graph, frames="1-2", quiet=True, progress=lambda done, total: reports.append(
+        (done, total)))
+    assert reports == [(1, 4), (2, 4), (3, 4), (4, 4)]
+
+    class Stop(Exception):
+        pass
+
+    def stop_at_three(done, total):
+        if done == 3:
+            raise Stop()
+
+    graph = shot(tmp_path / "stopped")
+    with pytest.raises(Stop):
+        crease.run(graph, frames="1-3", quiet=True, progress=stop_at_three)
+    folder = tmp_path / "stopped"
+    # Frame 1's two steps and frame 2's first (detail, which applied reads) are done.
+    assert (folder / "out/normals.0001.exr").exists()
+    assert (folder / "work/detail.0002.exr").exists()
+    assert not (folder / "out/normals.0002.exr").exists()
+    assert not (folder / "work/detail.0003.exr").exists()
+    kept = (folder / "out/normals.0001.exr").stat().st_ino
+    crease.run(graph, frames="1-3", quiet=True)
+    assert (folder / "out/normals.0003.exr").exists()
+    assert (folder / "out/normals.0001.exr").stat().st_ino == kept  # skipped, not remade
+
+
+def test_ctrl_c_stops_between_steps(tmp_path):
+    graph = shot(tmp_path)
+    program = textwrap.dedent(f"""
+        import os, signal, crease
+        reports = []
+        def progress(done, total):
+            reports.append(done)
+            if done == 2:
+                os.kill(os.getpid(), signal.SIGINT)
+        try:
+            crease.run({str(graph)!r}, frames="1-3", quiet=True, progress=progress)
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted after", len(reports))
+    """)
+    assert reports_before_interrupt(program) <= 3
+    assert not (tmp_path / "out/normals.0003.exr").exists()
