@@ -5,6 +5,7 @@ import json
 import os
 import subprocess
 import sys
+import textwrap
 from pathlib import Path
 
 import numpy as np
@@ -28,10 +29,25 @@ def run_cli(*args, expect=0):
     return done
 
 
-def reports_before_interrupt(program):
-    """Runs `program` in a fresh interpreter, which prints "interrupted after N" once a
-    KeyboardInterrupt raised through a call's progress reports stopped it (N: the reports it
-    saw); returns N."""
+def reports_before_interrupt(call, counted="True", at=2):
+    """Runs `call` (Python source that passes progress=progress to a crease function) in a fresh
+    interpreter whose progress sends it SIGINT at the `at`-th report for which `counted` (an
+    expression in `report`, the tuple of the report's arguments) holds; returns how many counted
+    reports it saw before KeyboardInterrupt stopped the call (it fails if nothing stopped it)."""
+    program = textwrap.dedent("""
+        import os, signal, crease
+        reports = []
+        def progress(*report):
+            if {counted}:
+                reports.append(report)
+                if len(reports) == {at}:
+                    os.kill(os.getpid(), signal.SIGINT)
+        try:
+            {call}
+            print("finished")
+        except KeyboardInterrupt:
+            print("interrupted after", len(reports))
+    """).format(counted=counted, at=at, call=call)
     done = subprocess.run([sys.executable, "-c", program], capture_output=True, text=True,
                           timeout=120, check=True)
     assert done.stdout.startswith("interrupted after"), done.stdout + done.stderr

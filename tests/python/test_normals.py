@@ -1,7 +1,6 @@
 # SPDX-License-Identifier: Apache-2.0
 """crease.sfs gives the bits crease sfs writes, and normals near an analytic sphere's."""
 
-import textwrap
 
 import numpy as np
 import pytest
@@ -146,23 +145,10 @@ def test_ctrl_c_stops_sfs_at_a_report(sphere):
     # SIGINT during the refinement's iterations: KeyboardInterrupt at the next report, long
     # before the 100000 iterations asked for are done.
     folder, _, _ = sphere
-    program = textwrap.dedent(f"""
-        import os, signal, crease
-        notes = []
-        def progress(what):
-            if what.startswith("refine: "):
-                notes.append(what)
-                if len(notes) == 2:
-                    os.kill(os.getpid(), signal.SIGINT)
-        try:
-            crease.sfs({str(folder / "side.exr")!r}, light=(0.3, 0.25, 0.92),
-                       mask={str(folder / "mask.exr")!r}, refine=True,
-                       refine_iterations=100000, progress=progress)
-            print("finished")
-        except KeyboardInterrupt:
-            print("interrupted after", len(notes))
-    """)
-    assert reports_before_interrupt(program) <= 3
+    call = (f"crease.sfs({str(folder / 'side.exr')!r}, light=(0.3, 0.25, 0.92), "
+            f"mask={str(folder / 'mask.exr')!r}, refine=True, refine_iterations=100000, "
+            "progress=progress)")
+    assert reports_before_interrupt(call, counted='report[0].startswith("refine: ")') <= 3
 
 
 def test_bad_requests_are_bad_input(sphere):

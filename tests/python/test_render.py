@@ -3,7 +3,6 @@
 stops on Ctrl-C."""
 
 import sys
-import textwrap
 import threading
 
 import numpy as np
@@ -88,20 +87,8 @@ def test_the_gil_is_released_while_rendering(tmp_path):
 
 def test_ctrl_c_stops_a_render_between_passes(tmp_path):
     path, _ = write_scene(tmp_path, width=160, height=120)
-    program = textwrap.dedent(f"""
-        import os, signal, threading, time, crease
-        passes = []
-        def progress(done, total):
-            passes.append(done)
-            if done == 2:
-                os.kill(os.getpid(), signal.SIGINT)
-        try:
-            crease.render({str(path)!r}, spp=1000, progress=progress)
-            print("finished")
-        except KeyboardInterrupt:
-            print("interrupted after", len(passes))
-    """)
-    assert reports_before_interrupt(program) <= 3
+    call = f"crease.render({str(path)!r}, spp=1000, progress=progress)"
+    assert reports_before_interrupt(call) <= 3
 
 
 def test_bad_scenes_are_bad_input(tmp_path):

@@ -2,7 +2,6 @@
 """crease.run runs a pipeline graph as crease run does: the same files, skips and errors."""
 
 import json
-import textwrap
 
 import numpy as np
 import pytest
@@ -120,18 +119,6 @@ def test_progress_counts_steps_and_can_stop_the_run(tmp_path):
 
 def test_ctrl_c_stops_between_steps(tmp_path):
     graph = shot(tmp_path)
-    program = textwrap.dedent(f"""
-        import os, signal, crease
-        reports = []
-        def progress(done, total):
-            reports.append(done)
-            if done == 2:
-                os.kill(os.getpid(), signal.SIGINT)
-        try:
-            crease.run({str(graph)!r}, frames="1-3", quiet=True, progress=progress)
-            print("finished")
-        except KeyboardInterrupt:
-            print("interrupted after", len(reports))
-    """)
-    assert reports_before_interrupt(program) <= 3
+    call = f"crease.run({str(graph)!r}, frames='1-3', quiet=True, progress=progress)"
+    assert reports_before_interrupt(call) <= 3
     assert not (tmp_path / "out/normals.0003.exr").exists()
