@@ -181,6 +181,28 @@ std::optional<std::uintmax_t> min_chunks(const Part& p, bool single_part_tiled) 
   return (std::uintmax_t(height) + lines - 1) / lines;
 }
 
+// A reader holds at least one whole tile, converted (OpenImageIO allocates a tile's pixels as
+// floats before it reads one), so a tile much larger than its data window costs memory for
+// nothing but padding: an 832-byte file with 4 × 2²⁶ tiles over 8 × 6 pixels took `crease
+// convert` to 3.2 GB. Tiles up to kMaxPaddingTile pixels (4096 × 4096) pass whatever the
+// window, as do tiles no larger than the window (its own size is checked where its pixels are
+// allocated).
+constexpr std::uintmax_t kMaxPaddingTile = std::uintmax_t(1) << 24;
+
+void check_tile_size(const Reader& r, const Part& p) {
+  if (!p.tile_size || !p.data_window) return;
+  const auto& w = *p.data_window;
+  const std::int64_t width = std::int64_t(w[2]) - w[0] + 1, height = std::int64_t(w[3]) - w[1] + 1;
+  if (width <= 0 || height <= 0) return;
+  const std::uintmax_t tile = product((*p.tile_size)[0], (*p.tile_size)[1]);
+  const std::uintmax_t window = product(std::uintmax_t(width), std::uintmax_t(height));
+  if (tile > std::max(window, kMaxPaddingTile))
+    r.fail(
+        fmt::format("its tiles of {} x {} pixels are larger than its {} x {} data window "
+                    "and than {} pixels (a reader holds a whole tile)",
+                    (*p.tile_size)[0], (*p.tile_size)[1], width, height, kMaxPaddingTile));
+}
+
 }  // namespace
 
 void check_exr_structure(const std::filesystem::path& path) {
@@ -200,6 +222,7 @@ void check_exr_structure(const std::filesystem::path& path) {
   for (;;) {
     Part part;
     if (!read_header(r, max_name, part)) break;
+    check_tile_size(r, part);
     if (const auto n = min_chunks(part, !multi_part && (version & kTiledFlag)))
       chunks = sum(chunks, *n);
     if (!multi_part) break;

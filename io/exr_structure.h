@@ -17,7 +17,9 @@ namespace crease {
 ///    long-names flag) or not ended before the file;
 ///  - a preview whose size is not 8 + 4 × width × height;
 ///  - offset tables (every part's, level 0 of a tiled part: a lower bound) larger than the
-///    bytes after the headers.
+///    bytes after the headers;
+///  - tiles of more pixels than both their part's data window and 4096 × 4096 (a reader holds
+///    a whole tile: such a tile costs memory for padding alone).
 /// A file that does not begin with OpenEXR's magic number is not looked at (its own reader
 /// checks it). Reads the headers' names and sizes and seeks past the values: memory is
 /// constant whatever the file claims.

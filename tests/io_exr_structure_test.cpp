@@ -187,6 +187,28 @@ TEST(ExrStructure, AnOffsetTableLargerThanTheFileIsRefused) {
   expect_refused(dir / "parts_bomb.exr", {"chunks"});
 }
 
+TEST(ExrStructure, ATileLargerThanItsWindowAndThe4096SquareIsRefused) {
+  TempDir dir;
+  // Tiles larger than a small image are common and pass, up to 4096 × 4096 pixels.
+  const fs::path small = write_exr(dir / "small.exr", 8, 6, "none", 64);
+  EXPECT_NO_THROW(check_exr_structure(small));
+  const Bytes b = test::read_bytes(write_exr(dir / "tiled.exr", 8, 6, "none", 4));
+  const std::size_t at = value_of(b, "tiles", "tiledesc");
+  ASSERT_NE(at, Bytes::npos);
+  auto with_tiles = [&](const std::string& name, std::int32_t w, std::int32_t h) {
+    Bytes edited = b;
+    put_int32(edited, at, w);
+    put_int32(edited, at + 4, h);
+    test::write_bytes(dir / name, edited);
+    return dir / name;
+  };
+  EXPECT_NO_THROW(check_exr_structure(with_tiles("square.exr", 4096, 4096)));
+  expect_refused(with_tiles("wider.exr", 4097, 4096),
+                 {"tiles of 4097 x 4096 pixels", "8 x 6 data window", "16777216 pixels"});
+  // 4 × 2²⁶: OpenImageIO allocated a 3 GiB tile for this 8 × 6 image before finding no tiles.
+  expect_refused(with_tiles("tall.exr", 4, 1 << 26), {"tiles of 4 x 67108864 pixels"});
+}
+
 // Built by hand: the magic number, version 2, then one attribute.
 Bytes one_attribute(const std::string& name, const std::string& type, const Bytes& value) {
   return Bytes("\x76\x2f\x31\x01", 4) + int32(2) + name + '\0' + type + '\0' +
