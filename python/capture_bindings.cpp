@@ -28,12 +28,6 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <class T>
-void require_in(T value, T lo, T hi, const char* what) {
-  if (!(value >= lo && value <= hi))
-    throw_bad_input(fmt::format("{}: expected {} to {}, got {}", what, lo, hi, value));
-}
-
 /// A markers argument: its file's path, or `role` for a dict; `markers` its contents.
 std::string markers_name(const py::handle& value, const std::string& role) {
   return is_path(value) ? path_of(value).string() : role;

@@ -110,11 +110,6 @@ py::dict fit(const fs::path& generic_path, const fs::path& landmarks_path,
   return d;
 }
 
-void require_in(double value, double lo, double hi, const char* what) {
-  if (!(value >= lo && value <= hi))
-    throw_bad_input(fmt::format("{}: expected {} to {}, got {}", what, lo, hi, value));
-}
-
 py::array bake(const fs::path& mesh_path, const py::handle& map, const fs::path& camera_path,
                std::optional<int> size, int padding, bool inverse, double min_facing,
                double depth_tolerance, const py::object& progress) {
@@ -122,9 +117,9 @@ py::array bake(const fs::path& mesh_path, const py::handle& map, const fs::path&
     throw_bad_input("bake: give the UV layout's size with size=N (N x N texels)");
   if (inverse && size)
     throw_bad_input("bake: size is the layout to bake into; inverse takes the UV map's own");
-  if (size) require_in(*size, 1, 1 << 20, "size");
-  require_in(padding, 0, kMaxUvPadding, "padding");
-  require_in(min_facing, -1, 1, "min_facing");
+  if (size) require_in<double>(*size, 1, 1 << 20, "size");
+  require_in<double>(padding, 0, kMaxUvPadding, "padding");
+  require_in<double>(min_facing, -1, 1, "min_facing");
   if (!(depth_tolerance >= 0) || !std::isfinite(depth_tolerance))
     throw_bad_input(
         fmt::format("depth_tolerance: expected a finite number ≥ 0, got {}", depth_tolerance));

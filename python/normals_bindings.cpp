@@ -37,11 +37,6 @@ std::string path_text(const std::optional<fs::path>& path) {
   return path ? path->string() : std::string();
 }
 
-void require_in(double value, double lo, double hi, const char* what) {
-  if (!(value >= lo && value <= hi))
-    throw_bad_input(fmt::format("{}: expected {} to {}, got {}", what, lo, hi, value));
-}
-
 std::optional<BilateralNormalsOptions> denoise_of(const std::optional<std::array<float, 2>>& d) {
   if (!d) return std::nullopt;
   BilateralNormalsOptions o;
@@ -125,7 +120,7 @@ py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& l
   SingleLightRequest r =
       light_request(photo, light, mask, range, calibration, calibration_mask, calibration_target,
                     albedo, saturation, colorspace, channels);
-  require_in(gradient_sigma, 0, kMaxGradientSigma, "gradient_sigma");
+  require_in<double>(gradient_sigma, 0, kMaxGradientSigma, "gradient_sigma");
   r.gradient_sigma = gradient_sigma;
   r.denoise = denoise_of(denoise);
   if (refine_iterations < 1) throw_bad_input("refine_iterations: expected at least 1");
@@ -134,8 +129,8 @@ py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& l
   r.prior = path_text(prior);
   r.prior_depth = path_text(prior_depth);
   r.camera = path_text(camera);
-  require_in(prior_iterations, 1, 1000, "prior_iterations");
-  require_in(albedo_sigma, 0, 30, "albedo_sigma");
+  require_in<double>(prior_iterations, 1, 1000, "prior_iterations");
+  require_in<double>(albedo_sigma, 0, 30, "albedo_sigma");
   r.prior_iterations = prior_iterations;
   r.albedo_sigma = albedo_sigma;
   check_single_light_request(r);

@@ -7,12 +7,15 @@
 
 #include <filesystem>
 #include <string>
+#include <type_traits>
 
+#include <fmt/format.h>
 #include <nlohmann/json.hpp>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
 #include "nodes/capture/markers.h"
+#include "nodes/error.h"
 
 namespace crease::python {
 
@@ -38,5 +41,13 @@ pybind11::dict markers_dict(const Markers& markers);
 
 /// `markers`' positions as a float64 array (markers, 2 or 3), in their order.
 pybind11::array_t<double> markers_array(const Markers& markers);
+
+/// A keyword argument's range check: BadInput "WHAT: expected LO to HI, got VALUE" unless
+/// lo ≤ value ≤ hi (NaN is outside every range); the bounds take the value's type.
+template <class T>
+void require_in(T value, std::type_identity_t<T> lo, std::type_identity_t<T> hi, const char* what) {
+  if (!(value >= lo && value <= hi))
+    throw_bad_input(fmt::format("{}: expected {} to {}, got {}", what, lo, hi, value));
+}
 
 }  // namespace crease::python
