@@ -9,6 +9,10 @@ function(crease_test name)
   target_compile_definitions(${name} PRIVATE
     CREASE_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     CREASE_EXE="$<TARGET_FILE:crease>")
+  # A test program's own code is assertions, fixtures and small loops; the code under test is in
+  # the libraries and keeps the build's optimisation. -O1 compiles the tests about a quarter
+  # faster than -O3 (GCC, nodes_expression_space_test.cpp: 38 s against 28 s).
+  target_compile_options(${name} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
   add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endfunction()
