@@ -4,9 +4,12 @@
 #include <cstdint>
 #include <cstring>
 #include <functional>
+#include <utility>
 #include <vector>
 
+#include <Eigen/Cholesky>
 #include <Eigen/Eigenvalues>
+#include <Eigen/SparseCore>
 #include <gtest/gtest.h>
 #include <tbb/global_control.h>
 
@@ -15,6 +18,7 @@
 #include "nodes/image/image.h"
 #include "nodes/normals/normal_integration.h"
 #include "nodes/normals/shape_from_shading_refinement.h"
+#include "nodes/normals/sparse_spd_solve.h"
 #include "nodes/normals/sphere_quadratic.h"
 
 namespace crease {
@@ -216,6 +220,60 @@ TEST(SphereQuadratic, BeatsEveryPointOfADenseSampling) {
       const Vec3 g = minimise_quadratic_on_sphere(m, c, &guess);
       EXPECT_NEAR(g.norm(), 1.0, 1e-12);
       EXPECT_NEAR(f(m, c, g), f(m, c, n), 1e-12 * (1 + std::abs(f(m, c, n)))) << "trial " << trial;
+    }
+  }
+}
+
+// A 13-point system on a 24 × 20 grid like the prior refinement's (a weighted squared Laplacian,
+// a weighted gradient term and a small diagonal), its weights changing between solves.
+Eigen::SparseMatrix<double> grid_system(int w, int h, std::uint64_t seed) {
+  auto uniform = [&] {
+    seed = seed * 6364136223846793005ULL + 1442695040888963407ULL;
+    return double(seed >> 11) / double(1ULL << 53);
+  };
+  const int n = w * h;
+  Eigen::SparseMatrix<double> d(n, n), l(n, n), g(n, n);
+  std::vector<Eigen::Triplet<double>> lt, gt;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int k = y * w + x;
+      const double weight = 0.1 + uniform();
+      if (x + 1 < w) {
+        gt.emplace_back(k, k, -weight);
+        gt.emplace_back(k, k + 1, weight);
+      }
+      for (auto [dx, dy] : {std::pair{1, 0}, {-1, 0}, {0, 1}, {0, -1}})
+        if (x + dx >= 0 && x + dx < w && y + dy >= 0 && y + dy < h) {
+          lt.emplace_back(k, k, -1.0);
+          lt.emplace_back(k, (y + dy) * w + x + dx, 1.0);
+        }
+    }
+  l.setFromTriplets(lt.begin(), lt.end());
+  g.setFromTriplets(gt.begin(), gt.end());
+  d.setIdentity();
+  return Eigen::SparseMatrix<double>(0.01 * l.transpose() * l + g.transpose() * g + 1e-3 * d);
+}
+
+TEST(SparseSpdSolve, BothPreconditionersReachTheDenseSolutionAndNeverRaiseTheQuadratic) {
+  for (SpdPreconditioner kind :
+       {SpdPreconditioner::kEarlierExactFactor, SpdPreconditioner::kIncompleteFactor}) {
+    SparseSpdSolver solver(0, kind);
+    for (std::uint64_t seed : {1u, 2u, 3u}) {
+      const Eigen::SparseMatrix<double> a = grid_system(24, 20, seed);
+      Eigen::VectorXd b(a.rows());
+      for (int k = 0; k < b.size(); ++k) b[k] = std::sin(0.37 * k + double(seed));
+      const Eigen::VectorXd truth = Eigen::MatrixXd(a).llt().solve(b);
+      auto quadratic = [&](const Eigen::VectorXd& x) { return 0.5 * x.dot(a * x) - b.dot(x); };
+      // A start, then a few steps from it: the quadratic never rises.
+      Eigen::VectorXd x = Eigen::VectorXd::Zero(b.size());
+      solver.solve(a, b, x, 3, 1e-12);
+      EXPECT_LT(quadratic(x), quadratic(Eigen::VectorXd::Zero(b.size())));
+      const double after_three = quadratic(x);
+      const int steps = solver.solve(a, b, x, 500, 1e-10);
+      EXPECT_LE(quadratic(x), after_three);
+      EXPECT_LE((a * x - b).norm(), 1e-10 * b.norm())
+          << "seed " << seed << ", " << steps << " steps";
+      EXPECT_LE((x - truth).norm(), 1e-6 * truth.norm()) << "seed " << seed;
     }
   }
 }

@@ -381,7 +381,9 @@ void refine_against_prior(const ImageView& normals_out, const ImageView& depth_o
 
   Refinement refinement(d, facets, lit_intensity, pixel_intensity, o, light);
   Eigen::VectorXd h = Eigen::VectorXd::Zero(d.size());
-  SparseSpdSolver solver;
+  // Each step's matrix differs too much from the last for its factor to help (a reused one needed
+  // over 60 steps), and the exact factor of these 13-point systems fills in badly.
+  SparseSpdSolver solver(0, SpdPreconditioner::kIncompleteFactor);
   double damping = 1e-3;
   for (int it = 0; it < o.iterations; ++it) {
     refinement.reweight(h);
@@ -399,7 +401,7 @@ void refine_against_prior(const ImageView& normals_out, const ImageView& depth_o
       for (int k = 0; k < d.size(); ++k) damped.coeffRef(k, k) += damping * a.coeff(k, k);
       Eigen::VectorXd step = Eigen::VectorXd::Zero(d.size());
       // An inexact step is enough: the energy test below keeps only steps that lower E.
-      solver.solve(damped, b, step, 60, 1e-3);
+      solver.solve(damped, b, step, 200, 1e-3);
       const Eigen::VectorXd next = h + step;
       const auto e = refinement.energy(next);
       if (e.total < start.total) {
