@@ -12,7 +12,7 @@
 namespace crease {
 
 int photometric_steps(const PhotometricRequest& r) {
-  return int(r.photos.size()) + 1 + !r.mask.empty() + r.denoise.has_value();
+  return int(r.photos.size()) + 1 + !r.reading.mask.empty() + r.denoise.has_value();
 }
 
 void require_photometric_count(std::size_t photos) {
@@ -33,7 +33,8 @@ PhotometricResult photometric_normals(const PhotometricRequest& r,
                                 r.lights_name, r.lights.size(), n));
   std::vector<ImageFile> photos;
   for (const std::string& path : r.photos) {
-    photos.push_back(read_working_photo(path, r.colorspace, r.channels, r.saturation));
+    photos.push_back(
+        read_working_photo(path, r.reading.colorspace, r.reading.channels, r.reading.saturation));
     const ImageFile& first = photos.front();
     if (photos.back().pixels.bounds() != first.pixels.bounds() ||
         photos.back().pixels.channels() != first.pixels.channels())
@@ -43,9 +44,9 @@ PhotometricResult photometric_normals(const PhotometricRequest& r,
   }
   const Rect frame = photos.front().pixels.bounds();
   Image mask;
-  if (!r.mask.empty()) {
-    mask = read_photo_mask(r.mask, frame, r.photos.front());
-    report(fmt::format("read mask {}", r.mask));
+  if (!r.reading.mask.empty()) {
+    mask = read_photo_mask(r.reading.mask, frame, r.photos.front());
+    report(fmt::format("read mask {}", r.reading.mask));
   }
 
   std::vector<ConstImageView> views;

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "io/image_file.h"
+#include "method/working_photo.h"
 #include "nodes/image/image.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/photometric_stereo.h"
@@ -20,9 +21,7 @@ struct PhotometricRequest {
   std::vector<std::string> photos;       ///< paths, one per light, of one size and channels
   std::vector<PhotometricLight> lights;  ///< one per photo, in their order
   std::string lights_name;               ///< how messages name the lights (their file)
-  std::string mask;                      ///< the subject (channel 0 > 0.5); optional
-  std::string colorspace, channels;      ///< read_working_photo's
-  std::optional<float> saturation;
+  PhotoReading reading;
   std::optional<BilateralNormalsOptions> denoise;  ///< checked by checked_denoise (the caller's)
 };
 

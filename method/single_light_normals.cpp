@@ -55,7 +55,7 @@ ChosenIntensityRange intensity_range_of(const SingleLightRequest& r, const Photo
   std::optional<Photo> target;
   Image target_mask;
   if (!r.calibration.empty()) {
-    target = read_photo(r.calibration, r.colorspace, "", r.saturation);
+    target = read_photo(r.calibration, r.reading.colorspace, "", r.reading.saturation);
     if (!r.calibration_mask.empty())
       target_mask = read_photo_mask(r.calibration_mask, target->luminance.bounds(), target->path);
     choice.target = r.calibration_target;
@@ -67,7 +67,7 @@ ChosenIntensityRange intensity_range_of(const SingleLightRequest& r, const Photo
                   fmt::format("--range {}", r.range ? range_text(*r.range) : "auto"),
                   "drop --range",
                   "--calibration-mask",
-                  r.mask.empty() ? "the image" : "the mask " + r.mask};
+                  r.reading.mask.empty() ? "the image" : "the mask " + r.reading.mask};
   return choose_intensity_range(choice, photo.luminance, mask, albedo, light);
 }
 
@@ -78,7 +78,7 @@ void report(const std::function<void(const std::string&)>& hook, const std::stri
 }  // namespace
 
 void check_single_light_request(const SingleLightRequest& r) {
-  if (!r.light && r.mask.empty())
+  if (!r.light && r.reading.mask.empty())
     throw_bad_input("sfs: --estimate-light needs --mask (the subject's silhouette)");
   const std::string& prior = r.prior.empty() ? r.prior_depth : r.prior;
   const std::string prior_flag = r.prior.empty() ? "--prior-depth" : "--prior";
@@ -114,13 +114,16 @@ struct Prepared {
 Prepared prepare(const SingleLightRequest& r, const SingleLightProgress& progress) {
   check_single_light_request(r);
   const std::string& input = r.photo;
-  Prepared p{read_photo(input, r.colorspace, r.channels, r.saturation), {}, {}, {}};
+  Prepared p{read_photo(input, r.reading.colorspace, r.reading.channels, r.reading.saturation),
+             {},
+             {},
+             {}};
   const Photo& photo = p.photo;
   const Rect frame = photo.luminance.bounds();
   report(progress.step, fmt::format("read {}", input));
-  if (!r.mask.empty()) {
-    p.mask = read_photo_mask(r.mask, frame, input);
-    report(progress.step, fmt::format("read mask {}", r.mask));
+  if (!r.reading.mask.empty()) {
+    p.mask = read_photo_mask(r.reading.mask, frame, input);
+    report(progress.step, fmt::format("read mask {}", r.reading.mask));
   }
   if (!r.albedo.empty()) {
     p.albedo = read_albedo(r.albedo, photo);
@@ -133,7 +136,7 @@ Prepared prepare(const SingleLightRequest& r, const SingleLightProgress& progres
     choice.light = *r.light;
   } else {
     choice.light = estimated_light(photo.luminance, p.mask, p.albedo,
-                                   fmt::format("{} with mask {}", input, r.mask));
+                                   fmt::format("{} with mask {}", input, r.reading.mask));
     report(progress.step, fmt::format("estimated light {}", light_text(choice.light)));
   }
 
@@ -148,7 +151,7 @@ Prepared prepare(const SingleLightRequest& r, const SingleLightProgress& progres
 }  // namespace
 
 int single_light_choice_steps(const SingleLightRequest& r) {
-  return 2 + !r.mask.empty() + !r.albedo.empty() + !r.light;
+  return 2 + !r.reading.mask.empty() + !r.albedo.empty() + !r.light;
 }
 
 SingleLightChoice single_light_choice(const SingleLightRequest& r,

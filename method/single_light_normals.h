@@ -11,6 +11,7 @@
 #include "io/image_file.h"
 #include "method/intensity_range_choice.h"
 #include "method/normal_denoise.h"
+#include "method/working_photo.h"
 #include "nodes/image/image.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/intensity_range.h"
@@ -25,10 +26,8 @@ namespace crease {
 /// name them and the command's options.
 struct SingleLightRequest {
   std::string photo;
-  std::string colorspace, channels;  ///< read_working_photo's
-  std::optional<float> saturation;
-  std::string mask;    ///< the subject (channel 0 > 0.5), covering the photo; optional
-  std::string albedo;  ///< an albedo map divided out before shading; optional
+  PhotoReading reading;  ///< the photo's; its colour space is also the calibration's
+  std::string albedo;    ///< an albedo map divided out before shading; optional
   /// Toward the light, camera space, as given_light returns it (the caller checks it, naming it
   /// as its user gave it); nullopt: estimated from the photo inside `mask` (estimated_light).
   std::optional<Eigen::Vector3f> light;

@@ -10,6 +10,13 @@
 
 namespace crease {
 
+/// How a request's photos are read (read_working_photo's settings) and where their subject is.
+struct PhotoReading {
+  std::string colorspace, channels;  ///< read_working_photo's
+  std::optional<float> saturation;
+  std::string mask;  ///< the subject (channel 0 > 0.5), covering the photos; optional
+};
+
 /// Reads a photo and brings its colour (first three channels, or its grey) to the working space,
 /// from its colour space (declared, or `colorspace`; see input_colourspace). A pixel is clipped
 /// (mark_clipped) where an 8/16-bit file stores any colour channel at its top code, or where a

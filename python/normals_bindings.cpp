@@ -55,10 +55,7 @@ SingleLightRequest light_request(
     std::optional<float> saturation, const std::string& colorspace, const std::string& channels) {
   SingleLightRequest r;
   r.photo = photo.string();
-  r.colorspace = colorspace;
-  r.channels = channels;
-  r.saturation = saturation;
-  r.mask = path_text(mask);
+  r.reading = {colorspace, channels, saturation, path_text(mask)};
   r.albedo = path_text(albedo);
   if (light) r.light = given_light({(*light)[0], (*light)[1], (*light)[2]}, "light");
   r.range = range;
@@ -205,10 +202,7 @@ py::dict photometric(const std::vector<fs::path>& photos, const py::handle& ligh
         r.lights[i].intensity = {rgb[i][0], rgb[i][1], rgb[i][2]};
     }
   }
-  r.mask = path_text(mask);
-  r.colorspace = colorspace;
-  r.channels = channels;
-  r.saturation = saturation;
+  r.reading = {colorspace, channels, saturation, path_text(mask)};
   r.denoise = denoise_of(denoise);
   const ProgressCallback report(progress);
   PhotometricResult result;

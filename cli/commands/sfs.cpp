@@ -96,6 +96,10 @@ BilateralNormalsOptions denoise_options(const std::string& text) {
   return checked_denoise(d, what);
 }
 
+PhotoReading photo_reading(const SfsOptions& o) {
+  return {o.colorspace, o.channels, o.saturation, o.mask};
+}
+
 // `crease sfs IMG1 IMG2 IMG3 ... --lights FILE`: photometric stereo, normals and albedo from
 // photos under known lights (nodes/normals/photometric_stereo.h), colour kept in the working space.
 void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) {
@@ -117,10 +121,7 @@ void run_photometric_stereo(const SfsOptions& o, const CommandContext& context) 
   r.lights = read_light_file(o.lights);
   if (!o.light_intensities.empty()) read_light_intensities(o.light_intensities, r.lights);
   r.lights_name = o.lights;
-  r.mask = o.mask;
-  r.colorspace = o.colorspace;
-  r.channels = o.channels;
-  r.saturation = o.saturation;
+  r.reading = photo_reading(o);
   if (!o.denoise.empty()) r.denoise = denoise_options(o.denoise);
 
   std::vector<std::filesystem::path> inputs(o.images.begin(), o.images.end());
@@ -164,10 +165,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
     throw_bad_input("sfs: --light and --estimate-light exclude each other");
   SingleLightRequest r;
   r.photo = o.images.front();
-  r.colorspace = o.colorspace;
-  r.channels = o.channels;
-  r.saturation = o.saturation;
-  r.mask = o.mask;
+  r.reading = photo_reading(o);
   r.albedo = o.albedo;
   if (!o.light.empty()) r.light = parse_light(o.light);
   if (o.range != "auto") {
