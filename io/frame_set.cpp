@@ -103,25 +103,26 @@ std::string padded(int frame, int digits) {
   return text.append(magnitude);
 }
 
-/// `frames` in order, each once. A dense set (its span at most four times its count, as ranges
-/// and their overlaps make) is sorted by marking each frame in a table of the span, in time
-/// linear in both: under the sanitizers, sorting the 9,001,108 frames of
-/// "71,5-9001112,5,71,5-9000" by comparison took 9.1 s (the fuzzer's timeout, with others
-/// running), and the table 0.57 s.
+/// `frames` in order, each once, by a least-significant-digit radix sort (two passes of 16 bits
+/// over the frame with its sign bit flipped, whose unsigned order is the frames' order): time
+/// linear in the count whatever the frames' spread. Under the sanitizers and the fuzzer's
+/// instrumentation, sorting by comparison took 9.1 s for the 9,001,108 frames of
+/// "71,5-9001112,5,71,5-9000" and over 12 s for the 5,001,154 of "7,51,-50091110,2-5001151,-00"
+/// (the fuzzer's timeout both times).
 void sort_unique(std::vector<int>& frames) {
-  if (frames.empty()) return;
-  const auto [lo, hi] = std::minmax_element(frames.begin(), frames.end());
-  const std::int64_t first = *lo, span = std::int64_t(*hi) - first + 1;
-  if (span <= 4 * std::int64_t(frames.size())) {
-    std::vector<bool> present(std::size_t(span), false);
-    for (int f : frames) present[std::size_t(f - first)] = true;
-    frames.clear();
-    for (std::int64_t i = 0; i < span; ++i)
-      if (present[std::size_t(i)]) frames.push_back(int(first + i));
-    return;
+  constexpr std::uint32_t kSign = 0x80000000u;
+  std::vector<std::uint32_t> keys(frames.size()), sorted(frames.size());
+  for (std::size_t i = 0; i < frames.size(); ++i) keys[i] = std::uint32_t(frames[i]) ^ kSign;
+  for (int shift : {0, 16}) {
+    std::vector<std::size_t> start(65537, 0);
+    for (std::uint32_t k : keys) ++start[((k >> shift) & 0xFFFFu) + 1];
+    for (std::size_t d = 1; d < start.size(); ++d) start[d] += start[d - 1];
+    for (std::uint32_t k : keys) sorted[start[(k >> shift) & 0xFFFFu]++] = k;
+    keys.swap(sorted);
   }
-  std::sort(frames.begin(), frames.end());
-  frames.erase(std::unique(frames.begin(), frames.end()), frames.end());
+  frames.clear();
+  for (std::size_t i = 0; i < keys.size(); ++i)
+    if (i == 0 || keys[i] != keys[i - 1]) frames.push_back(int(keys[i] ^ kSign));
 }
 
 }  // namespace

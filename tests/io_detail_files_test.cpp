@@ -540,6 +540,9 @@ TEST(FrameSet, ParsesRangesStepsAndLists) {
   EXPECT_EQ(parse_frame_set("-10--8"), (std::vector<int>{-10, -9, -8}));
   EXPECT_EQ(parse_frame_set("-2-2"), range(-2, 2));
   EXPECT_EQ(parse_frame_set("0001-0003"), range(1, 3));
+  EXPECT_EQ(
+      parse_frame_set("2147483647,-2147483648,0,-1,0"),
+      (std::vector<int>{std::numeric_limits<int>::min(), -1, 0, std::numeric_limits<int>::max()}));
 }
 
 // Random sets of ranges, steps and single frames, dense and sparse, against a std::set of the
