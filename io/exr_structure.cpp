@@ -186,17 +186,24 @@ std::optional<std::uintmax_t> min_chunks(const Part& p, bool single_part_tiled) 
 // nothing but padding: an 832-byte file with 4 × 2²⁶ tiles over 8 × 6 pixels took `crease
 // convert` to 3.2 GB. Tiles up to kMaxPaddingTile pixels (4096 × 4096) pass whatever the
 // window, as do tiles no larger than the window (its own size is checked where its pixels are
-// allocated).
+// allocated); larger tiles in a header without a data window, or with an empty one, do not (a
+// fuzzer's copy of that file with its dataWindow attribute renamed was read the same way).
 constexpr std::uintmax_t kMaxPaddingTile = std::uintmax_t(1) << 24;
 
 void check_tile_size(const Reader& r, const Part& p) {
-  if (!p.tile_size || !p.data_window) return;
-  const auto& w = *p.data_window;
-  const std::int64_t width = std::int64_t(w[2]) - w[0] + 1, height = std::int64_t(w[3]) - w[1] + 1;
-  if (width <= 0 || height <= 0) return;
+  if (!p.tile_size) return;
   const std::uintmax_t tile = product((*p.tile_size)[0], (*p.tile_size)[1]);
+  if (tile <= kMaxPaddingTile) return;
+  if (!p.data_window)
+    r.fail(
+        fmt::format("its tiles of {} x {} pixels are larger than {} pixels and it has no data "
+                    "window (a reader holds a whole tile)",
+                    (*p.tile_size)[0], (*p.tile_size)[1], kMaxPaddingTile));
+  const auto& w = *p.data_window;
+  const std::int64_t width = std::max<std::int64_t>(0, std::int64_t(w[2]) - w[0] + 1),
+                     height = std::max<std::int64_t>(0, std::int64_t(w[3]) - w[1] + 1);
   const std::uintmax_t window = product(std::uintmax_t(width), std::uintmax_t(height));
-  if (tile > std::max(window, kMaxPaddingTile))
+  if (tile > window)
     r.fail(
         fmt::format("its tiles of {} x {} pixels are larger than its {} x {} data window "
                     "and than {} pixels (a reader holds a whole tile)",

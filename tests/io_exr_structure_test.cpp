@@ -207,6 +207,17 @@ TEST(ExrStructure, ATileLargerThanItsWindowAndThe4096SquareIsRefused) {
                  {"tiles of 4097 x 4096 pixels", "8 x 6 data window", "16777216 pixels"});
   // 4 × 2²⁶: OpenImageIO allocated a 3 GiB tile for this 8 × 6 image before finding no tiles.
   expect_refused(with_tiles("tall.exr", 4, 1 << 26), {"tiles of 4 x 67108864 pixels"});
+  // Without a data window (its attribute renamed) OpenImageIO read that file the same way.
+  Bytes unnamed = test::read_bytes(dir / "tall.exr");
+  const std::size_t name = unnamed.find("dataWindow");
+  ASSERT_NE(name, Bytes::npos);
+  unnamed[name + 9] = 'X';
+  test::write_bytes(dir / "unnamed.exr", unnamed);
+  expect_refused(dir / "unnamed.exr", {"tiles of 4 x 67108864 pixels", "no data window"});
+  unnamed = test::read_bytes(small);
+  unnamed[unnamed.find("dataWindow") + 9] = 'X';
+  test::write_bytes(dir / "small_unnamed.exr", unnamed);
+  EXPECT_NO_THROW(check_exr_structure(dir / "small_unnamed.exr"));
 }
 
 // Built by hand: the magic number, version 2, then one attribute.
