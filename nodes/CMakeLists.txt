@@ -4,6 +4,8 @@
 # no global state.
 add_library(crease_nodes STATIC)
 target_link_libraries(crease_nodes PUBLIC crease::options Eigen3::Eigen TBB::tbb fmt::fmt)
+target_precompile_headers(crease_nodes PRIVATE <algorithm> <cmath> <vector> <Eigen/Core>
+                          <fmt/format.h>)
 
 # What every subject shares: UTF-8 decoding (text drawn into images, text checked for files).
 target_sources(crease_nodes PRIVATE utf8.cpp)
@@ -50,9 +52,10 @@ target_sources(crease_nodes PRIVATE
   normals/sphere_quadratic.cpp)
 # The AVX-512 copy of the shape-from-shading kernel; shape_from_shading_avx2.cpp runs it only on
 # CPUs that have x86-64-v4, and it gives the same bits as the AVX2 one
-# (nodes/normals/shape_from_shading_formula.h).
+# (nodes/normals/shape_from_shading_formula.h). Its instruction set is not the precompiled
+# header's.
 set_source_files_properties(normals/shape_from_shading_avx512.cpp
-                            PROPERTIES COMPILE_OPTIONS -march=x86-64-v4)
+                            PROPERTIES COMPILE_OPTIONS -march=x86-64-v4 SKIP_PRECOMPILE_HEADERS ON)
 
 # Detail maps: difference, apply, blend.
 target_sources(crease_nodes PRIVATE

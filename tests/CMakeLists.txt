@@ -13,6 +13,16 @@ function(crease_test name)
   # the libraries and keeps the build's optimisation. -O1 compiles the tests about a quarter
   # faster than -O3 (GCC, nodes_expression_space_test.cpp: 38 s against 28 s).
   target_compile_options(${name} PRIVATE $<$<CONFIG:Release,RelWithDebInfo>:-O1>)
+  # One precompiled header for every test program: the first one's, reused by the others, whose
+  # flags are its own plus their libraries' (CMAKE_DISABLE_PRECOMPILE_HEADERS=ON turns it off).
+  get_property(pch GLOBAL PROPERTY CREASE_TEST_PCH)
+  if(pch)
+    target_precompile_headers(${name} REUSE_FROM ${pch})
+  else()
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <Eigen/Geometry> <fmt/format.h>
+                              <filesystem> <functional> <random> <string> <vector>)
+    set_property(GLOBAL PROPERTY CREASE_TEST_PCH ${name})
+  endif()
   add_test(NAME ${name} COMMAND ${name} --gtest_brief=1)
   set_tests_properties(${name} PROPERTIES TIMEOUT 600)
 endfunction()
