@@ -6,6 +6,8 @@ import os
 import subprocess
 import sys
 import textwrap
+import threading
+import time
 from pathlib import Path
 
 import numpy as np
@@ -52,6 +54,44 @@ def reports_before_interrupt(call, counted="True", at=2):
                           timeout=120, check=True)
     assert done.stdout.startswith("interrupted after"), done.stdout + done.stderr
     return int(done.stdout.split()[-1])
+
+
+def assert_python_runs_during(call):
+    """Runs call() (a crease function, with no progress callback) in another thread while this
+    one counts as fast as it can, and checks that the count grew during the call at a tenth or
+    more of its rate alone: a function that held the GIL in its C++ work would leave this
+    thread stopped for all of it (the call runs no Python to switch at) but for a switch
+    interval (1 ms here) around its start."""
+    def count_for(seconds):
+        n, end = 0, time.perf_counter() + seconds
+        while time.perf_counter() < end:
+            n += 1
+        return n
+    alone = count_for(0.2) / 0.2
+    done = threading.Event()
+    errors = []
+
+    def work():
+        try:
+            call()
+        except BaseException as e:  # reported below, in this thread
+            errors.append(e)
+        done.set()
+    thread = threading.Thread(target=work)
+    interval = sys.getswitchinterval()
+    sys.setswitchinterval(0.001)
+    try:
+        count, start = 0, time.perf_counter()
+        thread.start()
+        while not done.is_set():
+            count += 1
+        seconds = time.perf_counter() - start
+        thread.join()
+    finally:
+        sys.setswitchinterval(interval)
+    assert not errors, errors
+    assert seconds > 0.1, f"the call took {seconds:.3f} s: too short to tell"
+    assert count >= 0.1 * alone * seconds, (count, alone, seconds)
 
 
 def unit_normals(height, width, seed, invalid=0):

@@ -6,15 +6,13 @@ import numpy as np
 import pytest
 
 import crease
-from conftest import bits, reports_before_interrupt, run_cli
+from conftest import assert_python_runs_during, bits, reports_before_interrupt, run_cli
 
 
-@pytest.fixture(scope="module")
-def sphere(tmp_path_factory):
-    """A Lambertian sphere (albedo 0.8) photographed under a light, linear ACEScg, with its
-    silhouette; returns (folder, true normals (h, w, 3), inside (h, w))."""
-    folder = tmp_path_factory.mktemp("sphere")
-    h, w, radius = 72, 96, 30.0
+def write_sphere(folder, h, w, radius):
+    """A Lambertian sphere (albedo 0.8) photographed under a frontal and a side light, linear
+    ACEScg (front.exr, side.exr), with its silhouette (mask.exr); returns (folder, true normals
+    (h, w, 3), inside (h, w))."""
     y, x = np.mgrid[0:h, 0:w]
     nx, ny = (x + 0.5 - w / 2) / radius, -(y + 0.5 - h / 2) / radius  # y up in camera space
     inside = nx**2 + ny**2 < 0.98
@@ -28,6 +26,11 @@ def sphere(tmp_path_factory):
                            colorspace="ACEScg")
     crease.write_image(folder / "mask.exr", inside.astype(np.float32)[..., None])
     return folder, normals, inside
+
+
+@pytest.fixture(scope="module")
+def sphere(tmp_path_factory):
+    return write_sphere(tmp_path_factory.mktemp("sphere"), 72, 96, 30.0)
 
 
 def cli_normals(folder, *args):
@@ -139,6 +142,13 @@ def test_progress_reports_each_stage(sphere):
                refine=True, refine_iterations=2, progress=seen.append)
     assert seen[0].startswith("read ") and any("refine: level 0" in s for s in seen)
     assert seen[-1].startswith("refine (")
+
+
+def test_the_gil_is_released_while_refining(tmp_path):
+    folder, _, _ = write_sphere(tmp_path, 192, 256, 80.0)
+    assert_python_runs_during(lambda: crease.sfs(
+        folder / "side.exr", light=(0.3, 0.25, 0.92), mask=folder / "mask.exr", refine=True,
+        refine_iterations=20))
 
 
 def test_ctrl_c_stops_sfs_at_a_report(sphere):

@@ -2,14 +2,12 @@
 """crease.render gives the bits crease render writes, releases the GIL, reports progress and
 stops on Ctrl-C."""
 
-import sys
-import threading
-
 import numpy as np
 import pytest
 
 import crease
-from conftest import bits, reports_before_interrupt, run_cli, write_scene
+from conftest import (assert_python_runs_during, bits, reports_before_interrupt, run_cli,
+                      write_scene)
 
 GROUPS = {"beauty": "R,G,B,A", "albedo": "albedo.R,albedo.G,albedo.B", "N": "N.x,N.y,N.z",
           "Z": "Z", "diffuse": "diffuse.R,diffuse.G,diffuse.B",
@@ -62,27 +60,8 @@ def test_progress_is_called_after_each_pass_and_may_stop_it(tmp_path):
 
 
 def test_the_gil_is_released_while_rendering(tmp_path):
-    # With a switch interval of 0.2 s, another Python thread runs during the render's passes
-    # (each a few tens of milliseconds) only if the render lets go of the GIL.
     path, _ = write_scene(tmp_path, width=160, height=120)
-    counter, done = [0], threading.Event()
-
-    def spin():
-        while not done.is_set():
-            counter[0] += 1
-    interval = sys.getswitchinterval()
-    sys.setswitchinterval(0.2)
-    thread = threading.Thread(target=spin)
-    thread.start()
-    seen = []
-    try:
-        crease.render(path, spp=6, progress=lambda d, t: seen.append(counter[0]))
-    finally:
-        done.set()
-        thread.join()
-        sys.setswitchinterval(interval)
-    rises = sum(b > a for a, b in zip(seen, seen[1:]))
-    assert rises >= (len(seen) - 1) // 2, seen  # most passes; a busy machine may skip one
+    assert_python_runs_during(lambda: crease.render(path, spp=64))
 
 
 def test_ctrl_c_stops_a_render_between_passes(tmp_path):

@@ -7,7 +7,8 @@ import numpy as np
 import pytest
 
 import crease
-from conftest import bits, reports_before_interrupt, run_cli, unit_normals
+from conftest import (assert_python_runs_during, bits, reports_before_interrupt, run_cli,
+                      unit_normals)
 
 GRAPH = {"steps": [
     {"name": "applied", "op": "apply",
@@ -19,14 +20,14 @@ GRAPH = {"steps": [
 ]}
 
 
-def shot(folder):
+def shot(folder, height=16, width=24):
     """A neutral and frames 1-3 of an expression, and the two-step graph above."""
     for sub in ("plates", "work", "out"):
         (folder / sub).mkdir(parents=True)
-    crease.write_vector_image(folder / "plates/neutral.exr", unit_normals(16, 24, seed=1))
+    crease.write_vector_image(folder / "plates/neutral.exr", unit_normals(height, width, seed=1))
     for f in range(1, 4):
         crease.write_vector_image(folder / f"plates/face.{f:04d}.exr",
-                                  unit_normals(16, 24, seed=10 + f))
+                                  unit_normals(height, width, seed=10 + f))
     (folder / "graph.json").write_text(json.dumps(GRAPH))
     return folder / "graph.json"
 
@@ -115,6 +116,11 @@ def test_progress_counts_steps_and_can_stop_the_run(tmp_path):
     crease.run(graph, frames="1-3", quiet=True)
     assert (folder / "out/normals.0003.exr").exists()
     assert (folder / "out/normals.0001.exr").stat().st_ino == kept  # skipped, not remade
+
+
+def test_the_gil_is_released_while_running(tmp_path):
+    graph = shot(tmp_path, 384, 512)
+    assert_python_runs_during(lambda: crease.run(graph, frames="1-3", quiet=True))
 
 
 def test_ctrl_c_stops_between_steps(tmp_path):
