@@ -23,8 +23,9 @@
 // no start could beat) apart from how far the solver gets from a poor start.
 //
 // --refine overrides SfsRefinementOptions for exploring (names: integrability, scale, smoothness,
-// prior, iterations, levels, coarsest, tolerance); the table's numbers are those
-// of the defaults.
+// prior, iterations, levels, coarsest, tolerance, contour, edge = smoothness_edge, continuation);
+// the table's numbers are those of the defaults, with the contour term on (contour = 1: every
+// mask here is a silhouette).
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -318,6 +319,12 @@ bool set_refine_option(SfsRefinementOptions& o, const std::string& assignment) {
     o.levels = int(v);
   else if (kv[0] == "coarsest")
     o.coarsest_pixels = int(v);
+  else if (kv[0] == "contour")
+    o.contour = v;
+  else if (kv[0] == "edge")
+    o.smoothness_edge = v;
+  else if (kv[0] == "continuation")
+    o.continuation = int(v);
   else if (kv[0] == "tolerance")
     o.tolerance = v;
   else
@@ -330,6 +337,8 @@ bool set_refine_option(SfsRefinementOptions& o, const std::string& assignment) {
 int main(int argc, char** argv) {
   Settings settings;
   settings.gradient.sigma = 1.0f;
+  // Every mask here is the object's silhouette against a black background.
+  settings.refine.contour = 1.0;
 
   std::vector<std::string> only;
   bool held_out = false, from_truth = false;
@@ -337,7 +346,8 @@ int main(int argc, char** argv) {
     fmt::print(stderr,
                "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n"
                "          [--refine NAME=VALUE,...]  (integrability, scale, smoothness, prior,\n"
-               "          iterations, levels, coarsest, tolerance: SfsRefinementOptions)\n"
+               "          iterations, levels, coarsest, tolerance, contour, edge, continuation:\n"
+               "          SfsRefinementOptions)\n"
                "          [--lights benchmark|held-out] [--from-truth]\n",
                argv[0]);
     return 2;

@@ -19,6 +19,10 @@
 namespace crease {
 namespace {
 
+// The contour term's weight for a silhouette mask: bench/bench_sfs_accuracy's, where every mask
+// is one.
+constexpr double kSilhouetteContourWeight = 1.0;
+
 /// A photo as the nodes see it: scene-linear luminance in the working space.
 struct Photo {
   std::string path;
@@ -90,6 +94,8 @@ void check_single_light_request(const SingleLightRequest& r) {
   if (!prior.empty() && r.refine)
     throw_bad_input(
         fmt::format("sfs: {} and --refine exclude each other (both refine the shape)", prior_flag));
+  if (r.silhouette && (!r.refine || r.reading.mask.empty()))
+    throw_bad_input("sfs: --silhouette needs --refine and --mask (whose outline it describes)");
 }
 
 int single_light_steps(const SingleLightRequest& r) {
@@ -230,6 +236,8 @@ SingleLightResult single_light_normals(const SingleLightRequest& r,
     refinement.ambient = range.imin;
     refinement.albedo = range.imax - range.imin;
     refinement.iterations = r.refine_iterations;
+    // One weight, as bench/bench_sfs_accuracy measured it on silhouettes.
+    refinement.contour = r.silhouette ? kSilhouetteContourWeight : 0.0;
     refinement.progress = [&](const SfsRefinementProgress& p) {
       report(progress.note,
              fmt::format("refine: level {} (1/{} resolution), iteration {}, energy {:.6g}", p.level,

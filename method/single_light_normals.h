@@ -40,6 +40,10 @@ struct SingleLightRequest {
   std::optional<BilateralNormalsOptions> denoise;  ///< checked by checked_denoise (the caller's)
   bool refine = false;                             ///< refine_shape_from_shading after the formula
   int refine_iterations = SfsRefinementOptions{}.iterations;
+  /// The mask's outline is the subject's occluding contour (the whole object against a
+  /// background): the refinement's contour term (SfsRefinementOptions::contour). Needs `refine`
+  /// and a mask.
+  bool silhouette = false;
   /// The shape to refine against instead of the formula: a mesh seen by `camera`, or its depth
   /// already rendered (channel 0 covering the photo); at most one of the two, with `camera`.
   std::string prior, prior_depth, camera;

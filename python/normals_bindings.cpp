@@ -110,7 +110,7 @@ py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& l
              const std::optional<fs::path>& albedo,
              const std::optional<std::array<float, 2>>& denoise, float gradient_sigma,
              std::optional<float> saturation, const std::string& colorspace,
-             const std::string& channels, bool refine, int refine_iterations,
+             const std::string& channels, bool refine, int refine_iterations, bool silhouette,
              const std::optional<fs::path>& prior, const std::optional<fs::path>& prior_depth,
              const std::optional<fs::path>& camera, int prior_iterations, double albedo_sigma,
              const py::object& progress) {
@@ -123,6 +123,7 @@ py::dict sfs(const fs::path& photo, const std::optional<std::array<float, 3>>& l
   if (refine_iterations < 1) throw_bad_input("refine_iterations: expected at least 1");
   r.refine = refine;
   r.refine_iterations = refine_iterations;
+  r.silhouette = silhouette;
   r.prior = path_text(prior);
   r.prior_depth = path_text(prior_depth);
   r.camera = path_text(camera);
@@ -227,8 +228,9 @@ void bind_normals(py::module_& m) {
         py::arg("denoise") = std::nullopt, py::arg("gradient_sigma") = defaults.gradient_sigma,
         py::arg("saturation") = std::nullopt, py::arg("colorspace") = "", py::arg("channels") = "",
         py::arg("refine") = false, py::arg("refine_iterations") = defaults.refine_iterations,
-        py::arg("prior") = std::nullopt, py::arg("prior_depth") = std::nullopt,
-        py::arg("camera") = std::nullopt, py::arg("prior_iterations") = defaults.prior_iterations,
+        py::arg("silhouette") = false, py::arg("prior") = std::nullopt,
+        py::arg("prior_depth") = std::nullopt, py::arg("camera") = std::nullopt,
+        py::arg("prior_iterations") = defaults.prior_iterations,
         py::arg("albedo_sigma") = defaults.albedo_sigma, py::arg("progress") = py::none(),
         R"(Normals from one photo under one directional light, as crease sfs PHOTO makes them.
 
@@ -238,7 +240,9 @@ calibration (a photo of a matte sphere, with calibration_mask, or of a grey card
 calibration_target "card"), else from the subject's percentiles. albedo: a map divided out
 first. denoise: (spatial σ px, range σ degrees) of the edge-preserving filter.
 gradient_sigma: the image gradient's σ in pixels. saturation, colorspace, channels: how the
-photo is read. refine: refine the formula's normals (refine_iterations at the finest level).
+photo is read. refine: refine the formula's normals (refine_iterations at the finest level);
+silhouette: mask's outline is the subject's occluding contour (the whole object against a
+background), which the refinement then turns away from the camera.
 prior (a mesh OBJ) or prior_depth (its depth rendered), with camera (the photo's camera JSON):
 refine that shape against the photo instead (prior_iterations, albedo_sigma). progress:
 called with each stage's and iteration's description; it may raise to stop.

@@ -323,6 +323,38 @@ TEST_F(CliSfs, RefineKeepsTheSphereAccurate) {
   EXPECT_LT(inner_error(dir / "n.exr"), 1.0);
 }
 
+// --silhouette: the mask's outline as occluding contour reaches the refinement (its normals
+// change, and stay within a degree on the sphere, whose outline is one); without --refine or
+// --mask it is refused.
+TEST_F(CliSfs, SilhouetteReachesTheRefinementAndNeedsRefineAndMask) {
+  const std::vector<std::string> common{"sfs",           at("sphere.exr"), "--light",
+                                        "0.4,0.3,0.866", "--range",        "0,1",
+                                        "--mask",        at("mask.png")};
+  std::vector<std::string> plain = common, outline = common;
+  plain.insert(plain.end(), {"--refine", "-o", at("plain.exr")});
+  outline.insert(outline.end(), {"--refine", "--silhouette", "-o", at("outline.exr")});
+  ASSERT_EQ(run_crease(plain).code, 0);
+  const RunResult r = run_crease(outline);
+  ASSERT_EQ(r.code, 0) << r;
+  EXPECT_LT(inner_error(dir / "outline.exr"), 1.0);
+  const ImageFile a = read_image(dir / "plain.exr"), b = read_image(dir / "outline.exr");
+  EXPECT_NE(std::memcmp(a.pixels.data(), b.pixels.data(),
+                        sizeof(float) * std::size_t(a.pixels.channels()) *
+                            std::size_t(a.pixels.bounds().area())),
+            0);
+  for (const std::vector<std::string>& bad :
+       {std::vector<std::string>{"sfs", at("sphere.exr"), "--light", "0.4,0.3,0.866", "--range",
+                                 "0,1", "--mask", at("mask.png"), "--silhouette", "-o",
+                                 at("bad.exr")},
+        std::vector<std::string>{"sfs", at("sphere.exr"), "--light", "0.4,0.3,0.866", "--range",
+                                 "0,1", "--refine", "--silhouette", "-o", at("bad.exr")}}) {
+    const RunResult e = run_crease(bad);
+    EXPECT_EQ(e.code, 2) << e;
+    EXPECT_NE(e.err.find("--silhouette"), std::string::npos) << e;
+    EXPECT_FALSE(fs::exists(dir / "bad.exr"));
+  }
+}
+
 // --prior: a sphere mesh with a bump seen by a perspective camera, photographed as Lambert of
 // its own interpolated normals, refined from the sphere without the bump: the refined normals
 // find the bump, and the errors of the flags name what is wrong.

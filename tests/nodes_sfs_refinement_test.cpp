@@ -422,7 +422,7 @@ TEST(SfsRefinement, ObjectiveNeverRisesAndBrightnessImproves) {
       EXPECT_GE(o.progress.front().level, 1);
       EXPECT_EQ(o.progress.back().level, 0);
       for (std::size_t i = 1; i < o.progress.size(); ++i) {
-        if (o.progress[i].level != o.progress[i - 1].level) continue;
+        if (o.progress[i].iteration == 0) continue;  // a new stage (or run) starts
         EXPECT_LE(o.progress[i].energy, o.progress[i - 1].energy * (1 + 1e-12))
             << c.name << " level " << o.progress[i].level << " iteration "
             << o.progress[i].iteration;
@@ -444,20 +444,109 @@ TEST(SfsRefinement, ObjectiveNeverRisesAndBrightnessImproves) {
     }
 }
 
-TEST(SfsRefinement, SameBitsForOneAndTwoThreads) {
-  const Image truth = true_normals(wrinkles(0.6, 20, 40, -40), Rect::from_size(80, 80));
-  const Image image = render(truth, kOblique), start = perturbed(truth), mask = mask_of(truth);
+// The normals mirrored about S: the same brightness, the opposite tilt (concave for convex).
+Image mirrored(const Image& normals, const Vec3& light) {
+  const Vec3 s = light.normalized();
+  Image out = normals;
+  const Rect& r = normals.bounds();
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x) {
+      float* p = out.pixel(x, y);
+      const Vec3 n(p[0], p[1], p[2]);
+      const Vec3 m = 2 * n.dot(s) * s - n;
+      for (int c = 0; c < 3; ++c) p[c] = float(m[c]);
+    }
+  return out;
+}
+
+TEST(SfsRefinement, TheOutlineTellsAConvexSphereFromAConcaveStart) {
+  // Under a frontal light a bowl and a dome give the same photo, and both are integrable: only
+  // the outline, where a dome turns away from the camera, tells them apart.
+  const Image truth = true_normals(sphere(48, -48, 40, 89), Rect::from_size(96, 96));
+  const Image start = mirrored(truth, kFrontal);
   SfsRefinementOptions o;
-  o.light = kOblique;
-  o.coarsest_pixels = 400;  // through the pyramid too
-  auto run = [&](int threads) {
-    tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
-    Image out(truth.bounds(), 4);
-    refine_shape_from_shading(out, start, image, mask, truth.bounds(), o);
-    return out;
+  o.coarsest_pixels = 400;
+  const Outcome without = refine(truth, start, kFrontal, o);
+  o.contour = 1.0;
+  const Outcome with = refine(truth, start, kFrontal, o);
+  // Measured: the start 89.8° from the truth, 89.8° refined without the term (the bowl is a
+  // minimum too), 0.03° with it.
+  EXPECT_GT(without.after, 60.0);
+  EXPECT_LT(with.after, 2.0);
+}
+
+TEST(SfsRefinement, StagesCountDownAtTheCoarsestLevelOnly) {
+  const Image truth = true_normals(sphere(48, -48, 40, 75), Rect::from_size(96, 96));
+  SfsRefinementOptions o;
+  o.coarsest_pixels = 400;
+  o.continuation = 3;
+  const Outcome out = refine(truth, perturbed(truth), kOblique, o);
+  const int coarsest = out.progress.front().level;
+  ASSERT_GE(coarsest, 1);
+  std::vector<int> stages;
+  for (const SfsRefinementProgress& p : out.progress) {
+    if (p.level != coarsest) {
+      EXPECT_EQ(p.stage, 0) << "level " << p.level;
+    } else if (stages.empty() || stages.back() != p.stage) {
+      stages.push_back(p.stage);
+    }
+  }
+  EXPECT_EQ(stages, (std::vector<int>{3, 2, 1, 0}));
+}
+
+// A ridge on a dome: two slopes meeting along x = cx, where the normal jumps.
+Surface ridge(double slope, double cx, double cy) {
+  const double dome = 0.004;
+  return {[=](double x, double y) {
+            double u = x - cx, v = y - cy;
+            return -slope * std::abs(u) - dome * (u * u + v * v);
+          },
+          [=](double x, double y) {
+            double u = x - cx, v = y - cy;
+            return Eigen::Vector2d(-slope * (u > 0 ? 1 : -1) - 2 * dome * u, -2 * dome * v);
+          }};
+}
+
+TEST(SfsRefinement, PhotoGuidedSmoothnessKeepsACrease) {
+  // Under a light from one side the two slopes differ in brightness, so the photo's second
+  // difference marks the crease and the guided weight stops smoothing across it.
+  const Rect r = Rect::from_size(64, 64);
+  const Image truth = true_normals(ridge(0.6, 31.5, -32), r);
+  Image near_crease(r, 1, 0.0f);
+  for (int y = 0; y < 64; ++y)
+    for (int x = 29; x < 35; ++x) near_crease.at(x, y, 0) = 1.0f;
+  const Vec3 light = Vec3(0.4, 0.1, 1).normalized();
+  const Image image = render(truth, light), start = perturbed(truth);
+  auto crease_error = [&](double edge) {
+    SfsRefinementOptions o;
+    o.light = light;
+    o.smoothness_edge = edge;
+    Image refined(r, 4);
+    refine_shape_from_shading(refined, start, image, mask_of(truth), r, o);
+    return angular_error(refined, truth, r, near_crease).mean_deg;
   };
-  const Image one = run(1), two = run(2);
-  EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(float) * 4 * truth.bounds().area()), 0);
+  // Measured 13.5° with the constant weight, 8.5° guided.
+  EXPECT_LT(crease_error(0.05), 0.8 * crease_error(0));
+}
+
+TEST(SfsRefinement, SameBitsForOneAndTwoThreads) {
+  // The wrinkles fill their image; the sphere has an outline for the contour term.
+  for (const Image& truth : {true_normals(wrinkles(0.6, 20, 40, -40), Rect::from_size(80, 80)),
+                             true_normals(sphere(48, -48, 40, 75), Rect::from_size(96, 96))}) {
+    const Image image = render(truth, kOblique), start = perturbed(truth), mask = mask_of(truth);
+    SfsRefinementOptions o;
+    o.light = kOblique;
+    o.coarsest_pixels = 400;  // through the pyramid too
+    o.contour = 1.0;
+    auto run = [&](int threads) {
+      tbb::global_control limit(tbb::global_control::max_allowed_parallelism, threads);
+      Image out(truth.bounds(), 4);
+      refine_shape_from_shading(out, start, image, mask, truth.bounds(), o);
+      return out;
+    };
+    const Image one = run(1), two = run(2);
+    EXPECT_EQ(std::memcmp(one.data(), two.data(), sizeof(float) * 4 * truth.bounds().area()), 0);
+  }
 }
 
 TEST(SfsRefinement, WritesTheDomainInsideTheRegionOnly) {
@@ -510,6 +599,17 @@ TEST(SfsRefinement, RejectsBadLightsAndCalibration) {
   o.albedo = 0;
   EXPECT_EQ(kind(o), int(ErrorKind::BadInput));
   o.albedo = 1;
+  for (int continuation : {-1, 13}) {
+    SfsRefinementOptions bad = o;
+    bad.continuation = continuation;
+    EXPECT_EQ(kind(bad), int(ErrorKind::Processing)) << continuation;
+  }
+  SfsRefinementOptions bad = o;
+  bad.contour = -1;
+  EXPECT_EQ(kind(bad), int(ErrorKind::Processing));
+  bad = o;
+  bad.smoothness_edge = std::nan("");
+  EXPECT_EQ(kind(bad), int(ErrorKind::Processing));
   Image small(Rect::from_size(4, 4), 4);
   EXPECT_THROW(refine_shape_from_shading(small, n, image, {}, r, o), Error);
 }

@@ -54,6 +54,7 @@ struct SfsOptions {
   std::string colorspace, channels;
   bool refine = false;
   int refine_iterations = SfsRefinementOptions{}.iterations;
+  bool silhouette = false;
   // Refinement against a prior shape seen by the photo's camera.
   std::string prior, prior_depth, camera, depth_output;
   int prior_iterations = PriorRefinementOptions{}.iterations;
@@ -181,6 +182,7 @@ void run_sfs(const SfsOptions& o, const CommandContext& context) {
   if (!o.denoise.empty()) r.denoise = denoise_options(o.denoise);
   r.refine = o.refine;
   r.refine_iterations = o.refine_iterations;
+  r.silhouette = o.silhouette;
   r.prior = o.prior;
   r.prior_depth = o.prior_depth;
   r.camera = o.camera;
@@ -284,6 +286,10 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
       ->check(kPositive)
       ->capture_default_str()
       ->needs("--refine");
+  sub->add_flag("--silhouette", o->silhouette,
+                "The --mask's outline is the subject's occluding contour (the whole object "
+                "against a background): --refine turns the normals there away from the camera, "
+                "which settles concave against convex");
   sub->add_option("--prior", o->prior,
                   fmt::format("A prior mesh (OBJ with UVs, e.g. the face fitted to the "
                               "expression's markers) as --camera sees it: {}",

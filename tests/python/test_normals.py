@@ -44,6 +44,8 @@ def cli_normals(folder, *args):
                                                            "--range", "0.05,0.85"]),
     ({"light": (0.3, 0.25, 0.92), "refine": True, "refine_iterations": 4},
      ["--light", "0.3,0.25,0.92", "--refine", "--refine-iterations", "4"]),
+    ({"light": (0.3, 0.25, 0.92), "refine": True, "refine_iterations": 4, "silhouette": True},
+     ["--light", "0.3,0.25,0.92", "--refine", "--refine-iterations", "4", "--silhouette"]),
     ({"light": (0.3, 0.25, 0.92), "denoise": (2, 30), "gradient_sigma": 1.5},
      ["--light", "0.3,0.25,0.92", "--denoise", "2,30", "--gradient-sigma", "1.5"]),
     ({}, ["--estimate-light"]),
