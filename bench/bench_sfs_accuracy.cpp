@@ -23,7 +23,7 @@
 // no start could beat) apart from how far the solver gets from a poor start.
 //
 // --refine overrides SfsRefinementOptions for exploring (names: integrability, scale, smoothness,
-// prior, iterations, levels, coarsest, tolerance, contour, edge = smoothness_edge, continuation);
+// prior, iterations, levels, coarsest, tolerance, contour);
 // the table's numbers are those of the defaults, with the contour term on (contour = 1: every
 // mask here is a silhouette).
 #include <algorithm>
@@ -321,10 +321,6 @@ bool set_refine_option(SfsRefinementOptions& o, const std::string& assignment) {
     o.coarsest_pixels = int(v);
   else if (kv[0] == "contour")
     o.contour = v;
-  else if (kv[0] == "edge")
-    o.smoothness_edge = v;
-  else if (kv[0] == "continuation")
-    o.continuation = int(v);
   else if (kv[0] == "tolerance")
     o.tolerance = v;
   else
@@ -346,7 +342,7 @@ int main(int argc, char** argv) {
     fmt::print(stderr,
                "usage: {} [--gradient-sigma S] [--denoise SPATIAL,RANGE] [--objects a,b]\n"
                "          [--refine NAME=VALUE,...]  (integrability, scale, smoothness, prior,\n"
-               "          iterations, levels, coarsest, tolerance, contour, edge, continuation:\n"
+               "          iterations, levels, coarsest, tolerance, contour:\n"
                "          SfsRefinementOptions)\n"
                "          [--lights benchmark|held-out] [--from-truth]\n",
                argv[0]);

@@ -6,7 +6,6 @@
 #include <vector>
 
 #include <Eigen/SparseCore>
-#include <fmt/format.h>
 
 #include "nodes/image/parallel.h"
 #include "nodes/normals/integrability.h"
@@ -20,9 +19,6 @@ namespace crease {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-
-// 4^12 ≈ 1.7e7 times the smoothness: beyond that the first stages only repeat one another.
-constexpr int kMaxContinuation = 12;
 
 // The smallest c_pq² (see the header): edges steeper than about 84° (c_pq = cos 84°) count as
 // 84° steep, so that those across an occluding contour (m_z → 0) keep some weight.
@@ -102,21 +98,12 @@ class Refinement {
         z_(z0_),
         s_(o.light.normalized()),
         o_(o),
-        smoothness_weight_(2 * std::size_t(d_.size()), smoothness),
+        smoothness_(smoothness),
         contour_weight_(contour),
         contour_(contour > 0 ? level.outline.size() : 0, Vec3::Zero()),
         anchor_(Eigen::VectorXd::Constant(d_.size(), o.anchor)),
         edge_weight_(2 * std::size_t(d_.size()), 1.0),
         edge_scale_(2 * std::size_t(d_.size()), 1.0) {
-    // The photo-guided smoothness weights w_p,axis of the header, fixed for the level.
-    if (o.smoothness_edge > 0)
-      for (int k = 0; k < d_.size(); ++k)
-        for (int axis = 0; axis < 2; ++axis)
-          if (int lo = low(k, axis), hi = high(k, axis); lo >= 0 && hi >= 0) {
-            const double d2 =
-                (intensity_[lo] + intensity_[hi] - 2 * intensity_[k]) / o.smoothness_edge;
-            smoothness_weight_[2 * std::size_t(k) + axis] = smoothness / (1 + d2 * d2);
-          }
     // h_p on the outline (a unit vector), zero elsewhere.
     for (std::size_t k = 0; k < contour_.size(); ++k)
       if (level.outline[k]) contour_[k] = level.inflated[k].normalized();
@@ -155,7 +142,7 @@ class Refinement {
           }
         for (int axis = 0; axis < 2; ++axis)  // second differences centred here
           if (int lo = low(k, axis), hi = high(k, axis); lo >= 0 && hi >= 0)
-            ek += smoothness(k, axis) * (n_[lo] + n_[hi] - 2 * n).squaredNorm();
+            ek += smoothness_ * (n_[lo] + n_[hi] - 2 * n).squaredNorm();
         if (on_outline(k)) ek += contour_weight_ * (n - contour_[k]).squaredNorm();
         ek +=
             o_.prior * (n - n0_[k]).squaredNorm() + o_.anchor * (z_[k] - z0_[k]) * (z_[k] - z0_[k]);
@@ -213,8 +200,6 @@ class Refinement {
 
   bool on_outline(int k) const { return !contour_.empty() && contour_[k].squaredNorm() > 0; }
 
-  double smoothness(int k, int axis) const { return smoothness_weight_[2 * std::size_t(k) + axis]; }
-
   // Edge e = 2k + axis joins pixel k to its right (axis 0) or upper (axis 1) neighbour. Its
   // weight is that of the quadratic majoriser of its (scaled) Cauchy loss, in r².
   void update_weights() {
@@ -259,11 +244,11 @@ class Refinement {
     // linear in n.
     for (int axis = 0; axis < 2; ++axis) {
       const int lo = low(k, axis), hi = high(k, axis);
-      if (lo >= 0 && hi >= 0) c += 2 * smoothness(k, axis) * (n_[lo] + n_[hi]);
+      if (lo >= 0 && hi >= 0) c += 2 * smoothness_ * (n_[lo] + n_[hi]);
       if (lo >= 0)
-        if (int far = low(lo, axis); far >= 0) c += smoothness(lo, axis) * (2 * n_[lo] - n_[far]);
+        if (int far = low(lo, axis); far >= 0) c += smoothness_ * (2 * n_[lo] - n_[far]);
       if (hi >= 0)
-        if (int far = high(hi, axis); far >= 0) c += smoothness(hi, axis) * (2 * n_[hi] - n_[far]);
+        if (int far = high(hi, axis); far >= 0) c += smoothness_ * (2 * n_[hi] - n_[far]);
     }
     return minimise_quadratic_on_sphere(m, c, &n_[k]);
   }
@@ -275,7 +260,7 @@ class Refinement {
   Eigen::VectorXd z0_, z_;
   Vec3 s_;
   const SfsRefinementOptions& o_;
-  std::vector<double> smoothness_weight_;  // λ_s w_p,axis of each second difference (2k + axis)
+  double smoothness_;
   double contour_weight_;
   std::vector<Vec3> contour_;  // h_p on the outline, zero elsewhere; empty without the term
   Eigen::VectorXd anchor_;
@@ -301,34 +286,13 @@ Vec3 resolve_ambiguity(const Vec3& n0, const Vec3& guide, const Vec3& s) {
   return mirror.z() > 0 && mirror.dot(guide) > n0.dot(guide) ? mirror : n0;
 }
 
-/// One stage: the level's objective with smoothness weight `smoothness` and contour weight
-/// `contour`, minimised from `start` until an iteration gains less than the tolerance.
-Solution run_stage(const Level& level, Solution start, const SfsRefinementOptions& o, int depth,
-                   int stage, double smoothness, double contour) {
-  Refinement r(level, std::move(start.z), std::move(start.n), o, smoothness, contour);
-  double rms = 0, energy = r.energy(rms);
-  if (o.progress) o.progress({depth, stage, 0, energy, rms});
-  const int iterations = o.iterations << depth;
-  for (int it = 1; it <= iterations && level.domain.size() > 0; ++it) {
-    r.solve_heights();
-    r.solve_normals();
-    const double next = r.energy(rms);
-    if (o.progress) o.progress({depth, stage, it, next, rms});
-    const bool converged = energy - next <= o.tolerance * energy;
-    energy = next;
-    if (converged) break;
-  }
-  return {r.heights(), r.normals()};
-}
-
 /// Refines `level`, started from the solution at half its resolution (recursively) or, at the
 /// coarsest level, from its initial normals and their integral.
 Solution solve(const Level& level, int depth, const SfsRefinementOptions& o) {
   const int n = level.domain.size();
   const Vec3 s = o.light.normalized();
   Solution start;
-  const bool coarsest = !(depth + 1 < o.levels && n >= 4 * o.coarsest_pixels);
-  if (!coarsest) {
+  if (depth + 1 < o.levels && n >= 4 * o.coarsest_pixels) {
     const Level coarse = coarsen(level);
     const Solution c = solve(coarse, depth + 1, o);
     start.z.resize(n);
@@ -360,23 +324,21 @@ Solution solve(const Level& level, int depth, const SfsRefinementOptions& o) {
   // differences) would, which the benchmark found to help where the initial estimate's concave
   // and convex parts are confused (Mozart), at little cost elsewhere. The contour term applies
   // at the coarse levels only (see the header).
-  const double smoothness = std::ldexp(o.smoothness, -2 * depth);
-  const double contour = depth > 0 ? o.contour : 0.0;
-  if (!coarsest || o.continuation == 0)
-    return run_stage(level, std::move(start), o, depth, 0, smoothness, contour);
-  // The coarsest level twice from the same start: by continuation, then directly; the lower
-  // objective wins, as neither start's basin is the better one on every subject.
-  Solution continued = start;
-  for (int stage = o.continuation; stage >= 0; --stage)
-    continued = run_stage(level, std::move(continued), o, depth, stage,
-                          std::ldexp(smoothness, 2 * stage), contour);
-  const Solution direct = run_stage(level, std::move(start), o, depth, 0, smoothness, contour);
-  // Each judged by the same objective, with its c_pq from its own normals.
-  const auto energy = [&](const Solution& x) {
-    double rms = 0;
-    return Refinement(level, x.z, x.n, o, smoothness, contour).energy(rms);
-  };
-  return energy(continued) < energy(direct) ? continued : direct;
+  Refinement r(level, std::move(start.z), std::move(start.n), o,
+               o.smoothness / double(1 << (2 * depth)), depth > 0 ? o.contour : 0.0);
+  double rms = 0, energy = r.energy(rms);
+  if (o.progress) o.progress({depth, 0, energy, rms});
+  const int iterations = o.iterations << depth;
+  for (int it = 1; it <= iterations && n > 0; ++it) {
+    r.solve_heights();
+    r.solve_normals();
+    const double next = r.energy(rms);
+    if (o.progress) o.progress({depth, it, next, rms});
+    const bool converged = energy - next <= o.tolerance * energy;
+    energy = next;
+    if (converged) break;
+  }
+  return {r.heights(), r.normals()};
 }
 
 bool masked_in(const ConstImageView& mask, int x, int y) {
@@ -406,13 +368,11 @@ void refine_shape_from_shading(const ImageView& normals_out, const ConstImageVie
     throw_bad_input(
         "refine_shape_from_shading: the albedo must be positive and the ambient finite");
   if (!(options.integrability > 0) || !(options.integrability_scale >= 0) ||
-      !(options.smoothness >= 0) || !(options.smoothness_edge >= 0) || !(options.contour >= 0) ||
-      !(options.prior >= 0) || !(options.anchor > 0) || options.levels < 1 ||
-      options.iterations < 0 || options.continuation < 0 || options.continuation > kMaxContinuation)
-    throw_processing(fmt::format(
+      !(options.smoothness >= 0) || !(options.contour >= 0) || !(options.prior >= 0) ||
+      !(options.anchor > 0) || options.levels < 1 || options.iterations < 0)
+    throw_processing(
         "refine_shape_from_shading: weights must be non-negative (integrability and anchor "
-        "positive), levels at least 1, continuation 0 to {}",
-        kMaxContinuation));
+        "positive), levels at least 1");
 
   const PixelDomain domain(region, [&](int x, int y) {
     return masked_in(mask, x, y) && std::isfinite(intensity.pixel(x, y)[0]) &&
@@ -428,16 +388,16 @@ void refine_shape_from_shading(const ImageView& normals_out, const ConstImageVie
   }
   if (options.contour > 0 && !mask.empty() && n > 0) {
     const Image inflated = silhouette_normals(mask, region);
+    // A neighbour outside the region is the image's edge, not the subject's outline.
+    const auto outside = [&](int x, int y) {
+      return region.contains(x, y) && !masked_in(mask, x, y);
+    };
     level.inflated.resize(n);
     level.outline.resize(n);
     for (int k = 0; k < domain.size(); ++k) {
       const auto& p = domain.pixels()[k];
       const float* v = inflated.pixel(p.x, p.y);
       level.inflated[k] = Vec3(v[0], v[1], v[2]);
-      // A neighbour outside the region is the image's edge, not the subject's outline.
-      const auto outside = [&](int x, int y) {
-        return region.contains(x, y) && !masked_in(mask, x, y);
-      };
       level.outline[k] = outside(p.x - 1, p.y) || outside(p.x + 1, p.y) || outside(p.x, p.y - 1) ||
                          outside(p.x, p.y + 1);
     }

@@ -11,12 +11,9 @@ namespace crease {
 
 /// One iteration of the refinement, for progress display and for tests.
 struct SfsRefinementProgress {
-  int level = 0;  ///< resolution: 0 is the image's, each level above halves it
-  /// The coarsest level runs `continuation` + 1 stages, counting down to 0 (see below); every
-  /// other level has stage 0 only. Each stage has its own objective.
-  int stage = 0;
-  int iteration = 0;          ///< 0 is the stage's start, then one per iteration
-  double energy = 0;          ///< the objective below at that stage (never rises within one)
+  int level = 0;              ///< resolution: 0 is the image's, each level above halves it
+  int iteration = 0;          ///< 0 is the level's start, then one per iteration
+  double energy = 0;          ///< the objective below at that level (never rises within a level)
   double brightness_rms = 0;  ///< rms of (model − I) over the lit pixels, image units
 };
 
@@ -46,22 +43,14 @@ struct SfsRefinementOptions {
   /// continuous surface.
   double integrability_scale = 0.1;
   double smoothness = 0.1;
-  /// τ of the photo-guided smoothness weight (0: the same weight everywhere). Each second
-  /// difference of the normals is weighted by 1/(1 + (Δ²I/τ)²), Δ²I the intensity's second
-  /// difference along the same axis at the same pixel: where the photo itself shows a fold the
-  /// brightness term can place it, and smoothing it away would only fight the photo, while noise
-  /// of σ = 0.01 (Δ²I ≈ 0.024) keeps about 80 % of the weight at τ = 0.05.
-  double smoothness_edge = 0.05;
-  /// Continuation of the smoothness at the coarsest level: it runs `continuation` + 1 stages,
-  /// the first with the smoothness weight 4^continuation times its own, each next one with a
-  /// quarter of the last, each started from the one before. The first stages, nearly all
-  /// smoothness, settle the shape's lowest frequencies where one light leaves many local minima
-  /// (patches of normals turned about S); the later ones let the photo's detail in.
-  int continuation = 6;
   /// Weight of the occluding-contour term at the coarse levels (0: none). Only for a `mask`
   /// whose outline is the subject's silhouette against a background (the whole object in view):
   /// there the surface turns away from the camera, which settles the convex/concave choice that
-  /// one light leaves open along the whole outline.
+  /// one light leaves open along the whole outline. bench/bench_sfs_accuracy (its masks are
+  /// silhouettes) measured weight 1 against none: its 44 rows' mean refined error 14.55° →
+  /// 14.27° (worst row over its formula 0.91 → 0.81), and under the held-out lights over the nine
+  /// DiLiGenT objects 14.66° → 14.15° (80 rows; over 0.6 of the formula 28 → 21 rows). At the
+  /// image's level too it moved the edge pixels' normals off the truth (ball: 0.03° → 0.14°).
   double contour = 0.0;
   double prior = 0.0;
   /// Weight of Σ (z − z_start)², which only fixes each component's height.
@@ -92,7 +81,7 @@ struct SfsRefinementOptions {
 ///
 ///   E(n, z) = Σ_p (albedo·n_p·S + ambient − I_p)²                           brightness
 ///           + λ_i Σ_pq ρ_σ(c_pq (m_axis + m_z (z_q − z_p))),  m = (n_p + n_q)/2  integrability
-///           + λ_s Σ_p Σ_axis w_p,axis |n_p−e − 2 n_p + n_p+e|²               smoothness
+///           + λ_s Σ_p Σ_axis |n_p−e − 2 n_p + n_p+e|²                        smoothness
 ///           + λ_c Σ_p∈outline |n_p − h_p|²                                    contour
 ///           + λ_p Σ_p |n_p − n0_p|² + λ_a Σ_p (z_p − z_start,p)²               prior, anchor
 ///
@@ -104,14 +93,11 @@ struct SfsRefinementOptions {
 /// (and sending them past σ sooner); held over the level so that each step stays an exact
 /// minimisation of one objective. The second differences run along x and y (e: one pixel) where
 /// both neighbours are in the domain: they penalise changes of curvature, not curvature, so a
-/// sphere or a cylinder costs nothing and is not flattened; w_p,axis = 1/(1 + (Δ²I_p/τ)²) is
-/// smoothness_edge's photo-guided weight (an edge-stopping function of the form of Perona &
-/// Malik's, PAMI 1990, on the photo rather than the unknowns, so the objective stays that of
-/// Horn & Brooks with fixed weights). The contour term (Ikeuchi & Horn, "Numerical shape from
-/// shading and occluding boundaries", Artificial Intelligence 1981: at an occluding contour the
-/// normal is known) holds the pixels on the mask's outline (those with a 4-neighbour in the
-/// region but outside the mask, at a coarse level those with such a fine pixel) near h_p, the
-/// mean over the pixel of the normals of the surface inflated from the silhouette
+/// sphere or a cylinder costs nothing and is not flattened. The contour term (Ikeuchi & Horn,
+/// "Numerical shape from shading and occluding boundaries", Artificial Intelligence 1981: at an
+/// occluding contour the normal is known) holds the pixels on the mask's outline (those with a
+/// 4-neighbour in the region but outside the mask, at a coarse level those with such a fine pixel)
+/// near h_p, the mean over the pixel of the normals of the surface inflated from the silhouette
 /// (nodes/normals/silhouette_normals.h), which turn perpendicular to the view along the outline's
 /// outward normal; it applies at the coarse levels only, where it settles the shape, and leaves
 /// the image's level to the photo, where a pixel's centre lies inside the outline and its normal
@@ -132,10 +118,7 @@ struct SfsRefinementOptions {
 /// weighted Poisson solve, each unit normal by a 3×3 quadratic on the sphere (three colours),
 /// the Cauchy loss by iterative reweighting (Geman & Reynolds 1992), so that each iteration lowers
 /// E; coarse to fine over a pyramid of the domain (the smoothness weight divided by 4 per level),
-/// which lets the low frequencies that a local method moves slowly settle at the coarse levels,
-/// and at the coarsest level a continuation in the smoothness weight (`continuation`: from a
-/// nearly smooth problem with few minima toward the real one, the idea of Blake & Zisserman's
-/// graduated non-convexity, "Visual Reconstruction", 1987, applied to the regularisation weight).
+/// which lets the low frequencies that a local method moves slowly settle at the coarse levels.
 /// Starts, at the coarsest level, from the (averaged) initial normals and their integral; each
 /// finer level from the coarser heights and, per pixel, the initial normal or its mirror about S
 /// (same brightness, opposite tilt: the concave/convex ambiguity of the closed-form estimate),
