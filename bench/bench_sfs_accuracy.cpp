@@ -334,7 +334,7 @@ int main(int argc, char** argv) {
   Settings settings;
   settings.gradient.sigma = 1.0f;
   // Every mask here is the object's silhouette against a black background.
-  settings.refine.contour = 1.0;
+  settings.refine.contour = kSilhouetteContourWeight;
 
   std::vector<std::string> only;
   bool held_out = false, from_truth = false;

@@ -19,10 +19,6 @@
 namespace crease {
 namespace {
 
-// The contour term's weight for a silhouette mask: bench/bench_sfs_accuracy's, where every mask
-// is one.
-constexpr double kSilhouetteContourWeight = 1.0;
-
 /// A photo as the nodes see it: scene-linear luminance in the working space.
 struct Photo {
   std::string path;
@@ -236,7 +232,6 @@ SingleLightResult single_light_normals(const SingleLightRequest& r,
     refinement.ambient = range.imin;
     refinement.albedo = range.imax - range.imin;
     refinement.iterations = r.refine_iterations;
-    // One weight, as bench/bench_sfs_accuracy measured it on silhouettes.
     refinement.contour = r.silhouette ? kSilhouetteContourWeight : 0.0;
     refinement.progress = [&](const SfsRefinementProgress& p) {
       report(progress.note,

@@ -17,6 +17,10 @@ struct SfsRefinementProgress {
   double brightness_rms = 0;  ///< rms of (model − I) over the lit pixels, image units
 };
 
+/// SfsRefinementOptions::contour for a mask that is the subject's silhouette: the weight
+/// bench/bench_sfs_accuracy measured (its masks all are).
+constexpr double kSilhouetteContourWeight = 1.0;
+
 struct SfsRefinementOptions {
   /// Toward the light, camera space (x right, y up, z to camera); normalised here, must be
   /// finite and non-zero.
