@@ -496,6 +496,37 @@ TEST(SfsRefinement, SameBitsForOneAndTwoThreads) {
   }
 }
 
+// The same pixels at another origin: a file's data window and a compositor's rows number the
+// same photo differently (by an odd offset here, which moves every pyramid level's pixel pairs).
+Image moved(const Image& image, int dx, int dy) {
+  const Rect& r = image.bounds();
+  Image out(Rect{r.x0 + dx, r.y0 + dy, r.x1 + dx, r.y1 + dy}, image.channels());
+  for (int y = r.y0; y < r.y1; ++y)
+    for (int x = r.x0; x < r.x1; ++x)
+      for (int c = 0; c < image.channels(); ++c) out.at(x + dx, y + dy, c) = image.at(x, y, c);
+  return out;
+}
+
+TEST(SfsRefinement, SameBitsWhereverTheRegionLies) {
+  const Image truth = true_normals(sphere(48, -48, 40, 75), Rect::from_size(96, 96));
+  const Image image = render(truth, kOblique), start = perturbed(truth), mask = mask_of(truth);
+  SfsRefinementOptions o;
+  o.light = kOblique;
+  o.coarsest_pixels = 400;
+  o.contour = 1.0;
+  o.iterations = 20;
+  Image here(truth.bounds(), 4);
+  refine_shape_from_shading(here, start, image, mask, truth.bounds(), o);
+  for (const auto& [dx, dy] : {std::pair{-7, 5}, std::pair{3, -1}}) {
+    const Image m_image = moved(image, dx, dy), m_start = moved(start, dx, dy),
+                m_mask = moved(mask, dx, dy);
+    Image there(m_image.bounds(), 4);
+    refine_shape_from_shading(there, m_start, m_image, m_mask, m_image.bounds(), o);
+    EXPECT_EQ(std::memcmp(here.data(), there.data(), sizeof(float) * 4 * truth.bounds().area()), 0)
+        << "moved by " << dx << ", " << dy;
+  }
+}
+
 TEST(SfsRefinement, WritesTheDomainInsideTheRegionOnly) {
   const Rect r = Rect::from_size(96, 96);
   const Image truth = true_normals(sphere(48, -48, 40, 75), r);

@@ -374,16 +374,20 @@ void refine_shape_from_shading(const ImageView& normals_out, const ConstImageVie
         "refine_shape_from_shading: weights must be non-negative (integrability and anchor "
         "positive), levels at least 1");
 
-  const PixelDomain domain(region, [&](int x, int y) {
-    return masked_in(mask, x, y) && std::isfinite(intensity.pixel(x, y)[0]) &&
-           valid_normal(initial_normals.pixel(x, y));
+  // The unknowns are numbered from the region's corner, so that the pyramid's pixel pairs and
+  // the update's colours, hence the bits, do not depend on where the image's origin is (a
+  // compositor's rows and a file's data window number the same photo differently).
+  const int ox = region.x0, oy = region.y0;
+  const PixelDomain domain(Rect::from_size(region.width(), region.height()), [&](int x, int y) {
+    return masked_in(mask, ox + x, oy + y) && std::isfinite(intensity.pixel(ox + x, oy + y)[0]) &&
+           valid_normal(initial_normals.pixel(ox + x, oy + y));
   });
   const std::size_t n = std::size_t(domain.size());
   Level level{domain, std::vector<double>(n), std::vector<Vec3>(n), {}, {}};
   for (int k = 0; k < domain.size(); ++k) {
     const auto& p = domain.pixels()[k];
-    level.intensity[k] = intensity.pixel(p.x, p.y)[0];
-    const float* v = initial_normals.pixel(p.x, p.y);
+    level.intensity[k] = intensity.pixel(ox + p.x, oy + p.y)[0];
+    const float* v = initial_normals.pixel(ox + p.x, oy + p.y);
     level.initial[k] = Vec3(v[0], v[1], v[2]).normalized();
   }
   if (options.contour > 0 && !mask.empty() && n > 0) {
@@ -396,10 +400,11 @@ void refine_shape_from_shading(const ImageView& normals_out, const ConstImageVie
     level.outline.resize(n);
     for (int k = 0; k < domain.size(); ++k) {
       const auto& p = domain.pixels()[k];
-      const float* v = inflated.pixel(p.x, p.y);
+      const int x = ox + p.x, y = oy + p.y;
+      const float* v = inflated.pixel(x, y);
       level.inflated[k] = Vec3(v[0], v[1], v[2]);
-      level.outline[k] = outside(p.x - 1, p.y) || outside(p.x + 1, p.y) || outside(p.x, p.y - 1) ||
-                         outside(p.x, p.y + 1);
+      level.outline[k] =
+          outside(x - 1, y) || outside(x + 1, y) || outside(x, y - 1) || outside(x, y + 1);
     }
   }
   const Solution result = solve(level, 0, options);
@@ -407,7 +412,7 @@ void refine_shape_from_shading(const ImageView& normals_out, const ConstImageVie
   parallel_rows(region, [&](int y0, int y1) {
     for (int y = y0; y < y1; ++y)
       for (int x = region.x0; x < region.x1; ++x) {
-        const int k = level.domain.index(x, y);
+        const int k = level.domain.index(x - ox, y - oy);
         float* out = normals_out.pixel(x, y);
         for (int c = 0; c < 3; ++c) out[c] = k < 0 ? 0.0f : float(result.n[k][c]);
         out[3] = k < 0 ? 0.0f : 1.0f;

@@ -128,7 +128,8 @@ struct SfsRefinementOptions {
 /// (same brightness, opposite tilt: the concave/convex ambiguity of the closed-form estimate),
 /// whichever is closer to the coarser solution, so that the initial normals' fine detail is kept
 /// where their sign was wrong.
-/// Deterministic: the bits do not depend on the thread count.
+/// Deterministic: the bits do not depend on the thread count, nor on where the region lies (the
+/// same pixels moved by any offset give the same normals).
 ///
 /// The domain is the pixels of `region` where the initial normals are valid (A > 0.5, finite,
 /// n_z > 0), the intensity is finite and `mask` (optional, channel 0 > 0.5) is set; `intensity`
