@@ -5,6 +5,7 @@
 add_library(crease_method STATIC
   expression_blend.cpp
   expression_solve.cpp
+  formula_refinement.cpp
   intensity_range_choice.cpp
   landmark_matching.cpp
   light_choice.cpp

@@ -32,6 +32,15 @@ inline constexpr const char* kGradientSigma =
 inline constexpr const char* kSaturation =
     "Working-space value at or above which a pixel's colour channel is clipped (8- and 16-bit "
     "images clip at their top code always)";
+inline constexpr const char* kRefine =
+    "Refine the formula's normals by optimisation: brightness equation, smoothness and "
+    "integrability (a height field), coarse to fine; a global solve over the whole photo";
+inline constexpr const char* kRefineIterations =
+    "Iterations at the finest pyramid level of the refinement (coarser levels run more)";
+inline constexpr const char* kSilhouette =
+    "The mask's outline is the subject's occluding contour (the whole object against a "
+    "background): the refinement turns the normals there away from the camera, which settles "
+    "concave against convex";
 inline constexpr const char* kPriorDepth =
     "the prior shape is refined instead of the formula's per-pixel normals, so that its shading "
     "explains the photo (depths refined by Gauss-Newton, the prior kept at low frequencies, a "

@@ -9,6 +9,7 @@
 #include "io/camera_file.h"
 #include "io/image_file.h"
 #include "io/mesh_file.h"
+#include "method/formula_refinement.h"
 #include "method/light_choice.h"
 #include "method/prior_shape.h"
 #include "method/working_photo.h"
@@ -227,19 +228,16 @@ SingleLightResult single_light_normals(const SingleLightRequest& r,
   if (r.refine) {
     // The refinement's model has one albedo: an albedo map is divided out of the photo first.
     const Image shading = shading_of(photo.luminance, albedo);
-    SfsRefinementOptions refinement;
-    refinement.light = light.cast<double>();
-    refinement.ambient = range.imin;
-    refinement.albedo = range.imax - range.imin;
-    refinement.iterations = r.refine_iterations;
-    refinement.contour = r.silhouette ? kSilhouetteContourWeight : 0.0;
-    refinement.progress = [&](const SfsRefinementProgress& p) {
+    FormulaRefinement settings;
+    settings.iterations = r.refine_iterations;
+    settings.silhouette = r.silhouette;
+    settings.progress = [&](const SfsRefinementProgress& p) {
       report(progress.note,
              fmt::format("refine: level {} (1/{} resolution), iteration {}, energy {:.6g}", p.level,
                          1 << p.level, p.iteration, p.energy));
     };
     Image refined(frame, 4);
-    refine_shape_from_shading(refined, normals, shading, mask, frame, refinement);
+    refine_formula_normals(refined, normals, shading, mask, light, range, settings);
     normals = std::move(refined);
     report(progress.step,
            fmt::format("refine ({} iterations at the finest level at most)", r.refine_iterations));

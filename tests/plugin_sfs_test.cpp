@@ -100,6 +100,13 @@ bool has_message(const RunResult& r, const std::string& needle) {
                      [&](const std::string& m) { return m.find(needle) != std::string::npos; });
 }
 
+// The node fails on `run` with a message containing `needle`.
+void expect_failure(const NodeRun& run, const RenderMode& mode, const std::string& needle) {
+  const RunResult r = run_node(run, mode);
+  EXPECT_EQ(r.status, 1) << describe(r);
+  EXPECT_TRUE(has_message(r, needle)) << describe(r);
+}
+
 TEST(PluginShapeFromShading, EqualsCreaseSfsInEveryModeWithAutoRangeAndDenoise) {
   TempDir dir;
   const Photo photo = bumpy_photo(kData, kLight);
@@ -366,9 +373,48 @@ TEST(PluginShapeFromShading, APriorDepthEqualsCreaseSfsPriorDepth) {
   const RenderMode mode = standard_modes()[0];
   NodeRun no_camera = node_run(mode);
   no_camera.strings.erase("camera_file");
-  const RunResult r = run_node(no_camera, mode);
-  EXPECT_EQ(r.status, 1) << describe(r);
-  EXPECT_TRUE(has_message(r, "camera file")) << describe(r);
+  expect_failure(no_camera, mode, "camera file");
+}
+
+// With Refine and Silhouette mask, the node refines the formula's normals over the whole photo
+// as `crease sfs --refine --silhouette` does, in every mode (a proxy render refines the halved
+// photo, as the program does on it).
+NodeRun refine_run(const Photo& photo, const RenderMode& mode) {
+  NodeRun run = sfs_run(photo, mode);
+  run.values["refine"] = {1};
+  run.values["refine_iterations"] = {20};
+  run.values["silhouette"] = {1};
+  run.values["denoise"] = {1};
+  return run;
+}
+
+TEST(PluginShapeFromShading, RefineEqualsCreaseSfsRefineWithSilhouetteAndDenoise) {
+  TempDir dir;
+  const Photo photo = bumpy_photo(kData, kLight);
+  const auto worst = test::expect_matches_cli(
+      [&](const RenderMode& mode) { return refine_run(photo, mode); },
+      [&](const RenderMode& mode, const NodeRun& run) {
+        return cli_sfs((dir / mode.name).string(), run,
+                       {"--light", light_text(kLight), "--gradient-sigma",
+                        fmt::format("{}", mode.scale), "--refine", "--refine-iterations", "20",
+                        "--silhouette", "--denoise", fmt::format("{},30", 2 * mode.scale)});
+      },
+      0, 2);
+  ASSERT_EQ(worst.size(), 4u);
+  EXPECT_EQ(worst[0], 0);
+}
+
+// Silhouette without the Mask input, and Refine with the PriorDepth input, fail with messages.
+TEST(PluginShapeFromShading, RefineFailsWithoutItsMaskOrWithAPrior) {
+  const Photo photo = bumpy_photo(kData, kLight);
+  const RenderMode mode = standard_modes()[0];
+  NodeRun no_mask = refine_run(photo, mode);
+  no_mask.inputs.erase("Mask");
+  expect_failure(no_mask, mode, "needs the Mask input");
+  NodeRun with_prior = refine_run(photo, mode);
+  with_prior.inputs["PriorDepth"] =
+      test::at_scale(photo.mask, kTop, mode, components("OfxImageComponentAlpha"));
+  expect_failure(with_prior, mode, "exclude each other");
 }
 
 // Lights with their RGB intensities (by default four), and the photos they give.

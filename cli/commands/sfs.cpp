@@ -278,18 +278,13 @@ void add_sfs_command(CLI::App& app, CommandContext& context) {
                   "Colour space of the photo (default: as declared; untagged float is ACEScg, "
                   "untagged 8/16-bit is sRGB texture)");
   sub->add_option("--channels", o->channels, "Channels or layer of the photo to read");
-  sub->add_flag("--refine", o->refine,
-                "Refine the formula's normals by optimisation: brightness equation, smoothness "
-                "and integrability (a height field), coarse to fine");
-  sub->add_option("--refine-iterations", o->refine_iterations,
-                  "Iterations at the finest pyramid level of --refine (coarser levels run more)")
+  sub->add_flag("--refine", o->refine, setting_text::kRefine);
+  sub->add_option("--refine-iterations", o->refine_iterations, setting_text::kRefineIterations)
       ->check(kPositive)
       ->capture_default_str()
       ->needs("--refine");
   sub->add_flag("--silhouette", o->silhouette,
-                "The --mask's outline is the subject's occluding contour (the whole object "
-                "against a background): --refine turns the normals there away from the camera, "
-                "which settles concave against convex");
+                fmt::format("{} (with --refine and --mask)", setting_text::kSilhouette));
   sub->add_option("--prior", o->prior,
                   fmt::format("A prior mesh (OBJ with UVs, e.g. the face fitted to the "
                               "expression's markers) as --camera sees it: {}",

@@ -6,14 +6,18 @@
 // denoise; or the light estimated from the mask's silhouette (`--estimate-light`). The
 // gradient's and the filter's footprints widen the region of interest; the automatic range and
 // the light estimate read the whole photo, so every tile uses the same numbers. With the
-// PriorDepth input (and the photo's camera file) it refines that prior shape against the photo
-// instead, as `crease sfs --prior-depth` (method/prior_shape.h): a global solve over the whole
-// photo, made once and kept for the other tiles of the same render.
+// Refine parameter it refines the formula's normals by optimisation, as `crease sfs --refine`
+// (method/formula_refinement.h); with the PriorDepth input (and the photo's camera file) it
+// refines that prior shape against the photo instead, as `crease sfs --prior-depth`
+// (method/prior_shape.h). Either is a global solve over the whole photo, made once and kept for
+// the other tiles of the same render.
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <vector>
 
 #include "io/camera_file.h"
+#include "method/formula_refinement.h"
 #include "method/intensity_range_choice.h"
 #include "method/light_choice.h"
 #include "method/prior_shape.h"
@@ -76,6 +80,19 @@ const ChoiceParam kCalibrationParam{"calibration",
                                     kNone};
 const DoubleParam kGradientSigma{
     "gradient_sigma", "Gradient sigma", text::kGradientSigma, 1.0, {0, kMaxGradientSigma, 0, 5}};
+const BoolParam kRefine{"refine", "Refine",
+                        std::string(text::kRefine) + ", as `crease sfs --refine`", false};
+const IntParam kRefineIterations{"refine_iterations",
+                                 "Refine iterations",
+                                 text::kRefineIterations,
+                                 SfsRefinementOptions{}.iterations,
+                                 1,
+                                 100000,
+                                 500};
+const BoolParam kSilhouette{"silhouette", "Silhouette mask",
+                            std::string(text::kSilhouette) +
+                                "; with Refine and the Mask input, as `crease sfs --silhouette`",
+                            false};
 const StringParam kCameraFile{"camera_file", "Camera",
                               std::string(text::kPriorCamera) +
                                   "; with the PriorDepth input (channel 0: the prior's camera z, "
@@ -113,6 +130,9 @@ void describe(const EffectDescriptor& d) {
   p.add(kImax);
   p.add(kCalibrationParam);
   p.add(kGradientSigma);
+  p.add(kRefine);
+  p.add(kRefineIterations);
+  p.add(kSilhouette);
   p.add(kCameraFile);
   p.add(kPriorIterations);
   p.add(kAlbedoSigma);
@@ -134,7 +154,7 @@ class ShapeFromShadingEffect final : public Effect {
     const Settings s = settings(a.time, a.scale);
     const double r = s.source_footprint / std::min(a.scale.x, a.scale.y);
     OfxRectD need = grown(roi, r, r);
-    if (whole_source(s) || prior_connected(a.time))
+    if (whole_source(s) || s.refine || prior_connected(a.time))
       if (auto rod = connected_rod(*this, kSource, a.time)) need = *rod;
     out.set(kSource, need);
     out.set(kMask, need);
@@ -148,8 +168,10 @@ class ShapeFromShadingEffect final : public Effect {
     const int fp = s.source_footprint;
     const OfxRectI around{a.window.x1 - fp, a.window.y1 - fp, a.window.x2 + fp, a.window.y2 + fp};
     const bool against_prior = prior_connected(a.time);
+    if (against_prior && s.refine)
+      throw_bad_input("Refine and the PriorDepth input exclude each other (both refine the shape)");
     const std::optional<OfxRectI> need =
-        whole_source(s) || against_prior ? std::nullopt : std::optional(around);
+        whole_source(s) || s.refine || against_prior ? std::nullopt : std::optional(around);
     const InputOptions photo{true, true};
     const ClipImage source = fetch_image(*this, kSource, a, need, true);
     const ClipImage mask_image = fetch_image(*this, kMask, a, need, false);
@@ -195,10 +217,11 @@ class ShapeFromShadingEffect final : public Effect {
     const ClipImage output = fetch_image(*this, kOutput, a, a.window, true);
     const OutputPixels out(output, window, top);
     const ConstImageView mask_view = mask ? mask->view() : ConstImageView();
-    if (against_prior) {
+    if (against_prior || s.refine) {
       const Image shading = shading_of(intensity, albedo);
       const std::shared_ptr<const Image> normals =
-          prior_normals(a, *camera, s, shading, mask_view, range);
+          against_prior ? prior_normals(a, *camera, s, shading, mask_view, range)
+                        : refined_normals(s, sfs, intensity, shading, mask_view, range);
       if (!s.denoise) {
         copy_channels(out.view(), *normals, intersect(window, frame));
       } else {
@@ -234,6 +257,8 @@ class ShapeFromShadingEffect final : public Effect {
     bool estimate_light = false;
     int range = kAuto, calibration = kNone;
     float imin = 0, imax = 1, gradient_sigma = 1, saturation = 0;
+    bool refine = false, silhouette = false;
+    int refine_iterations = 0;
     bool denoise = false;
     BilateralNormalsOptions bilateral;
     int source_footprint = 0;  ///< pixels at the render scale: gradient plus filter
@@ -255,6 +280,9 @@ class ShapeFromShadingEffect final : public Effect {
     const double k = std::min(scale.x, scale.y);
     s.gradient_sigma = float(p.get(kGradientSigma) * k);
     s.saturation = float(p.get(kSaturation));
+    s.refine = p.get(kRefine);
+    s.refine_iterations = p.get(kRefineIterations);
+    s.silhouette = p.get(kSilhouette);
     s.denoise = DenoiseParams::enabled(p);
     s.bilateral = DenoiseParams::options(p, scale);
     ShapeFromShadingOptions sfs;
@@ -268,8 +296,6 @@ class ShapeFromShadingEffect final : public Effect {
     return connected_rod(*this, kPriorDepth, time).has_value();
   }
 
-  /// The photo's normals refined against the PriorDepth input, over the whole photo: computed
-  /// once for a render's tiles (and kept while the inputs and settings are the same bits).
   /// The camera file's camera at the render scale (a proxy render's image and intrinsics
   /// scaled; pixel centres stay centres).
   Camera prior_camera(const RenderArgs& a) const {
@@ -279,6 +305,8 @@ class ShapeFromShadingEffect final : public Effect {
     return scaled_camera(read_camera_file(path), a.scale);
   }
 
+  /// The photo's normals refined against the PriorDepth input, over the whole photo: computed
+  /// once for a render's tiles (and kept while the inputs and settings are the same bits).
   std::shared_ptr<const Image> prior_normals(const RenderArgs& a, const Camera& camera,
                                              const Settings& s, const Image& shading,
                                              const ConstImageView& mask,
@@ -288,58 +316,95 @@ class ShapeFromShadingEffect final : public Effect {
     const InputPixels prior_pixels(prior_image, camera.height);
     Image depth(prior_pixels.view().bounds(), 1);
     copy_channels(depth, prior_pixels.view(), depth.bounds(), {{0}, 1.0f});
-    PriorKey key{shading,
-                 depth,
-                 mask.empty() ? Image() : Image(mask.bounds(), 1),
-                 camera,
-                 s.light,
-                 range,
-                 p.get(kAlbedoSigma) * std::min(a.scale.x, a.scale.y),
-                 p.get(kPriorIterations)};
-    if (!mask.empty()) copy_channels(key.mask, mask, mask.bounds(), {{0}, 1.0f});
-    const std::lock_guard lock(prior_mutex_);
-    if (prior_ && prior_->key.same(key)) return prior_->normals;
     PriorShape settings;
-    settings.albedo_sigma = key.albedo_sigma;
-    settings.iterations = key.iterations;
-    settings.progress = [this](const PriorRefinementProgress&) { throw_if_aborted(); };
-    auto normals = std::make_shared<Image>(shading.bounds(), 4);
-    refine_prior_shape(*normals, {}, shading, depth, key.mask, camera, s.light, range, settings,
-                       "the PriorDepth input with the camera " + p.get(kCameraFile));
-    prior_ = std::make_shared<PriorResult>(PriorResult{std::move(key), normals});
-    return normals;
+    settings.albedo_sigma = p.get(kAlbedoSigma) * std::min(a.scale.x, a.scale.y);
+    settings.iterations = p.get(kPriorIterations);
+    std::vector<double> numbers{0, double(camera.width), double(camera.height),
+                                settings.albedo_sigma, double(settings.iterations)};
+    numbers.insert(numbers.end(), camera.K.data(), camera.K.data() + camera.K.size());
+    const WholeKey key = whole_key({shading, depth, single_channel(mask)}, s, range, numbers);
+    return cached(key, [&] {
+      settings.progress = [this](const PriorRefinementProgress&) { throw_if_aborted(); };
+      auto normals = std::make_shared<Image>(shading.bounds(), 4);
+      refine_prior_shape(*normals, {}, shading, depth, mask, camera, s.light, range, settings,
+                         "the PriorDepth input with the camera " + p.get(kCameraFile));
+      return normals;
+    });
   }
 
-  /// What a refinement against the prior depends on.
-  struct PriorKey {
-    Image shading, depth, mask;
-    Camera camera;
-    Eigen::Vector3f light;
-    IntensityRange range;
-    double albedo_sigma;
-    int iterations;
-    bool same(const PriorKey& o) const {
-      const auto bits = [](const Image& a, const Image& b) {
-        return a.bounds() == b.bounds() && a.channels() == b.channels() &&
-               std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) == 0;
-      };
-      return bits(shading, o.shading) && bits(depth, o.depth) && bits(mask, o.mask) &&
-             camera.width == o.camera.width && camera.height == o.camera.height &&
-             camera.K == o.camera.K && light == o.light && range.imin == o.range.imin &&
-             range.imax == o.range.imax && albedo_sigma == o.albedo_sigma &&
-             iterations == o.iterations;
+  /// The formula's normals over the whole photo refined (Refine), cached as prior_normals.
+  std::shared_ptr<const Image> refined_normals(const Settings& s,
+                                               const ShapeFromShadingOptions& sfs,
+                                               const Image& intensity, const Image& shading,
+                                               const ConstImageView& mask,
+                                               const IntensityRange& range) const {
+    if (s.silhouette && mask.empty())
+      throw_bad_input("Silhouette mask needs the Mask input (whose outline it describes)");
+    const WholeKey key =
+        whole_key({intensity, shading, single_channel(mask)}, s, range,
+                  {1, s.gradient_sigma, double(s.refine_iterations), double(s.silhouette)});
+    return cached(key, [&] {
+      const Rect frame = intensity.bounds();
+      Image formula(frame, 4);
+      for_each_band(frame, [&](const Rect& band) {
+        shape_from_shading(formula, intensity, mask, band, sfs);
+      });
+      FormulaRefinement settings;
+      settings.iterations = s.refine_iterations;
+      settings.silhouette = s.silhouette;
+      settings.progress = [this](const SfsRefinementProgress&) { throw_if_aborted(); };
+      auto normals = std::make_shared<Image>(frame, 4);
+      refine_formula_normals(*normals, formula, shading, mask, s.light, range, settings);
+      return normals;
+    });
+  }
+
+  /// What a whole-photo solve depends on: its images' bits and its numbers (the first says
+  /// which solve it is).
+  struct WholeKey {
+    std::vector<Image> images;
+    std::vector<double> numbers;
+    bool same(const WholeKey& o) const {
+      if (images.size() != o.images.size() || numbers != o.numbers) return false;
+      for (std::size_t i = 0; i < images.size(); ++i) {
+        const Image &a = images[i], &b = o.images[i];
+        if (a.bounds() != b.bounds() || a.channels() != b.channels() ||
+            std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) != 0)
+          return false;
+      }
+      return true;
     }
   };
-  struct PriorResult {
-    PriorKey key;
+  static WholeKey whole_key(std::vector<Image> images, const Settings& s,
+                            const IntensityRange& range, std::vector<double> numbers) {
+    numbers.insert(numbers.end(), {s.light.x(), s.light.y(), s.light.z(), range.imin, range.imax});
+    return {std::move(images), std::move(numbers)};
+  }
+  static Image single_channel(const ConstImageView& mask) {
+    if (mask.empty()) return Image();
+    Image out(mask.bounds(), 1);
+    copy_channels(out, mask, mask.bounds(), {{0}, 1.0f});
+    return out;
+  }
+  /// The cached result for `key`, or `solve`'s, kept in its place.
+  template <class Solve>
+  std::shared_ptr<const Image> cached(const WholeKey& key, Solve&& solve) const {
+    const std::lock_guard lock(whole_mutex_);
+    if (whole_ && whole_->key.same(key)) return whole_->normals;
+    std::shared_ptr<const Image> normals = solve();
+    whole_ = std::make_shared<WholeResult>(WholeResult{key, normals});
+    return normals;
+  }
+  struct WholeResult {
+    WholeKey key;
     std::shared_ptr<const Image> normals;
   };
-  mutable std::mutex prior_mutex_;
-  mutable std::shared_ptr<const PriorResult> prior_;
+  mutable std::mutex whole_mutex_;
+  mutable std::shared_ptr<const WholeResult> whole_;
 
   void purge_caches() override {
-    const std::lock_guard lock(prior_mutex_);
-    prior_.reset();
+    const std::lock_guard lock(whole_mutex_);
+    whole_.reset();
   }
 
   // The percentiles of the automatic range and the light estimate read the whole photo, so that
