@@ -218,10 +218,10 @@ class ShapeFromShadingEffect final : public Effect {
     const OutputPixels out(output, window, top);
     const ConstImageView mask_view = mask ? mask->view() : ConstImageView();
     if (against_prior || s.refine) {
-      const Image shading = shading_of(intensity, albedo);
       const std::shared_ptr<const Image> normals =
-          against_prior ? prior_normals(a, *camera, s, shading, mask_view, range)
-                        : refined_normals(s, sfs, intensity, shading, mask_view, range);
+          against_prior
+              ? prior_normals(a, *camera, s, shading_of(intensity, albedo), mask_view, range)
+              : refined_normals(s, sfs, intensity, albedo, mask_view, range);
       if (!s.denoise) {
         copy_channels(out.view(), *normals, intersect(window, frame));
       } else {
@@ -332,16 +332,17 @@ class ShapeFromShadingEffect final : public Effect {
     });
   }
 
-  /// The formula's normals over the whole photo refined (Refine), cached as prior_normals.
+  /// The formula's normals over the whole photo refined (Refine), cached as prior_normals; the
+  /// shading the refinement reads (the albedo divided out) is made only when the cache misses.
   std::shared_ptr<const Image> refined_normals(const Settings& s,
                                                const ShapeFromShadingOptions& sfs,
-                                               const Image& intensity, const Image& shading,
+                                               const Image& intensity, const Image& albedo,
                                                const ConstImageView& mask,
                                                const IntensityRange& range) const {
     if (s.silhouette && mask.empty())
       throw_bad_input("Silhouette mask needs the Mask input (whose outline it describes)");
     const WholeKey key =
-        whole_key({intensity, shading, single_channel(mask)}, s, range,
+        whole_key({intensity, albedo, single_channel(mask)}, s, range,
                   {1, s.gradient_sigma, double(s.refine_iterations), double(s.silhouette)});
     return cached(key, [&] {
       const Rect frame = intensity.bounds();
@@ -354,7 +355,8 @@ class ShapeFromShadingEffect final : public Effect {
       settings.silhouette = s.silhouette;
       settings.progress = [this](const SfsRefinementProgress&) { throw_if_aborted(); };
       auto normals = std::make_shared<Image>(frame, 4);
-      refine_formula_normals(*normals, formula, shading, mask, s.light, range, settings);
+      refine_formula_normals(*normals, formula, shading_of(intensity, albedo), mask, s.light, range,
+                             settings);
       return normals;
     });
   }
