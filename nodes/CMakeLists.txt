@@ -29,7 +29,8 @@ target_sources(crease_nodes PRIVATE
   image/luminance.cpp
   image/mask_weight.cpp
   image/normal_encoding.cpp
-  image/pixel_difference.cpp)
+  image/pixel_difference.cpp
+  image/same_bits.cpp)
 
 # Normals from photos: shape from shading and its refinement, photometric stereo, lights and the
 # intensity range, the bilateral filter, normal integration.

@@ -23,6 +23,7 @@
 #include "nodes/image/normal_encoding.h"
 #include "nodes/image/parallel.h"
 #include "nodes/image/rect.h"
+#include "nodes/image/same_bits.h"
 #include "tests/expect_error.h"
 
 namespace crease {
@@ -300,6 +301,26 @@ TEST(Image, EmptyBoundsAndBadChannels) {
   EXPECT_TRUE(inverted.view().empty());
   EXPECT_TRUE(Image().empty());
   EXPECT_EQ(error_kind_of([] { (void)Image(Rect{0, 0, 2, 2}, 0); }), ErrorKind::Processing);
+}
+
+TEST(Image, SameBitsComparesBoundsChannelsAndEveryBit) {
+  const Image a(Rect{1, 2, 4, 5}, 2, 0.5f);
+  Image b = a;
+  EXPECT_TRUE(same_bits(a, b));
+  b.at(3, 4, 1) = -0.0f;  // differs from +0 in its sign bit only
+  Image c = a;
+  c.at(3, 4, 1) = 0.0f;
+  EXPECT_FALSE(same_bits(b, c));
+  b.at(3, 4, 1) = std::nanf("");
+  c.at(3, 4, 1) = std::nanf("");
+  EXPECT_TRUE(same_bits(b, c));  // the same NaN's bits, though NaN != NaN
+  EXPECT_FALSE(same_bits(a, Image(Rect{0, 2, 3, 5}, 2, 0.5f)));  // same size, moved
+  EXPECT_FALSE(same_bits(a, Image(Rect{1, 2, 4, 5}, 1, 0.5f)));
+  // Empty images have no pixels (a null data()): equal to each other, unequal to any other.
+  EXPECT_TRUE(same_bits(Image(), Image()));
+  EXPECT_TRUE(same_bits(Image(), Image(Rect{5, 5, 2, 9}, 3)));
+  EXPECT_FALSE(same_bits(Image(), a));
+  EXPECT_FALSE(same_bits(a, Image()));
 }
 
 TEST(Image, MoreThanTheMachinesMemoryIsBadInputGivingTheSize) {

@@ -8,7 +8,6 @@
 // scene file and shared by every render of the instance.
 #include <array>
 #include <cmath>
-#include <cstring>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -22,6 +21,7 @@
 #include "method/setting_text.h"
 #include "nodes/error.h"
 #include "nodes/image/copy_channels.h"
+#include "nodes/image/same_bits.h"
 #include "plugin/effects/effect_list.h"
 #include "plugin/support/effect_support.h"
 #include "plugin/support/host_threads.h"
@@ -381,9 +381,7 @@ class RelightEffect final : public Effect {
     auto texture = std::make_shared<Image>(v.bounds(), 4);
     copy_channels(*texture, v, v.bounds(), {{0, 1, 2, v.channels() > 3 ? 3 : -1}, 1.0f});
     const std::lock_guard lock(mutex_);
-    if (detail_ && detail_->bounds() == texture->bounds() &&
-        std::memcmp(detail_->data(), texture->data(), texture->size() * sizeof(float)) == 0)
-      return detail_;
+    if (detail_ && same_bits(*detail_, *texture)) return detail_;
     detail_ = texture;
     return texture;
   }

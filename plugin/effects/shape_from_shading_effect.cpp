@@ -11,7 +11,6 @@
 // refines that prior shape against the photo instead, as `crease sfs --prior-depth`
 // (method/prior_shape.h). Either is a global solve over the whole photo, made once and kept for
 // the other tiles of the same render.
-#include <cstring>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -26,6 +25,7 @@
 #include "nodes/error.h"
 #include "nodes/image/copy_channels.h"
 #include "nodes/image/gradient.h"
+#include "nodes/image/same_bits.h"
 #include "nodes/normals/bilateral_normals.h"
 #include "nodes/normals/shape_from_shading.h"
 #include "plugin/effects/effect_list.h"
@@ -368,12 +368,8 @@ class ShapeFromShadingEffect final : public Effect {
     std::vector<double> numbers;
     bool same(const WholeKey& o) const {
       if (images.size() != o.images.size() || numbers != o.numbers) return false;
-      for (std::size_t i = 0; i < images.size(); ++i) {
-        const Image &a = images[i], &b = o.images[i];
-        if (a.bounds() != b.bounds() || a.channels() != b.channels() ||
-            std::memcmp(a.data(), b.data(), a.size() * sizeof(float)) != 0)
-          return false;
-      }
+      for (std::size_t i = 0; i < images.size(); ++i)
+        if (!same_bits(images[i], o.images[i])) return false;
       return true;
     }
   };
