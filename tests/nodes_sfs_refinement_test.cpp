@@ -555,6 +555,43 @@ TEST(SfsRefinement, WritesTheDomainInsideTheRegionOnly) {
     }
 }
 
+TEST(SfsRefinement, CoversStartNormalsTurnedAwayFromTheCamera) {
+  // The closed-form estimate can pick, on a pixel's cone of equally bright normals, one that
+  // faces away from the camera (n_z < 0). Here the true normals of a sphere under a light 45°
+  // off the view, with every pixel whose cone reaches behind the view replaced by the cone's
+  // normal farthest from it (same brightness, n_z < 0) on every fourth diagonal, as a noisy
+  // photo's gradient scatters them. Those pixels are refined like the rest.
+  const Rect r = Rect::from_size(96, 96);
+  const Vec3 s = Vec3(1, 0, 1).normalized();
+  const Image truth = true_normals(sphere(48, -48, 40, 75), r);
+  const Image image = render(truth, s);
+  Image start = truth, away(r, 1, 0.0f);
+  const Vec3 p = (Vec3(0, 0, 1) - s.z() * s).normalized();
+  int turned = 0;
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) {
+      if (truth.at(x, y, 3) < 0.5f || image.at(x, y, 0) <= 0.0f || (x + y) % 4 != 0) continue;
+      const double c = Vec3(truth.at(x, y, 0), truth.at(x, y, 1), truth.at(x, y, 2)).dot(s);
+      const Vec3 behind = c * s - std::sqrt(1 - c * c) * p;
+      if (behind.z() >= 0) continue;
+      for (int k = 0; k < 3; ++k) start.at(x, y, k) = float(behind[k]);
+      away.at(x, y, 0) = 1.0f;
+      ++turned;
+    }
+  ASSERT_GT(turned, 400);
+  SfsRefinementOptions o;
+  o.light = s;
+  Image out(r, 4);
+  refine_shape_from_shading(out, start, image, mask_of(truth), r, o);
+  for (int y = 0; y < 96; ++y)
+    for (int x = 0; x < 96; ++x) ASSERT_EQ(out.at(x, y, 3), truth.at(x, y, 3)) << x << "," << y;
+  const double before = angular_error(start, truth, r, away).mean_deg;
+  const double after = angular_error(out, truth, r, away).mean_deg;
+  // Measured: 604 pixels, 115.0° from the truth at the start, 1.16° refined.
+  EXPECT_GT(before, 60.0);
+  EXPECT_LT(after, 3.0) << "start " << before << "°";
+}
+
 TEST(SfsRefinement, RejectsBadLightsAndCalibration) {
   const Rect r = Rect::from_size(8, 8);
   const Image n = true_normals(plane(0, 0), r), image = render(n, kFrontal);

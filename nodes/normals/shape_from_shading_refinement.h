@@ -132,8 +132,11 @@ struct SfsRefinementOptions {
 /// same pixels moved by any offset give the same normals).
 ///
 /// The domain is the pixels of `region` where the initial normals are valid (A > 0.5, finite,
-/// n_z > 0), the intensity is finite and `mask` (optional, channel 0 > 0.5) is set; `intensity`
-/// channel 0 is linear. Refinement is a global operation over that whole domain (every normal
+/// non-zero), the intensity is finite and `mask` (optional, channel 0 > 0.5) is set; `intensity`
+/// channel 0 is linear. An initial normal turned away from the camera (n_z ≤ 0: the closed-form
+/// estimate gives some where the brightness allows normals behind the view) starts as the normal
+/// of the same brightness nearest the view direction, so that the refined map covers every pixel
+/// the estimate does. Refinement is a global operation over that whole domain (every normal
 /// depends on every pixel): it is not tile-separable, and a host must pass the whole image as
 /// the region. `normals_out` (four channels; must not alias an input) gets the refined unit
 /// normals with A = 1 on the domain, and 0 elsewhere in `region`.
