@@ -354,15 +354,14 @@ bool valid_normal(const float* v) {
 /// estimate gives where the cone of normals as bright as the pixel reaches behind the view and the
 /// image gradient picks that side) the normal on the same cone nearest the view direction V, as
 /// the estimate itself decides a flat pixel (nodes/normals/shape_from_shading.h):
-/// C·S + sqrt(1 − C²)·P/|P|, C = n·S, P = V − (V·S)S. Its n_z is positive for a lit pixel
-/// (C > 0) and a light on the camera's side.
-Vec3 facing_camera(const Vec3& n, const Vec3& s) {
+/// C·S + sqrt(1 − C²)·P, C = n·S, with `toward_view` P = (V − (V·S)S)/|V − (V·S)S| (zero for a
+/// frontal light, where no cone of a lit pixel reaches behind the view). Its n_z is positive for
+/// a lit pixel (C > 0); the view direction stands in otherwise and for a frontal light.
+Vec3 facing_camera(const Vec3& n, const Vec3& s, const Vec3& toward_view) {
   if (n.z() > 0) return n;
-  const Vec3 p = Vec3(0, 0, 1) - s.z() * s;
-  if (!(p.norm() > 1e-12)) return Vec3(0, 0, 1);
   const double c = std::clamp(n.dot(s), -1.0, 1.0);
-  const Vec3 cone = c * s + std::sqrt(1 - c * c) * p.normalized();
-  return cone.z() > 0 ? cone : Vec3(0, 0, 1);
+  const Vec3 cone = c * s + std::sqrt(1 - c * c) * toward_view;
+  return toward_view.z() > 0 && cone.z() > 0 ? cone : Vec3(0, 0, 1);
 }
 
 }  // namespace
@@ -399,12 +398,14 @@ void refine_shape_from_shading(const ImageView& normals_out, const ConstImageVie
   });
   const std::size_t n = std::size_t(domain.size());
   const Vec3 light = options.light.normalized();
+  const Vec3 off_light = Vec3(0, 0, 1) - light.z() * light;
+  const Vec3 toward_view = off_light.norm() > 1e-12 ? Vec3(off_light.normalized()) : Vec3::Zero();
   Level level{domain, std::vector<double>(n), std::vector<Vec3>(n), {}, {}};
   for (int k = 0; k < domain.size(); ++k) {
     const auto& p = domain.pixels()[k];
     level.intensity[k] = intensity.pixel(ox + p.x, oy + p.y)[0];
     const float* v = initial_normals.pixel(ox + p.x, oy + p.y);
-    level.initial[k] = facing_camera(Vec3(v[0], v[1], v[2]).normalized(), light);
+    level.initial[k] = facing_camera(Vec3(v[0], v[1], v[2]).normalized(), light, toward_view);
   }
   if (options.contour > 0 && !mask.empty() && n > 0) {
     const Image inflated = silhouette_normals(mask, region);
