@@ -10,6 +10,7 @@
 #include <functional>
 #include <string>
 #include <string_view>
+#include <system_error>
 
 #include <unistd.h>
 
@@ -17,15 +18,32 @@
 
 namespace crease::fuzz {
 
-/// This process's own folder for the files a target reads.
+/// This process's own folder for the files a target reads, removed when the process exits
+/// normally (libFuzzer's end of a bounded run, the replay's return from main), so that runs do
+/// not pile folders up in the temporary directory; a crash leaves it, beside libFuzzer's copy of
+/// the input.
+class Folder {
+ public:
+  Folder()
+      : path_(std::filesystem::temp_directory_path() /
+              ("crease-fuzz-" + std::to_string(::getpid()))) {
+    std::filesystem::create_directories(path_);
+  }
+  ~Folder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  Folder(const Folder&) = delete;
+  Folder& operator=(const Folder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
 inline const std::filesystem::path& folder() {
-  static const std::filesystem::path f = [] {
-    std::filesystem::path p =
-        std::filesystem::temp_directory_path() / ("crease-fuzz-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(p);
-    return p;
-  }();
-  return f;
+  static const Folder f;
+  return f.path();
 }
 
 /// Writes `bytes` to `name` in folder(); returns the path.
