@@ -138,10 +138,20 @@ bool holds_colour(const std::vector<std::string>& channel_names) {
 }  // namespace
 
 std::string input_colourspace(const ColourConfig& config, const ImageHeader& header,
-                              const std::string& override) {
+                              const std::string& file, const std::string& override) {
   if (!override.empty()) return config.resolve(override);
   if (!holds_colour(header.channel_names)) return config.data_space();
-  if (!header.colorspace.empty()) return config.resolve(header.colorspace);
+  if (!header.colorspace.empty()) {
+    try {
+      return config.resolve(header.colorspace);
+    } catch (const Error& e) {
+      throw_bad_input(
+          fmt::format("{}: declares its colour space as '{}', which is not one of "
+                      "the configuration's ({}); state the file's colour space "
+                      "instead (--colorspace, or --from for convert)",
+                      file, header.colorspace, e.what()));
+    }
+  }
   bool integer = !header.channel_types.empty() && (header.channel_types[0] == PixelType::UInt8 ||
                                                    header.channel_types[0] == PixelType::UInt16);
   return integer ? config.resolve("sRGB - Texture") : config.working_space();

@@ -53,9 +53,10 @@ class ColourConfig {
 /// --colorspace/--from); the data space when no channel is colour (N.x, Z, mask: only R, G, B,
 /// A and Y, bare or as a layer's last part, are colour); the space the file declares; else the
 /// working space for float files and sRGB texture for 8- and 16-bit ones (photos).
-/// Returns the canonical name.
+/// Returns the canonical name. Throws a bad-input error naming `file` (the header's) when the
+/// declaration is not a colour space of `config`, and one naming the space when `override` is not.
 std::string input_colourspace(const ColourConfig& config, const ImageHeader& header,
-                              const std::string& override = {});
+                              const std::string& file, const std::string& override = {});
 
 struct ColourTransformOptions {
   std::string from;  ///< source colour space (any name the config resolves)

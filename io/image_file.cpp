@@ -140,10 +140,11 @@ ImageHeader header_from_spec(const OIIO::ImageSpec& spec, const std::string& for
   h.colorspace = spec.get_string_attribute(kColorSpaceAttribute);
   if (h.colorspace.empty()) {
     h.colorspace = spec.get_string_attribute("oiio:ColorSpace");
-    // OpenImageIO labels every EXR "Linear" and every Radiance HDR "linear" whatever it holds:
-    // that is no declaration.
+    // OpenImageIO labels every EXR "Linear", every Radiance HDR "linear" and every Netpbm file
+    // (PFM, PGM, PPM) "Rec709" whatever it holds: that is no declaration.
     if ((format == "openexr" && h.colorspace == "Linear") ||
-        (format == "hdr" && h.colorspace == "linear"))
+        (format == "hdr" && h.colorspace == "linear") ||
+        (format == "pnm" && h.colorspace == "Rec709"))
       h.colorspace.clear();
   }
   for (const OIIO::ParamValue& p : spec.extra_attribs) {

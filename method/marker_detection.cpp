@@ -35,7 +35,7 @@ DetectedMarkers MarkerTracker::detect(const std::string& image) {
   const Rect bounds = photo.pixels.bounds();
   Image score(bounds, 1);
   marker_score(score, photo.pixels, bounds,
-               {working_colour(photo.header, options_.colorspace, options_.colour)});
+               {working_colour(photo.header, image, options_.colorspace, options_.colour)});
   DetectedMarkers result;
   result.found = detect_blobs(score, bounds, options_.blobs);
   std::vector<Eigen::Vector2d> centres;

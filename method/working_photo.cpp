@@ -35,8 +35,8 @@ ImageFile read_working_photo(const std::string& path, const std::string& colorsp
             if (file.pixels.at(x, y, c) >= 1.0f) top_code.at(x, y, 0) = 1;
     });
   }
-  ColourTransformOptions transform{input_colourspace(config, h, colorspace), config.working_space(),
-                                   "", -1};
+  ColourTransformOptions transform{input_colourspace(config, h, path, colorspace),
+                                   config.working_space(), "", -1};
   for (std::size_t c = 0; c < h.channel_names.size(); ++c)
     if (h.channel_names[c] == "A") transform.alpha_channel = int(c);
   convert_colour(config, file.pixels, file.pixels, b, transform);
@@ -70,13 +70,15 @@ Image working_luminance(const ConstImageView& colour) {
   return grey;
 }
 
-std::array<float, 3> working_colour(const ImageHeader& header, const std::string& colorspace,
+std::array<float, 3> working_colour(const ImageHeader& header, const std::string& file,
+                                    const std::string& colorspace,
                                     const std::array<float, 3>& stored) {
   const ColourConfig& config = ColourConfig::current();
   Image pixel(Rect::from_size(1, 1), 3);
   for (int c = 0; c < 3; ++c) pixel.at(0, 0, c) = stored[std::size_t(c)];
-  convert_colour(config, pixel, pixel, pixel.bounds(),
-                 {input_colourspace(config, header, colorspace), config.working_space(), "", -1});
+  convert_colour(
+      config, pixel, pixel, pixel.bounds(),
+      {input_colourspace(config, header, file, colorspace), config.working_space(), "", -1});
   return {pixel.at(0, 0, 0), pixel.at(0, 0, 1), pixel.at(0, 0, 2)};
 }
 

@@ -46,10 +46,11 @@ Image working_luminance(const ConstImageView& colour);
 /// empty: the luminance itself), over the luminance's bounds (nodes/image/channel_arithmetic.h).
 Image shading_of(const Image& luminance, const ConstImageView& albedo);
 
-/// An RGB colour given as a file with `header` stores it (0..1 for 8- and 16-bit files: what a
-/// colour picker shows), in the working space, converted as read_working_photo converts the
-/// file's pixels.
-std::array<float, 3> working_colour(const ImageHeader& header, const std::string& colorspace,
+/// An RGB colour given as `file`, whose header is `header`, stores it (0..1 for 8- and 16-bit
+/// files: what a colour picker shows), in the working space, converted as read_working_photo
+/// converts the file's pixels.
+std::array<float, 3> working_colour(const ImageHeader& header, const std::string& file,
+                                    const std::string& colorspace,
                                     const std::array<float, 3>& stored);
 
 }  // namespace crease

@@ -207,7 +207,7 @@ TextureMap read_texture(const fs::path& path, bool colour_map) {
   if (colour_map) {
     const ColourConfig& config = ColourConfig::current();
     ColourTransformOptions options;
-    options.from = input_colourspace(config, file.header);
+    options.from = input_colourspace(config, file.header, path.string());
     options.to = config.working_space();
     options.alpha_channel = 3;
     convert_colour(config, *image, *image, image->bounds(), options);

@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <cstring>
+#include <fstream>
 #include <limits>
 #include <memory>
 #include <optional>
@@ -227,25 +228,40 @@ ImageHeader header_of(PixelType type, std::string colorspace = {}) {
 }
 
 TEST(InputColourspace, Defaults) {
-  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::Float)), "ACEScg");
-  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::Half)), "ACEScg");
-  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::UInt8)), "sRGB - Texture");
-  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::UInt16)), "sRGB - Texture");
-  // The file's declaration, in any name the config knows, beats the default.
-  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::Float, "lin_rec709")),
-            "Linear Rec.709 (sRGB)");
-  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::UInt8, "raw")), "Raw");
-  // The override beats both.
-  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::Float, "ACEScg"), "sRGB"),
+  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::Float), "photo.exr"), "ACEScg");
+  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::Half), "photo.exr"), "ACEScg");
+  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::UInt8), "photo.exr"),
             "sRGB - Texture");
-  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::UInt8), "acescg"), "ACEScg");
+  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::UInt16), "photo.exr"),
+            "sRGB - Texture");
+  // The file's declaration, in any name the config knows, beats the default.
+  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::Float, "lin_rec709"), "photo.exr"),
+            "Linear Rec.709 (sRGB)");
+  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::UInt8, "raw"), "photo.exr"), "Raw");
+  // The override beats both.
+  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::Float, "ACEScg"), "photo.exr", "sRGB"),
+            "sRGB - Texture");
+  EXPECT_EQ(input_colourspace(config(), header_of(PixelType::UInt8), "photo.exr", "acescg"),
+            "ACEScg");
+  EXPECT_EQ(error_of([] {
+              input_colourspace(config(), header_of(PixelType::Float), "photo.exr", "XYZ?");
+            })->kind(),
+            ErrorKind::BadInput);
+  // A declaration the configuration does not know names the file; the override still wins.
+  const auto unknown = error_of(
+      [] { input_colourspace(config(), header_of(PixelType::Float, "NotASpace"), "shot.exr"); });
+  ASSERT_TRUE(unknown.has_value());
+  EXPECT_EQ(unknown->kind(), ErrorKind::BadInput);
+  EXPECT_NE(std::string(unknown->what()).find("shot.exr"), std::string::npos) << unknown->what();
+  EXPECT_NE(std::string(unknown->what()).find("'NotASpace'"), std::string::npos);
   EXPECT_EQ(
-      error_of([] { input_colourspace(config(), header_of(PixelType::Float), "XYZ?"); })->kind(),
-      ErrorKind::BadInput);
+      input_colourspace(config(), header_of(PixelType::Float, "NotASpace"), "shot.exr", "acescg"),
+      "ACEScg");
 }
 
 // Files as OpenImageIO labels them: every EXR "Linear", every Radiance HDR "linear", every PNG
-// "sRGB". The generic linear label declares nothing, so the float default applies.
+// "sRGB", every Netpbm file "Rec709". The labels it puts on every file of a format declare
+// nothing, so the defaults apply.
 TEST(InputColourspace, FilesWrittenByOtherTools) {
   test::TempDir dir;
   struct Case {
@@ -257,7 +273,9 @@ TEST(InputColourspace, FilesWrittenByOtherTools) {
                         Case{"plain.hdr", OIIO::TypeDesc::FLOAT, "ACEScg"},
                         Case{"plain.png", OIIO::TypeDesc::UINT8, "sRGB - Texture"},
                         Case{"plain16.png", OIIO::TypeDesc::UINT16, "sRGB - Texture"},
-                        Case{"plain.tif", OIIO::TypeDesc::FLOAT, "ACEScg"}}) {
+                        Case{"plain.tif", OIIO::TypeDesc::FLOAT, "ACEScg"},
+                        Case{"plain.ppm", OIIO::TypeDesc::UINT8, "sRGB - Texture"},
+                        Case{"plain16.ppm", OIIO::TypeDesc::UINT16, "sRGB - Texture"}}) {
     const fs::path path = dir / c.name;
     auto out = OIIO::ImageOutput::create(path.string());
     ASSERT_TRUE(out) << c.name;
@@ -267,12 +285,30 @@ TEST(InputColourspace, FilesWrittenByOtherTools) {
     ASSERT_TRUE(out->write_image(OIIO::TypeDesc::FLOAT, pixels.data())) << c.name;
     ASSERT_TRUE(out->close());
     std::optional<std::string> got;
-    auto e = error_of([&] { got = input_colourspace(config(), read_headers(path)[0]); });
+    auto e =
+        error_of([&] { got = input_colourspace(config(), read_headers(path)[0], path.string()); });
     EXPECT_FALSE(e.has_value()) << c.name << ": " << e->what();
     if (got) {
       EXPECT_EQ(*got, c.expected) << c.name;
     }
   }
+}
+
+// OpenImageIO 2.4 reads PFM but does not write it: the file by hand (a colour PFM: "PF", width
+// and height, a negative scale for little-endian floats, rows bottom to top).
+TEST(InputColourspace, PortableFloatMapIsFloat) {
+  test::TempDir dir;
+  const fs::path path = dir / "plain.pfm";
+  {
+    std::ofstream out(path, std::ios::binary);
+    out << "PF\n4 4\n-1.0\n";
+    const std::vector<float> pixels(48, 0.25f);
+    out.write(reinterpret_cast<const char*>(pixels.data()), std::streamsize(48 * sizeof(float)));
+  }
+  const std::vector<ImageHeader> headers = read_headers(path);
+  ASSERT_EQ(headers.size(), 1u);
+  EXPECT_EQ(headers[0].format, "pnm");
+  EXPECT_EQ(input_colourspace(config(), headers[0], path.string()), "ACEScg");
 }
 
 // ---------------------------------------------------------------------------------------------

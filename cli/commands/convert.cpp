@@ -28,7 +28,7 @@ void run_convert(const ConvertOptions& o, const CommandContext& context) {
   progress.step(fmt::format("read {}", o.input));
 
   ImageHeader& header = image.header;
-  std::string from = input_colourspace(config, header, o.from);
+  std::string from = input_colourspace(config, header, o.input, o.from);
   ColourTransformOptions colour{from, from, "", -1};
   std::string display_space;
   if (!o.display.empty()) {

@@ -40,7 +40,7 @@ nlohmann::json describe(const std::string& file) {
                      {"display_window", rect_json(h.display_window)},
                      {"channels", channels},
                      {"colorspace_declared", h.colorspace},
-                     {"colorspace", input_colourspace(config, h)},
+                     {"colorspace", input_colourspace(config, h, file)},
                      {"tiles", h.tile_width > 0 ? nlohmann::json{h.tile_width, h.tile_height}
                                                 : nlohmann::json(nullptr)},
                      {"metadata", metadata}});
