@@ -165,7 +165,11 @@ def packed_rgb(rows):
     return base64.b64encode(zlib.compress(bytes(out))).decode()
 
 
-def browser():
+def browser(root):
+    """Chromium with its temporary files (chromedriver's profile, and the process-singleton
+    folder it otherwise leaves in /tmp on every run) under `root`, which the test removes."""
+    scratch = os.path.join(root, "chromium-tmp")
+    os.makedirs(scratch)
     options = webdriver.ChromeOptions()
     options.binary_location = CHROMIUM
     for a in ("--headless=new", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
@@ -174,7 +178,8 @@ def browser():
               "--no-first-run", "--disable-sync", "--window-size=1400,1400"):
         options.add_argument(a)
     options.set_capability("goog:loggingPrefs", {"browser": "ALL", "performance": "ALL"})
-    return webdriver.Chrome(service=Service(CHROMEDRIVER), options=options)
+    env = dict(os.environ, TMPDIR=scratch)
+    return webdriver.Chrome(service=Service(CHROMEDRIVER, env=env), options=options)
 
 
 def wait_ready(driver, timeout=15):
@@ -247,7 +252,7 @@ def main():
         # Cells: key/base, key/pale, bright/base, bright/pale.
         exr = [os.path.join(out, c["exr"]) for c in cells]
 
-        driver = browser()
+        driver = browser(root)
         try:
             driver.get("file://" + os.path.join(out, "index.html"))
             wait_ready(driver)
