@@ -142,15 +142,13 @@ std::string input_colourspace(const ColourConfig& config, const ImageHeader& hea
   if (!override.empty()) return config.resolve(override);
   if (!holds_colour(header.channel_names)) return config.data_space();
   if (!header.colorspace.empty()) {
-    try {
-      return config.resolve(header.colorspace);
-    } catch (const Error& e) {
-      throw_bad_input(
-          fmt::format("{}: declares its colour space as '{}', which is not one of "
-                      "the configuration's ({}); state the file's colour space "
-                      "instead (--colorspace, or --from for convert)",
-                      file, header.colorspace, e.what()));
-    }
+    if (!config.impl().config->getColorSpace(header.colorspace.c_str()))
+      throw_bad_input(fmt::format(
+          "{}: declares its colour space as '{}', which {} does not know (it knows: {}); state "
+          "the file's colour space instead (--colorspace, or --from for convert)",
+          file, header.colorspace, config.path().string(),
+          fmt::join(config.colour_spaces(), ", ")));
+    return config.resolve(header.colorspace);
   }
   bool integer = !header.channel_types.empty() && (header.channel_types[0] == PixelType::UInt8 ||
                                                    header.channel_types[0] == PixelType::UInt16);
