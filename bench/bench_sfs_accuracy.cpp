@@ -1,7 +1,7 @@
 // SPDX-License-Identifier: Apache-2.0
 // Accuracy of normals from photos against real ground truth, in one table of mean angular error
 // (degrees):
-// - single-light shape from shading on Lambertian renders of the nine DiLiGenT ground-truth normal
+// - single-light shape from shading on Lambertian renders of the ten DiLiGenT ground-truth normal
 //   maps and of Mozart (normals from its depth), under a frontal and an oblique light, clean and
 //   with noise: the formula, formula + denoise, refinement, the formula with an estimated light,
 //   and the light-estimation error;

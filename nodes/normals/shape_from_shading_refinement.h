@@ -52,7 +52,7 @@ struct SfsRefinementOptions {
   /// there the surface turns away from the camera, which settles the convex/concave choice that
   /// one light leaves open along the whole outline. bench/bench_sfs_accuracy (its masks are
   /// silhouettes) measured weight 1 against none: its 44 rows' mean refined error 13.69° →
-  /// 13.47° (worst row over its formula 0.91 → 0.81), and under the held-out lights over the nine
+  /// 13.47° (worst row over its formula 0.91 → 0.81), and under the held-out lights over the ten
   /// DiLiGenT objects 13.20° → 12.89° (80 rows; over 0.6 of the formula 19 → 12 rows). At the
   /// image's level too it moved the edge pixels' normals off the truth (ball: 0.03° → 0.14°).
   double contour = 0.0;
